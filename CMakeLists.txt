@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.25)
+project(exgrasp LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_C_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+# Everything lands in build/bin and build/lib so plugins and tools find each other.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(EXG_PLUGIN_DIR ${CMAKE_BINARY_DIR}/lib/exg_plugins)
+
+find_package(CycloneDDS REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(Threads REQUIRED)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+find_package(GTest REQUIRED)
+
+# Warnings for our own targets only (generated C from idlc stays quiet).
+add_library(exg_warnings INTERFACE)
+target_compile_options(exg_warnings INTERFACE
+  $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wno-missing-field-initializers>)
+
+# Paths baked into the runtime so a build tree works without installing.
+add_compile_definitions(
+  EXG_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  EXG_PLUGIN_DIR="${EXG_PLUGIN_DIR}"
+  EXG_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+
+include(cmake/exg_component.cmake)
+
+add_subdirectory(idl)
+add_subdirectory(runtime)
+add_subdirectory(components)
+add_subdirectory(tools)
+
+enable_testing()
+add_subdirectory(tests)

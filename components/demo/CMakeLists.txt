@@ -1,0 +1,1 @@
+exg_add_component(demo SOURCES talker.cpp listener.cpp)

@@ -1,0 +1,354 @@
+#!/usr/bin/env python3
+"""Generates C++ value types, their conversion to idlc's C structs, YAML
+conversion and a type registry from exgrasp's .idl files.
+
+idlc (the Cyclone C generator) stays the schema compiler: it makes the C
+structs and topic descriptors. This script reads the same IDL files and adds
+what idlc does not: C++ structs with std::string / std::vector members, and the
+per-type functions `exg topic echo|pub` need. It understands the subset of IDL
+that exgrasp uses: modules, enums, structs, strings, sequences, one-dimensional
+arrays and the basic types. Anything else is an error that names the file and
+line.
+
+usage: gen_types.py OUT_DIR FILE.idl...
+"""
+import os
+import re
+import sys
+
+PRIMITIVES = {
+    "boolean": "bool", "char": "char", "octet": "uint8_t",
+    "int8": "int8_t", "uint8": "uint8_t", "int16": "int16_t", "uint16": "uint16_t",
+    "int32": "int32_t", "uint32": "uint32_t", "int64": "int64_t", "uint64": "uint64_t",
+    "short": "int16_t", "unsigned short": "uint16_t", "long": "int32_t",
+    "unsigned long": "uint32_t", "long long": "int64_t", "unsigned long long": "uint64_t",
+    "float": "float", "double": "double",
+}
+# Types whose C++ vector has the same memory layout as the C sequence buffer,
+# so a sequence can be written without copying (std::vector<bool> is packed).
+ALIASABLE = {p for p, c in PRIMITIVES.items() if c != "bool"}
+
+
+class IdlError(Exception):
+    pass
+
+
+class Type:
+    def __init__(self, kind, name=None, elem=None, size=None):
+        self.kind = kind  # primitive | string | sequence | array | struct | enum
+        self.name = name  # primitive name or scoped name
+        self.elem = elem
+        self.size = size
+
+
+class Tokens:
+    TOKEN = re.compile(r'\s*(?:(//[^\n]*|/\*.*?\*/)|("[^"]*")|(::|[{}();<>\[\],=@])|([A-Za-z_][A-Za-z0-9_]*)|(\d+)|(#[^\n]*))', re.S)
+
+    def __init__(self, text, path):
+        self.items = []
+        self.path = path
+        pos = 0
+        while pos < len(text):
+            m = self.TOKEN.match(text, pos)
+            if not m:
+                if text[pos:].strip() == "":
+                    break
+                raise IdlError(f"{path}:{text.count(chr(10), 0, pos) + 1}: unexpected character {text[pos]!r}")
+            line = text.count("\n", 0, m.start(0) + len(m.group(0)) - len(m.group(0).lstrip())) + 1
+            pos = m.end()
+            if m.group(1) or m.group(6):
+                continue  # comments and preprocessor lines (#include, #pragma)
+            tok = next(g for g in m.groups()[1:5] if g is not None)
+            self.items.append((tok, line))
+        self.i = 0
+
+    def peek(self, k=0):
+        return self.items[self.i + k][0] if self.i + k < len(self.items) else None
+
+    def line(self):
+        return self.items[min(self.i, len(self.items) - 1)][1] if self.items else 0
+
+    def take(self, expected=None):
+        if self.i >= len(self.items):
+            raise IdlError(f"{self.path}: unexpected end of file")
+        tok = self.items[self.i][0]
+        if expected is not None and tok != expected:
+            raise IdlError(f"{self.path}:{self.line()}: expected '{expected}', found '{tok}'")
+        self.i += 1
+        return tok
+
+
+class Parser:
+    def __init__(self):
+        self.decls = []  # (kind, scoped_name, payload) in declaration order
+        self.known = {}  # scoped name -> kind
+
+    def parse_file(self, path):
+        with open(path) as f:
+            self.t = Tokens(f.read(), path)
+        while self.t.peek() is not None:
+            self.parse_decl([])
+
+    def skip_annotation(self):
+        self.t.take("@")
+        name = self.t.take()
+        if self.t.peek() == "(":
+            while self.t.take() != ")":
+                pass
+        return name
+
+    def parse_decl(self, scope):
+        annotations = []
+        while self.t.peek() == "@":
+            annotations.append(self.skip_annotation())
+        kw = self.t.take()
+        if kw == "module":
+            name = self.t.take()
+            self.t.take("{")
+            while self.t.peek() != "}":
+                self.parse_decl(scope + [name])
+            self.t.take("}")
+            self.t.take(";")
+        elif kw == "enum":
+            name = self.t.take()
+            self.t.take("{")
+            values = []
+            while self.t.peek() != "}":
+                values.append(self.t.take())
+                if self.t.peek() == ",":
+                    self.t.take()
+            self.t.take("}")
+            self.t.take(";")
+            scoped = "::".join(scope + [name])
+            self.known[scoped] = "enum"
+            self.decls.append(("enum", scoped, values))
+        elif kw == "struct":
+            name = self.t.take()
+            self.t.take("{")
+            members = []
+            while self.t.peek() != "}":
+                while self.t.peek() == "@":
+                    self.skip_annotation()
+                typ = self.parse_type(scope)
+                mname = self.t.take()
+                if self.t.peek() == "[":
+                    self.t.take("[")
+                    size = int(self.t.take())
+                    self.t.take("]")
+                    if self.t.peek() == "[":
+                        raise IdlError(f"{self.t.path}:{self.t.line()}: multi-dimensional arrays are not supported")
+                    typ = Type("array", elem=typ, size=size)
+                self.t.take(";")
+                members.append((mname, typ))
+            self.t.take("}")
+            self.t.take(";")
+            scoped = "::".join(scope + [name])
+            self.known[scoped] = "struct"
+            self.decls.append(("struct", scoped, members))
+        else:
+            raise IdlError(f"{self.t.path}:{self.t.line()}: unsupported declaration '{kw}'")
+
+    def parse_type(self, scope):
+        tok = self.t.take()
+        if tok == "sequence":
+            self.t.take("<")
+            elem = self.parse_type(scope)
+            if self.t.peek() == ",":
+                raise IdlError(f"{self.t.path}:{self.t.line()}: bounded sequences are not supported")
+            self.t.take(">")
+            return Type("sequence", elem=elem)
+        if tok == "string":
+            if self.t.peek() == "<":
+                raise IdlError(f"{self.t.path}:{self.t.line()}: bounded strings are not supported")
+            return Type("string")
+        if tok == "unsigned":
+            tok += " " + self.t.take()
+            if tok == "unsigned long" and self.t.peek() == "long":
+                tok += " " + self.t.take()
+        elif tok == "long" and self.t.peek() == "long":
+            tok += " " + self.t.take()
+        if tok in PRIMITIVES:
+            return Type("primitive", name=tok)
+        name = tok
+        while self.t.peek() == "::":
+            self.t.take()
+            name += "::" + self.t.take()
+        # resolve relative names from the innermost scope outwards, as IDL does
+        for depth in range(len(scope), -1, -1):
+            candidate = "::".join(scope[:depth] + [name])
+            if candidate in self.known:
+                return Type(self.known[candidate], name=candidate)
+        raise IdlError(f"{self.t.path}:{self.t.line()}: unknown type '{name}'")
+
+
+def cname(scoped):
+    return scoped.replace("::", "_")
+
+
+def cpptype(t):
+    if t.kind == "primitive":
+        return PRIMITIVES[t.name]
+    if t.kind == "string":
+        return "std::string"
+    if t.kind == "sequence":
+        return f"std::vector<{cpptype(t.elem)}>"
+    if t.kind == "array":
+        return f"std::array<{cpptype(t.elem)}, {t.size}>"
+    return "::" + t.name
+
+
+def to_c_expr(t, src, dst):
+    """C++ statements that store C++ value `src` into C lvalue `dst`."""
+    if t.kind == "primitive":
+        return f"{dst} = {src};"
+    if t.kind == "enum":
+        return f"{dst} = static_cast<::{cname(t.name)}>({src});"
+    if t.kind == "string":
+        return f"{dst} = const_cast<char*>({src}.c_str());"
+    if t.kind == "struct":
+        return f"Traits<::{t.name}>::to_c({src}, {dst}, arena);"
+    if t.kind == "array":
+        return (f"for (size_t i{len(dst)} = 0; i{len(dst)} < {t.size}; ++i{len(dst)}) {{ "
+                + to_c_expr(t.elem, f"{src}[i{len(dst)}]", f"{dst}[i{len(dst)}]") + " }")
+    if t.kind == "sequence":
+        if t.elem.kind == "primitive" and t.elem.name in ALIASABLE:
+            return (f"{dst}._buffer = const_cast<{cpptype(t.elem)}*>({src}.data()); "
+                    f"{dst}._length = {dst}._maximum = static_cast<uint32_t>({src}.size()); {dst}._release = false;")
+        i = f"i{len(dst)}"
+        return (f"{{ using E = std::remove_pointer_t<decltype({dst}._buffer)>; E* buf = arena.alloc<E>({src}.size()); "
+                f"for (size_t {i} = 0; {i} < {src}.size(); ++{i}) {{ " + to_c_expr(t.elem, f"{src}[{i}]", f"buf[{i}]") + " } "
+                f"{dst}._buffer = buf; {dst}._length = {dst}._maximum = static_cast<uint32_t>({src}.size()); {dst}._release = false; }}")
+    raise AssertionError(t.kind)
+
+
+def from_c_expr(t, src, dst):
+    """C++ statements that store C value `src` into C++ lvalue `dst`."""
+    if t.kind == "primitive":
+        return f"{dst} = {src};"
+    if t.kind == "enum":
+        return f"{dst} = static_cast<::{t.name}>({src});"
+    if t.kind == "string":
+        return f"{dst} = {src} ? {src} : \"\";"
+    if t.kind == "struct":
+        return f"Traits<::{t.name}>::from_c({src}, {dst});"
+    if t.kind == "array":
+        i = f"i{len(dst)}"
+        return f"for (size_t {i} = 0; {i} < {t.size}; ++{i}) {{ " + from_c_expr(t.elem, f"{src}[{i}]", f"{dst}[{i}]") + " }"
+    if t.kind == "sequence":
+        if t.elem.kind == "primitive" and t.elem.name in ALIASABLE:
+            return f"{dst}.assign({src}._buffer, {src}._buffer + {src}._length);"
+        i = f"i{len(dst)}"
+        return (f"{dst}.resize({src}._length); for (size_t {i} = 0; {i} < {src}._length; ++{i}) {{ "
+                + from_c_expr(t.elem, f"{src}._buffer[{i}]", f"{dst}[{i}]") + " }")
+    raise AssertionError(t.kind)
+
+
+def namespace_of(scoped):
+    parts = scoped.split("::")
+    return "::".join(parts[:-1]), parts[-1]
+
+
+def generate(out_dir, idl_files, decls):
+    hpp, cpp, yhpp, ycpp = [], [], [], []
+    hpp.append("// Generated by idl/gen_types.py from the .idl files in idl/. Do not edit.")
+    hpp.append("#pragma once\n#include <array>\n#include <cstdint>\n#include <string>\n#include <type_traits>\n#include <vector>")
+    hpp.append('#include "exg/msg/traits.hpp"')
+    for f in idl_files:
+        hpp.append(f'#include "{os.path.splitext(os.path.basename(f))[0]}.h"')
+    for kind, scoped, payload in decls:
+        ns, name = namespace_of(scoped)
+        hpp.append(f"namespace {ns} {{")
+        if kind == "enum":
+            hpp.append(f"enum class {name} : int32_t {{ " + ", ".join(payload) + " };")
+        else:
+            hpp.append(f"struct {name} {{")
+            for mname, t in payload:
+                init = "{}"
+                hpp.append(f"  {cpptype(t)} {mname}{init};")
+            hpp.append(f"  bool operator==(const {name}&) const = default;")
+            hpp.append("};")
+        hpp.append("}")
+        if kind == "struct":
+            hpp.append("namespace exg::msg {")
+            hpp.append(f"template <> struct Traits<::{scoped}> {{")
+            hpp.append(f"  using C = ::{cname(scoped)};")
+            hpp.append(f'  static constexpr const char* type_name = "{scoped}";')
+            hpp.append(f"  static const dds_topic_descriptor_t* descriptor() {{ return &::{cname(scoped)}_desc; }}")
+            hpp.append(f"  static void to_c(const ::{scoped}& v, C& c, Arena& arena);")
+            hpp.append(f"  static void from_c(const C& c, ::{scoped}& v);")
+            hpp.append("};")
+            hpp.append("}")
+            cpp.append(f"void Traits<::{scoped}>::to_c(const ::{scoped}& v, C& c, [[maybe_unused]] Arena& arena) {{")
+            cpp.append("  c = C{};")
+            for mname, t in payload:
+                cpp.append("  " + to_c_expr(t, f"v.{mname}", f"c.{mname}"))
+            cpp.append("}")
+            cpp.append(f"void Traits<::{scoped}>::from_c(const C& c, ::{scoped}& v) {{")
+            for mname, t in payload:
+                cpp.append("  " + from_c_expr(t, f"c.{mname}", f"v.{mname}"))
+            cpp.append("}")
+        # YAML conversion
+        yhpp.append(f"template <> struct convert<::{scoped}> {{")
+        yhpp.append(f"  static Node encode(const ::{scoped}& v);")
+        yhpp.append(f"  static bool decode(const Node& n, ::{scoped}& v);")
+        yhpp.append("};")
+        if kind == "enum":
+            names = ", ".join(f'"{p}"' for p in payload)
+            ycpp.append(f"static const std::vector<std::string> k_{cname(scoped)}_names{{{names}}};")
+            ycpp.append(f"Node convert<::{scoped}>::encode(const ::{scoped}& v) {{ return exg::msg::yaml_detail::encode_enum(static_cast<int32_t>(v), k_{cname(scoped)}_names); }}")
+            ycpp.append(f"bool convert<::{scoped}>::decode(const Node& n, ::{scoped}& v) {{ v = static_cast<::{scoped}>(exg::msg::yaml_detail::decode_enum(n, k_{cname(scoped)}_names, \"{scoped}\")); return true; }}")
+        else:
+            ycpp.append(f"Node convert<::{scoped}>::encode(const ::{scoped}& v) {{")
+            ycpp.append("  Node n(NodeType::Map);")
+            for mname, _ in payload:
+                ycpp.append(f'  n["{mname}"] = exg::msg::yaml_detail::encode_value(v.{mname});')
+            ycpp.append("  return n;\n}")
+            keys = ", ".join(f'"{m}"' for m, _ in payload)
+            ycpp.append(f"bool convert<::{scoped}>::decode(const Node& n, ::{scoped}& v) {{")
+            ycpp.append(f'  exg::msg::yaml_detail::check_map(n, {{{keys}}}, "{scoped}");')
+            for mname, _ in payload:
+                ycpp.append(f'  exg::msg::yaml_detail::decode_field(n, "{mname}", v.{mname});')
+            ycpp.append("  return true;\n}")
+
+    registry = ["const std::vector<TypeInfo>& all_types() {", "  static const std::vector<TypeInfo> types{"]
+    for kind, scoped, _ in decls:
+        if kind == "struct":
+            registry.append(f"    make_type_info<::{scoped}>(),")
+    registry.append("  };\n  return types;\n}")
+
+    def write(name, lines):
+        path = os.path.join(out_dir, name)
+        text = "\n".join(lines) + "\n"
+        if os.path.exists(path) and open(path).read() == text:
+            return  # keep the timestamp so dependants do not rebuild
+        with open(path, "w") as f:
+            f.write(text)
+
+    os.makedirs(os.path.join(out_dir, "exg", "msg"), exist_ok=True)
+    write("exg/msg/types.hpp", hpp)
+    write("types.cpp", ["// Generated by idl/gen_types.py. Do not edit.", '#include "exg/msg/types.hpp"',
+                        "namespace exg::msg {"] + cpp + ["}"])
+    write("exg/msg/yaml.hpp", ["// Generated by idl/gen_types.py. Do not edit.", "#pragma once",
+                               '#include <yaml-cpp/yaml.h>', '#include "exg/msg/types.hpp"', "namespace YAML {"] + yhpp + ["}"])
+    write("yaml.cpp", ["// Generated by idl/gen_types.py. Do not edit.", '#include "exg/msg/yaml.hpp"',
+                       '#include "exg/msg/yaml_detail.hpp"', "namespace YAML {"] + ycpp + ["}"] +
+          ['#include "exg/msg/type_registry.hpp"', "namespace exg::msg {"] + registry + ["}"])
+
+
+def main():
+    if len(sys.argv) < 3:
+        print(__doc__, file=sys.stderr)
+        return 2
+    parser = Parser()
+    try:
+        for f in sys.argv[2:]:
+            parser.parse_file(f)
+    except IdlError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 1
+    generate(sys.argv[1], sys.argv[2:], parser.decls)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,36 @@
+// What the generated code needs to describe a message type to runtime/dds.
+#pragma once
+#include <cstddef>
+#include <memory>
+#include <vector>
+
+#include <dds/dds.h>
+
+namespace exg::msg {
+
+// Owns the temporary C arrays made while converting a C++ message into idlc's C
+// struct for writing. Strings and numeric sequences alias the C++ object instead.
+class Arena {
+ public:
+  template <class E>
+  E* alloc(std::size_t n) {
+    if (n == 0) return nullptr;
+    auto block = std::shared_ptr<E[]>(new E[n]());
+    E* p = block.get();
+    blocks_.push_back(std::move(block));
+    return p;
+  }
+
+ private:
+  std::vector<std::shared_ptr<void>> blocks_;
+};
+
+// Specialised by the generated exg/msg/types.hpp for every IDL struct T:
+//   using C = <idlc C struct>;  static constexpr const char* type_name;
+//   static const dds_topic_descriptor_t* descriptor();
+//   static void to_c(const T&, C&, Arena&);  // C aliases T and arena: keep both alive
+//   static void from_c(const C&, T&);
+template <class T>
+struct Traits;
+
+}  // namespace exg::msg

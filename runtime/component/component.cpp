@@ -1,0 +1,203 @@
+#include "runtime/component/component.hpp"
+
+#include <future>
+#include <random>
+#include <unistd.h>
+
+#include <spdlog/sinks/stdout_color_sinks.h>
+
+namespace exg::component {
+
+using namespace exg::msg;
+
+std::string full_name(const std::string& ns, const std::string& name) {
+  std::string n = ns;
+  while (!n.empty() && n.front() == '/') n.erase(0, 1);
+  while (!n.empty() && n.back() == '/') n.pop_back();
+  return n.empty() ? name : n + "/" + name;
+}
+
+Time now_msg_time() {
+  const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                      std::chrono::system_clock::now().time_since_epoch())
+                      .count();
+  return Time{static_cast<int32_t>(ns / 1000000000), static_cast<uint32_t>(ns % 1000000000)};
+}
+
+Component::Component(const ComponentOptions& options)
+    : options_(options),
+      full_name_(component::full_name(options.ns, options.name)),
+      participant_(options.participant ? options.participant
+                                       : std::make_shared<dds::Participant>("exg/" + full_name_)),
+      incarnation_(std::random_device{}() ^ (static_cast<uint64_t>(getpid()) << 32)),
+      executor_(*participant_) {
+  if (options.name.empty()) throw std::invalid_argument("a component needs a name");
+  logger_ = std::make_shared<spdlog::logger>(full_name_, std::make_shared<spdlog::sinks::stderr_color_sink_mt>());
+  logger_->set_pattern("[%H:%M:%S.%e] [%^%l%$] [%n] %v");
+  executor_.set_error_handler([this](const std::exception& e) { logger_->error("callback failed: {}", e.what()); });
+}
+
+Component::~Component() { stop(); }
+
+std::string Component::resolve(const std::string& topic) const {
+  if (auto it = options_.remaps.find(topic); it != options_.remaps.end()) return it->second;
+  if (topic.rfind("exg/", 0) == 0) return topic;
+  if (!topic.empty() && topic.front() == '/') return topic.substr(1);
+  const std::string resolved = "exg/" + full_name_ + "/" + topic;
+  if (auto it = options_.remaps.find(resolved); it != options_.remaps.end()) return it->second;
+  return resolved;
+}
+
+void Component::start() {
+  auto& pp = *participant_;
+  state_writer_ = std::make_unique<dds::Writer<LifecycleState>>(pp, resolve("state"), dds::QosProfile::state);
+  change_state_ = make_service<ChangeStateRequest, ChangeStateReply>("change_state", [this](const auto& req) {
+    const TransitionResult r = run_transition(req.transition);
+    ChangeStateReply rep;
+    rep.status.ok = r.accepted && r.outcome == CallbackReturn::SUCCESS;
+    rep.status.message = r.message;
+    rep.outcome = r.accepted ? std::string(to_string(r.outcome)) : "REJECTED";
+    rep.state = r.state;
+    return rep;
+  });
+  get_state_ = make_service<GetStateRequest, GetStateReply>("get_state", [this](const auto&) {
+    GetStateReply rep;
+    rep.status.ok = true;
+    rep.state = state();
+    return rep;
+  });
+  get_param_ = make_service<GetParameterRequest, GetParameterReply>("get_parameter", [this](const auto& req) {
+    GetParameterReply rep;
+    rep.param = describe(req.name);
+    rep.status.ok = true;
+    return rep;
+  });
+  set_param_ = make_service<SetParameterRequest, SetParameterReply>("set_parameter", [this](const auto& req) {
+    YAML::Node value;
+    try {
+      value = YAML::Load(req.value);
+    } catch (const YAML::Exception& e) {
+      throw ParamError("parameter '" + req.name + "': '" + req.value + "' is not valid YAML: " + e.msg);
+    }
+    params_.set(req.name, value);
+    logger_->info("parameter {} set to {}", req.name, to_yaml(params_.value(req.name)));
+    SetParameterReply rep;
+    rep.param = describe(req.name);
+    rep.status.ok = true;
+    return rep;
+  });
+  list_params_ = make_service<ListParametersRequest, ListParametersReply>("list_parameters", [this](const auto&) {
+    ListParametersReply rep;
+    for (const auto& n : params_.names()) rep.params.push_back(describe(n));
+    rep.status.ok = true;
+    return rep;
+  });
+  publish_state();
+  executor_.start();
+
+  heartbeat_writer_ = std::make_unique<dds::Writer<Heartbeat>>(pp, "exg/heartbeat", dds::QosProfile::sensor);
+  heartbeat_thread_ = std::thread([this] { heartbeat_loop(); });
+}
+
+void Component::stop() {
+  {
+    std::lock_guard lock(heartbeat_mutex_);
+    heartbeat_stop_ = true;
+  }
+  heartbeat_cv_.notify_all();
+  if (heartbeat_thread_.joinable()) heartbeat_thread_.join();
+  executor_.stop();
+}
+
+void Component::heartbeat_loop() {
+  Heartbeat hb;
+  hb.component = full_name_;
+  hb.pid = getpid();
+  hb.incarnation = incarnation_;
+  std::unique_lock lock(heartbeat_mutex_);
+  while (!heartbeat_stop_) {
+    hb.state = state();
+    hb.stamp = now_msg_time();
+    try {
+      heartbeat_writer_->write(hb);
+    } catch (const std::exception& e) {
+      logger_->warn("heartbeat: {}", e.what());
+    }
+    heartbeat_cv_.wait_for(lock, options_.heartbeat_period, [this] { return heartbeat_stop_; });
+  }
+}
+
+TransitionResult Component::transition(Transition t) {
+  if (executor_.in_executor_thread()) return run_transition(t);
+  auto done = std::make_shared<std::promise<TransitionResult>>();
+  auto result = done->get_future();
+  executor_.post([this, t, done] { done->set_value(run_transition(t)); });
+  return result.get();
+}
+
+CallbackReturn Component::dispatch(std::optional<Transition> t) {
+  if (!t) return on_error();
+  switch (*t) {
+    case Transition::CONFIGURE:
+      if (!overrides_applied_) {
+        // A bad value is the user's mistake, not the component's: FAILURE, with
+        // the message naming the parameter and its range.
+        try {
+          params_.set_all(options_.params);
+        } catch (const ParamError& e) {
+          failure_message_ = e.what();
+          return CallbackReturn::FAILURE;
+        }
+        overrides_applied_ = true;
+      }
+      return on_configure();
+    case Transition::CLEANUP: return on_cleanup();
+    case Transition::ACTIVATE: return on_activate();
+    case Transition::DEACTIVATE: return on_deactivate();
+    case Transition::SHUTDOWN: return on_shutdown();
+  }
+  return CallbackReturn::ERROR;
+}
+
+TransitionResult Component::run_transition(Transition t) {
+  failure_message_.clear();
+  TransitionResult r = machine_.trigger(t, [&](std::optional<Transition> which) {
+    state_ = machine_.state();
+    publish_state();
+    return dispatch(which);
+  });
+  if (r.outcome == CallbackReturn::FAILURE && !failure_message_.empty()) r.message = failure_message_;
+  state_ = machine_.state();
+  publish_state();
+  if (!r.accepted) logger_->warn("{}", r.message);
+  else if (r.outcome == CallbackReturn::SUCCESS) logger_->info("{} -> {}", to_string(t), to_string(r.state));
+  else logger_->error("{} {}: {} (now {})", to_string(t), to_string(r.outcome), r.message, to_string(r.state));
+  return r;
+}
+
+void Component::publish_state() {
+  if (!state_writer_) return;
+  LifecycleState msg;
+  msg.component = full_name_;
+  msg.state = state_.load();
+  msg.type = options_.type;
+  try {
+    state_writer_->write(msg);
+  } catch (const std::exception& e) {
+    logger_->warn("publishing state: {}", e.what());
+  }
+}
+
+ParameterInfo Component::describe(const std::string& name) const {
+  const ParamDecl& d = params_.decl(name);
+  ParameterInfo info;
+  info.name = d.name;
+  info.type = static_cast<ParameterType>(d.type());
+  info.value = to_yaml(params_.value(name));
+  info.default_value = to_yaml(d.default_value);
+  info.range = d.range();
+  info.description = d.description;
+  return info;
+}
+
+}  // namespace exg::component

@@ -1,0 +1,148 @@
+// The Component base: a ROS 2 style managed node on DDS.
+//
+// A component publishes its lifecycle state on exg/<name>/state, serves
+// exg/<name>/{change_state,get_state,get_parameter,set_parameter,list_parameters},
+// and sends a heartbeat on exg/heartbeat from its own thread (liveliness of the
+// process, even while a callback is busy). All callbacks — lifecycle, readers,
+// timers, services — run on the component's one executor thread.
+//
+// Constructor contract for subclasses (what EXG_REGISTER_COMPONENT calls):
+//   explicit MyComponent(const exg::component::ComponentOptions& options);
+// The constructor declares parameters and creates nothing on DDS; writers, readers
+// and services are made in on_configure / on_activate.
+#pragma once
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include <spdlog/logger.h>
+#include <yaml-cpp/yaml.h>
+
+#include "exg/msg/types.hpp"
+#include "runtime/component/lifecycle.hpp"
+#include "runtime/component/parameters.hpp"
+#include "runtime/dds/executor.hpp"
+#include "runtime/dds/participant.hpp"
+#include "runtime/dds/reader.hpp"
+#include "runtime/dds/service.hpp"
+#include "runtime/dds/writer.hpp"
+
+namespace exg::component {
+
+struct ComponentOptions {
+  std::string type;  // plugin type, e.g. "demo::Talker"
+  std::string name;  // e.g. "talker"
+  std::string ns;    // namespace, e.g. "robot1"; may be empty
+  YAML::Node params;                          // values applied at the first configure
+  std::map<std::string, std::string> remaps;  // topic name (as the component writes it) -> actual name
+  std::shared_ptr<dds::Participant> participant;
+  std::chrono::milliseconds heartbeat_period{100};
+};
+
+// "ns/name", or "name" without a namespace.
+std::string full_name(const std::string& ns, const std::string& name);
+
+class Component {
+ public:
+  explicit Component(const ComponentOptions& options);
+  virtual ~Component();
+  Component(const Component&) = delete;
+  Component& operator=(const Component&) = delete;
+
+  // Creates the lifecycle and parameter services and starts the executor and the
+  // heartbeat. Called once, after construction, by whoever hosts the component.
+  void start();
+  // Stops heartbeat and executor; the component answers nothing afterwards.
+  void stop();
+
+  // Performs a lifecycle transition on the executor thread and waits for it.
+  TransitionResult transition(Transition t);
+
+  const std::string& full_name() const { return full_name_; }
+  const std::string& type() const { return options_.type; }
+  State state() const { return state_.load(); }
+  Parameters& params() { return params_; }
+
+  // Where a topic name points: a remap if one matches; names starting with "exg/"
+  // or "/" are absolute; anything else is private: exg/<full name>/<topic>.
+  std::string resolve(const std::string& topic) const;
+
+ protected:
+  virtual CallbackReturn on_configure() { return CallbackReturn::SUCCESS; }
+  virtual CallbackReturn on_cleanup() { return CallbackReturn::SUCCESS; }
+  virtual CallbackReturn on_activate() { return CallbackReturn::SUCCESS; }
+  virtual CallbackReturn on_deactivate() { return CallbackReturn::SUCCESS; }
+  virtual CallbackReturn on_shutdown() { return CallbackReturn::SUCCESS; }
+  virtual CallbackReturn on_error() { return CallbackReturn::SUCCESS; }
+
+  template <class T>
+  T param(const std::string& name) const {
+    return params_.get<T>(name);
+  }
+
+  template <class T>
+  std::unique_ptr<dds::Writer<T>> make_writer(const std::string& topic, dds::QosProfile qos) {
+    return std::make_unique<dds::Writer<T>>(*participant_, resolve(topic), qos);
+  }
+  template <class T>
+  std::unique_ptr<dds::Reader<T>> make_reader(const std::string& topic, dds::QosProfile qos,
+                                              typename dds::Reader<T>::Callback cb) {
+    return std::make_unique<dds::Reader<T>>(*participant_, executor_, resolve(topic), qos, std::move(cb));
+  }
+  template <class Req, class Rep>
+  std::unique_ptr<dds::Service<Req, Rep>> make_service(const std::string& name,
+                                                       typename dds::Service<Req, Rep>::Handler h) {
+    return std::make_unique<dds::Service<Req, Rep>>(*participant_, executor_, resolve(name), std::move(h));
+  }
+
+  // Makes the current transition's FAILURE carry `why` (shown by `exg lifecycle set`).
+  CallbackReturn fail(const std::string& why) {
+    failure_message_ = why;
+    return CallbackReturn::FAILURE;
+  }
+
+  spdlog::logger& log() { return *logger_; }
+  dds::Executor& executor() { return executor_; }
+  dds::Participant& participant() { return *participant_; }
+
+ private:
+  TransitionResult run_transition(Transition t);  // on the executor thread
+  CallbackReturn dispatch(std::optional<Transition> t);
+  void publish_state();
+  void heartbeat_loop();
+  exg::msg::ParameterInfo describe(const std::string& name) const;
+
+  ComponentOptions options_;
+  std::string full_name_;
+  std::shared_ptr<dds::Participant> participant_;
+  std::shared_ptr<spdlog::logger> logger_;
+  Parameters params_;
+  bool overrides_applied_ = false;
+  std::string failure_message_;  // set by a callback that fails with a reason
+  LifecycleStateMachine machine_;
+  std::atomic<State> state_{State::UNCONFIGURED};
+  uint64_t incarnation_;
+
+  dds::Executor executor_;
+  std::unique_ptr<dds::Writer<exg::msg::LifecycleState>> state_writer_;
+  std::unique_ptr<dds::Service<exg::msg::ChangeStateRequest, exg::msg::ChangeStateReply>> change_state_;
+  std::unique_ptr<dds::Service<exg::msg::GetStateRequest, exg::msg::GetStateReply>> get_state_;
+  std::unique_ptr<dds::Service<exg::msg::GetParameterRequest, exg::msg::GetParameterReply>> get_param_;
+  std::unique_ptr<dds::Service<exg::msg::SetParameterRequest, exg::msg::SetParameterReply>> set_param_;
+  std::unique_ptr<dds::Service<exg::msg::ListParametersRequest, exg::msg::ListParametersReply>> list_params_;
+
+  std::unique_ptr<dds::Writer<exg::msg::Heartbeat>> heartbeat_writer_;
+  std::thread heartbeat_thread_;
+  std::mutex heartbeat_mutex_;
+  std::condition_variable heartbeat_cv_;
+  bool heartbeat_stop_ = false;
+};
+
+exg::msg::Time now_msg_time();
+
+}  // namespace exg::component

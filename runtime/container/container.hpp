@@ -1,0 +1,58 @@
+// A process that hosts components: loads plugins at runtime and serves
+// exg/<container>/{load_component,unload_component,list_components}.
+#pragma once
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "runtime/component/component.hpp"
+
+namespace exg::container {
+
+struct ComponentSpec {
+  std::string type;
+  std::string name;  // empty: the part of the type after "::", lower-cased
+  std::string ns;
+  YAML::Node params;
+  std::map<std::string, std::string> remaps;
+  // Brought to this state right after loading (unconfigured: left to a manager).
+  component::State initial_state = component::State::UNCONFIGURED;
+};
+
+// Parses a YAML list of component specs (what `exg launch` passes to exg_container).
+// @throws std::runtime_error with line and column on a malformed spec.
+std::vector<ComponentSpec> parse_specs(const YAML::Node& list);
+YAML::Node specs_to_yaml(const std::vector<ComponentSpec>& specs);
+
+class Container {
+ public:
+  explicit Container(const std::string& name);
+  ~Container();  // shuts every component down, in reverse load order
+
+  // Loads, constructs and starts a component. Returns its full name.
+  // @throws std::runtime_error on an unknown type, a duplicate name, or a failing
+  //         initial transition.
+  std::string load(const ComponentSpec& spec);
+  // @throws std::runtime_error when no component has that full name.
+  void unload(const std::string& full_name);
+  std::vector<exg::msg::ComponentInfo> list() const;
+  // Shuts down and destroys all components in reverse order.
+  void shutdown_all();
+
+  const std::string& name() const { return name_; }
+  dds::Participant& participant() { return *participant_; }
+
+ private:
+  std::string name_;
+  std::shared_ptr<dds::Participant> participant_;
+  mutable std::mutex mutex_;
+  std::vector<std::unique_ptr<component::Component>> components_;  // load order
+  dds::Executor executor_;
+  std::unique_ptr<dds::Service<exg::msg::LoadComponentRequest, exg::msg::LoadComponentReply>> load_srv_;
+  std::unique_ptr<dds::Service<exg::msg::UnloadComponentRequest, exg::msg::UnloadComponentReply>> unload_srv_;
+  std::unique_ptr<dds::Service<exg::msg::ListComponentsRequest, exg::msg::ListComponentsReply>> list_srv_;
+};
+
+}  // namespace exg::container

@@ -1,0 +1,54 @@
+// exg_container: hosts components in one process. Loads the components given on
+// the command line, then serves load/unload/list until SIGINT or SIGTERM, when it
+// shuts its components down in reverse order.
+#include <csignal>
+#include <fstream>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include "runtime/container/container.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"exg_container: hosts exgrasp components (plugins) in one process"};
+  std::string name = "container";
+  std::string spec_yaml, spec_file;
+  std::vector<std::string> types;
+  app.add_option("-n,--name", name, "container name; services are exg/<name>/load_component etc.")
+      ->capture_default_str();
+  app.add_option("--spec", spec_yaml, "YAML list of components to load: [{type, name, namespace, params, remaps, state}]");
+  app.add_option("--spec-file", spec_file, "file with such a YAML list")->check(CLI::ExistingFile);
+  app.add_option("-c,--component", types, "component type to load with default name and parameters (repeatable)");
+  CLI11_PARSE(app, argc, argv);
+
+  // Handle SIGINT/SIGTERM synchronously on this thread; block them before any thread starts.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  try {
+    std::vector<exg::container::ComponentSpec> specs;
+    if (!spec_file.empty()) specs = exg::container::parse_specs(YAML::LoadFile(spec_file));
+    if (!spec_yaml.empty()) {
+      auto more = exg::container::parse_specs(YAML::Load(spec_yaml));
+      specs.insert(specs.end(), more.begin(), more.end());
+    }
+    for (const auto& t : types) specs.push_back(exg::container::ComponentSpec{t, "", "", {}, {}, {}});
+
+    exg::container::Container container(name);
+    for (const auto& s : specs) container.load(s);
+    spdlog::info("[{}] ready with {} component(s)", name, container.list().size());
+
+    int sig = 0;
+    sigwait(&signals, &sig);
+    spdlog::info("[{}] {} received, shutting down", name, sig == SIGINT ? "SIGINT" : "SIGTERM");
+    container.shutdown_all();
+  } catch (const std::exception& e) {
+    spdlog::critical("[{}] {}", name, e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,86 @@
+// Typed DDS reader. With a callback and an executor, the callback runs on the
+// executor's thread for every valid sample; without, take() polls.
+#pragma once
+#include <array>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "exg/msg/types.hpp"
+#include "runtime/dds/error.hpp"
+#include "runtime/dds/executor.hpp"
+#include "runtime/dds/participant.hpp"
+#include "runtime/dds/qos.hpp"
+
+namespace exg::dds {
+
+template <class T>
+class Reader {
+ public:
+  using Tr = exg::msg::Traits<T>;
+  using Callback = std::function<void(const T&)>;
+
+  Reader(Participant& participant, const std::string& topic, QosProfile profile, int depth = 0)
+      : topic_name_(topic) {
+    Qos qos(profile);
+    if (depth > 0) dds_qset_history(qos.get(), DDS_HISTORY_KEEP_LAST, depth);
+    handle_ = check(dds_create_reader(participant.handle(), participant.topic(topic, Tr::descriptor()), qos.get(),
+                                      nullptr),
+                    "creating reader on '" + topic + "'");
+  }
+
+  Reader(Participant& participant, Executor& executor, const std::string& topic, QosProfile profile,
+         Callback on_message, int depth = 0)
+      : Reader(participant, topic, profile, depth) {
+    executor_ = &executor;
+    condition_ = check(dds_create_readcondition(handle_, DDS_ANY_STATE), "creating read condition");
+    callback_id_ = executor.add_condition(condition_, [this, cb = std::move(on_message)] {
+      for (const T& msg : take()) cb(msg);
+    });
+  }
+
+  ~Reader() {
+    if (executor_) executor_->remove(callback_id_);
+    dds_delete(handle_);  // deletes the read condition with it
+  }
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+
+  // Takes every available valid sample.
+  std::vector<T> take() {
+    std::vector<T> out;
+    constexpr int kBatch = 16;
+    while (true) {
+      std::array<void*, kBatch> samples{};
+      std::array<dds_sample_info_t, kBatch> infos;
+      const dds_return_t n =
+          check(dds_take(handle_, samples.data(), infos.data(), kBatch, kBatch), "taking from '" + topic_name_ + "'");
+      for (dds_return_t i = 0; i < n; ++i) {
+        if (!infos[i].valid_data) continue;
+        T& msg = out.emplace_back();
+        Tr::from_c(*static_cast<const typename Tr::C*>(samples[i]), msg);
+      }
+      if (n > 0) dds_return_loan(handle_, samples.data(), n);
+      if (n < kBatch) return out;
+    }
+  }
+
+  // Number of writers currently matched.
+  uint32_t matched() const {
+    dds_subscription_matched_status_t st;
+    check(dds_get_subscription_matched_status(handle_, &st), "getting subscription matched status");
+    return st.current_count;
+  }
+
+  dds_entity_t handle() const { return handle_; }
+  const std::string& topic() const { return topic_name_; }
+
+ private:
+  std::string topic_name_;
+  dds_entity_t handle_;
+  dds_entity_t condition_ = 0;
+  Executor* executor_ = nullptr;
+  uint64_t callback_id_ = 0;
+};
+
+}  // namespace exg::dds

@@ -1,0 +1,134 @@
+// Services over DDS, as ROS 2 does them: a request topic "<name>/request" and a
+// reply topic "<name>/reply"; Req and Rep are IDL structs whose first field is
+// `RequestId id` (correlation) and, for Rep, whose second is `ReplyStatus status`.
+#pragma once
+#include <atomic>
+#include <chrono>
+#include <functional>
+#include <stdexcept>
+#include <string>
+
+#include "runtime/dds/reader.hpp"
+#include "runtime/dds/writer.hpp"
+
+namespace exg::dds {
+
+// Why a call produced no reply.
+class ServiceError : public std::runtime_error {
+ public:
+  enum class Kind { no_server, timeout };
+  ServiceError(Kind kind, const std::string& what) : std::runtime_error(what), kind_(kind) {}
+  Kind kind() const { return kind_; }
+
+ private:
+  Kind kind_;
+};
+
+// Replies are kept (transient local, last 16) so a client whose reply reader the
+// server discovers a moment after the request still gets its answer.
+constexpr int kReplyHistory = 16;
+
+// Serves requests on the executor's thread. An exception from the handler becomes a
+// reply with status.ok = false and its message; the service stays up.
+template <class Req, class Rep>
+class Service {
+ public:
+  using Handler = std::function<Rep(const Req&)>;
+
+  Service(Participant& participant, Executor& executor, const std::string& name, Handler handler)
+      : name_(name),
+        replies_(participant, name + "/reply", QosProfile::state, kReplyHistory),
+        requests_(participant, executor, name + "/request", QosProfile::command,
+                  [this, h = std::move(handler)](const Req& req) { serve(req, h); }) {}
+
+  const std::string& name() const { return name_; }
+
+ private:
+  void serve(const Req& req, const Handler& handler) {
+    Rep rep{};
+    try {
+      rep = handler(req);
+      if (!rep.status.ok && rep.status.message.empty()) rep.status.message = "failed";
+    } catch (const std::exception& e) {
+      rep = Rep{};
+      rep.status.ok = false;
+      rep.status.message = e.what();
+    }
+    rep.id = req.id;
+    replies_.write(rep);
+  }
+
+  std::string name_;
+  Writer<Rep> replies_;
+  Reader<Req> requests_;
+};
+
+std::string make_client_id();
+
+// Blocking client. One call at a time per Client object.
+template <class Req, class Rep>
+class Client {
+ public:
+  Client(Participant& participant, const std::string& name)
+      : name_(name),
+        client_id_(make_client_id()),
+        requests_(participant, name + "/request", QosProfile::command),
+        replies_(participant, name + "/reply", QosProfile::state, kReplyHistory) {
+    waitset_ = check(dds_create_waitset(participant.handle()), "creating waitset");
+    condition_ = check(dds_create_readcondition(replies_.handle(), DDS_ANY_STATE), "creating read condition");
+    check(dds_waitset_attach(waitset_, condition_, 0), "attaching read condition");
+  }
+  ~Client() { dds_delete(waitset_); }
+
+  // Waits until a server is discovered; false on timeout.
+  bool wait_for_server(std::chrono::milliseconds timeout) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (requests_.matched() == 0 || replies_.matched() == 0) {
+      if (std::chrono::steady_clock::now() >= deadline) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return true;
+  }
+
+  // Sends `req` (its id is filled in) and returns the server's reply. The reply's
+  // status says whether the server handled it.
+  // @throws ServiceError(no_server) when no server appears within `timeout`,
+  //         ServiceError(timeout) when the server does not answer within `timeout`.
+  Rep call(Req req, std::chrono::milliseconds timeout = std::chrono::seconds(5)) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    if (!wait_for_server(timeout))
+      throw ServiceError(ServiceError::Kind::no_server,
+                         "no server for service '" + name_ + "' (waited " + seconds(timeout) + ")");
+    req.id.client = client_id_;
+    req.id.seq = ++seq_;
+    requests_.write(req);
+    while (true) {
+      for (Rep& rep : replies_.take())
+        if (rep.id.client == client_id_ && rep.id.seq == seq_) return rep;
+      const auto left = deadline - std::chrono::steady_clock::now();
+      if (left <= std::chrono::nanoseconds(0))
+        throw ServiceError(ServiceError::Kind::timeout,
+                           "service '" + name_ + "' did not answer within " + seconds(timeout));
+      dds_waitset_wait(waitset_, nullptr, 0, std::chrono::duration_cast<std::chrono::nanoseconds>(left).count());
+    }
+  }
+
+  const std::string& name() const { return name_; }
+
+ private:
+  static std::string seconds(std::chrono::milliseconds d) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.1f s", d.count() / 1000.0);
+    return buf;
+  }
+
+  std::string name_;
+  std::string client_id_;
+  uint64_t seq_ = 0;
+  Writer<Req> requests_;
+  Reader<Rep> replies_;
+  dds_entity_t waitset_;
+  dds_entity_t condition_;
+};
+
+}  // namespace exg::dds

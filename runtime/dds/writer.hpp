@@ -1,0 +1,65 @@
+// Typed DDS writer for a message type generated from idl/.
+#pragma once
+#include <chrono>
+#include <string>
+#include <thread>
+
+#include "exg/msg/types.hpp"
+#include "runtime/dds/error.hpp"
+#include "runtime/dds/participant.hpp"
+#include "runtime/dds/qos.hpp"
+
+namespace exg::dds {
+
+template <class T>
+class Writer {
+ public:
+  using Tr = exg::msg::Traits<T>;
+
+  // @throws DdsError when the topic exists with another type or DDS refuses the writer.
+  Writer(Participant& participant, const std::string& topic, QosProfile profile, int depth = 0)
+      : topic_name_(topic) {
+    Qos qos(profile);
+    if (depth > 0) dds_qset_history(qos.get(), DDS_HISTORY_KEEP_LAST, depth);
+    handle_ = check(dds_create_writer(participant.handle(), participant.topic(topic, Tr::descriptor()), qos.get(),
+                                      nullptr),
+                    "creating writer on '" + topic + "'");
+  }
+  ~Writer() { dds_delete(handle_); }
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  // @throws DdsError when the write fails (e.g. a reliable write blocked past its timeout).
+  void write(const T& msg) {
+    exg::msg::Arena arena;
+    typename Tr::C c;
+    Tr::to_c(msg, c, arena);
+    check(dds_write(handle_, &c), "writing to '" + topic_name_ + "'");
+  }
+
+  // Number of readers currently matched.
+  uint32_t matched() const {
+    dds_publication_matched_status_t st;
+    check(dds_get_publication_matched_status(handle_, &st), "getting publication matched status");
+    return st.current_count;
+  }
+
+  // Waits until at least `n` readers matched; false on timeout.
+  bool wait_for_readers(uint32_t n, std::chrono::milliseconds timeout) const {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (matched() < n) {
+      if (std::chrono::steady_clock::now() >= deadline) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return true;
+  }
+
+  dds_entity_t handle() const { return handle_; }
+  const std::string& topic() const { return topic_name_; }
+
+ private:
+  std::string topic_name_;
+  dds_entity_t handle_;
+};
+
+}  // namespace exg::dds
