@@ -1,5 +1,5 @@
 add_subdirectory(dds)
 add_subdirectory(component)
 add_subdirectory(container)
-#add_subdirectory(launch)
-#add_subdirectory(graph)
+add_subdirectory(launch)
+add_subdirectory(graph)

@@ -1,0 +1,74 @@
+// The DDS graph as discovery sees it: participants, topics, types, endpoints and
+// their QoS, from the built-in topics DCPSParticipant, DCPSPublication and
+// DCPSSubscription. Includes processes exgrasp did not write (ddsperf, ...).
+#pragma once
+#include <chrono>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <dds/dds.h>
+
+#include "runtime/dds/participant.hpp"
+
+namespace exg::graph {
+
+struct ParticipantInfo {
+  std::string guid;
+  std::string name;  // entity name QoS, or empty
+  std::string user_data;
+};
+
+struct EndpointQos {
+  std::string reliability;  // reliable | best_effort
+  std::string durability;   // volatile | transient_local | transient | persistent
+  std::string history;      // keep_last N | keep_all
+  bool reliable() const { return reliability == "reliable"; }
+  bool transient_local() const { return durability != "volatile"; }
+};
+
+struct EndpointInfo {
+  std::string guid;
+  std::string participant_guid;
+  std::string participant_name;
+  std::string topic;
+  std::string type;
+  bool is_writer = false;
+  EndpointQos qos;
+};
+
+struct TopicInfo {
+  std::string name;
+  std::vector<std::string> types;  // normally one
+  std::vector<EndpointInfo> writers;
+  std::vector<EndpointInfo> readers;
+};
+
+class Graph {
+ public:
+  // Observes the domain of `participant`; its own entities are left out.
+  explicit Graph(dds::Participant& participant);
+  ~Graph();
+  Graph(const Graph&) = delete;
+  Graph& operator=(const Graph&) = delete;
+
+  // Reads what discovery learned since the last call.
+  void update();
+  // Updates for `d`: discovery on loopback takes a few hundred milliseconds.
+  void wait(std::chrono::milliseconds d);
+
+  std::vector<ParticipantInfo> participants() const;
+  std::vector<EndpointInfo> endpoints() const;
+  std::map<std::string, TopicInfo> topics() const;
+
+ private:
+  dds::Participant& participant_;
+  std::string own_guid_;
+  dds_entity_t participant_reader_, publication_reader_, subscription_reader_;
+  std::map<std::string, ParticipantInfo> participants_;
+  std::map<std::string, EndpointInfo> endpoints_;
+};
+
+std::string to_string(const dds_guid_t& guid);
+
+}  // namespace exg::graph
