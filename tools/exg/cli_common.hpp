@@ -1,0 +1,40 @@
+// Helpers shared by the `exg` subcommands.
+#pragma once
+#include <chrono>
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include "exg/msg/type_registry.hpp"
+#include "runtime/dds/participant.hpp"
+#include "runtime/graph/graph.hpp"
+
+namespace exg::cli {
+
+// Thrown for user-facing errors; main prints "error: <what>" and exits 1.
+struct CliError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+std::shared_ptr<dds::Participant> participant();
+
+// Waits for discovery and returns the type name published or subscribed on `topic`.
+// @throws CliError when the topic is unknown or is not an exgrasp type.
+const msg::TypeInfo& topic_type(graph::Graph& g, const std::string& topic, std::chrono::milliseconds wait);
+
+// QoS for a reader that matches every writer of `topic` and gets their history.
+dds_qos_t* matching_reader_qos(graph::Graph& g, const std::string& topic, int depth);
+
+// YAML-like text; sequences longer than `max_array` are shortened (0: never).
+std::string to_text(const YAML::Node& n, std::size_t max_array);
+
+// Set by SIGINT/SIGTERM for commands that run until interrupted.
+bool interrupted();
+void install_interrupt_handler();
+
+void add_topic_commands(CLI::App& app);
+void add_system_commands(CLI::App& app);
+
+}  // namespace exg::cli

@@ -1,0 +1,249 @@
+// exg component|lifecycle|param|launch
+#include <iostream>
+
+#include "runtime/component/lifecycle.hpp"
+#include "runtime/container/plugin_loader.hpp"
+#include "runtime/dds/service.hpp"
+#include "runtime/launch/launch_file.hpp"
+#include "runtime/launch/supervisor.hpp"
+#include "tools/exg/cli_common.hpp"
+
+namespace exg::cli {
+
+namespace {
+
+using namespace exg::msg;
+using namespace std::chrono;
+
+struct Options {
+  std::string container, type, name, ns, param, value, transition, from, to, manager = "lifecycle_manager", file;
+  std::vector<std::string> params, remaps, args;
+  double timeout_s = 5.0;
+  double wait_s = 1.5;
+  bool print_only = false;
+};
+
+milliseconds timeout_of(const Options& o) { return milliseconds(static_cast<int64_t>(o.timeout_s * 1000)); }
+
+template <class Req, class Rep>
+Rep call(const std::string& service, Req req, const Options& o) {
+  dds::Client<Req, Rep> client(*participant(), service);
+  Rep rep = client.call(std::move(req), timeout_of(o));
+  if (!rep.status.ok) throw CliError(rep.status.message);
+  return rep;
+}
+
+std::pair<std::string, std::string> split_assign(const std::string& s, const char* what) {
+  const auto pos = s.find(":=");
+  if (pos == std::string::npos || pos == 0) throw CliError(std::string("expected ") + what + " as name:=value, got '" + s + "'");
+  return {s.substr(0, pos), s.substr(pos + 2)};
+}
+
+// Containers are found by their list_components service in discovery.
+std::vector<std::string> discover_containers(const Options& o) {
+  graph::Graph g(*participant());
+  g.wait(milliseconds(static_cast<int64_t>(o.wait_s * 1000)));
+  std::vector<std::string> out;
+  const std::string suffix = "/list_components/request";
+  for (const auto& [name, t] : g.topics())
+    if (name.size() > suffix.size() + 4 && name.rfind("exg/", 0) == 0 &&
+        name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0 && !t.readers.empty())
+      out.push_back(name.substr(4, name.size() - suffix.size() - 4));
+  return out;
+}
+
+std::vector<std::string> discover_components(const Options& o) {
+  graph::Graph g(*participant());
+  g.wait(milliseconds(static_cast<int64_t>(o.wait_s * 1000)));
+  std::vector<std::string> out;
+  const std::string suffix = "/change_state/request";
+  for (const auto& [name, t] : g.topics())
+    if (name.size() > suffix.size() + 4 && name.rfind("exg/", 0) == 0 &&
+        name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0 && !t.readers.empty())
+      out.push_back(name.substr(4, name.size() - suffix.size() - 4));
+  return out;
+}
+
+void print_param(const ParameterInfo& p) {
+  static const char* types[] = {"bool", "int", "double", "string", "double[]", "string[]"};
+  std::cout << p.name << ": " << p.value << "  # " << types[static_cast<int>(p.type)] << ", default " << p.default_value
+            << (p.range.empty() ? "" : ", " + p.range) << " — " << p.description << "\n";
+}
+
+void add_component(CLI::App& app, std::shared_ptr<Options> o) {
+  auto* c = app.add_subcommand("component", "component plugins and the containers that host them");
+  c->require_subcommand(1);
+  c->add_subcommand("types", "component types of the plugins on disk (EXG_PLUGIN_PATH and the build)")->callback([] {
+    for (const auto& t : container::load_all_plugins()) std::cout << t << "\n";
+  });
+  auto* list = c->add_subcommand("list", "components in every running container (or in one)");
+  list->add_option("container", o->container, "container name");
+  list->add_option("--timeout", o->timeout_s, "seconds to wait for each reply")->capture_default_str();
+  list->callback([o] {
+    auto containers = o->container.empty() ? discover_containers(*o) : std::vector<std::string>{o->container};
+    for (const auto& name : containers) {
+      auto rep = call<ListComponentsRequest, ListComponentsReply>("exg/" + name + "/list_components", {}, *o);
+      std::cout << name << ":\n";
+      for (const auto& ci : rep.components)
+        std::cout << "  " << ci.full_name << " [" << ci.type << "] " << component::to_string(ci.state) << "\n";
+    }
+  });
+  auto* load = c->add_subcommand("load", "load a component into a running container");
+  load->add_option("container", o->container, "container name")->required();
+  load->add_option("type", o->type, "component type, e.g. demo::Talker")->required();
+  load->add_option("--name", o->name, "component name (default: from the type)");
+  load->add_option("--namespace", o->ns, "namespace");
+  load->add_option("-p,--param", o->params, "parameter as name:=value (repeatable)");
+  load->add_option("-r,--remap", o->remaps, "topic remap as from:=to (repeatable)");
+  load->add_option("--timeout", o->timeout_s, "seconds to wait for the reply")->capture_default_str();
+  load->callback([o] {
+    LoadComponentRequest req;
+    req.type = o->type;
+    req.name = o->name;
+    req.ns = o->ns;
+    YAML::Node params(YAML::NodeType::Map);
+    for (const auto& p : o->params) {
+      auto [k, v] = split_assign(p, "a parameter");
+      params[k] = YAML::Load(v);
+    }
+    if (params.size()) {
+      YAML::Emitter e;
+      e << YAML::Flow << params;
+      req.params_yaml = e.c_str();
+    }
+    for (const auto& r : o->remaps) {
+      auto [k, v] = split_assign(r, "a remap");
+      req.remaps.push_back(KeyValue{k, v});
+    }
+    auto rep = call<LoadComponentRequest, LoadComponentReply>("exg/" + o->container + "/load_component", req, *o);
+    std::cout << "loaded " << rep.full_name << " into " << o->container << "\n";
+  });
+  auto* unload = c->add_subcommand("unload", "shut down and unload a component");
+  unload->add_option("container", o->container, "container name")->required();
+  unload->add_option("name", o->name, "full component name")->required();
+  unload->callback([o] {
+    UnloadComponentRequest req;
+    req.full_name = o->name;
+    call<UnloadComponentRequest, UnloadComponentReply>("exg/" + o->container + "/unload_component", req, *o);
+    std::cout << "unloaded " << o->name << "\n";
+  });
+}
+
+void add_lifecycle(CLI::App& app, std::shared_ptr<Options> o) {
+  auto* l = app.add_subcommand("lifecycle", "lifecycle states and transitions of components");
+  l->require_subcommand(1);
+  auto* get = l->add_subcommand("get", "current state of a component");
+  get->add_option("name", o->name, "full component name")->required();
+  get->add_option("--timeout", o->timeout_s, "seconds to wait for the reply")->capture_default_str();
+  get->callback([o] {
+    auto rep = call<GetStateRequest, GetStateReply>("exg/" + o->name + "/get_state", {}, *o);
+    std::cout << component::to_string(rep.state) << "\n";
+  });
+  auto* set = l->add_subcommand("set", "trigger a transition: configure, cleanup, activate, deactivate, shutdown");
+  set->add_option("name", o->name, "full component name")->required();
+  set->add_option("transition", o->transition, "transition")
+      ->required()
+      ->check(CLI::IsMember({"configure", "cleanup", "activate", "deactivate", "shutdown"}));
+  set->add_option("--timeout", o->timeout_s, "seconds to wait for the reply")->capture_default_str();
+  set->callback([o] {
+    ChangeStateRequest req;
+    req.transition = *component::transition_from_string(o->transition);
+    dds::Client<ChangeStateRequest, ChangeStateReply> client(*participant(), "exg/" + o->name + "/change_state");
+    auto rep = client.call(req, timeout_of(*o));
+    if (!rep.status.ok)
+      throw CliError(o->transition + " " + rep.outcome + ": " + rep.status.message + " (now " +
+                     std::string(component::to_string(rep.state)) + ")");
+    std::cout << o->transition << ": " << rep.outcome << ", now " << component::to_string(rep.state) << "\n";
+  });
+  auto* list = l->add_subcommand("list", "every component in the domain with its state");
+  list->callback([o] {
+    for (const auto& name : discover_components(*o)) {
+      std::string state;
+      try {
+        state = component::to_string(call<GetStateRequest, GetStateReply>("exg/" + name + "/get_state", {}, *o).state);
+      } catch (const std::exception& e) {
+        state = std::string("(") + e.what() + ")";
+      }
+      std::cout << name << ": " << state << "\n";
+    }
+  });
+  auto* swap = l->add_subcommand("swap", "replace the active component FROM by TO (through the lifecycle manager)");
+  swap->add_option("from", o->from, "component to deactivate")->required();
+  swap->add_option("to", o->to, "component to activate instead")->required();
+  swap->add_option("--manager", o->manager, "lifecycle manager name")->capture_default_str();
+  swap->add_option("--timeout", o->timeout_s, "seconds to wait for the reply")->capture_default_str();
+  swap->callback([o] {
+    SwapRequest req;
+    req.from = o->from;
+    req.to = o->to;
+    call<SwapRequest, SwapReply>("exg/" + o->manager + "/swap", req, *o);
+    std::cout << "swapped: " << o->from << " -> " << o->to << "\n";
+  });
+}
+
+void add_param(CLI::App& app, std::shared_ptr<Options> o) {
+  auto* p = app.add_subcommand("param", "declared parameters of a component");
+  p->require_subcommand(1);
+  auto* get = p->add_subcommand("get", "value of a parameter");
+  get->add_option("name", o->name, "full component name")->required();
+  get->add_option("param", o->param, "parameter name")->required();
+  get->callback([o] {
+    GetParameterRequest req;
+    req.name = o->param;
+    print_param(call<GetParameterRequest, GetParameterReply>("exg/" + o->name + "/get_parameter", req, *o).param);
+  });
+  auto* set = p->add_subcommand("set", "set a parameter (checked against its type and range)");
+  set->add_option("name", o->name, "full component name")->required();
+  set->add_option("param", o->param, "parameter name")->required();
+  set->add_option("value", o->value, "value as YAML")->required();
+  set->callback([o] {
+    SetParameterRequest req;
+    req.name = o->param;
+    req.value = o->value;
+    print_param(call<SetParameterRequest, SetParameterReply>("exg/" + o->name + "/set_parameter", req, *o).param);
+  });
+  auto* list = p->add_subcommand("list", "every parameter with its type, default, range and description");
+  list->add_option("name", o->name, "full component name")->required();
+  list->callback([o] {
+    for (const auto& pi :
+         call<ListParametersRequest, ListParametersReply>("exg/" + o->name + "/list_parameters", {}, *o).params)
+      print_param(pi);
+  });
+}
+
+void add_launch(CLI::App& app, std::shared_ptr<Options> o) {
+  auto* l = app.add_subcommand("launch", "run a launch file: exg launch FILE [name:=value ...]");
+  l->add_option("file", o->file, "launch file (YAML)")->required();
+  l->add_option("args", o->args, "arg overrides, name:=value");
+  l->add_flag("--print", o->print_only, "print the processes it would start, and exit");
+  l->callback([o] {
+    launch::LaunchDescription d;
+    try {
+      d = launch::parse_launch_file(o->file, launch::parse_arg_overrides(o->args));
+    } catch (const launch::LaunchError& e) {
+      throw CliError(e.what());
+    }
+    if (o->print_only) {
+      for (const auto& p : d.processes) {
+        std::cout << p.name << (p.respawn ? " (respawn)" : "") << ":";
+        for (const auto& a : p.argv) std::cout << " " << a;
+        std::cout << "\n";
+      }
+      return;
+    }
+    const int rc = launch::Supervisor(d.processes).run();
+    if (rc != 0) throw CliError("a process failed with exit code " + std::to_string(rc));
+  });
+}
+
+}  // namespace
+
+void add_system_commands(CLI::App& app) {
+  auto o = std::make_shared<Options>();
+  add_component(app, o);
+  add_lifecycle(app, o);
+  add_param(app, o);
+  add_launch(app, o);
+}
+
+}  // namespace exg::cli

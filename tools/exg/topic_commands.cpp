@@ -1,0 +1,272 @@
+// exg topic list|info|echo|hz|bw|pub
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <iostream>
+#include <thread>
+
+#include <dds/ddsi/ddsi_serdata.h>
+
+#include "runtime/dds/error.hpp"
+#include "runtime/dds/qos.hpp"
+#include "tools/exg/cli_common.hpp"
+
+namespace exg::cli {
+
+namespace {
+
+using namespace std::chrono;
+
+struct TopicOptions {
+  std::string topic;
+  double wait_s = 1.5;
+  bool verbose = false;
+  bool all = false;
+  int count = 0;
+  bool full = false;
+  double duration_s = 0;
+  int window = 100;
+  std::string type;
+  std::string value;
+  double rate_hz = 0;
+  int times = 1;
+  std::string qos = "command";
+};
+
+milliseconds wait_of(const TopicOptions& o) { return milliseconds(static_cast<int64_t>(o.wait_s * 1000)); }
+
+void list(const TopicOptions& o) {
+  graph::Graph g(*participant());
+  g.wait(wait_of(o));
+  for (const auto& [name, t] : g.topics()) {
+    const bool service = name.ends_with("/request") || name.ends_with("/reply");
+    if (service && !o.all) continue;
+    if (o.verbose) {
+      std::string types;
+      for (const auto& ty : t.types) types += (types.empty() ? "" : ", ") + ty;
+      std::cout << name << " [" << types << "] " << t.writers.size() << " publisher(s), " << t.readers.size()
+                << " subscriber(s)\n";
+    } else {
+      std::cout << name << "\n";
+    }
+  }
+}
+
+void print_endpoint(const graph::EndpointInfo& e) {
+  std::cout << "  - participant: " << (e.participant_name.empty() ? "(unnamed)" : e.participant_name) << " ["
+            << e.participant_guid << "]\n"
+            << "    endpoint: " << e.guid << "\n"
+            << "    qos: " << e.qos.reliability << ", " << e.qos.durability << ", " << e.qos.history << "\n";
+}
+
+void info(const TopicOptions& o) {
+  graph::Graph g(*participant());
+  g.wait(wait_of(o));
+  auto topics = g.topics();
+  auto it = topics.find(o.topic);
+  if (it == topics.end()) throw CliError("topic '" + o.topic + "' not found (see `exg topic list`)");
+  const auto& t = it->second;
+  std::cout << "topic: " << t.name << "\n";
+  for (const auto& ty : t.types) std::cout << "type: " << ty << (msg::find_type(ty) ? "" : " (not an exgrasp type)") << "\n";
+  std::cout << "publishers: " << t.writers.size() << "\n";
+  for (const auto& e : t.writers) print_endpoint(e);
+  std::cout << "subscribers: " << t.readers.size() << "\n";
+  for (const auto& e : t.readers) print_endpoint(e);
+}
+
+// A reader on `topic` that matches every discovered writer.
+struct RawReader {
+  dds_entity_t reader = 0;
+  dds_entity_t waitset = 0;
+  const msg::TypeInfo* type = nullptr;
+
+  RawReader(const TopicOptions& o, int depth) {
+    graph::Graph g(*participant());
+    type = &topic_type(g, o.topic, wait_of(o));
+    dds_qos_t* q = matching_reader_qos(g, o.topic, depth);
+    const dds_entity_t topic = participant()->topic(o.topic, type->descriptor);
+    reader = dds::check(dds_create_reader(participant()->handle(), topic, q, nullptr), "creating reader on " + o.topic);
+    dds_delete_qos(q);
+    waitset = dds::check(dds_create_waitset(participant()->handle()), "creating waitset");
+    const dds_entity_t cond = dds::check(dds_create_readcondition(reader, DDS_ANY_STATE), "creating read condition");
+    dds::check(dds_waitset_attach(waitset, cond, 0), "attaching read condition");
+  }
+  ~RawReader() {
+    dds_delete(waitset);
+    dds_delete(reader);
+  }
+  void wait(milliseconds d) const { dds_waitset_wait(waitset, nullptr, 0, duration_cast<nanoseconds>(d).count()); }
+};
+
+void echo(const TopicOptions& o) {
+  install_interrupt_handler();
+  RawReader r(o, 100);
+  const auto deadline = steady_clock::now() + milliseconds(static_cast<int64_t>(o.duration_s * 1000));
+  int printed = 0;
+  while (!interrupted()) {
+    void* samples[16] = {};
+    dds_sample_info_t infos[16];
+    const dds_return_t n = dds::check(dds_take(r.reader, samples, infos, 16, 16), "taking samples");
+    for (dds_return_t i = 0; i < n; ++i) {
+      if (!infos[i].valid_data) continue;
+      if (o.count && printed >= o.count) break;
+      std::cout << to_text(r.type->to_yaml(samples[i]), o.full ? 0 : 32) << "\n---" << std::endl;
+      ++printed;
+    }
+    if (n > 0) dds_return_loan(r.reader, samples, n);
+    if (o.count && printed >= o.count) return;
+    if (o.duration_s > 0 && steady_clock::now() >= deadline) break;
+    r.wait(milliseconds(100));
+  }
+  if (o.count && printed < o.count) throw CliError("received " + std::to_string(printed) + " of " +
+                                                   std::to_string(o.count) + " messages");
+}
+
+// Shared by hz and bw: arrival times and serialized sizes over a sliding window.
+void measure(const TopicOptions& o, bool bandwidth) {
+  install_interrupt_handler();
+  RawReader r(o, 1000);
+  std::deque<std::pair<steady_clock::time_point, uint32_t>> window;
+  const auto start = steady_clock::now();
+  auto next_report = start + seconds(1);
+  while (!interrupted()) {
+    ddsi_serdata* buf[64];
+    dds_sample_info_t infos[64];
+    const dds_return_t n = dds_takecdr(r.reader, buf, 64, infos, DDS_ANY_STATE);
+    const auto now = steady_clock::now();
+    for (dds_return_t i = 0; i < n; ++i) {
+      if (infos[i].valid_data) window.emplace_back(now, ddsi_serdata_size(buf[i]));
+      ddsi_serdata_unref(buf[i]);
+    }
+    while (window.size() > static_cast<std::size_t>(o.window)) window.pop_front();
+    if (now >= next_report) {
+      next_report += seconds(1);
+      if (window.size() < 2) {
+        std::cout << "no new messages" << std::endl;
+      } else {
+        const double span = duration<double>(window.back().first - window.front().first).count();
+        if (bandwidth) {
+          double bytes = 0, lo = 1e300, hi = 0;
+          for (const auto& [t, sz] : window) {
+            bytes += sz;
+            lo = std::min<double>(lo, sz);
+            hi = std::max<double>(hi, sz);
+          }
+          const double rate = span > 0 ? (bytes - window.front().second) / span : 0;
+          std::printf("average: %.2f KB/s\n\tmean: %.0f B min: %.0f B max: %.0f B window: %zu\n", rate / 1024,
+                      bytes / window.size(), lo, hi, window.size());
+        } else {
+          std::vector<double> dt;
+          for (std::size_t i = 1; i < window.size(); ++i)
+            dt.push_back(duration<double>(window[i].first - window[i - 1].first).count());
+          double mean = 0, var = 0;
+          for (double d : dt) mean += d;
+          mean /= dt.size();
+          for (double d : dt) var += (d - mean) * (d - mean);
+          std::printf("average rate: %.3f\n\tmin: %.3fs max: %.3fs std dev: %.5fs window: %zu\n", 1.0 / mean,
+                      *std::min_element(dt.begin(), dt.end()), *std::max_element(dt.begin(), dt.end()),
+                      std::sqrt(var / dt.size()), window.size());
+        }
+        std::fflush(stdout);
+      }
+    }
+    if (o.duration_s > 0 && now - start >= duration<double>(o.duration_s)) return;
+    r.wait(milliseconds(20));
+  }
+}
+
+void pub(const TopicOptions& o) {
+  const msg::TypeInfo* type = msg::find_type(o.type);
+  if (!type) {
+    std::string known;
+    for (const auto& t : msg::all_types()) known += "\n  " + t.name;
+    throw CliError("unknown type '" + o.type + "'; exgrasp types:" + known);
+  }
+  YAML::Node value;
+  try {
+    value = YAML::Load(o.value);
+  } catch (const YAML::ParserException& e) {
+    throw CliError("value is not valid YAML: line " + std::to_string(e.mark.line + 1) + ", column " +
+                   std::to_string(e.mark.column + 1) + ": " + e.msg);
+  }
+  const auto profile = dds::qos_profile_from_string(o.qos);
+  if (!profile) throw CliError("--qos must be sensor, state or command");
+  dds::Qos qos(*profile);
+  const dds_entity_t topic = participant()->topic(o.topic, type->descriptor);
+  const dds_entity_t writer =
+      dds::check(dds_create_writer(participant()->handle(), topic, qos.get(), nullptr), "creating writer");
+  // Give discovery a moment so the first message is not lost to readers not yet matched.
+  const auto until = steady_clock::now() + milliseconds(static_cast<int64_t>(o.wait_s * 1000));
+  dds_publication_matched_status_t st{};
+  while (steady_clock::now() < until) {
+    dds_get_publication_matched_status(writer, &st);
+    if (st.current_count > 0) break;
+    std::this_thread::sleep_for(milliseconds(10));
+  }
+  install_interrupt_handler();
+  for (int i = 0; (o.times == 0 || i < o.times) && !interrupted(); ++i) {
+    try {
+      dds::check(type->write_yaml(writer, value), "writing");
+    } catch (const std::runtime_error& e) {
+      throw CliError(std::string("cannot publish: ") + e.what());
+    }
+    std::cout << "published #" << i + 1 << " to " << o.topic << std::endl;
+    if (o.rate_hz > 0) std::this_thread::sleep_for(duration<double>(1.0 / o.rate_hz));
+  }
+  // Reliable data must reach the readers before the writer goes away.
+  dds_wait_for_acks(writer, DDS_SECS(2));
+  dds_delete(writer);
+}
+
+}  // namespace
+
+void add_topic_commands(CLI::App& app) {
+  auto o = std::make_shared<TopicOptions>();
+  auto* topic = app.add_subcommand("topic", "list, inspect, echo, measure and publish topics");
+  topic->require_subcommand(1);
+  auto wait_opt = [&](CLI::App* c) {
+    c->add_option("--wait", o->wait_s, "seconds to wait for discovery")->capture_default_str();
+  };
+
+  auto* l = topic->add_subcommand("list", "topics seen by discovery (also of non-exgrasp DDS processes)");
+  l->add_flag("-v,--verbose", o->verbose, "show types and endpoint counts");
+  l->add_flag("-a,--all", o->all, "include the request/reply topics of services");
+  wait_opt(l);
+  l->callback([o] { list(*o); });
+
+  auto* i = topic->add_subcommand("info", "type, publishers and subscribers of a topic, with their QoS");
+  i->add_option("topic", o->topic, "topic name")->required();
+  wait_opt(i);
+  i->callback([o] { info(*o); });
+
+  auto* e = topic->add_subcommand("echo", "print messages of a topic as YAML");
+  e->add_option("topic", o->topic, "topic name")->required();
+  e->add_option("-n,--count", o->count, "exit after this many messages (0: run until Ctrl-C)");
+  e->add_flag("--full", o->full, "print long arrays whole");
+  e->add_option("--duration", o->duration_s, "stop after this many seconds (0: no limit)");
+  wait_opt(e);
+  e->callback([o] { echo(*o); });
+
+  for (const bool bw : {false, true}) {
+    auto* m = topic->add_subcommand(bw ? "bw" : "hz", bw ? "bandwidth of a topic over a window of messages"
+                                                         : "publishing rate of a topic over a window of messages");
+    m->add_option("topic", o->topic, "topic name")->required();
+    m->add_option("-w,--window", o->window, "messages in the window")->capture_default_str()->check(CLI::Range(2, 100000));
+    m->add_option("--duration", o->duration_s, "stop after this many seconds (0: run until Ctrl-C)");
+    wait_opt(m);
+    m->callback([o, bw] { measure(*o, bw); });
+  }
+
+  auto* p = topic->add_subcommand("pub", "publish a message given as YAML");
+  p->add_option("topic", o->topic, "topic name")->required();
+  p->add_option("type", o->type, "message type, e.g. exg::msg::Chatter")->required();
+  p->add_option("value", o->value, "message as YAML, e.g. '{text: hi, count: 3}' (missing fields are zero)")
+      ->default_val("{}");
+  p->add_option("-r,--rate", o->rate_hz, "messages per second (with --times)");
+  p->add_option("-t,--times", o->times, "how many messages (0: until Ctrl-C)")->capture_default_str();
+  p->add_option("--qos", o->qos, "sensor, state or command")->capture_default_str();
+  p->add_option("--wait", o->wait_s, "seconds to wait for a subscriber before the first message")->capture_default_str();
+  p->callback([o] { pub(*o); });
+}
+
+}  // namespace exg::cli
