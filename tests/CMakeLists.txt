@@ -1,0 +1,30 @@
+# One ctest test per executable, each on its own DDS domain so tests running in
+# parallel never see each other's participants.
+set(EXG_NEXT_TEST_DOMAIN 100 CACHE INTERNAL "")
+function(exg_add_test name)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main exg_warnings ${ARG_LIBS})
+  add_test(NAME ${name} COMMAND ${name})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 120)
+  endif()
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${ARG_TIMEOUT}
+    ENVIRONMENT "EXG_DOMAIN=${EXG_NEXT_TEST_DOMAIN};CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/bringup/cyclonedds.xml")
+  math(EXPR next "${EXG_NEXT_TEST_DOMAIN} + 1")
+  set(EXG_NEXT_TEST_DOMAIN ${next} CACHE INTERNAL "")
+endfunction()
+
+exg_add_test(lifecycle_test SOURCES runtime/lifecycle_test.cpp LIBS exg_component)
+exg_add_test(parameters_test SOURCES runtime/parameters_test.cpp LIBS exg_component)
+exg_add_test(types_test SOURCES idl/types_test.cpp LIBS exg_dds)
+exg_add_test(dds_test SOURCES runtime/dds_test.cpp LIBS exg_dds)
+exg_add_test(component_test SOURCES runtime/component_test.cpp LIBS exg_component)
+exg_add_test(container_test SOURCES runtime/container_test.cpp LIBS exg_container_lib)
+exg_add_test(launch_test SOURCES runtime/launch_test.cpp LIBS exg_launch)
+exg_add_test(graph_test SOURCES runtime/graph_test.cpp LIBS exg_graph)
+exg_add_test(liveliness_test SOURCES components/lifecycle_manager/liveliness_test.cpp LIBS exg_lifecycle_manager_lib)
+exg_add_test(demo_integration_test SOURCES integration/demo_test.cpp LIBS exg_dds TIMEOUT 300)
+# The integration test drives the real binaries.
+add_dependencies(demo_integration_test exg exg_container exg_demo exg_lifecycle_manager)
+add_dependencies(container_test exg_demo)

@@ -14,6 +14,7 @@ std::string full_name(const std::string& ns, const std::string& name) {
   std::string n = ns;
   while (!n.empty() && n.front() == '/') n.erase(0, 1);
   while (!n.empty() && n.back() == '/') n.pop_back();
+  if (name.empty()) return n;
   return n.empty() ? name : n + "/" + name;
 }
 

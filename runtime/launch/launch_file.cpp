@@ -273,7 +273,12 @@ class Parser {
           expect_map(s, c["remaps"], "remaps");
           for (const auto& kv : c["remaps"]) spec["remaps"][kv.first.as<std::string>()] = subst(s, kv.second);
         }
-        if (c["state"]) spec["state"] = subst(s, c["state"]);
+        if (c["state"]) {
+          const std::string st = subst(s, c["state"]);
+          if (st != "unconfigured" && st != "inactive" && st != "active")
+            fail(s, c["state"], "state must be one of: unconfigured, inactive, active");
+          spec["state"] = st;
+        }
         YAML::Node one(YAML::NodeType::Sequence);
         one.push_back(spec);
         try {

@@ -1,0 +1,91 @@
+// The generated C++ types: conversion to idlc's C structs, YAML, and the registry.
+#include <gtest/gtest.h>
+
+#include "exg/msg/type_registry.hpp"
+#include "exg/msg/types.hpp"
+#include "exg/msg/yaml.hpp"
+#include "runtime/dds/reader.hpp"
+#include "runtime/dds/writer.hpp"
+
+namespace {
+
+using namespace exg::msg;
+
+ListComponentsReply sample() {
+  ListComponentsReply m;
+  m.id = {"client-1", 42};
+  m.status = {false, "no such thing"};
+  m.container = "c";
+  m.components = {{"a", "demo::Talker", LifecycleStateId::ACTIVE}, {"ns/b", "demo::Listener", LifecycleStateId::INACTIVE}};
+  return m;
+}
+
+TEST(Types, CRoundTrip) {
+  const auto m = sample();
+  Arena arena;
+  Traits<ListComponentsReply>::C c;
+  Traits<ListComponentsReply>::to_c(m, c, arena);
+  EXPECT_EQ(c.components._length, 2u);
+  EXPECT_STREQ(c.components._buffer[1].full_name, "ns/b");
+  ListComponentsReply back;
+  Traits<ListComponentsReply>::from_c(c, back);
+  EXPECT_EQ(back, m);
+}
+
+TEST(Types, ThroughDds) {
+  exg::dds::Participant pp("types_test");
+  exg::dds::Writer<ListComponentsReply> w(pp, "exg/test/types", exg::dds::QosProfile::state);
+  exg::dds::Reader<ListComponentsReply> r(pp, "exg/test/types", exg::dds::QosProfile::state);
+  w.write(sample());
+  std::vector<ListComponentsReply> got;
+  for (int i = 0; i < 200 && got.empty(); ++i) {
+    got = r.take();
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0], sample());
+}
+
+TEST(Types, YamlRoundTripWithEnumNames) {
+  const YAML::Node n = YAML::convert<ListComponentsReply>::encode(sample());
+  EXPECT_EQ(n["components"][0]["state"].as<std::string>(), "ACTIVE");
+  ListComponentsReply back;
+  YAML::convert<ListComponentsReply>::decode(YAML::Load(YAML::Dump(n)), back);
+  EXPECT_EQ(back, sample());
+}
+
+std::string decode_error(const std::string& yaml) {
+  try {
+    ChangeStateRequest v;
+    YAML::convert<ChangeStateRequest>::decode(YAML::Load(yaml), v);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Types, YamlErrorsSayWhereAndWhat) {
+  EXPECT_EQ(decode_error("{transition: ACTIVATE, colour: red}"),
+            "line 1, column 24: unknown field 'colour' in exg::msg::ChangeStateRequest (fields: id, transition)");
+  EXPECT_EQ(decode_error("transition: EXPLODE"),
+            "line 1, column 13: 'EXPLODE' is not a exg::msg::Transition (one of: CONFIGURE, CLEANUP, ACTIVATE, "
+            "DEACTIVATE, SHUTDOWN)");
+  EXPECT_EQ(decode_error("id: {seq: lots}"), "line 1, column 11: 'lots' is not a valid integer");
+}
+
+TEST(Types, RegistryKnowsEveryTypeByDdsName) {
+  const TypeInfo* t = find_type("exg::msg::Chatter");
+  ASSERT_NE(t, nullptr);
+  EXPECT_STREQ(t->descriptor->m_typename, "exg::msg::Chatter");
+  EXPECT_EQ(find_type("exg::msg::Nope"), nullptr);
+  for (const auto& info : all_types()) EXPECT_EQ(info.name, info.descriptor->m_typename);
+}
+
+TEST(Types, OctetsPrintAsNumbers) {
+  Time t{-3, 7};
+  const YAML::Node n = YAML::convert<Time>::encode(t);
+  EXPECT_EQ(n["sec"].as<int>(), -3);
+  EXPECT_EQ(n["nanosec"].as<unsigned>(), 7u);
+}
+
+}  // namespace

@@ -1,0 +1,133 @@
+// The demo system in separate processes, driven through the real `exg` CLI:
+// launch, echo, hz, swap at runtime, SIGKILL a container and watch the lifecycle
+// manager report the loss and restore the respawned component.
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <cstdio>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include "runtime/dds/reader.hpp"
+
+extern char** environ;
+
+namespace {
+
+using namespace std::chrono_literals;
+using namespace exg::msg;
+
+struct Result {
+  int rc;
+  std::string out;
+};
+
+Result exg(const std::string& args) {
+  const std::string cmd = std::string(EXG_BIN_DIR) + "/exg " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+template <class Pred>
+bool eventually(Pred p, std::chrono::milliseconds limit) {
+  const auto deadline = std::chrono::steady_clock::now() + limit;
+  while (!p()) {
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(100ms);
+  }
+  return true;
+}
+
+class Demo : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const std::string exe = std::string(EXG_BIN_DIR) + "/exg";
+    const std::string file = std::string(EXG_SOURCE_DIR) + "/bringup/demo.yaml";
+    std::vector<std::string> args{exe, "launch", file, "rate_hz:=20"};
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ASSERT_EQ(posix_spawn(&launcher_, exe.c_str(), nullptr, nullptr, argv.data(), environ), 0);
+  }
+  void TearDown() override {
+    if (launcher_ > 0) {
+      kill(launcher_, SIGINT);
+      int status = 0;
+      waitpid(launcher_, &status, 0);
+    }
+  }
+  pid_t launcher_ = -1;
+};
+
+TEST_F(Demo, EchoSwapKillRestore) {
+  // Brought up by the lifecycle manager.
+  ASSERT_TRUE(eventually([] { return exg("lifecycle get listener --timeout 1").out == "active\n"; }, 30s))
+      << exg("lifecycle list").out;
+  ASSERT_TRUE(eventually([] { return exg("lifecycle get talker --timeout 1").out == "active\n"; }, 10s));
+
+  const auto list = exg("topic list");
+  EXPECT_NE(list.out.find("exg/chatter\n"), std::string::npos) << list.out;
+  EXPECT_EQ(list.out.find("/request"), std::string::npos) << "service topics are hidden by default";
+
+  auto echo = exg("topic echo exg/listener/heard --count 1");
+  EXPECT_EQ(echo.rc, 0) << echo.out;
+  EXPECT_NE(echo.out.find("sender: talker\n"), std::string::npos) << echo.out;
+  EXPECT_NE(echo.out.find("text: hello\n"), std::string::npos) << echo.out;
+
+  auto hz = exg("topic hz exg/chatter --duration 2.5");
+  EXPECT_NE(hz.out.find("average rate: "), std::string::npos) << hz.out;
+
+  // Watch the manager's events from here on.
+  exg::dds::Participant pp("demo_test");
+  exg::dds::Reader<ManagerEvent> events(pp, "exg/lifecycle_manager/events", exg::dds::QosProfile::command, 0);
+  exg::dds::Reader<Heartbeat> heartbeats(pp, "exg/heartbeat", exg::dds::QosProfile::sensor, 32);
+  std::this_thread::sleep_for(500ms);
+
+  // Swap the active talker at runtime; the listener keeps going.
+  auto swap = exg("lifecycle swap talker talker_alt");
+  ASSERT_EQ(swap.rc, 0) << swap.out;
+  EXPECT_EQ(exg("lifecycle get talker").out, "inactive\n");
+  EXPECT_EQ(exg("lifecycle get talker_alt").out, "active\n");
+  ASSERT_TRUE(eventually([] { return exg("topic echo exg/listener/heard --count 1").out.find("sender: talker_alt\n") != std::string::npos; }, 10s));
+
+  // SIGKILL the listener's container; its pid comes from its heartbeat.
+  int64_t pid = 0;
+  ASSERT_TRUE(eventually([&] {
+    for (const auto& hb : heartbeats.take())
+      if (hb.component == "listener") pid = hb.pid;
+    return pid > 0;
+  }, 5s));
+  ASSERT_EQ(kill(static_cast<pid_t>(pid), SIGKILL), 0);
+
+  bool lost = false, restored = false;
+  ASSERT_TRUE(eventually([&] {
+    for (const auto& e : events.take()) {
+      if (e.component != "listener") continue;
+      lost = lost || e.kind == ManagerEventKind::LOST;
+      restored = restored || (lost && e.kind == ManagerEventKind::RESTORED);
+    }
+    return restored;
+  }, 30s)) << "lost=" << lost;
+  EXPECT_EQ(exg("lifecycle get listener").out, "active\n");
+  int64_t new_pid = 0;
+  ASSERT_TRUE(eventually([&] {
+    for (const auto& hb : heartbeats.take())
+      if (hb.component == "listener") new_pid = hb.pid;
+    return new_pid > 0 && new_pid != pid;
+  }, 5s));
+  // The respawned listener hears the swapped-in talker.
+  EXPECT_TRUE(eventually([] { return exg("topic echo exg/listener/heard --count 1").out.find("sender: talker_alt\n") != std::string::npos; }, 10s));
+
+  // Ctrl-C on the launcher shuts everything down cleanly.
+  ASSERT_EQ(kill(launcher_, SIGINT), 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(launcher_, &status, 0), launcher_);
+  launcher_ = -1;
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+}
+
+}  // namespace

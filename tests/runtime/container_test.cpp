@@ -1,0 +1,89 @@
+// Container: load and unload the demo plugin at runtime over its DDS services.
+#include <gtest/gtest.h>
+
+#include "runtime/component/registry.hpp"
+#include "runtime/container/container.hpp"
+#include "runtime/container/plugin_loader.hpp"
+
+namespace exg::container {
+namespace {
+
+using namespace std::chrono_literals;
+using namespace exg::msg;
+
+TEST(Container, LoadListUnloadOverDds) {
+  Container c("test_container");
+  dds::Participant pp("client");
+  dds::Client<LoadComponentRequest, LoadComponentReply> load(pp, "exg/test_container/load_component");
+  dds::Client<ListComponentsRequest, ListComponentsReply> list(pp, "exg/test_container/list_components");
+  dds::Client<UnloadComponentRequest, UnloadComponentReply> unload(pp, "exg/test_container/unload_component");
+
+  LoadComponentRequest req;
+  req.type = "demo::Talker";
+  req.name = "t1";
+  req.ns = "ns";
+  req.params_yaml = "{rate_hz: 50}";
+  auto rep = load.call(req, 10s);
+  ASSERT_TRUE(rep.status.ok) << rep.status.message;
+  EXPECT_EQ(rep.full_name, "ns/t1");
+  EXPECT_NE(component::ComponentRegistry::instance().find("demo::Listener"), nullptr) << "the whole plugin is loaded";
+
+  auto again = load.call(req, 10s);
+  EXPECT_FALSE(again.status.ok);
+  EXPECT_EQ(again.status.message, "container 'test_container' already has a component named 'ns/t1'");
+
+  auto l = list.call({}, 5s);
+  ASSERT_EQ(l.components.size(), 1u);
+  EXPECT_EQ(l.components[0].type, "demo::Talker");
+  EXPECT_EQ(l.components[0].state, LifecycleStateId::UNCONFIGURED);
+
+  EXPECT_TRUE(unload.call(UnloadComponentRequest{{}, "ns/t1"}, 5s).status.ok);
+  EXPECT_TRUE(list.call({}, 5s).components.empty());
+  auto missing = unload.call(UnloadComponentRequest{{}, "ns/t1"}, 5s);
+  EXPECT_FALSE(missing.status.ok);
+  EXPECT_EQ(missing.status.message, "container 'test_container' has no component 'ns/t1' (it has: none)");
+}
+
+TEST(Container, UnknownPluginIsAnErrorAndTheContainerStaysUp) {
+  Container c("test_container2");
+  dds::Participant pp("client");
+  dds::Client<LoadComponentRequest, LoadComponentReply> load(pp, "exg/test_container2/load_component");
+  LoadComponentRequest req;
+  req.type = "nosuch::Thing";
+  auto rep = load.call(req, 10s);
+  EXPECT_FALSE(rep.status.ok);
+  EXPECT_NE(rep.status.message.find("unknown component type 'nosuch::Thing'"), std::string::npos) << rep.status.message;
+  EXPECT_NE(rep.status.message.find("demo::Talker"), std::string::npos) << "lists the known types";
+  req.type = "demo::Listener";
+  EXPECT_TRUE(load.call(req, 10s).status.ok);
+}
+
+TEST(Container, InitialStateAndOrderedShutdown) {
+  Container c("test_container3");
+  const auto specs = parse_specs(YAML::Load("[{type: demo::Talker, name: a, state: active}, {type: demo::Listener}]"));
+  for (const auto& s : specs) c.load(s);
+  auto l = c.list();
+  ASSERT_EQ(l.size(), 2u);
+  EXPECT_EQ(l[0].state, LifecycleStateId::ACTIVE);
+  EXPECT_EQ(l[1].full_name, "listener");
+  c.shutdown_all();
+  EXPECT_TRUE(c.list().empty());
+}
+
+TEST(Container, SpecErrors) {
+  auto error = [](const std::string& yaml) {
+    try {
+      parse_specs(YAML::Load(yaml));
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(error("[{name: x}]"), "line 1, column 2: a component needs a type");
+  EXPECT_EQ(error("[{type: a::B, colour: red}]"),
+            "line 1, column 15: unknown key 'colour' (expected type, name, namespace, params, remaps, state)");
+  EXPECT_EQ(error("[{type: a::B, state: flying}]"), "line 1, column 22: state must be one of: unconfigured, inactive, active");
+}
+
+}  // namespace
+}  // namespace exg::container

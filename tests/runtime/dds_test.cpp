@@ -1,0 +1,182 @@
+// runtime/dds: typed pub/sub on an executor, QoS profiles, services and clients.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <future>
+
+#include "runtime/dds/error.hpp"
+#include "runtime/dds/service.hpp"
+
+namespace exg::dds {
+namespace {
+
+using namespace std::chrono_literals;
+using exg::msg::Chatter;
+using exg::msg::GetStateReply;
+using exg::msg::GetStateRequest;
+
+template <class Pred>
+bool eventually(Pred p, std::chrono::milliseconds limit = 5s) {
+  const auto deadline = std::chrono::steady_clock::now() + limit;
+  while (!p()) {
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(5ms);
+  }
+  return true;
+}
+
+TEST(Dds, ReaderCallbackRunsOnTheExecutorThread) {
+  Participant pp("dds_test");
+  Executor ex(pp);
+  std::atomic<int> heard{0};
+  std::atomic<bool> on_executor{false};
+  Reader<Chatter> r(pp, ex, "exg/test/chatter", QosProfile::command, [&](const Chatter& m) {
+    on_executor = ex.in_executor_thread();
+    heard += static_cast<int>(m.count);
+  });
+  ex.start();
+  Writer<Chatter> w(pp, "exg/test/chatter", QosProfile::command);
+  ASSERT_TRUE(w.wait_for_readers(1, 5s));
+  for (int i = 1; i <= 3; ++i) w.write(Chatter{{}, static_cast<uint64_t>(i), "t", "x"});
+  EXPECT_TRUE(eventually([&] { return heard == 6; }));
+  EXPECT_TRUE(on_executor);
+}
+
+TEST(Dds, StateQosGivesLateJoinersTheLastValue) {
+  Participant pp("dds_test");
+  Writer<Chatter> w(pp, "exg/test/state", QosProfile::state);
+  w.write(Chatter{{}, 1, "t", "old"});
+  w.write(Chatter{{}, 2, "t", "new"});
+  Reader<Chatter> r(pp, "exg/test/state", QosProfile::state);
+  std::vector<Chatter> got;
+  ASSERT_TRUE(eventually([&] {
+    for (auto& m : r.take()) got.push_back(m);
+    return !got.empty();
+  }));
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0].text, "new");
+}
+
+TEST(Dds, TimersAndPostedWork) {
+  Participant pp("dds_test");
+  Executor ex(pp);
+  std::atomic<int> ticks{0};
+  const auto id = ex.add_timer(10ms, [&] { ++ticks; });
+  ex.start();
+  EXPECT_TRUE(eventually([&] { return ticks >= 3; }));
+  ex.remove(id);
+  const int after = ticks;
+  std::this_thread::sleep_for(50ms);
+  EXPECT_EQ(ticks, after) << "no tick after remove()";
+  std::promise<bool> ran;
+  ex.post([&] { ran.set_value(ex.in_executor_thread()); });
+  EXPECT_TRUE(ran.get_future().get());
+}
+
+TEST(Dds, ExceptionInCallbackDoesNotStopTheExecutor) {
+  Participant pp("dds_test");
+  Executor ex(pp);
+  std::atomic<int> errors{0};
+  ex.set_error_handler([&](const std::exception&) { ++errors; });
+  ex.start();
+  ex.post([] { throw std::runtime_error("bad"); });
+  std::promise<void> ran;
+  ex.post([&] { ran.set_value(); });
+  ran.get_future().get();
+  EXPECT_EQ(errors, 1);
+}
+
+TEST(Dds, ServiceAnswersAndCorrelates) {
+  Participant pp("dds_test");
+  Executor ex(pp);
+  Service<GetStateRequest, GetStateReply> srv(pp, ex, "exg/test/get_state", [](const GetStateRequest&) {
+    GetStateReply rep;
+    rep.status.ok = true;
+    rep.state = exg::msg::LifecycleStateId::ACTIVE;
+    return rep;
+  });
+  ex.start();
+  Client<GetStateRequest, GetStateReply> a(pp, "exg/test/get_state"), b(pp, "exg/test/get_state");
+  for (int i = 0; i < 3; ++i) {
+    auto ra = a.call({}, 5s);
+    auto rb = b.call({}, 5s);
+    EXPECT_TRUE(ra.status.ok);
+    EXPECT_EQ(ra.state, exg::msg::LifecycleStateId::ACTIVE);
+    EXPECT_EQ(ra.id.seq, static_cast<uint64_t>(i + 1));
+    EXPECT_NE(ra.id.client, rb.id.client);
+  }
+}
+
+TEST(Dds, HandlerExceptionBecomesAnErrorReply) {
+  Participant pp("dds_test");
+  Executor ex(pp);
+  Service<GetStateRequest, GetStateReply> srv(pp, ex, "exg/test/throws", [](const GetStateRequest&) -> GetStateReply {
+    throw std::invalid_argument("cloud is empty");
+  });
+  ex.start();
+  Client<GetStateRequest, GetStateReply> c(pp, "exg/test/throws");
+  auto rep = c.call({}, 5s);
+  EXPECT_FALSE(rep.status.ok);
+  EXPECT_EQ(rep.status.message, "cloud is empty");
+  EXPECT_TRUE(c.call({}, 5s).status.message == "cloud is empty") << "the service stays up";
+}
+
+TEST(Dds, NoServerIsAClearError) {
+  Participant pp("dds_test");
+  Client<GetStateRequest, GetStateReply> c(pp, "exg/test/nobody");
+  try {
+    c.call({}, 300ms);
+    FAIL() << "expected ServiceError";
+  } catch (const ServiceError& e) {
+    EXPECT_EQ(e.kind(), ServiceError::Kind::no_server);
+    EXPECT_STREQ(e.what(), "no server for service 'exg/test/nobody' (waited 0.3 s)");
+  }
+}
+
+TEST(Dds, SlowServerTimesOut) {
+  Participant pp("dds_test");
+  Executor ex(pp);
+  Service<GetStateRequest, GetStateReply> srv(pp, ex, "exg/test/slow", [](const GetStateRequest&) {
+    std::this_thread::sleep_for(1500ms);
+    return GetStateReply{};
+  });
+  ex.start();
+  Client<GetStateRequest, GetStateReply> c(pp, "exg/test/slow");
+  ASSERT_TRUE(c.wait_for_server(5s));
+  try {
+    c.call({}, 500ms);
+    FAIL() << "expected ServiceError";
+  } catch (const ServiceError& e) {
+    EXPECT_EQ(e.kind(), ServiceError::Kind::timeout);
+    EXPECT_STREQ(e.what(), "service 'exg/test/slow' did not answer within 0.5 s");
+  }
+}
+
+TEST(Dds, ErrorsCarryDdsMessage) {
+  try {
+    check(DDS_RETCODE_BAD_PARAMETER, "doing something");
+    FAIL();
+  } catch (const DdsError& e) {
+    EXPECT_EQ(e.code(), DDS_RETCODE_BAD_PARAMETER);
+    EXPECT_STREQ(e.what(), "doing something: Bad Parameter");
+  }
+  Participant pp("dds_test");
+  try {
+    Writer<Chatter> w(pp, "exg/bad topic*name", QosProfile::sensor);
+    FAIL() << "expected DdsError";
+  } catch (const DdsError& e) {
+    EXPECT_STREQ(e.what(), "creating topic 'exg/bad topic*name' of type exg::msg::Chatter: Bad Parameter");
+  }
+}
+
+TEST(Dds, BadDomainFromEnvironment) {
+  const std::string saved = std::getenv("EXG_DOMAIN") ? std::getenv("EXG_DOMAIN") : "";
+  setenv("EXG_DOMAIN", "999", 1);
+  EXPECT_THROW(Participant::domain_from_env(), std::runtime_error);
+  setenv("EXG_DOMAIN", "12", 1);
+  EXPECT_EQ(Participant::domain_from_env(), 12);
+  setenv("EXG_DOMAIN", saved.c_str(), 1);
+}
+
+}  // namespace
+}  // namespace exg::dds

@@ -1,0 +1,161 @@
+// Launch files: a valid one with args, include, group and params_file, and every
+// kind of invalid one, each failing with file:line:column and what was expected.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "runtime/launch/launch_file.hpp"
+#include "runtime/launch/supervisor.hpp"
+
+namespace exg::launch {
+namespace {
+
+namespace fs = std::filesystem;
+
+class LaunchFiles : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("exg_launch_test_" + std::to_string(getpid()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string write(const std::string& name, const std::string& text) {
+    const fs::path p = dir_ / name;
+    std::ofstream(p) << text;
+    return p.string();
+  }
+  std::string error_of(const std::string& path, const std::map<std::string, std::string>& args = {}) {
+    try {
+      parse_launch_file(path, args);
+    } catch (const LaunchError& e) {
+      std::string msg = e.what();
+      // Paths are temporary; compare relative to the test directory.
+      const std::string prefix = dir_.string() + "/";
+      for (auto pos = msg.find(prefix); pos != std::string::npos; pos = msg.find(prefix))
+        msg.erase(pos, prefix.size());
+      return msg;
+    }
+    return "no error";
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(LaunchFiles, ValidFileWithArgsIncludeGroupAndParams) {
+  write("talker.yaml", "rate_hz: 5\ntext: from file\n");
+  write("inner.yaml", R"yaml(launch:
+  - arg: {name: who, default: nobody}
+  - container:
+      name: inner
+      components:
+        - {type: demo::Listener, name: $(var who)}
+)yaml");
+  const auto main = write("main.yaml", R"yaml(launch:
+  - arg: {name: rate, default: "10"}
+  - arg: {name: respawn, default: "false"}
+  - group:
+      namespace: robot
+      launch:
+        - container:
+            name: talkers
+            respawn: $(var respawn)
+            respawn_delay: 0.25
+            components:
+              - type: demo::Talker
+                name: talker
+                params_file: talker.yaml
+                params: {rate_hz: $(var rate)}
+                remaps: {chatter: exg/chatter}
+                state: active
+        - include: {file: inner.yaml, args: {who: ear}}
+  - executable: {name: perf, cmd: "ddsperf -D 1 pub", env: {X: "$(dirname)"}}
+)yaml");
+  const auto d = parse_launch_file(main, {{"rate", "20"}, {"respawn", "true"}});
+  ASSERT_EQ(d.processes.size(), 3u);
+  const auto& talkers = d.processes[0];
+  EXPECT_EQ(talkers.name, "robot/talkers");
+  EXPECT_TRUE(talkers.respawn);
+  EXPECT_DOUBLE_EQ(talkers.respawn_delay_s, 0.25);
+  ASSERT_EQ(talkers.argv.size(), 5u);
+  EXPECT_EQ(talkers.argv[4],
+            "[{type: demo::Talker, name: talker, namespace: robot, params: {rate_hz: 20, text: from file}, remaps: "
+            "{chatter: exg/chatter}, state: active}]");
+  EXPECT_EQ(d.processes[1].name, "robot/inner");
+  EXPECT_NE(d.processes[1].argv[4].find("name: ear, namespace: robot"), std::string::npos) << d.processes[1].argv[4];
+  EXPECT_EQ(d.processes[2].argv, (std::vector<std::string>{"ddsperf", "-D", "1", "pub"}));
+  EXPECT_EQ(d.processes[2].env.at("X"), dir_.string());
+}
+
+TEST_F(LaunchFiles, EveryKindOfInvalidFile) {
+  EXPECT_EQ(error_of(write("bad_yaml.yaml", "launch:\n  - container: {name: x\n")),
+            "bad_yaml.yaml:3:1: invalid YAML: end of map flow not found");
+  EXPECT_EQ(error_of(write("no_launch.yaml", "processes: []\n")),
+            "no_launch.yaml:1:1: expected a map with the key 'launch' holding a list of entities");
+  EXPECT_EQ(error_of(write("unknown_entity.yaml", "launch:\n  - node: {name: x}\n")),
+            "unknown_entity.yaml:2:5: unknown entity 'node' (expected arg, include, group, container, executable)");
+  EXPECT_EQ(error_of(write("unknown_key.yaml", "launch:\n  - container: {name: x, respwan: true}\n")),
+            "unknown_key.yaml:2:26: unknown key 'respwan' (expected one of: name, respawn, respawn_delay, env, components)");
+  EXPECT_EQ(error_of(write("wrong_type.yaml", "launch:\n  - container: {name: x, respawn: often}\n")),
+            "wrong_type.yaml:2:35: expected a bool (true or false), got 'often'");
+  EXPECT_EQ(error_of(write("negative.yaml", "launch:\n  - container: {name: x, respawn_delay: -1}\n")),
+            "negative.yaml:2:41: expected a number >= 0.000000, got '-1'");
+  EXPECT_EQ(error_of(write("unknown_arg.yaml", "launch:\n  - container: {name: $(var who)}\n")),
+            "unknown_arg.yaml:2:23: unknown arg 'who' in $(var who) (declared before this point: none)");
+  EXPECT_EQ(error_of(write("missing_include.yaml", "launch:\n  - include: {file: nowhere.yaml}\n")),
+            "missing_include.yaml:2:21: launch file 'nowhere.yaml' does not exist");
+  write("a.yaml", "launch:\n  - include: {file: b.yaml}\n");
+  write("b.yaml", "launch:\n  - include: {file: a.yaml}\n");
+  EXPECT_EQ(error_of((dir_ / "a.yaml").string()),
+            "b.yaml:2:21: cyclic include: a.yaml -> b.yaml -> a.yaml");
+  EXPECT_EQ(error_of(write("no_type.yaml", "launch:\n  - container:\n      name: x\n      components: [{name: y}]\n")),
+            "no_type.yaml:4:20: a component needs a type");
+  EXPECT_EQ(error_of(write("bad_state.yaml",
+                           "launch:\n  - container:\n      name: x\n      components: [{type: a::B, state: on}]\n")),
+            "bad_state.yaml:4:40: state must be one of: unconfigured, inactive, active");
+  EXPECT_EQ(error_of(write("dup.yaml", "launch:\n  - container: {name: x}\n  - container: {name: x}\n")),
+            "dup.yaml:3:23: a process named 'x' exists already (dup.yaml:2)");
+  EXPECT_EQ(error_of(write("arg_needed.yaml", "launch:\n  - arg: {name: robot}\n")),
+            "arg_needed.yaml:2:10: arg 'robot' has no default and was not given (pass robot:=VALUE)");
+  EXPECT_EQ(error_of(write("ok.yaml", "launch: []\n"), {{"nope", "1"}}),
+            "ok.yaml: no arg 'nope' is declared (declared: none)");
+  EXPECT_EQ(error_of((dir_ / "absent.yaml").string()), "launch file 'absent.yaml' does not exist");
+}
+
+TEST(LaunchArgs, Overrides) {
+  EXPECT_EQ(parse_arg_overrides({"a:=1", "b:=x:=y"}), (std::map<std::string, std::string>{{"a", "1"}, {"b", "x:=y"}}));
+  EXPECT_THROW(parse_arg_overrides({"a=1"}), LaunchError);
+}
+
+TEST(Supervisor, RespawnsAndStopsInReverseOrder) {
+  const auto log = fs::temp_directory_path() / ("exg_supervisor_" + std::to_string(getpid()));
+  fs::remove(log);
+  // "first" exits at once and is respawned; "second" runs until terminated, and
+  // records its SIGTERM. SIGTERM reaches the supervisor itself after 1.5 s.
+  std::vector<ProcessSpec> ps(2);
+  ps[0].name = "first";
+  ps[0].argv = {"sh", "-c", "echo start >> " + log.string()};
+  ps[0].respawn = true;
+  ps[0].respawn_delay_s = 0.2;
+  ps[1].name = "second";
+  ps[1].argv = {"sh", "-c", "trap 'echo term >> " + log.string() + "; exit 0' TERM; while true; do sleep 0.05; done"};
+  std::thread stopper([] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    kill(getpid(), SIGTERM);
+  });
+  EXPECT_EQ(Supervisor(ps, std::chrono::milliseconds(2000)).run(), 0);
+  stopper.join();
+  std::ifstream in(log);
+  int starts = 0, terms = 0;
+  for (std::string line; std::getline(in, line);) {
+    starts += line == "start";
+    terms += line == "term";
+  }
+  EXPECT_GE(starts, 3) << "respawned";
+  EXPECT_EQ(terms, 1) << "terminated gracefully";
+  fs::remove(log);
+}
+
+}  // namespace
+}  // namespace exg::launch
