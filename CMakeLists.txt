@@ -47,6 +47,7 @@ add_subdirectory(idl)
 add_subdirectory(runtime)
 add_subdirectory(components)
 add_subdirectory(tools)
+add_subdirectory(bench)
 
 enable_testing()
 add_subdirectory(tests)

@@ -6,6 +6,8 @@
 
 #include <spdlog/sinks/stdout_color_sinks.h>
 
+#include "runtime/component/log_sink.hpp"
+
 namespace exg::component {
 
 using namespace exg::msg;
@@ -33,7 +35,9 @@ Component::Component(const ComponentOptions& options)
       incarnation_(std::random_device{}() ^ (static_cast<uint64_t>(getpid()) << 32)),
       executor_(*participant_) {
   if (options.name.empty()) throw std::invalid_argument("a component needs a name");
-  logger_ = std::make_shared<spdlog::logger>(full_name_, std::make_shared<spdlog::sinks::stderr_color_sink_mt>());
+  logger_ = std::make_shared<spdlog::logger>(
+      full_name_, spdlog::sinks_init_list{std::make_shared<spdlog::sinks::stderr_color_sink_mt>(),
+                                          std::make_shared<DdsLogSink>(*participant_, full_name_)});
   logger_->set_pattern("[%H:%M:%S.%e] [%^%l%$] [%n] %v");
   executor_.set_error_handler([this](const std::exception& e) { logger_->error("callback failed: {}", e.what()); });
 }

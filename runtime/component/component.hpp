@@ -2,9 +2,10 @@
 //
 // A component publishes its lifecycle state on exg/<name>/state, serves
 // exg/<name>/{change_state,get_state,get_parameter,set_parameter,list_parameters},
-// and sends a heartbeat on exg/heartbeat from its own thread (liveliness of the
-// process, even while a callback is busy). All callbacks — lifecycle, readers,
-// timers, services — run on the component's one executor thread.
+// sends a heartbeat on exg/heartbeat from its own thread (liveliness of the
+// process, even while a callback is busy), and publishes its log on exg/log.
+// All callbacks — lifecycle, readers, timers, services — run on the component's
+// one executor thread.
 //
 // Constructor contract for subclasses (what EXG_REGISTER_COMPONENT calls):
 //   explicit MyComponent(const exg::component::ComponentOptions& options);

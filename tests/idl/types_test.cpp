@@ -81,6 +81,19 @@ TEST(Types, RegistryKnowsEveryTypeByDdsName) {
   for (const auto& info : all_types()) EXPECT_EQ(info.name, info.descriptor->m_typename);
 }
 
+TEST(Types, RegistryWritesYamlThatTypedReadersReceive) {
+  exg::dds::Participant pp("types_test");
+  exg::dds::Reader<Chatter> r(pp, "exg/test/yaml_pub", exg::dds::QosProfile::state);
+  exg::dds::Writer<Chatter> w(pp, "exg/test/yaml_pub", exg::dds::QosProfile::state);
+  EXPECT_EQ(find_type("exg::msg::Chatter")->write_yaml(w.handle(), YAML::Load("{count: 3, text: hey}")), DDS_RETCODE_OK);
+  std::vector<Chatter> got;
+  for (int i = 0; i < 200 && got.empty(); ++i, std::this_thread::sleep_for(std::chrono::milliseconds(10))) got = r.take();
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0].count, 3u);
+  EXPECT_EQ(got[0].text, "hey");
+  EXPECT_THROW(find_type("exg::msg::Chatter")->write_yaml(w.handle(), YAML::Load("{cont: 3}")), std::runtime_error);
+}
+
 TEST(Types, OctetsPrintAsNumbers) {
   Time t{-3, 7};
   const YAML::Node n = YAML::convert<Time>::encode(t);

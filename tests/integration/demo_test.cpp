@@ -78,6 +78,18 @@ TEST_F(Demo, EchoSwapKillRestore) {
   EXPECT_NE(echo.out.find("sender: talker\n"), std::string::npos) << echo.out;
   EXPECT_NE(echo.out.find("text: hello\n"), std::string::npos) << echo.out;
 
+  // Clear errors for what does not exist.
+  auto missing = exg("lifecycle get nosuch --timeout 0.5");
+  EXPECT_EQ(missing.rc, 1);
+  EXPECT_EQ(missing.out, "error: no server for service 'exg/nosuch/get_state' (waited 0.5 s)\n");
+  auto bad_param = exg("param set talker rate_hz 5000");
+  EXPECT_EQ(bad_param.out, "error: parameter 'rate_hz' = 5000 is out of range [0.1, 1000]\n");
+
+  // A DDS process exgrasp did not write shows up in discovery.
+  const std::string perf = "ddsperf -i " + std::string(std::getenv("EXG_DOMAIN")) + " -D 4 pub >/dev/null 2>&1 &";
+  ASSERT_EQ(std::system(perf.c_str()), 0);
+  EXPECT_TRUE(eventually([] { return exg("topic list").out.find("DDSPerfRDataKS\n") != std::string::npos; }, 10s));
+
   auto hz = exg("topic hz exg/chatter --duration 2.5");
   EXPECT_NE(hz.out.find("average rate: "), std::string::npos) << hz.out;
 
@@ -93,6 +105,13 @@ TEST_F(Demo, EchoSwapKillRestore) {
   EXPECT_EQ(exg("lifecycle get talker").out, "inactive\n");
   EXPECT_EQ(exg("lifecycle get talker_alt").out, "active\n");
   ASSERT_TRUE(eventually([] { return exg("topic echo exg/listener/heard --count 1").out.find("sender: talker_alt\n") != std::string::npos; }, 10s));
+
+  // Anything typed in idl/ can be published from YAML; the listener hears it.
+  const std::string pub = std::string(EXG_BIN_DIR) + "/exg topic pub exg/chatter exg::msg::Chatter "
+                          "'{sender: cli, text: from the shell}' --times 60 --rate 20 --qos sensor >/dev/null 2>&1 &";
+  ASSERT_EQ(std::system(pub.c_str()), 0);
+  auto heard = exg("topic echo exg/listener/heard --count 60");
+  EXPECT_NE(heard.out.find("sender: cli\ntext: from the shell\n"), std::string::npos) << heard.out;
 
   // SIGKILL the listener's container; its pid comes from its heartbeat.
   int64_t pid = 0;

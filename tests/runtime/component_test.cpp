@@ -133,6 +133,18 @@ TEST(Component, HeartbeatsCarryStateAndIncarnation) {
   EXPECT_EQ(got[0].pid, getpid());
 }
 
+TEST(Component, LogLinesArePublished) {
+  dds::Participant pp("reader");
+  dds::Reader<LogRecord> logs(pp, "exg/log", dds::QosProfile::sensor, 64);
+  auto probe = make_probe("probe_l");
+  std::this_thread::sleep_for(200ms);  // discovery, so the line is not sent to nobody
+  change("probe_l", Transition::CONFIGURE);
+  bool seen = false;
+  for (int i = 0; i < 300 && !seen; ++i, std::this_thread::sleep_for(10ms))
+    for (const auto& r : logs.take()) seen = seen || (r.component == "probe_l" && r.message == "configure -> inactive");
+  EXPECT_TRUE(seen);
+}
+
 TEST(Component, TopicResolutionAndRemaps) {
   ComponentOptions o;
   o.name = "cam";
