@@ -19,11 +19,35 @@ namespace dds = exg::dds;
 
 namespace {
 
+// ddsperf's ping/pong QoS: reliable, keep last 1 (the state profile without durability).
+constexpr auto kQos = dds::QosProfile::command;
+constexpr int kDepth = 1;
+
+// The same without runtime/dds: a waitset, dds_take and dds_write of the C sample.
+int pong_raw(double duration_s) {
+  dds::Participant pp("exg/bench/pong");
+  dds::Writer<Blob> out(pp, "exg/bench/pong", kQos, kDepth);
+  dds::Reader<Blob> in(pp, "exg/bench/ping", kQos, kDepth);
+  const dds_entity_t ws = dds_create_waitset(pp.handle());
+  dds_waitset_attach(ws, dds_create_readcondition(in.handle(), DDS_ANY_STATE), 0);
+  const auto end = steady_clock::now() + duration<double>(duration_s);
+  while (steady_clock::now() < end) {
+    dds_waitset_wait(ws, nullptr, 0, DDS_MSECS(100));
+    void* samples[1] = {nullptr};
+    dds_sample_info_t info;
+    if (dds_take(in.handle(), samples, &info, 1, 1) == 1) {
+      if (info.valid_data) dds_write(out.handle(), samples[0]);
+      dds_return_loan(in.handle(), samples, 1);
+    }
+  }
+  return 0;
+}
+
 int pong(double duration_s) {
   dds::Participant pp("exg/bench/pong");
   dds::Executor ex(pp);
-  dds::Writer<Blob> out(pp, "exg/bench/pong", dds::QosProfile::command);
-  dds::Reader<Blob> in(pp, ex, "exg/bench/ping", dds::QosProfile::command, [&](const Blob& b) { out.write(b); });
+  dds::Writer<Blob> out(pp, "exg/bench/pong", kQos, kDepth);
+  dds::Reader<Blob> in(pp, ex, "exg/bench/ping", kQos, [&](const Blob& b) { out.write(b); }, kDepth);
   ex.start();
   std::this_thread::sleep_for(duration<double>(duration_s));
   return 0;
@@ -31,8 +55,8 @@ int pong(double duration_s) {
 
 int ping(std::size_t size, double duration_s, double warmup_s) {
   dds::Participant pp("exg/bench/ping");
-  dds::Writer<Blob> out(pp, "exg/bench/ping", dds::QosProfile::command);
-  dds::Reader<Blob> in(pp, "exg/bench/pong", dds::QosProfile::command);
+  dds::Writer<Blob> out(pp, "exg/bench/ping", kQos, kDepth);
+  dds::Reader<Blob> in(pp, "exg/bench/pong", kQos, kDepth);
   const dds_entity_t ws = dds_create_waitset(pp.handle());
   dds_waitset_attach(ws, dds_create_readcondition(in.handle(), DDS_ANY_STATE), 0);
   if (!out.wait_for_readers(1, seconds(10))) {
@@ -74,12 +98,15 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   double duration_s = 3, warmup_s = 0.5;
   std::size_t size = 12;
+  bool raw = false;
   auto* po = app.add_subcommand("pong", "echo pings");
+  po->add_flag("--raw", raw, "bypass runtime/dds (C samples on a plain waitset), for comparison");
   po->add_option("--duration", duration_s, "seconds to run")->capture_default_str();
   auto* pi = app.add_subcommand("ping", "send pings and report the round trip");
   pi->add_option("--size", size, "payload bytes")->capture_default_str();
   pi->add_option("--duration", duration_s, "seconds to measure")->capture_default_str();
   pi->add_option("--warmup", warmup_s, "seconds before measuring")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
-  return po->parsed() ? pong(duration_s) : ping(size, duration_s, warmup_s);
+  if (po->parsed()) return raw ? pong_raw(duration_s) : pong(duration_s);
+  return ping(size, duration_s, warmup_s);
 }
