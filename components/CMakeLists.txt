@@ -1,2 +1,3 @@
 add_subdirectory(demo)
 add_subdirectory(lifecycle_manager)
+add_subdirectory(sim)

@@ -1,0 +1,11 @@
+find_package(mujoco REQUIRED)
+find_package(PCL 1.13 REQUIRED COMPONENTS common filters io)
+find_package(Eigen3 REQUIRED)
+find_library(OSMESA_LIBRARY OSMesa REQUIRED)
+
+# The simulated world as a plain library: episodes, physics and control, cameras,
+# clouds. No DDS; components/sim/component.cpp adapts it.
+add_library(exg_sim_lib STATIC episode.cpp world.cpp commands.cpp cameras.cpp cloud.cpp)
+target_include_directories(exg_sim_lib PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(exg_sim_lib SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_link_libraries(exg_sim_lib PUBLIC mujoco::mujoco PRIVATE ${PCL_LIBRARIES} Eigen3::Eigen ${OSMESA_LIBRARY} exg_warnings)

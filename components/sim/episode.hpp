@@ -1,0 +1,48 @@
+// Samples the episodes of the benchmark: one box, wider than the gripper's stroke,
+// lying flat in the bin — against a wall or in the open — with randomised density
+// and bin/table friction. Pure: the same seed gives the same episode, bit for bit.
+#pragma once
+#include <cstdint>
+#include <string>
+
+namespace exg::sim {
+
+struct Range {
+  double lo;
+  double hi;
+};
+
+struct EpisodeRanges {
+  Range size_x{0.10, 0.25};        // m, box footprint
+  Range size_y{0.10, 0.25};        // m
+  Range size_z{0.03, 0.07};        // m, box height
+  Range density{50.0, 170.0};      // kg/m^3
+  Range friction{0.3, 0.8};        // table and bin sliding friction
+  double wall_probability = 0.5;   // share of boxes placed against a wall
+  double wall_yaw_jitter = 0.15;   // rad, yaw noise of a box against a wall
+};
+
+// The bin's inside, in the world frame (models/scene.xml).
+struct BinGeometry {
+  double center_x = 0.5;
+  double center_y = 0.0;
+  double inner_half_x = 0.215;
+  double inner_half_y = 0.26;
+  double floor_z = 0.01;
+};
+
+struct EpisodeSpec {
+  uint64_t seed = 0;
+  double size[3]{};      // full edge lengths, m
+  double position[3]{};  // box centre, world frame
+  double yaw = 0;        // rad about world z
+  double density = 0;
+  double friction = 0;
+  std::string placement;  // "open", or the wall it leans on: "wall +x", "wall -y", ...
+};
+
+// @throws std::invalid_argument when a range is empty or inverted, or a box of the
+//         largest size cannot fit in the bin.
+EpisodeSpec sample_episode(uint64_t seed, const EpisodeRanges& ranges = {}, const BinGeometry& bin = {});
+
+}  // namespace exg::sim
