@@ -27,7 +27,7 @@
       </default>
       <default class="finger">
         <joint type="slide" range="0 0.04" damping="5" armature="0.01"/>
-        <geom type="box" rgba="0.15 0.15 0.15 1" friction="1.5 0.005 0.0001" condim="4"/>
+        <geom type="box" rgba="0.15 0.15 0.15 1" friction="1.5 0.005 0.0001" condim="4" solref="0.004 1" solimp="0.95 0.99 0.001"/>
       </default>
     </default>
   </default>

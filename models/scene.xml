@@ -40,9 +40,9 @@
     </body>
 
     <!-- Depth cameras around and above the bin, all aimed at its centre. -->
-    <camera name="cam_front" pos="1.15 0 0.75" mode="targetbody" target="bin" fovy="50"/>
-    <camera name="cam_left" pos="0.45 0.8 0.6" mode="targetbody" target="bin" fovy="50"/>
-    <camera name="cam_right" pos="0.45 -0.8 0.6" mode="targetbody" target="bin" fovy="50"/>
+    <camera name="cam_front" pos="1.25 0 0.9" mode="targetbody" target="bin" fovy="55"/>
+    <camera name="cam_left" pos="0.4 0.85 0.75" mode="targetbody" target="bin" fovy="55"/>
+    <camera name="cam_right" pos="0.4 -0.85 0.75" mode="targetbody" target="bin" fovy="55"/>
 
     <body name="box" pos="0.5 0 0.1">
       <freejoint name="box_joint"/>

@@ -22,7 +22,8 @@ constexpr std::array<double, kArmDof> kKd{50, 50, 50, 50, 30, 25, 15};
 // Cartesian impedance of the TCP for pushes.
 constexpr double kKpPos = 1500, kKdPos = 90, kKpRot = 60, kKdRot = 6, kKdNull = 5;
 // Finger position loop; its output is limited to the grip force.
-constexpr double kKpFinger = 3000, kKdFinger = 30;
+// Stable with explicit integration: kd * dt / m_finger well below 2.
+constexpr double kKpFinger = 2000, kKdFinger = 8;
 
 }  // namespace
 
