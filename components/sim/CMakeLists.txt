@@ -9,3 +9,5 @@ add_library(exg_sim_lib STATIC episode.cpp world.cpp commands.cpp cameras.cpp cl
 target_include_directories(exg_sim_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(exg_sim_lib SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(exg_sim_lib PUBLIC mujoco::mujoco PRIVATE ${PCL_LIBRARIES} Eigen3::Eigen ${OSMESA_LIBRARY} exg_warnings)
+
+exg_add_component(sim SOURCES component.cpp LIBS exg_sim_lib yaml-cpp)

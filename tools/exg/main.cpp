@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   exg::cli::add_topic_commands(app);
   exg::cli::add_system_commands(app);
+  exg::cli::add_sim_commands(app);
   spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
   try {
     app.parse(argc, argv);

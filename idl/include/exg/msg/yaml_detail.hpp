@@ -2,6 +2,7 @@
 // makes every decode error name its line and column.
 #pragma once
 #include <array>
+#include <charconv>
 #include <cstdint>
 #include <initializer_list>
 #include <limits>
@@ -31,6 +32,11 @@ YAML::Node encode_value(const T& v) {
     return YAML::Node(static_cast<int>(v));  // yaml-cpp would print a character
   } else if constexpr (std::is_same_v<T, char>) {
     return YAML::Node(std::string(1, v));
+  } else if constexpr (std::is_floating_point_v<T>) {
+    // Shortest text that reads back to the same value: 0.7854, not 0.78539999999999999.
+    char buf[32];
+    const auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;
+    return YAML::Node(std::string(buf, end));
   } else if constexpr (std::is_arithmetic_v<T> || std::is_same_v<T, std::string>) {
     return YAML::Node(v);
   } else if constexpr (requires { v.size(); v.begin(); }) {

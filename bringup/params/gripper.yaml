@@ -1,0 +1,4 @@
+# The gripper's facts, read by every part that needs them (sim, grasping, planners).
+stroke_m: 0.08      # full opening of the parallel jaws
+grip_force_N: 40    # force limit of each finger
+pad_friction: 1.5   # sliding friction of the finger pads

@@ -1,0 +1,15 @@
+# The simulated world on its own: exg launch bringup/sim.yaml [publish_rate_hz:=2]
+#   exg topic hz exg/sim/points       exg topic echo exg/sim/robot_state
+launch:
+  - arg: {name: publish_rate_hz, default: "1", description: clouds per second on exg/sim/points}
+  - arg: {name: real_time, default: "false", description: pace the physics to the wall clock}
+  - container:
+      name: sim_container
+      respawn: true
+      components:
+        - type: sim::Sim
+          name: sim
+          state: active
+          params:
+            publish_rate_hz: $(var publish_rate_hz)
+            real_time: $(var real_time)
