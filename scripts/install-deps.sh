@@ -8,6 +8,7 @@ PACKAGES=(
   cyclonedds-dev cyclonedds-tools
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev
   libgtest-dev
+  libmujoco-dev libosmesa6-dev libeigen3-dev libpcl-dev libpng-dev
 )
 
 missing=()
