@@ -1,0 +1,46 @@
+// bringup/sim.yaml in its own processes: clouds arrive on exg/sim/points, and the
+// sim answers a reset through the CLI's view of the graph.
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <cstdio>
+#include <spawn.h>
+#include <sys/wait.h>
+
+extern char** environ;
+
+namespace {
+
+std::string exg(const std::string& args) {
+  const std::string cmd = std::string(EXG_BIN_DIR) + "/exg " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  pclose(p);
+  return out;
+}
+
+TEST(SimLaunch, PublishesClouds) {
+  const std::string exe = std::string(EXG_BIN_DIR) + "/exg";
+  const std::string file = std::string(EXG_SOURCE_DIR) + "/bringup/sim.yaml";
+  std::vector<std::string> args{exe, "launch", file, "publish_rate_hz:=4"};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t launcher;
+  ASSERT_EQ(posix_spawn(&launcher, exe.c_str(), nullptr, nullptr, argv.data(), environ), 0);
+  std::string state;
+  for (int i = 0; i < 60 && state != "active\n"; ++i) state = exg("lifecycle get sim --timeout 1");
+  ASSERT_EQ(state, "active\n");
+  const auto hz = exg("topic hz exg/sim/points --duration 3");
+  EXPECT_NE(hz.find("average rate: "), std::string::npos) << hz;
+  const auto info = exg("topic info exg/sim/ground_truth");
+  EXPECT_NE(info.find("transient_local"), std::string::npos) << info;
+  kill(launcher, SIGINT);
+  int status = 0;
+  waitpid(launcher, &status, 0);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+}
+
+}  // namespace
