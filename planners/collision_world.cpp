@@ -1,0 +1,122 @@
+#include "planners/collision_world.hpp"
+
+#include <map>
+#include <stdexcept>
+
+#include <fcl/fcl.h>
+#include <mujoco/mujoco.h>
+#include <octomap/octomap.h>
+
+namespace exg::planners {
+
+namespace {
+
+using Shape = std::shared_ptr<fcl::CollisionGeometryd>;
+
+// An FCL shape for a MuJoCo geom, grown by `pad`.
+Shape shape_of(int type, const double* size, double pad) {
+  switch (type) {
+    case mjGEOM_BOX: return std::make_shared<fcl::Boxd>(2 * (size[0] + pad), 2 * (size[1] + pad), 2 * (size[2] + pad));
+    case mjGEOM_CAPSULE: return std::make_shared<fcl::Capsuled>(size[0] + pad, 2 * size[1]);
+    case mjGEOM_CYLINDER: return std::make_shared<fcl::Cylinderd>(size[0] + pad, 2 * (size[1] + pad));
+    case mjGEOM_SPHERE: return std::make_shared<fcl::Sphered>(size[0] + pad);
+    default: return nullptr;  // planes and meshes are not used for planning
+  }
+}
+
+struct Obstacle {
+  std::string name;
+  std::unique_ptr<fcl::CollisionObjectd> object;
+};
+
+}  // namespace
+
+struct CollisionWorld::Impl {
+  double padding = 0;
+  std::vector<Obstacle> statics;
+  std::unique_ptr<fcl::CollisionObjectd> object;
+  // Robot shapes by geom id, made on first use for a given RobotModel's geoms.
+  mutable std::map<int, std::unique_ptr<fcl::CollisionObjectd>> robot;
+};
+
+CollisionWorld::CollisionWorld(const std::string& scene_xml, double padding_m) : impl_(std::make_unique<Impl>()) {
+  impl_->padding = padding_m;
+  char error[1024] = "";
+  mjModel* m = mj_loadXML(scene_xml.c_str(), nullptr, error, sizeof error);
+  if (!m) throw std::runtime_error("cannot load " + scene_xml + ": " + error);
+  mjData* d = mj_makeData(m);
+  mj_kinematics(m, d);
+  const int link0 = mj_name2id(m, mjOBJ_BODY, "link0");
+  const int box = mj_name2id(m, mjOBJ_BODY, "box");
+  for (int g = 0; g < m->ngeom; ++g) {
+    const int root = m->body_rootid[m->geom_bodyid[g]];
+    if (root == link0 || m->geom_bodyid[g] == box) continue;
+    if (m->geom_contype[g] == 0 && m->geom_conaffinity[g] == 0) continue;
+    auto shape = shape_of(m->geom_type[g], m->geom_size + 3 * g, 0.0);
+    if (!shape) continue;
+    fcl::Transform3d T = fcl::Transform3d::Identity();
+    for (int r = 0; r < 3; ++r) {
+      T.translation()(r) = d->geom_xpos[3 * g + r];
+      for (int c = 0; c < 3; ++c) T.linear()(r, c) = d->geom_xmat[9 * g + 3 * r + c];
+    }
+    const char* n = mj_id2name(m, mjOBJ_GEOM, g);
+    impl_->statics.push_back({n ? n : "geom" + std::to_string(g), std::make_unique<fcl::CollisionObjectd>(shape, T)});
+  }
+  mj_deleteData(d);
+  mj_deleteModel(m);
+}
+
+CollisionWorld::~CollisionWorld() = default;
+
+void CollisionWorld::set_object(const ObjectBox& box) {
+  auto shape = std::make_shared<fcl::Boxd>(box.size.x(), box.size.y(), box.size.z());
+  fcl::Transform3d T = fcl::Transform3d::Identity();
+  T.linear() = box.pose.linear();
+  T.translation() = box.pose.translation();
+  impl_->object = std::make_unique<fcl::CollisionObjectd>(shape, T);
+}
+
+void CollisionWorld::set_object_cloud(const std::vector<float>& xyz, double resolution_m) {
+  auto tree = std::make_shared<octomap::OcTree>(resolution_m);
+  for (std::size_t i = 0; i + 2 < xyz.size(); i += 3) tree->updateNode(octomap::point3d(xyz[i], xyz[i + 1], xyz[i + 2]), true);
+  tree->updateInnerOccupancy();
+  impl_->object = std::make_unique<fcl::CollisionObjectd>(std::make_shared<fcl::OcTreed>(tree));
+}
+
+void CollisionWorld::clear_object() { impl_->object.reset(); }
+bool CollisionWorld::has_object() const { return impl_->object != nullptr; }
+
+std::vector<std::string> CollisionWorld::obstacle_names() const {
+  std::vector<std::string> out;
+  for (const auto& o : impl_->statics) out.push_back(o.name);
+  return out;
+}
+
+CollisionCheck CollisionWorld::check(const RobotModel& robot, Allowed allowed) const {
+  fcl::CollisionRequestd request;
+  for (const CollisionGeom& g : robot.collision_geoms()) {
+    auto& obj = impl_->robot[g.geom];
+    if (!obj) {
+      auto shape = shape_of(g.type, g.size, impl_->padding);
+      if (!shape) continue;
+      obj = std::make_unique<fcl::CollisionObjectd>(shape);
+    }
+    const Eigen::Isometry3d P = robot.geom_pose(g.geom);
+    fcl::Transform3d T = fcl::Transform3d::Identity();
+    T.linear() = P.linear();
+    T.translation() = P.translation();
+    obj->setTransform(T);
+    obj->computeAABB();
+    for (const auto& s : impl_->statics) {
+      fcl::CollisionResultd result;
+      if (fcl::collide(obj.get(), s.object.get(), request, result) > 0) return {true, g.name + " / " + s.name};
+    }
+    if (impl_->object && allowed != Allowed::object_ignored && !(g.fingertip && allowed == Allowed::fingertips_on_object)) {
+      fcl::CollisionResultd result;
+      if (fcl::collide(obj.get(), impl_->object.get(), request, result) > 0) return {true, g.name + " / object"};
+    }
+  }
+  return {};
+}
+
+}  // namespace exg::planners

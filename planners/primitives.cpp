@@ -1,0 +1,202 @@
+#include "planners/primitives.hpp"
+
+#include <chrono>
+#include <cmath>
+
+namespace exg::planners {
+
+namespace {
+
+// Geometry of the closed hand used as a pusher (models/panda.xml): pad faces are
+// 1 cm in front of the TCP axis, fingertips 9 mm below the TCP.
+constexpr double kPadHalfThickness = 0.01;
+constexpr double kFingertipBelowTcp = 0.009;
+constexpr double kLowestFingertip = 0.016;  // world z: the bin floor (0.01) plus a margin
+
+using Clock = std::chrono::steady_clock;
+
+struct Goal {
+  PlanStatus status;
+  std::string message;
+  Joints q{};
+};
+
+// A collision-free IK solution for `target`, or why there is none.
+Goal solve_goal(RobotModel& robot, const CollisionWorld& world, const Eigen::Isometry3d& target, const Joints& seed,
+                double width, Allowed allowed, uint64_t rng_seed) {
+  bool any = false;
+  std::string what;
+  for (const Joints& s : {seed, RobotModel::kHome}) {
+    for (int attempt = 0; attempt < 4; ++attempt) {
+      IkOptions o;
+      o.seed = rng_seed + attempt;
+      o.restarts = attempt == 0 ? 0 : 10;
+      auto q = robot.inverse(target, s, o);
+      if (!q) continue;
+      any = true;
+      robot.set(*q, width);
+      const auto c = world.check(robot, allowed);
+      if (!c.collides) return {PlanStatus::SUCCESS, "", *q};
+      what = c.what;
+    }
+  }
+  if (!any) return {PlanStatus::NO_IK, "no inverse kinematics for the target pose", {}};
+  return {PlanStatus::GOAL_IN_COLLISION, "every IK solution collides: " + what, {}};
+}
+
+// Straight TCP line from the pose of `q0` to `to`, as IK samples; timed at `speed`.
+Goal straight_line(RobotModel& robot, const CollisionWorld& world, const Joints& q0, const Eigen::Isometry3d& to,
+                   double width, Allowed allowed, double speed, const StraightOptions& so, Segment& seg) {
+  robot.set(q0, width);
+  const Eigen::Isometry3d from = robot.tcp();
+  const double length = (to.translation() - from.translation()).norm();
+  const int n = std::max(1, static_cast<int>(std::ceil(length / so.step_m)));
+  const Eigen::Quaterniond qa(from.linear()), qb(to.linear());
+  Joints q = q0;
+  std::vector<Joints> samples{q0};
+  for (int k = 1; k <= n; ++k) {
+    const double s = static_cast<double>(k) / n;
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.translation() = from.translation() + s * (to.translation() - from.translation());
+    T.linear() = qa.slerp(s, qb).toRotationMatrix();
+    IkOptions o;
+    o.restarts = 0;  // stay on the branch of the previous sample
+    auto next = robot.inverse(T, q, o);
+    if (!next) return {PlanStatus::NO_IK, "no IK " + std::to_string(k) + "/" + std::to_string(n) + " along the " + seg.label, {}};
+    for (int i = 0; i < kDof; ++i)
+      if (std::abs((*next)[i] - q[i]) > so.max_joint_jump_rad)
+        return {PlanStatus::PATH_BLOCKED, "the " + seg.label + " needs a joint jump (singularity or limit)", {}};
+    robot.set(*next, width);
+    const auto c = world.check(robot, allowed);
+    if (c.collides) return {PlanStatus::PATH_BLOCKED, "the " + seg.label + " is blocked: " + c.what, {}};
+    q = *next;
+    samples.push_back(q);
+  }
+  // Constant Cartesian speed; slower where a joint would exceed half its limit.
+  double t = 0;
+  seg.points.push_back(TimedPoint{0, samples.front(), {}});
+  for (std::size_t k = 1; k < samples.size(); ++k) {
+    double dt = (length / n) / speed;
+    for (int i = 0; i < kDof; ++i)
+      dt = std::max(dt, std::abs(samples[k][i] - samples[k - 1][i]) / (0.5 * kMaxVelocity[i]));
+    t += dt;
+    TimedPoint p;
+    p.time_from_start = t;
+    p.positions = samples[k];
+    seg.points.push_back(p);
+  }
+  // Velocities by central differences, zero at both ends.
+  for (std::size_t k = 1; k + 1 < seg.points.size(); ++k)
+    for (int i = 0; i < kDof; ++i)
+      seg.points[k].velocities[i] = (seg.points[k + 1].positions[i] - seg.points[k - 1].positions[i]) /
+                                    (seg.points[k + 1].time_from_start - seg.points[k - 1].time_from_start);
+  return {PlanStatus::SUCCESS, "", q};
+}
+
+bool finite(const Eigen::Vector3d& v) { return v.allFinite(); }
+
+}  // namespace
+
+Eigen::Isometry3d downward_tcp(const Eigen::Vector3d& position, const Eigen::Vector3d& heading) {
+  Eigen::Vector3d x(heading.x(), heading.y(), 0);
+  if (x.norm() < 1e-6) x = Eigen::Vector3d::UnitX();
+  x.normalize();
+  const Eigen::Vector3d z(0, 0, -1);
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear().col(0) = x;
+  T.linear().col(1) = z.cross(x);
+  T.linear().col(2) = z;
+  T.translation() = position;
+  return T;
+}
+
+Plan plan_push(RobotModel& robot, const CollisionWorld& world, const Joints& start, const PushRequest& r,
+               const PlannerOptions& options) {
+  const auto t0 = Clock::now();
+  Plan plan;
+  auto done = [&](PlanStatus s, std::string msg) {
+    plan.status = s;
+    plan.message = std::move(msg);
+    if (s != PlanStatus::SUCCESS) plan.segments.clear();
+    plan.planning_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
+    return plan;
+  };
+  if (!finite(r.contact) || !finite(r.normal) || !finite(r.motion) || r.normal.norm() < 1e-9 || r.motion.norm() < 1e-6)
+    return done(PlanStatus::INVALID_REQUEST, "push needs a finite contact point, a non-zero normal and a non-zero motion");
+  if (r.motion.norm() > 0.5) return done(PlanStatus::INVALID_REQUEST, "push motion longer than 0.5 m");
+  // The closed hand pushes with its pad faces: x axis along the horizontal push.
+  const Eigen::Vector3d dir = r.motion.normalized();
+  Eigen::Vector3d at = r.contact - kPadHalfThickness * Eigen::Vector3d(dir.x(), dir.y(), 0).normalized();
+  at.z() = std::max(r.contact.z(), kLowestFingertip + kFingertipBelowTcp);
+  const Eigen::Isometry3d contact_tcp = downward_tcp(at, dir);
+  Eigen::Isometry3d pre = contact_tcp;
+  pre.translation() += r.standoff_m * r.normal.normalized();
+  Eigen::Isometry3d end = contact_tcp;
+  end.translation() += r.motion;
+  constexpr double kClosed = 0.0;
+
+  const Goal g = solve_goal(robot, world, pre, start, kClosed, Allowed::nothing, options.seed);
+  if (g.status != PlanStatus::SUCCESS) return done(g.status, "pre-contact pose: " + g.message);
+  PlannerOptions free = options;
+  free.finger_width_m = kClosed;
+  free.allowed = Allowed::nothing;
+  const JointPath path = plan_joint_path(robot, world, start, g.q, free);
+  if (path.status != PlanStatus::SUCCESS) return done(path.status, "approach: " + path.message);
+  plan.segments.push_back({Segment::Kind::gripper, "close", {}, kClosed});
+  plan.segments.push_back({Segment::Kind::trajectory, "approach", time_parameterize(path.waypoints), 0});
+
+  Segment to_contact{Segment::Kind::trajectory, "move to contact", {}, 0};
+  const Goal c = straight_line(robot, world, g.q, contact_tcp, kClosed, Allowed::fingertips_on_object, r.speed_mps, {},
+                               to_contact);
+  if (c.status != PlanStatus::SUCCESS) return done(c.status, c.message);
+  plan.segments.push_back(std::move(to_contact));
+  Segment push{Segment::Kind::trajectory, "push", {}, 0};
+  const Goal p = straight_line(robot, world, c.q, end, kClosed, Allowed::fingertips_on_object, r.speed_mps, {}, push);
+  if (p.status != PlanStatus::SUCCESS) return done(p.status, p.message);
+  plan.segments.push_back(std::move(push));
+  return done(PlanStatus::SUCCESS, "");
+}
+
+Plan plan_grasp(RobotModel& robot, const CollisionWorld& world, const Joints& start, const GraspRequest& r,
+                const PlannerOptions& options) {
+  const auto t0 = Clock::now();
+  Plan plan;
+  auto done = [&](PlanStatus s, std::string msg) {
+    plan.status = s;
+    plan.message = std::move(msg);
+    if (s != PlanStatus::SUCCESS) plan.segments.clear();
+    plan.planning_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
+    return plan;
+  };
+  if (!r.tcp.matrix().allFinite() || !(r.opening_m > 0 && r.opening_m <= 0.08) || !(r.approach_m >= 0) ||
+      !(r.lift_m >= 0))
+    return done(PlanStatus::INVALID_REQUEST, "grasp needs a finite pose, an opening in (0, 0.08] m and non-negative distances");
+  Eigen::Isometry3d pre = r.tcp;
+  pre.translation() -= r.approach_m * r.tcp.linear().col(2);
+  Eigen::Isometry3d lifted = r.tcp;
+  lifted.translation().z() += r.lift_m;
+
+  const Goal g = solve_goal(robot, world, pre, start, r.opening_m, Allowed::nothing, options.seed);
+  if (g.status != PlanStatus::SUCCESS) return done(g.status, "pre-grasp pose: " + g.message);
+  PlannerOptions free = options;
+  free.finger_width_m = r.opening_m;
+  free.allowed = Allowed::nothing;
+  const JointPath path = plan_joint_path(robot, world, start, g.q, free);
+  if (path.status != PlanStatus::SUCCESS) return done(path.status, "to pre-grasp: " + path.message);
+  plan.segments.push_back({Segment::Kind::gripper, "open", {}, r.opening_m});
+  plan.segments.push_back({Segment::Kind::trajectory, "to pre-grasp", time_parameterize(path.waypoints), 0});
+
+  Segment approach{Segment::Kind::trajectory, "approach", {}, 0};
+  const Goal a = straight_line(robot, world, g.q, r.tcp, r.opening_m, Allowed::fingertips_on_object, r.speed_mps, {},
+                               approach);
+  if (a.status != PlanStatus::SUCCESS) return done(a.status, a.message);
+  plan.segments.push_back(std::move(approach));
+  plan.segments.push_back({Segment::Kind::gripper, "close", {}, 0.0});
+  Segment lift{Segment::Kind::trajectory, "lift", {}, 0};
+  const Goal l = straight_line(robot, world, a.q, lifted, 0.0, Allowed::object_ignored, r.speed_mps, {}, lift);
+  if (l.status != PlanStatus::SUCCESS) return done(l.status, l.message);
+  plan.segments.push_back(std::move(lift));
+  return done(PlanStatus::SUCCESS, "");
+}
+
+}  // namespace exg::planners
