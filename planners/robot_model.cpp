@@ -42,6 +42,7 @@ RobotModel::RobotModel(const std::string& robot_xml) {
   if (tcp_site_ < 0) throw std::runtime_error(robot_xml + " has no site 'tcp'");
   for (int g = 0; g < m_->ngeom; ++g) {
     if (m_->geom_contype[g] == 0 && m_->geom_conaffinity[g] == 0) continue;  // visual only
+    if (m_->body_weldid[m_->geom_bodyid[g]] == 0) continue;  // the base never moves: nothing to check
     CollisionGeom c;
     c.geom = g;
     c.body = m_->geom_bodyid[g];

@@ -33,3 +33,4 @@ exg_add_test(sim_component_test SOURCES components/sim/sim_component_test.cpp LI
 add_dependencies(sim_component_test exg_sim)
 exg_add_test(sim_launch_test SOURCES integration/sim_launch_test.cpp TIMEOUT 120)
 add_dependencies(sim_launch_test exg exg_container exg_sim)
+exg_add_test(planners_test SOURCES planners/planners_test.cpp LIBS exg_planners exg_sim_lib TIMEOUT 300)
