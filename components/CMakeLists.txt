@@ -1,3 +1,4 @@
 add_subdirectory(demo)
 add_subdirectory(lifecycle_manager)
 add_subdirectory(sim)
+add_subdirectory(motion)

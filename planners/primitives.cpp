@@ -12,6 +12,7 @@ namespace {
 constexpr double kPadHalfThickness = 0.01;
 constexpr double kFingertipBelowTcp = 0.009;
 constexpr double kLowestFingertip = 0.016;  // world z: the bin floor (0.01) plus a margin
+constexpr double kContactTolerance = 0.08;  // rad, for segments that press on the object
 
 using Clock = std::chrono::steady_clock;
 
@@ -149,10 +150,12 @@ Plan plan_push(RobotModel& robot, const CollisionWorld& world, const Joints& sta
   const Goal c = straight_line(robot, world, g.q, contact_tcp, kClosed, Allowed::fingertips_on_object, r.speed_mps, {},
                                to_contact);
   if (c.status != PlanStatus::SUCCESS) return done(c.status, c.message);
+  to_contact.goal_tolerance_rad = kContactTolerance;
   plan.segments.push_back(std::move(to_contact));
   Segment push{Segment::Kind::trajectory, "push", {}, 0};
   const Goal p = straight_line(robot, world, c.q, end, kClosed, Allowed::fingertips_on_object, r.speed_mps, {}, push);
   if (p.status != PlanStatus::SUCCESS) return done(p.status, p.message);
+  push.goal_tolerance_rad = kContactTolerance;
   plan.segments.push_back(std::move(push));
   return done(PlanStatus::SUCCESS, "");
 }
@@ -190,11 +193,13 @@ Plan plan_grasp(RobotModel& robot, const CollisionWorld& world, const Joints& st
   const Goal a = straight_line(robot, world, g.q, r.tcp, r.opening_m, Allowed::fingertips_on_object, r.speed_mps, {},
                                approach);
   if (a.status != PlanStatus::SUCCESS) return done(a.status, a.message);
+  approach.goal_tolerance_rad = kContactTolerance;
   plan.segments.push_back(std::move(approach));
   plan.segments.push_back({Segment::Kind::gripper, "close", {}, 0.0});
   Segment lift{Segment::Kind::trajectory, "lift", {}, 0};
   const Goal l = straight_line(robot, world, a.q, lifted, 0.0, Allowed::object_ignored, r.speed_mps, {}, lift);
   if (l.status != PlanStatus::SUCCESS) return done(l.status, l.message);
+  lift.goal_tolerance_rad = kContactTolerance;  // the load sags the arm a little
   plan.segments.push_back(std::move(lift));
   return done(PlanStatus::SUCCESS, "");
 }

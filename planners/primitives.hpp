@@ -16,6 +16,9 @@ struct Segment {
   std::string label;               // "approach", "to_contact", "push", "close", "lift", ...
   std::vector<TimedPoint> points;  // for trajectories
   double gripper_width_m = 0;      // for gripper segments
+  // Joint tolerance at the end; looser where the hand presses on the object and the
+  // arm's compliance leaves it short of the planned path (0: the executor's default).
+  double goal_tolerance_rad = 0;
 };
 
 struct Plan {

@@ -1,0 +1,138 @@
+// motion::Motion — planners/ over DDS. Serves exg/motion/plan: a start state, a
+// primitive (joint goal, push or grasp) and the object to avoid, answered with
+// timed joint trajectories and gripper moves, or the typed failure and its reason.
+#include "planners/primitives.hpp"
+#include "runtime/component/registry.hpp"
+
+namespace exg::motion {
+
+using namespace exg::msg;
+using component::CallbackReturn;
+using planners::Joints;
+
+namespace {
+
+JointTrajectory to_msg(const std::vector<planners::TimedPoint>& pts, double goal_tolerance) {
+  JointTrajectory t;
+  t.has_velocities = true;
+  t.goal_tolerance = goal_tolerance;
+  for (const auto& p : pts) {
+    TrajectoryPoint m{};
+    m.time_from_start = p.time_from_start;
+    std::copy(p.positions.begin(), p.positions.end(), m.positions.begin());
+    std::copy(p.velocities.begin(), p.velocities.end(), m.velocities.begin());
+    t.points.push_back(m);
+  }
+  return t;
+}
+
+Eigen::Vector3d vec(const Vector3& v) { return {v.x, v.y, v.z}; }
+
+Eigen::Isometry3d pose(const Pose& p) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = vec(p.position);
+  const Eigen::Quaterniond q(p.orientation.w, p.orientation.x, p.orientation.y, p.orientation.z);
+  if (q.norm() < 1e-9 || !std::isfinite(q.norm())) throw std::invalid_argument("pose has an invalid quaternion");
+  T.linear() = q.normalized().toRotationMatrix();
+  return T;
+}
+
+}  // namespace
+
+class Motion : public component::Component {
+ public:
+  explicit Motion(const component::ComponentOptions& o) : Component(o) {
+    params().declare("robot", std::string(EXG_SOURCE_DIR "/models/panda.xml"), "MJCF of the arm and hand");
+    params().declare("scene", std::string(EXG_SOURCE_DIR "/models/scene.xml"), "MJCF of the static scene");
+    component::ParamDecl planner{"planner", std::string("RRTConnect"), "OMPL geometric planner", {}, {}, planners::planner_names()};
+    params().declare(planner);
+    params().declare("timeout_s", 2.0, "planning time limit per free-space motion", 0.01, 60.0);
+    params().declare("padding_m", 0.005, "safety margin around the robot's collision shapes", 0.0, 0.05);
+  }
+
+ protected:
+  CallbackReturn on_configure() override {
+    robot_ = std::make_unique<planners::RobotModel>(param<std::string>("robot"));
+    world_ = std::make_unique<planners::CollisionWorld>(param<std::string>("scene"), param<double>("padding_m"));
+    service_ = make_service<PlanRequest, PlanReply>("plan", [this](const PlanRequest& r) { return plan(r); });
+    return CallbackReturn::SUCCESS;
+  }
+  CallbackReturn on_cleanup() override {
+    service_.reset();
+    world_.reset();
+    robot_.reset();
+    return CallbackReturn::SUCCESS;
+  }
+  CallbackReturn on_shutdown() override { return on_cleanup(); }
+
+ private:
+  PlanReply plan(const PlanRequest& r) {
+    if (state() != component::State::ACTIVE)
+      throw std::runtime_error("motion is not active (it is " + std::string(component::to_string(state())) + ")");
+    Joints start;
+    std::copy(r.start.begin(), r.start.end(), start.begin());
+    planners::PlannerOptions o;
+    o.planner = r.planner.empty() ? param<std::string>("planner") : r.planner;
+    o.timeout_s = r.timeout > 0 ? r.timeout : param<double>("timeout_s");
+    world_->clear_object();
+    if (r.world.has_box) world_->set_object({pose(r.world.box_pose), vec(r.world.box_size)});
+    else if (!r.world.cloud.empty())
+      world_->set_object_cloud(r.world.cloud, r.world.cloud_resolution > 0 ? r.world.cloud_resolution : 0.01);
+
+    planners::Plan result;
+    switch (r.kind) {
+      case PrimitiveKind::PRIMITIVE_JOINT_GOAL: {
+        Joints goal;
+        std::copy(r.joint_goal.begin(), r.joint_goal.end(), goal.begin());
+        const auto path = planners::plan_joint_path(*robot_, *world_, start, goal, o);
+        result.status = path.status;
+        result.message = path.message;
+        result.planning_time_s = path.planning_time_s;
+        if (path.status == planners::PlanStatus::SUCCESS)
+          result.segments.push_back(
+              {planners::Segment::Kind::trajectory, "move", planners::time_parameterize(path.waypoints), 0, 0});
+        break;
+      }
+      case PrimitiveKind::PRIMITIVE_PUSH: {
+        planners::PushRequest p;
+        p.contact = vec(r.push.contact);
+        p.normal = vec(r.push.normal);
+        p.motion = vec(r.push.motion);
+        if (r.push.standoff > 0) p.standoff_m = r.push.standoff;
+        if (r.push.speed > 0) p.speed_mps = r.push.speed;
+        result = planners::plan_push(*robot_, *world_, start, p, o);
+        break;
+      }
+      case PrimitiveKind::PRIMITIVE_GRASP: {
+        planners::GraspRequest g;
+        g.tcp = pose(r.grasp.tcp);
+        g.opening_m = r.grasp.opening;
+        if (r.grasp.approach > 0) g.approach_m = r.grasp.approach;
+        if (r.grasp.lift > 0) g.lift_m = r.grasp.lift;
+        if (r.grasp.speed > 0) g.speed_mps = r.grasp.speed;
+        result = planners::plan_grasp(*robot_, *world_, start, g, o);
+        break;
+      }
+      default:
+        throw std::invalid_argument("unknown primitive kind " + std::to_string(static_cast<int>(r.kind)));
+    }
+    PlanReply rep;
+    rep.result = static_cast<PlanStatusId>(static_cast<int>(result.status));
+    rep.status.ok = result.ok();
+    rep.status.message = result.ok() ? "" : planners::to_string(result.status) + ": " + result.message;
+    rep.planning_time = result.planning_time_s;
+    for (const auto& s : result.segments)
+      rep.segments.push_back(PlanSegment{s.label, s.kind == planners::Segment::Kind::gripper, s.gripper_width_m,
+                                         to_msg(s.points, s.goal_tolerance_rad)});
+    if (!result.ok()) log().warn("{}", rep.status.message);
+    return rep;
+  }
+
+  std::unique_ptr<planners::RobotModel> robot_;
+  std::unique_ptr<planners::CollisionWorld> world_;
+  std::unique_ptr<dds::Service<PlanRequest, PlanReply>> service_;
+};
+
+}  // namespace exg::motion
+
+EXG_REGISTER_COMPONENT(exg::motion::Motion, "motion::Motion")
