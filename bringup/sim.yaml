@@ -1,4 +1,4 @@
-# The simulated world on its own: exg launch bringup/sim.yaml [publish_rate_hz:=2]
+# The simulated world and the motion planner: exg launch bringup/sim.yaml [publish_rate_hz:=2]
 #   exg topic hz exg/sim/points       exg topic echo exg/sim/robot_state
 launch:
   - arg: {name: publish_rate_hz, default: "1", description: clouds per second on exg/sim/points}
@@ -13,3 +13,10 @@ launch:
           params:
             publish_rate_hz: $(var publish_rate_hz)
             real_time: $(var real_time)
+  - container:
+      name: motion_container
+      respawn: true
+      components:
+        - type: motion::Motion
+          name: motion
+          state: active

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <mutex>
 
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/SimpleSetup.h>
@@ -129,8 +130,13 @@ JointPath plan_joint_path(RobotModel& robot, const CollisionWorld& world, const 
     return finish(PlanStatus::SUCCESS, "");
   }
 
-  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-  ompl::RNG::setSeed(o.seed);
+  // OMPL has one process-wide random seed, settable only before its first use:
+  // plans are repeatable for the same sequence of queries in a process.
+  static std::once_flag seeded;
+  std::call_once(seeded, [&] {
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    ompl::RNG::setSeed(o.seed);
+  });
   auto space = std::make_shared<ob::RealVectorStateSpace>(kDof);
   ob::RealVectorBounds bounds(kDof);
   for (int i = 0; i < kDof; ++i) {

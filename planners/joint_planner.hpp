@@ -26,7 +26,7 @@ struct PlannerOptions {
   double check_resolution_rad = 0.01;  // longest joint step between collision checks
   double finger_width_m = 0.08;        // fingers as they are during the motion
   Allowed allowed = Allowed::nothing;
-  uint64_t seed = 1;                   // OMPL's random seed: the same query gives the same path
+  uint64_t seed = 1;                   // IK restarts; OMPL's process-wide seed on its first use
 };
 
 struct JointPath {

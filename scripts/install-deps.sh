@@ -9,6 +9,7 @@ PACKAGES=(
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev
   libgtest-dev
   libmujoco-dev libosmesa6-dev libeigen3-dev libpcl-dev libpng-dev
+  libompl-dev libfcl-dev liboctomap-dev
 )
 
 missing=()
