@@ -1,4 +1,5 @@
-# The simulated world and the motion planner: exg launch bringup/sim.yaml [publish_rate_hz:=2]
+# The simulated world, perception and the motion planner:
+#   exg launch bringup/sim.yaml [publish_rate_hz:=2]
 #   exg topic hz exg/sim/points       exg topic echo exg/sim/robot_state
 launch:
   - arg: {name: publish_rate_hz, default: "1", description: clouds per second on exg/sim/points}
@@ -20,3 +21,11 @@ launch:
         - type: motion::Motion
           name: motion
           state: active
+  - container:
+      name: perception_container
+      respawn: true
+      components:
+        - type: perception::Perception
+          name: perception
+          state: active
+          remaps: {points: exg/sim/points}

@@ -37,3 +37,5 @@ exg_add_test(planners_test SOURCES planners/planners_test.cpp LIBS exg_planners 
 exg_add_test(motion_component_test SOURCES components/motion/motion_component_test.cpp LIBS exg_container_lib TIMEOUT 300)
 add_dependencies(motion_component_test exg_motion exg_sim)
 exg_add_test(perception_test SOURCES components/perception/perception_test.cpp LIBS exg_perception_lib exg_sim_lib TIMEOUT 300)
+exg_add_test(perception_component_test SOURCES components/perception/perception_component_test.cpp LIBS exg_container_lib TIMEOUT 300)
+add_dependencies(perception_component_test exg_perception exg_sim)

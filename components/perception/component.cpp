@@ -1,0 +1,113 @@
+// perception::Perception — the object from the fused cloud. Estimates on every
+// cloud arriving on "points" (remap it; default exg/sim/points) while active and
+// publishes the latest on exg/perception/object; serves exg/perception/perceive for
+// a given cloud. Bad clouds get an error naming the problem; the component stays up.
+#include "components/perception/perception.hpp"
+#include "runtime/component/registry.hpp"
+
+namespace exg::perception {
+
+using msg::PerceiveReply;
+using msg::PerceiveRequest;
+using msg::PointCloud;
+using component::CallbackReturn;
+
+class Perception : public component::Component {
+ public:
+  explicit Perception(const component::ComponentOptions& o) : Component(o) {
+    auto& p = params();
+    p.declare("bin_center", std::vector<double>{0.5, 0.0}, "x, y of the bin's centre (m)");
+    p.declare("bin_inner_half_size", std::vector<double>{0.215, 0.26}, "half the bin's inside along x, y (m)", 0.0, 2.0);
+    p.declare("bin_floor_z", 0.01, "nominal height of the bin floor (m)", -1.0, 2.0);
+    p.declare("wall_margin_m", 0.003, "points this close to a wall are wall", 0.0, 0.05);
+    p.declare("floor_margin_m", 0.002, "points this close to the floor are floor", 0.0, 0.05);
+    p.declare("cluster_tolerance_m", 0.012, "Euclidean clustering distance", 0.001, 0.1);
+    p.declare("min_cluster_points", int64_t{60}, "smallest cluster that counts as an object", 1.0, 1e6);
+    p.declare("max_points", int64_t{2000000}, "larger clouds are refused", 1.0, 1e8);
+    p.declare("estimate_on_topic", true, "estimate every cloud that arrives on the points topic");
+  }
+
+ protected:
+  CallbackReturn on_configure() override {
+    const auto c = param<std::vector<double>>("bin_center");
+    const auto h = param<std::vector<double>>("bin_inner_half_size");
+    if (c.size() != 2 || h.size() != 2) return fail("bin_center and bin_inner_half_size take two numbers each");
+    params_ = PerceptionParams{};
+    params_.bin.center_x = c[0], params_.bin.center_y = c[1];
+    params_.bin.inner_half_x = h[0], params_.bin.inner_half_y = h[1];
+    params_.bin.floor_z = param<double>("bin_floor_z");
+    params_.wall_margin_m = param<double>("wall_margin_m");
+    params_.floor_margin_m = param<double>("floor_margin_m");
+    params_.cluster_tolerance_m = param<double>("cluster_tolerance_m");
+    params_.min_cluster_points = param<int>("min_cluster_points");
+    params_.max_points = static_cast<std::size_t>(param<int64_t>("max_points"));
+    object_ = make_writer<msg::ObjectEstimate>("object", dds::QosProfile::state);
+    service_ = make_service<PerceiveRequest, PerceiveReply>("perceive", [this](const PerceiveRequest& r) {
+      if (state() != component::State::ACTIVE) throw std::runtime_error("perception is not active");
+      const PointCloud& cloud = r.cloud.points.empty() ? last_ : r.cloud;
+      if (r.cloud.points.empty() && last_.points.empty())
+        throw PerceptionError("no cloud given and none received on " + resolve("points"));
+      PerceiveReply rep;
+      rep.object = estimate(cloud);
+      rep.status.ok = true;
+      object_->write(rep.object);
+      return rep;
+    });
+    return CallbackReturn::SUCCESS;
+  }
+
+  CallbackReturn on_activate() override {
+    points_ = make_reader<PointCloud>("points", dds::QosProfile::sensor, [this](const PointCloud& c) {
+                                        last_ = c;
+                                        if (!param<bool>("estimate_on_topic")) return;
+                                        try {
+                                          object_->write(estimate(c));
+                                        } catch (const PerceptionError& e) {
+                                          log().warn("cloud at {}.{:09d}: {}", c.header.stamp.sec, c.header.stamp.nanosec, e.what());
+                                        }
+                                      });
+    return CallbackReturn::SUCCESS;
+  }
+  CallbackReturn on_deactivate() override {
+    points_.reset();
+    return CallbackReturn::SUCCESS;
+  }
+  CallbackReturn on_cleanup() override {
+    service_.reset();
+    object_.reset();
+    return CallbackReturn::SUCCESS;
+  }
+  CallbackReturn on_shutdown() override {
+    points_.reset();
+    return on_cleanup();
+  }
+
+ private:
+  msg::ObjectEstimate estimate(const PointCloud& cloud) {
+    const auto e = estimate_object(cloud.points, params_);
+    msg::ObjectEstimate m;
+    m.header = cloud.header;
+    m.visible = e.visible;
+    m.visible_normals = e.visible_normals;
+    m.completed = e.completed;
+    const Eigen::Quaterniond q(e.box_pose.linear());
+    m.box_pose.position = {e.box_pose.translation().x(), e.box_pose.translation().y(), e.box_pose.translation().z()};
+    m.box_pose.orientation = {q.x(), q.y(), q.z(), q.w()};
+    m.box_size = {e.box_size.x(), e.box_size.y(), e.box_size.z()};
+    m.fit_residual = e.fit_residual_m;
+    m.method = e.method;
+    m.floor_z = e.floor_z;
+    m.clusters = e.clusters;
+    return m;
+  }
+
+  PerceptionParams params_;
+  PointCloud last_;
+  std::unique_ptr<dds::Writer<msg::ObjectEstimate>> object_;
+  std::unique_ptr<dds::Reader<PointCloud>> points_;
+  std::unique_ptr<dds::Service<PerceiveRequest, PerceiveReply>> service_;
+};
+
+}  // namespace exg::perception
+
+EXG_REGISTER_COMPONENT(exg::perception::Perception, "perception::Perception")

@@ -1,0 +1,52 @@
+// perception::Perception over DDS on the sim's clouds; bad clouds keep it serving.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "runtime/container/container.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+using namespace exg::msg;
+
+TEST(PerceptionComponent, EstimatesTheBoxFromTheSimsCloudAndSurvivesBadInput) {
+  exg::container::Container c("perception_test_container");
+  for (const auto& s : exg::container::parse_specs(YAML::Load(
+           "[{type: sim::Sim, name: sim, state: active, params: {publish_rate_hz: 0}},"
+           " {type: perception::Perception, name: perception, state: active, remaps: {points: exg/sim/points}}]")))
+    c.load(s);
+  exg::dds::Participant pp("perception_component_test");
+  exg::dds::Client<ResetRequest, ResetReply> reset(pp, "exg/sim/reset");
+  exg::dds::Client<CaptureRequest, CaptureReply> capture(pp, "exg/sim/capture");
+  exg::dds::Client<PerceiveRequest, PerceiveReply> perceive(pp, "exg/perception/perceive");
+  exg::dds::Reader<GroundTruth> truth(pp, "exg/sim/ground_truth", exg::dds::QosProfile::state);
+
+  ASSERT_TRUE(reset.call(ResetRequest{{}, 4}, 30s).status.ok);
+  const auto cloud = capture.call({}, 30s).cloud;
+  PerceiveRequest req;
+  req.cloud = cloud;
+  auto rep = perceive.call(req, 30s);
+  ASSERT_TRUE(rep.status.ok) << rep.status.message;
+  GroundTruth t;
+  for (int i = 0; i < 300 && t.seed != 4; ++i, std::this_thread::sleep_for(10ms))
+    for (auto& g : truth.take()) t = g;
+  std::array<double, 3> fit{rep.object.box_size.x, rep.object.box_size.y, rep.object.box_size.z};
+  std::array<double, 3> real{t.box_size.x, t.box_size.y, t.box_size.z};
+  std::sort(fit.begin(), fit.end());
+  std::sort(real.begin(), real.end());
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(fit[i], real[i], 0.01);
+  EXPECT_EQ(rep.object.method, "box");
+  EXPECT_EQ(rep.object.visible.size(), rep.object.visible_normals.size());
+
+  req.cloud.points.assign(300, NAN);
+  rep = perceive.call(req, 30s);
+  EXPECT_FALSE(rep.status.ok);
+  EXPECT_EQ(rep.status.message, "all 100 points are NaN or Inf");
+  req.cloud = PointCloud{};  // empty: the last cloud on exg/sim/points (the capture above)
+  rep = perceive.call(req, 30s);
+  EXPECT_TRUE(rep.status.ok) << rep.status.message;
+}
+
+}  // namespace
