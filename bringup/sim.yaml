@@ -1,4 +1,4 @@
-# The simulated world, perception and the motion planner:
+# The simulated world, perception, grasp detection and the motion planner:
 #   exg launch bringup/sim.yaml [publish_rate_hz:=2]
 #   exg topic hz exg/sim/points       exg topic echo exg/sim/robot_state
 launch:
@@ -29,3 +29,10 @@ launch:
           name: perception
           state: active
           remaps: {points: exg/sim/points}
+  - container:
+      name: grasping_container
+      respawn: true
+      components:
+        - type: grasping::Grasping
+          name: grasping
+          state: active

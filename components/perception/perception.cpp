@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include <pcl/console/print.h>
 #include <pcl/features/normal_3d.h>
 #include <pcl/point_types.h>
 #include <pcl/sample_consensus/method_types.h>
@@ -221,6 +222,8 @@ ObjectEstimate fit_box(const std::vector<float>& xyz, double floor_z, const Perc
 }
 
 ObjectEstimate estimate_object(const std::vector<float>& xyz, const PerceptionParams& p) {
+  // RANSAC's "sample points too similar" chatter is expected on small faces.
+  pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
   if (xyz.empty()) throw PerceptionError("the cloud is empty");
   if (xyz.size() % 3 != 0) throw PerceptionError("the cloud has " + std::to_string(xyz.size()) + " values, not a multiple of 3");
   if (xyz.size() / 3 > p.max_points)

@@ -1,4 +1,5 @@
-// perception::Perception over DDS on the sim's clouds; bad clouds keep it serving.
+// perception::Perception over DDS on the sim's clouds; bad clouds keep it serving;
+// grasping::Grasping certifies the perceived flat box ungraspable.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -15,7 +16,8 @@ TEST(PerceptionComponent, EstimatesTheBoxFromTheSimsCloudAndSurvivesBadInput) {
   exg::container::Container c("perception_test_container");
   for (const auto& s : exg::container::parse_specs(YAML::Load(
            "[{type: sim::Sim, name: sim, state: active, params: {publish_rate_hz: 0}},"
-           " {type: perception::Perception, name: perception, state: active, remaps: {points: exg/sim/points}}]")))
+           " {type: perception::Perception, name: perception, state: active, remaps: {points: exg/sim/points}},"
+           " {type: grasping::Grasping, name: grasping, state: active}]")))
     c.load(s);
   exg::dds::Participant pp("perception_component_test");
   exg::dds::Client<ResetRequest, ResetReply> reset(pp, "exg/sim/reset");
@@ -39,6 +41,13 @@ TEST(PerceptionComponent, EstimatesTheBoxFromTheSimsCloudAndSurvivesBadInput) {
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(fit[i], real[i], 0.01);
   EXPECT_EQ(rep.object.method, "box");
   EXPECT_EQ(rep.object.visible.size(), rep.object.visible_normals.size());
+
+  // The planar baseline certifies the flat box ungraspable.
+  exg::dds::Client<DetectPlanarRequest, DetectPlanarReply> planar(pp, "exg/grasping/detect_planar");
+  auto grasps = planar.call(DetectPlanarRequest{{}, rep.object}, 30s);
+  ASSERT_TRUE(grasps.status.ok) << grasps.status.message;
+  EXPECT_TRUE(grasps.grasps.empty());
+  EXPECT_FALSE(planar.call(DetectPlanarRequest{}, 30s).status.ok) << "an empty object is an error";
 
   req.cloud.points.assign(300, NAN);
   rep = perceive.call(req, 30s);

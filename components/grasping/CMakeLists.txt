@@ -1,0 +1,6 @@
+# Grasp detection as a plain library.
+add_library(exg_grasping_lib STATIC planar.cpp)
+target_include_directories(exg_grasping_lib PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(exg_grasping_lib PUBLIC Eigen3::Eigen PRIVATE exg_warnings)
+
+exg_add_component(grasping SOURCES component.cpp LIBS exg_grasping_lib yaml-cpp)

@@ -1,0 +1,61 @@
+// grasping::Grasping — grasp detection over DDS. Serves exg/grasping/detect_planar:
+// the planar baseline on perception's object estimate (the certification that an
+// episode starts ungraspable).
+#include <yaml-cpp/yaml.h>
+
+#include "components/grasping/planar.hpp"
+#include "runtime/component/registry.hpp"
+
+namespace exg::grasping {
+
+using namespace exg::msg;
+using component::CallbackReturn;
+
+class Grasping : public component::Component {
+ public:
+  explicit Grasping(const component::ComponentOptions& o) : Component(o) {
+    params().declare("gripper_file", std::string(EXG_SOURCE_DIR "/bringup/params/gripper.yaml"), "the gripper's facts");
+    params().declare("friction", 0.5, "friction coefficient of the friction-cone test", 0.0, 5.0);
+    params().declare("depth_m", 0.02, "planar grasps: fingertips this far below the local top", 0.0, 0.1);
+    params().declare("centres", int64_t{150}, "planar grasps: candidate centres", 1.0, 100000.0);
+    params().declare("angles", int64_t{18}, "planar grasps: candidate angles in [0, pi)", 1.0, 360.0);
+  }
+
+ protected:
+  CallbackReturn on_configure() override {
+    planar_ = PlanarParams{};
+    try {
+      const YAML::Node g = YAML::LoadFile(param<std::string>("gripper_file"));
+      planar_.gripper.stroke_m = g["stroke_m"].as<double>(planar_.gripper.stroke_m);
+    } catch (const YAML::Exception& e) {
+      return fail("gripper_file: " + std::string(e.what()));
+    }
+    planar_.friction = param<double>("friction");
+    planar_.depth_m = param<double>("depth_m");
+    planar_.centres = param<int>("centres");
+    planar_.angles = param<int>("angles");
+    service_ = make_service<DetectPlanarRequest, DetectPlanarReply>("detect_planar", [this](const DetectPlanarRequest& r) {
+      if (state() != component::State::ACTIVE) throw std::runtime_error("grasping is not active");
+      if (r.object.visible.empty()) throw std::invalid_argument("the object has no visible points");
+      DetectPlanarReply rep;
+      for (const auto& g : detect_planar_grasps(r.object.visible, r.object.visible_normals, r.object.floor_z, planar_))
+        rep.grasps.push_back(msg::PlanarGrasp{{g.centre.x(), g.centre.y(), g.centre.z()}, g.angle, g.depth, g.width, g.score});
+      rep.status.ok = true;
+      return rep;
+    });
+    return CallbackReturn::SUCCESS;
+  }
+  CallbackReturn on_cleanup() override {
+    service_.reset();
+    return CallbackReturn::SUCCESS;
+  }
+  CallbackReturn on_shutdown() override { return on_cleanup(); }
+
+ private:
+  PlanarParams planar_;
+  std::unique_ptr<dds::Service<DetectPlanarRequest, DetectPlanarReply>> service_;
+};
+
+}  // namespace exg::grasping
+
+EXG_REGISTER_COMPONENT(exg::grasping::Grasping, "grasping::Grasping")
