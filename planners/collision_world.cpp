@@ -119,4 +119,25 @@ CollisionCheck CollisionWorld::check(const RobotModel& robot, Allowed allowed) c
   return {};
 }
 
+CollisionCheck CollisionWorld::check_shapes(const std::vector<PlacedShape>& shapes, bool with_object) const {
+  fcl::CollisionRequestd request;
+  for (const PlacedShape& p : shapes) {
+    auto shape = shape_of(p.type, p.size, impl_->padding);
+    if (!shape) continue;
+    fcl::Transform3d T = fcl::Transform3d::Identity();
+    T.linear() = p.pose.linear();
+    T.translation() = p.pose.translation();
+    fcl::CollisionObjectd obj(shape, T);
+    for (const auto& s : impl_->statics) {
+      fcl::CollisionResultd result;
+      if (fcl::collide(&obj, s.object.get(), request, result) > 0) return {true, p.name + " / " + s.name};
+    }
+    if (with_object && impl_->object) {
+      fcl::CollisionResultd result;
+      if (fcl::collide(&obj, impl_->object.get(), request, result) > 0) return {true, p.name + " / object"};
+    }
+  }
+  return {};
+}
+
 }  // namespace exg::planners

@@ -25,6 +25,15 @@ enum class Allowed {
   object_ignored,          // lifting a held object: the object moves with the hand
 };
 
+// A shape placed in the world, for checking things that are not the arm (a hand
+// alone, at a candidate grasp).
+struct PlacedShape {
+  std::string name;
+  int type = 0;        // mjtGeom
+  double size[3]{};    // MuJoCo's geom size
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+};
+
 struct CollisionCheck {
   bool collides = false;
   std::string what;  // the first colliding pair, e.g. "link5_col / bin_wall_px"
@@ -48,6 +57,8 @@ class CollisionWorld {
 
   // Checks `robot` in its current configuration (RobotModel::set).
   CollisionCheck check(const RobotModel& robot, Allowed allowed) const;
+  // Checks free shapes against the static scene and, if `with_object`, the object.
+  CollisionCheck check_shapes(const std::vector<PlacedShape>& shapes, bool with_object) const;
   std::vector<std::string> obstacle_names() const;
 
  private:

@@ -40,3 +40,4 @@ exg_add_test(perception_test SOURCES components/perception/perception_test.cpp L
 exg_add_test(perception_component_test SOURCES components/perception/perception_component_test.cpp LIBS exg_container_lib TIMEOUT 300)
 add_dependencies(perception_component_test exg_perception exg_sim exg_grasping)
 exg_add_test(planar_test SOURCES components/grasping/planar_test.cpp LIBS exg_grasping_lib exg_perception_lib exg_sim_lib TIMEOUT 300)
+exg_add_test(antipodal_test SOURCES components/grasping/antipodal_test.cpp LIBS exg_grasping_lib exg_perception_lib TIMEOUT 300)

@@ -92,7 +92,8 @@ double box_surface_distance(const Eigen::Isometry3d& pose, const Eigen::Vector3d
   return outside > 0 ? outside : q.maxCoeff();
 }
 
-std::vector<float> sample_box_surface(const Eigen::Isometry3d& pose, const Eigen::Vector3d& size, double spacing) {
+std::vector<float> sample_box_surface(const Eigen::Isometry3d& pose, const Eigen::Vector3d& size, double spacing,
+                                      std::vector<float>* normals) {
   std::vector<float> out;
   for (int axis = 0; axis < 3; ++axis) {
     const int a = (axis + 1) % 3, b = (axis + 2) % 3;
@@ -107,6 +108,10 @@ std::vector<float> sample_box_surface(const Eigen::Isometry3d& pose, const Eigen
           local[b] = (static_cast<double>(j) / nb - 0.5) * size[b];
           const Eigen::Vector3d w = pose * local;
           out.insert(out.end(), {static_cast<float>(w.x()), static_cast<float>(w.y()), static_cast<float>(w.z())});
+          if (normals) {
+            const Eigen::Vector3d n = pose.linear().col(axis) * (side > 0 ? 1.0 : -1.0);
+            normals->insert(normals->end(), {static_cast<float>(n.x()), static_cast<float>(n.y()), static_cast<float>(n.z())});
+          }
         }
       }
     }
@@ -207,15 +212,19 @@ ObjectEstimate fit_box(const std::vector<float>& xyz, double floor_z, const Perc
   est.fit_residual_m = residual / static_cast<double>(cloud->size());
   est.method = "box";
   if (est.fit_residual_m <= params.box_residual_limit_m) {
-    est.completed = sample_box_surface(est.box_pose, est.box_size, params.completion_spacing_m);
+    est.completed = sample_box_surface(est.box_pose, est.box_size, params.completion_spacing_m, &est.completed_normals);
   } else {
     // Not a box: extrude what is seen straight down to the support plane.
     est.method = "extrusion";
     est.completed = xyz;
+    est.completed_normals = est.visible_normals;
     for (std::size_t i = 0; i < cloud->size(); ++i) {
       const auto& p = (*cloud)[i];
-      for (double z = p.z - params.completion_spacing_m; z > floor_z; z -= params.completion_spacing_m)
+      for (double z = p.z - params.completion_spacing_m; z > floor_z; z -= params.completion_spacing_m) {
         est.completed.insert(est.completed.end(), {p.x, p.y, static_cast<float>(z)});
+        est.completed_normals.insert(est.completed_normals.end(), est.visible_normals.begin() + 3 * i,
+                                     est.visible_normals.begin() + 3 * i + 3);
+      }
     }
   }
   return est;
@@ -223,7 +232,7 @@ ObjectEstimate fit_box(const std::vector<float>& xyz, double floor_z, const Perc
 
 ObjectEstimate estimate_object(const std::vector<float>& xyz, const PerceptionParams& p) {
   // RANSAC's "sample points too similar" chatter is expected on small faces.
-  pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
   if (xyz.empty()) throw PerceptionError("the cloud is empty");
   if (xyz.size() % 3 != 0) throw PerceptionError("the cloud has " + std::to_string(xyz.size()) + " values, not a multiple of 3");
   if (xyz.size() / 3 > p.max_points)

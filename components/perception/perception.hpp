@@ -37,6 +37,7 @@ struct ObjectEstimate {
   std::vector<float> visible;          // xyz of the object's observed points
   std::vector<float> visible_normals;  // outward unit normals, same layout
   std::vector<float> completed;        // xyz sampled over the whole estimated surface
+  std::vector<float> completed_normals;  // outward normals of `completed`
   Eigen::Isometry3d box_pose = Eigen::Isometry3d::Identity();  // box centre and axes
   Eigen::Vector3d box_size = Eigen::Vector3d::Zero();          // full edge lengths
   double fit_residual_m = 0;           // mean distance of the visible points to the box surface
@@ -57,8 +58,10 @@ ObjectEstimate estimate_object(const std::vector<float>& xyz, const PerceptionPa
 // Box fit alone, for points of one object on a floor at `floor_z`.
 ObjectEstimate fit_box(const std::vector<float>& xyz, double floor_z, const PerceptionParams& params = {});
 
-// Points over the surface of a box, spaced about `spacing` apart.
-std::vector<float> sample_box_surface(const Eigen::Isometry3d& pose, const Eigen::Vector3d& size, double spacing);
+// Points over the surface of a box, spaced about `spacing` apart; with `normals`,
+// also each point's outward face normal (same layout).
+std::vector<float> sample_box_surface(const Eigen::Isometry3d& pose, const Eigen::Vector3d& size, double spacing,
+                                      std::vector<float>* normals = nullptr);
 
 // Distance of p to the surface of the box (negative inside).
 double box_surface_distance(const Eigen::Isometry3d& pose, const Eigen::Vector3d& size, const Eigen::Vector3d& p);

@@ -1,0 +1,54 @@
+// The 6-DoF antipodal grasp sampler (GPD-style): sample contact pairs along the
+// surface normals within the friction cone, build the hand pose around them, check
+// the hand model against table, bin and the object with FCL, score and sort.
+// No DDS.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "planners/collision_world.hpp"
+#include "planners/robot_model.hpp"
+
+namespace exg::grasping {
+
+// The hand's collision shapes relative to the TCP, at a given finger opening,
+// taken from models/panda.xml through the planners' robot model.
+class HandModel {
+ public:
+  explicit HandModel(planners::RobotModel& robot);
+  // Shapes of the hand with its TCP at `tcp` and fingers `width` apart.
+  std::vector<planners::PlacedShape> at(const Eigen::Isometry3d& tcp, double width) const;
+
+ private:
+  planners::RobotModel& robot_;
+};
+
+struct AntipodalParams {
+  double stroke_m = 0.08;
+  double friction = 0.5;
+  double pad_centre_above_tcp_m = 0.018;  // contacts meet the pads' middle (models/panda.xml)
+  int samples = 300;                      // first contacts drawn
+  int approaches = 8;                     // approach directions tried around each closing axis
+  double ray_radius_m = 0.004;            // how close to the closing line a second contact must be
+  double min_up_approach = -0.2;          // cos of approach vs straight down; below: not tried
+  uint64_t seed = 1;
+};
+
+struct Grasp6D {
+  Eigen::Isometry3d tcp = Eigen::Isometry3d::Identity();  // z: approach, y: closing axis
+  double width = 0;          // between the contacts
+  double antipodality = 0;   // min cosine of the contact normals to the closing line
+  double approach = 0;       // cos of the approach to straight down
+  double score = 0;
+};
+
+// Grasps on the object points `xyz` with outward `normals`; the hand is checked
+// against `world` (static scene, and its object if it has one). Best first.
+std::vector<Grasp6D> sample_antipodal_grasps(const std::vector<float>& xyz, const std::vector<float>& normals,
+                                             const HandModel& hand, const planners::CollisionWorld& world,
+                                             const AntipodalParams& params = {});
+
+}  // namespace exg::grasping
