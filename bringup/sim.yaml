@@ -1,4 +1,4 @@
-# The simulated world, perception, grasp detection and the motion planner:
+# The simulated world, perception, grasp detection, pose reasoning and motion planning:
 #   exg launch bringup/sim.yaml [publish_rate_hz:=2]
 #   exg topic hz exg/sim/points       exg topic echo exg/sim/robot_state
 launch:
@@ -35,4 +35,11 @@ launch:
       components:
         - type: grasping::Grasping
           name: grasping
+          state: active
+  - container:
+      name: pose_reasoner_container
+      respawn: true
+      components:
+        - type: pose_reasoner::PoseReasoner
+          name: pose_reasoner
           state: active

@@ -38,7 +38,7 @@ exg_add_test(motion_component_test SOURCES components/motion/motion_component_te
 add_dependencies(motion_component_test exg_motion exg_sim)
 exg_add_test(perception_test SOURCES components/perception/perception_test.cpp LIBS exg_perception_lib exg_sim_lib TIMEOUT 300)
 exg_add_test(perception_component_test SOURCES components/perception/perception_component_test.cpp LIBS exg_container_lib TIMEOUT 300)
-add_dependencies(perception_component_test exg_perception exg_sim exg_grasping)
+add_dependencies(perception_component_test exg_perception exg_sim exg_grasping exg_pose_reasoner)
 exg_add_test(planar_test SOURCES components/grasping/planar_test.cpp LIBS exg_grasping_lib exg_perception_lib exg_sim_lib TIMEOUT 300)
 exg_add_test(antipodal_test SOURCES components/grasping/antipodal_test.cpp LIBS exg_grasping_lib exg_perception_lib TIMEOUT 300)
 exg_add_test(pose_reasoner_test SOURCES components/pose_reasoner/pose_reasoner_test.cpp LIBS exg_pose_reasoner_lib TIMEOUT 300)

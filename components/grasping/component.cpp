@@ -1,8 +1,10 @@
-// grasping::Grasping — grasp detection over DDS. Serves exg/grasping/detect_planar:
-// the planar baseline on perception's object estimate (the certification that an
-// episode starts ungraspable).
+// grasping::Grasping — grasp detection over DDS. Serves exg/grasping/detect_planar
+// (the planar baseline that certifies an episode starts ungraspable) and
+// exg/grasping/detect_6dof (the antipodal sampler), both on perception's estimate.
 #include <yaml-cpp/yaml.h>
 
+#include "components/grasping/antipodal.hpp"
+#include "components/grasping/convert.hpp"
 #include "components/grasping/planar.hpp"
 #include "runtime/component/registry.hpp"
 
@@ -19,6 +21,7 @@ class Grasping : public component::Component {
     params().declare("depth_m", 0.02, "planar grasps: fingertips this far below the local top", 0.0, 0.1);
     params().declare("centres", int64_t{150}, "planar grasps: candidate centres", 1.0, 100000.0);
     params().declare("angles", int64_t{18}, "planar grasps: candidate angles in [0, pi)", 1.0, 360.0);
+    params().declare("samples", int64_t{300}, "6-DoF grasps: first contacts drawn", 1.0, 100000.0);
   }
 
  protected:
@@ -43,17 +46,44 @@ class Grasping : public component::Component {
       rep.status.ok = true;
       return rep;
     });
+    robot_ = std::make_unique<planners::RobotModel>(EXG_SOURCE_DIR "/models/panda.xml");
+    world_ = std::make_unique<planners::CollisionWorld>(EXG_SOURCE_DIR "/models/scene.xml");
+    hand_ = std::make_unique<HandModel>(*robot_);
+    antipodal_ = AntipodalParams{};
+    antipodal_.stroke_m = planar_.gripper.stroke_m;
+    antipodal_.friction = planar_.friction;
+    antipodal_.samples = param<int>("samples");
+    six_dof_ = make_service<Detect6DofRequest, Detect6DofReply>("detect_6dof", [this](const Detect6DofRequest& r) {
+      if (state() != component::State::ACTIVE) throw std::runtime_error("grasping is not active");
+      if (r.object.completed.empty()) throw std::invalid_argument("the object has no completed points");
+      world_->set_object({from_msg(r.object.box_pose), {r.object.box_size.x, r.object.box_size.y, r.object.box_size.z}});
+      Detect6DofReply rep;
+      for (const auto& g : sample_antipodal_grasps(r.object.completed, r.object.completed_normals, *hand_, *world_, antipodal_))
+        rep.grasps.push_back(GraspPose{to_msg(g.tcp), g.width, g.score});
+      world_->clear_object();
+      rep.status.ok = true;
+      return rep;
+    });
     return CallbackReturn::SUCCESS;
   }
   CallbackReturn on_cleanup() override {
     service_.reset();
+    six_dof_.reset();
+    hand_.reset();
+    world_.reset();
+    robot_.reset();
     return CallbackReturn::SUCCESS;
   }
   CallbackReturn on_shutdown() override { return on_cleanup(); }
 
  private:
   PlanarParams planar_;
+  AntipodalParams antipodal_;
+  std::unique_ptr<planners::RobotModel> robot_;
+  std::unique_ptr<planners::CollisionWorld> world_;
+  std::unique_ptr<HandModel> hand_;
   std::unique_ptr<dds::Service<DetectPlanarRequest, DetectPlanarReply>> service_;
+  std::unique_ptr<dds::Service<Detect6DofRequest, Detect6DofReply>> six_dof_;
 };
 
 }  // namespace exg::grasping

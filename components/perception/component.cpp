@@ -90,6 +90,7 @@ class Perception : public component::Component {
     m.visible = e.visible;
     m.visible_normals = e.visible_normals;
     m.completed = e.completed;
+    m.completed_normals = e.completed_normals;
     const Eigen::Quaterniond q(e.box_pose.linear());
     m.box_pose.position = {e.box_pose.translation().x(), e.box_pose.translation().y(), e.box_pose.translation().z()};
     m.box_pose.orientation = {q.x(), q.y(), q.z(), q.w()};

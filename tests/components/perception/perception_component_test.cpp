@@ -1,5 +1,6 @@
 // perception::Perception over DDS on the sim's clouds; bad clouds keep it serving;
-// grasping::Grasping certifies the perceived flat box ungraspable.
+// grasping::Grasping certifies the perceived flat box ungraspable, and
+// pose_reasoner::PoseReasoner finds a graspable resting pose for it.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -17,7 +18,8 @@ TEST(PerceptionComponent, EstimatesTheBoxFromTheSimsCloudAndSurvivesBadInput) {
   for (const auto& s : exg::container::parse_specs(YAML::Load(
            "[{type: sim::Sim, name: sim, state: active, params: {publish_rate_hz: 0}},"
            " {type: perception::Perception, name: perception, state: active, remaps: {points: exg/sim/points}},"
-           " {type: grasping::Grasping, name: grasping, state: active}]")))
+           " {type: grasping::Grasping, name: grasping, state: active},"
+           " {type: pose_reasoner::PoseReasoner, name: pose_reasoner, state: active}]")))
     c.load(s);
   exg::dds::Participant pp("perception_component_test");
   exg::dds::Client<ResetRequest, ResetReply> reset(pp, "exg/sim/reset");
@@ -48,6 +50,19 @@ TEST(PerceptionComponent, EstimatesTheBoxFromTheSimsCloudAndSurvivesBadInput) {
   ASSERT_TRUE(grasps.status.ok) << grasps.status.message;
   EXPECT_TRUE(grasps.grasps.empty());
   EXPECT_FALSE(planar.call(DetectPlanarRequest{}, 30s).status.ok) << "an empty object is an error";
+
+  // Lying flat, no 6-DoF grasp either; the pose reasoner would stand it on a side.
+  exg::dds::Client<Detect6DofRequest, Detect6DofReply> six(pp, "exg/grasping/detect_6dof");
+  const auto six_rep = six.call(Detect6DofRequest{{}, rep.object}, 30s);
+  ASSERT_TRUE(six_rep.status.ok) << six_rep.status.message;
+  EXPECT_TRUE(six_rep.grasps.empty());
+  exg::dds::Client<ReasonRequest, ReasonReply> reason(pp, "exg/pose_reasoner/reason");
+  const auto goal = reason.call(ReasonRequest{{}, rep.object}, 60s);
+  ASSERT_TRUE(goal.status.ok) << goal.status.message;
+  EXPECT_TRUE(goal.goal.found);
+  EXPECT_GT(goal.goal.rotation, 1.0) << "tilted onto a side";
+  EXPECT_FALSE(goal.goal.top_grasps.empty());
+  EXPECT_FALSE(goal.goal.rejected.empty());
 
   req.cloud.points.assign(300, NAN);
   rep = perceive.call(req, 30s);
