@@ -9,4 +9,4 @@ add_executable(exg_bench_planners planner_bench.cpp)
 target_link_libraries(exg_bench_planners PRIVATE exg_planners exg_sim_lib exg_warnings)
 
 add_executable(exg_bench_perception perception_bench.cpp)
-target_link_libraries(exg_bench_perception PRIVATE exg_perception_lib exg_grasping_lib exg_sim_lib exg_warnings)
+target_link_libraries(exg_bench_perception PRIVATE exg_pose_reasoner_lib exg_sim_lib exg_warnings)
