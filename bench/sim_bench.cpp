@@ -30,17 +30,23 @@ double seconds_of(F&& f) {
 }  // namespace
 
 int main() {
-  constexpr int kReps = 5;
+  constexpr int kReps = 7;
   constexpr double kSimSeconds = 4.0;
   const std::string scene = EXG_SOURCE_DIR "/models/scene.xml";
 
   // Bare loop: the same model and episode, stepped by mj_step alone with the
-  // controls frozen at the holding torques the sim computed last (so the arm stays
-  // up and the contacts are those of the component's run).
+  // controls frozen at the holding torques the sim computed last (the arm stays
+  // put, and the contacts are the box's on the floor, as in the component's run).
+  // The two alternate, so both see the same background load.
   sim::World base(scene, {});
   const mjModel* m = base.model();
   const int steps = static_cast<int>(kSimSeconds / m->opt.timestep);
   std::vector<double> bare, comp, render, fuse;
+  container::Container c("bench_sim");
+  c.load(container::parse_specs(YAML::Load("[{type: sim::Sim, name: sim, state: active, params: {publish_rate_hz: 0}}]"))[0]);
+  dds::Participant pp("bench");
+  dds::Client<msg::ResetRequest, msg::ResetReply> reset(pp, "exg/sim/reset");
+  dds::Client<msg::ExecuteRequest, msg::ExecuteReply> execute(pp, "exg/sim/execute");
   for (int r = 0; r < kReps; ++r) {
     base.reset(sim::sample_episode(static_cast<uint64_t>(r)));
     mjData* d = mj_copyData(nullptr, m, base.data());
@@ -48,15 +54,7 @@ int main() {
                      for (int i = 0; i < steps; ++i) mj_step(m, d);
                    }));
     mj_deleteData(d);
-  }
 
-  // The component, in this process, driven through DDS like any client would.
-  container::Container c("bench_sim");
-  c.load(container::parse_specs(YAML::Load("[{type: sim::Sim, name: sim, state: active, params: {publish_rate_hz: 0}}]"))[0]);
-  dds::Participant pp("bench");
-  dds::Client<msg::ResetRequest, msg::ResetReply> reset(pp, "exg/sim/reset");
-  dds::Client<msg::ExecuteRequest, msg::ExecuteReply> execute(pp, "exg/sim/execute");
-  for (int r = 0; r < kReps; ++r) {
     reset.call(msg::ResetRequest{{}, static_cast<uint64_t>(r)}, seconds(30));
     msg::ExecuteRequest req;
     req.kind = msg::ExecuteKind::EXECUTE_TRAJECTORY;
@@ -79,7 +77,7 @@ int main() {
   }
   const auto cloud = sim::fuse_cloud(cams.render(world.data()), {});
 
-  std::printf("%-44s %14s\n", "figure (median of 5)", "value");
+  std::printf("%-44s %14s\n", "figure (median of 7)", "value");
   std::printf("%-44s %14.0f\n", "bare mj_step loop, steps/s", median(bare));
   std::printf("%-44s %14.0f\n", "sim component execute over DDS, steps/s", median(comp));
   std::printf("%-44s %14.2f\n", "ratio component / bare", median(comp) / median(bare));
