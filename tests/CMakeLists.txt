@@ -32,7 +32,7 @@ exg_add_test(sim_world_test SOURCES components/sim/world_test.cpp LIBS exg_sim_l
 exg_add_test(sim_component_test SOURCES components/sim/sim_component_test.cpp LIBS exg_container_lib TIMEOUT 300)
 add_dependencies(sim_component_test exg_sim)
 exg_add_test(sim_launch_test SOURCES integration/sim_launch_test.cpp TIMEOUT 120)
-add_dependencies(sim_launch_test exg exg_container exg_sim)
+add_dependencies(sim_launch_test exg exg_container exg_sim exg_perception exg_grasping exg_pose_reasoner exg_motion)
 exg_add_test(planners_test SOURCES planners/planners_test.cpp LIBS exg_planners exg_sim_lib TIMEOUT 300)
 exg_add_test(motion_component_test SOURCES components/motion/motion_component_test.cpp LIBS exg_container_lib TIMEOUT 300)
 add_dependencies(motion_component_test exg_motion exg_sim)

@@ -1,5 +1,5 @@
-// bringup/sim.yaml in its own processes: clouds arrive on exg/sim/points, and the
-// sim answers a reset through the CLI's view of the graph.
+// bringup/sim.yaml in its own processes: clouds arrive on exg/sim/points, every
+// component comes up, and nothing subscribes to the ground truth (DESIGN's rule).
 #include <gtest/gtest.h>
 
 #include <csignal>
@@ -37,6 +37,14 @@ TEST(SimLaunch, PublishesClouds) {
   EXPECT_NE(hz.find("average rate: "), std::string::npos) << hz;
   const auto info = exg("topic info exg/sim/ground_truth");
   EXPECT_NE(info.find("transient_local"), std::string::npos) << info;
+  // No decision-making component reads the truth: the topic has no subscriber at all.
+  EXPECT_NE(info.find("subscribers: 0\n"), std::string::npos) << info;
+  // The components of the running system all came up.
+  for (const char* c : {"perception", "grasping", "pose_reasoner", "motion"}) {
+    std::string st;
+    for (int i = 0; i < 60 && st != "active\n"; ++i) st = exg(std::string("lifecycle get ") + c + " --timeout 1");
+    EXPECT_EQ(st, "active\n") << c;
+  }
   kill(launcher, SIGINT);
   int status = 0;
   waitpid(launcher, &status, 0);

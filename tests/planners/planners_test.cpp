@@ -141,6 +141,24 @@ TEST(Primitives, GraspApproachAboveABoxInTheBinClearsTheWalls) {
   EXPECT_NEAR(robot.tcp().translation().z(), 0.16, 0.002) << "pre-grasp 10 cm above the grasp";
 }
 
+TEST(CollisionWorld, ObjectAsAnOctreeOfItsCloud) {
+  RobotModel robot(kRobot);
+  CollisionWorld world(kScene);
+  // A column of points where the home pose's hand is.
+  robot.set(RobotModel::kHome);
+  const Eigen::Vector3d tcp = robot.tcp().translation();
+  std::vector<float> cloud;
+  for (double z = tcp.z() - 0.02; z < tcp.z() + 0.05; z += 0.005)
+    cloud.insert(cloud.end(), {float(tcp.x()), float(tcp.y()), float(z)});
+  world.set_object_cloud(cloud, 0.01);
+  const auto c = world.check(robot, Allowed::nothing);
+  EXPECT_TRUE(c.collides);
+  EXPECT_NE(c.what.find("object"), std::string::npos) << c.what;
+  EXPECT_FALSE(world.check(robot, Allowed::object_ignored).collides);
+  world.clear_object();
+  EXPECT_FALSE(world.check(robot, Allowed::nothing).collides);
+}
+
 TEST(Primitives, BadRequestsAreTyped) {
   RobotModel robot(kRobot);
   CollisionWorld world(kScene);
