@@ -8,7 +8,8 @@ set(EXG_IDL_FILES
   ${CMAKE_CURRENT_SOURCE_DIR}/sim.idl
   ${CMAKE_CURRENT_SOURCE_DIR}/motion.idl
   ${CMAKE_CURRENT_SOURCE_DIR}/perception.idl
-  ${CMAKE_CURRENT_SOURCE_DIR}/grasping.idl)
+  ${CMAKE_CURRENT_SOURCE_DIR}/grasping.idl
+  ${CMAKE_CURRENT_SOURCE_DIR}/executive.idl)
 
 idlc_generate(TARGET exg_idl_c FILES ${EXG_IDL_FILES}
   INCLUDES ${CMAKE_CURRENT_SOURCE_DIR} WARNINGS no-implicit-extensibility)

@@ -1,0 +1,53 @@
+// executive::Executive — runs episodes over the system's services. Serves
+// exg/executive/run_episode (seed, reposer) → EpisodeResult. It never reads the
+// ground truth; the evaluator does.
+#include "components/executive/episode.hpp"
+#include "runtime/component/registry.hpp"
+
+namespace exg::executive {
+
+using namespace exg::msg;
+using component::CallbackReturn;
+
+class Executive : public component::Component {
+ public:
+  explicit Executive(const component::ComponentOptions& o) : Component(o) {
+    params().declare("service_timeout_s", 30.0, "timeout of each call to another component", 0.1, 600.0);
+    params().declare("plan_timeout_s", 60.0, "timeout of a motion plan", 0.1, 600.0);
+    params().declare("max_grasp_attempts", int64_t{3}, "best grasps tried in turn when planning fails", 1.0, 100.0);
+    params().declare("hold_s", 1.0, "the lifted object must stay between the fingers this long", 0.0, 30.0);
+  }
+
+ protected:
+  CallbackReturn on_configure() override {
+    runner_ = std::make_unique<EpisodeRunner>(participant());
+    service_ = make_service<RunEpisodeRequest, RunEpisodeReply>("run_episode", [this](const RunEpisodeRequest& r) {
+      if (state() != component::State::ACTIVE) throw std::runtime_error("executive is not active");
+      EpisodeOptions o;
+      o.service_timeout = std::chrono::milliseconds(static_cast<int64_t>(1000 * param<double>("service_timeout_s")));
+      o.plan_timeout = std::chrono::milliseconds(static_cast<int64_t>(1000 * param<double>("plan_timeout_s")));
+      o.max_grasp_attempts = param<int>("max_grasp_attempts");
+      o.hold_s = param<double>("hold_s");
+      RunEpisodeReply rep;
+      rep.result = runner_->run(r.seed, r.reposer.empty() ? "none" : r.reposer, o);
+      rep.status.ok = true;
+      log().info("episode {}: {}", r.seed, rep.result.failure_reason.empty() ? "grasped" : rep.result.failure_reason);
+      return rep;
+    });
+    return CallbackReturn::SUCCESS;
+  }
+  CallbackReturn on_cleanup() override {
+    service_.reset();
+    runner_.reset();
+    return CallbackReturn::SUCCESS;
+  }
+  CallbackReturn on_shutdown() override { return on_cleanup(); }
+
+ private:
+  std::unique_ptr<EpisodeRunner> runner_;
+  std::unique_ptr<dds::Service<RunEpisodeRequest, RunEpisodeReply>> service_;
+};
+
+}  // namespace exg::executive
+
+EXG_REGISTER_COMPONENT(exg::executive::Executive, "executive::Executive")

@@ -1,0 +1,41 @@
+// One episode as an explicit state machine over the system's services:
+//   reset -> capture -> perceive -> certify -> reason -> [re-pose] -> detect grasps
+//   -> plan grasp -> execute -> hold -> done
+// Every stage is timed and has a timeout; the first failing stage names the
+// episode's failure reason. Re-posing (issue 7/8's reposers) is not here yet: with
+// reposer "none" the episode grasps at once, the baseline.
+#pragma once
+#include <chrono>
+#include <string>
+
+#include "exg/msg/types.hpp"
+#include "runtime/dds/service.hpp"
+
+namespace exg::executive {
+
+struct EpisodeOptions {
+  std::chrono::milliseconds service_timeout{30000};
+  std::chrono::milliseconds plan_timeout{60000};
+  int max_grasp_attempts = 3;   // best grasps tried in turn when planning fails
+  double hold_s = 1.0;          // the lifted object must stay between the fingers this long
+};
+
+class EpisodeRunner {
+ public:
+  explicit EpisodeRunner(dds::Participant& participant);
+
+  // Runs episode `seed`. Never throws for an episode that fails: the result says why.
+  msg::EpisodeResult run(uint64_t seed, const std::string& reposer, const EpisodeOptions& options);
+
+ private:
+  dds::Client<msg::ResetRequest, msg::ResetReply> reset_;
+  dds::Client<msg::CaptureRequest, msg::CaptureReply> capture_;
+  dds::Client<msg::PerceiveRequest, msg::PerceiveReply> perceive_;
+  dds::Client<msg::DetectPlanarRequest, msg::DetectPlanarReply> planar_;
+  dds::Client<msg::Detect6DofRequest, msg::Detect6DofReply> grasps_;
+  dds::Client<msg::ReasonRequest, msg::ReasonReply> reason_;
+  dds::Client<msg::PlanRequest, msg::PlanReply> plan_;
+  dds::Client<msg::ExecuteRequest, msg::ExecuteReply> execute_;
+};
+
+}  // namespace exg::executive
