@@ -44,3 +44,5 @@ exg_add_test(antipodal_test SOURCES components/grasping/antipodal_test.cpp LIBS 
 exg_add_test(pose_reasoner_test SOURCES components/pose_reasoner/pose_reasoner_test.cpp LIBS exg_pose_reasoner_lib TIMEOUT 300)
 exg_add_test(episode_test SOURCES components/executive/episode_test.cpp LIBS exg_container_lib TIMEOUT 300)
 add_dependencies(episode_test exg_sim exg_perception exg_grasping exg_pose_reasoner exg_motion exg_executive)
+exg_add_test(eval_test SOURCES integration/eval_test.cpp LIBS nlohmann_json::nlohmann_json TIMEOUT 300)
+add_dependencies(eval_test exg exg_container exg_sim exg_perception exg_grasping exg_pose_reasoner exg_motion exg_executive)

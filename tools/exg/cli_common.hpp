@@ -37,5 +37,6 @@ void install_interrupt_handler();
 void add_topic_commands(CLI::App& app);
 void add_system_commands(CLI::App& app);
 void add_sim_commands(CLI::App& app);
+void add_eval_commands(CLI::App& app);
 
 }  // namespace exg::cli

@@ -1,0 +1,12 @@
+# The whole system for evaluation, in one process: exg eval starts one of these per
+# job, each in its own DDS domain.   exg launch bringup/eval.yaml
+launch:
+  - container:
+      name: eval_container
+      components:
+        - {type: sim::Sim, name: sim, state: active, params: {publish_rate_hz: 0}}
+        - {type: perception::Perception, name: perception, state: active, params: {estimate_on_topic: false}}
+        - {type: grasping::Grasping, name: grasping, state: active}
+        - {type: pose_reasoner::PoseReasoner, name: pose_reasoner, state: active}
+        - {type: motion::Motion, name: motion, state: active}
+        - {type: executive::Executive, name: executive, state: active}

@@ -1,0 +1,65 @@
+// exg eval from the launch file to result lines, resumed without duplicates.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sys/wait.h>
+
+#include <nlohmann/json.hpp>
+
+namespace {
+
+std::pair<int, std::string> exg(const std::string& args) {
+  const std::string cmd = std::string(EXG_BIN_DIR) + "/exg " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::vector<nlohmann::json> lines(const std::string& path) {
+  std::vector<nlohmann::json> out;
+  std::ifstream in(path);
+  for (std::string l; std::getline(in, l);) out.push_back(nlohmann::json::parse(l));
+  return out;
+}
+
+TEST(Eval, ResultLinesAndResume) {
+  const std::string out = std::filesystem::temp_directory_path() / ("exg_eval_" + std::to_string(getpid()) + ".jsonl");
+  std::filesystem::remove(out);
+  const std::string base = " --domain-base " + std::to_string(std::atoi(std::getenv("EXG_DOMAIN")) + 50);
+  auto [rc, text] = exg("eval --episodes 2 --seed 10 --jobs 2 --out " + out + base);
+  ASSERT_EQ(rc, 0) << text;
+  EXPECT_NE(text.find("grasp success: 0/2"), std::string::npos) << text;
+  auto got = lines(out);
+  ASSERT_EQ(got.size(), 2u);
+  for (const auto& j : got) {
+    EXPECT_TRUE(j["certified"].get<bool>());
+    EXPECT_FALSE(j["success"].get<bool>()) << "the baseline does not grasp flat boxes";
+    EXPECT_TRUE(j["stage_seconds"].contains("perceive"));
+    EXPECT_EQ(j["box_size"].size(), 3u);
+  }
+  EXPECT_NE(exg("eval --episodes 3 --seed 10 --out " + out + base).second.find("exists; use --resume"), std::string::npos);
+  // A torn line, as a killed run could leave, is skipped and its seed runs again.
+  std::ofstream(out, std::ios::app) << "{\"seed\": 12, \"cert";
+  std::tie(rc, text) = exg("eval --episodes 3 --seed 10 --resume --out " + out + base);
+  ASSERT_EQ(rc, 0) << text;
+  std::set<uint64_t> seeds;
+  int valid = 0;
+  std::ifstream in(out);
+  for (std::string l; std::getline(in, l);) {
+    const auto j = nlohmann::json::parse(l, nullptr, false);
+    if (j.is_discarded()) continue;
+    ++valid;
+    seeds.insert(j["seed"].get<uint64_t>());
+  }
+  EXPECT_EQ(valid, 3);
+  EXPECT_EQ(seeds, (std::set<uint64_t>{10, 11, 12}));
+  std::filesystem::remove(out);
+}
+
+}  // namespace

@@ -1,0 +1,252 @@
+// exg eval: seeded episodes, J at a time, each job with its own system (bringup/
+// eval.yaml) in its own DDS domain; one JSON line per episode, appended and flushed
+// whole (a crash or Ctrl-C never leaves half a line); --resume skips seeds already in
+// the file; a progress bar with ETA and the running success rate; a summary with a
+// 95% Wilson interval and failure counts. The evaluator is the one reader of
+// exg/sim/ground_truth: it confirms the lift against the true box.
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <csignal>
+#include <fcntl.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "runtime/dds/service.hpp"
+#include "tools/exg/cli_common.hpp"
+
+extern char** environ;
+
+namespace exg::cli {
+
+namespace {
+
+using namespace std::chrono;
+using json = nlohmann::json;
+
+struct EvalOptions {
+  int episodes = 10;
+  uint64_t seed = 0;
+  std::string reposer = "none";
+  int jobs = 1;
+  std::string out = "out/eval.jsonl";
+  bool resume = false;
+  int domain_base = 120;
+};
+
+struct Tally {
+  std::mutex mutex;
+  int done = 0, certified = 0, successes = 0;
+  std::map<std::string, int> reasons;
+};
+
+// Wilson score interval for k successes in n trials, 95%.
+std::pair<double, double> wilson(int k, int n) {
+  if (n == 0) return {0, 0};
+  const double z = 1.96, p = static_cast<double>(k) / n;
+  const double centre = (p + z * z / (2 * n)) / (1 + z * z / n);
+  const double half = z * std::sqrt(p * (1 - p) / n + z * z / (4.0 * n * n)) / (1 + z * z / n);
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+json to_json(const msg::EpisodeResult& r, const msg::GroundTruth& before, const msg::GroundTruth& after, bool success) {
+  json j;
+  j["seed"] = r.seed;
+  j["reposer"] = r.reposer;
+  j["box_size"] = {before.box_size.x, before.box_size.y, before.box_size.z};
+  j["box_mass"] = before.box_mass;
+  j["friction"] = before.friction;
+  j["placement"] = before.placement;
+  j["certified"] = r.certified;
+  j["goal_found"] = r.goal_found;
+  j["goal_face"] = r.goal_face;
+  j["grasp_candidates"] = r.grasp_candidates;
+  j["grasp_attempts"] = r.grasp_attempts;
+  j["executive_grasped"] = r.grasped;
+  j["lift_m"] = after.box_pose.position.z - before.box_pose.position.z;
+  j["success"] = success;
+  j["failure_reason"] = r.failure_reason;
+  j["failure_detail"] = r.failure_detail;
+  json stages = json::object();
+  for (const auto& s : r.stages) stages[s.stage] = s.seconds;
+  j["stage_seconds"] = stages;
+  return j;
+}
+
+void progress(Tally& t, int total, steady_clock::time_point start) {
+  const double elapsed = duration<double>(steady_clock::now() - start).count();
+  const double eta = t.done ? elapsed / t.done * (total - t.done) : 0;
+  const int width = 30, filled = total ? width * t.done / total : width;
+  std::fprintf(stderr, "\r[%s%s] %d/%d  success %d/%d certified  ETA %.0f s   ", std::string(filled, '#').c_str(),
+               std::string(width - filled, '.').c_str(), t.done, total, t.successes, t.certified, eta);
+  std::fflush(stderr);
+}
+
+void run_job(int job, const std::vector<uint64_t>& seeds, const EvalOptions& o, std::ofstream& out,
+             std::mutex& out_mutex, Tally& tally, int total, steady_clock::time_point start) {
+  if (seeds.empty()) return;
+  const std::string domain = std::to_string(o.domain_base + job);
+  const std::string exe = std::string(EXG_BIN_DIR) + "/exg", file = std::string(EXG_SOURCE_DIR) + "/bringup/eval.yaml";
+  std::vector<std::string> args{exe, "launch", file};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  // The child gets this job's domain; its output goes to a log beside the results.
+  std::vector<std::string> env_store;
+  for (char** e = environ; *e; ++e)
+    if (std::string(*e).rfind("EXG_DOMAIN=", 0) != 0) env_store.push_back(*e);
+  env_store.push_back("EXG_DOMAIN=" + domain);
+  std::vector<char*> envp;
+  for (auto& e : env_store) envp.push_back(e.data());
+  envp.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  const std::string log = o.out + ".job" + std::to_string(job) + ".log";
+  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  pid_t launcher = -1;
+  if (posix_spawn(&launcher, exe.c_str(), &fa, nullptr, argv.data(), envp.data()) != 0)
+    throw CliError("cannot start " + exe + " launch " + file);
+  posix_spawn_file_actions_destroy(&fa);
+
+  dds::Participant pp("exg/eval", std::stoi(domain));
+  dds::Client<msg::RunEpisodeRequest, msg::RunEpisodeReply> run(pp, "exg/executive/run_episode");
+  // Deep enough to hold every truth the sim publishes during an episode (one per
+  // reset and per command): the first of a seed is the start, the last the end.
+  dds::Reader<msg::GroundTruth> truth(pp, "exg/sim/ground_truth", dds::QosProfile::state, 256);
+  if (!run.wait_for_server(seconds(60))) {
+    kill(launcher, SIGINT);
+    waitpid(launcher, nullptr, 0);
+    throw CliError("job " + std::to_string(job) + ": the system did not come up within 60 s (see " + log + ")");
+  }
+  for (uint64_t seed : seeds) {
+    if (interrupted()) break;
+    truth.take();  // what came before this episode
+    const auto rep = run.call(msg::RunEpisodeRequest{{}, seed, o.reposer, 0}, seconds(600));
+    std::vector<msg::GroundTruth> seen;
+    for (int i = 0; i < 40; ++i) {  // reliable, so they arrive; allow for the last in flight
+      for (auto& g : truth.take())
+        if (g.seed == seed) seen.push_back(g);
+      std::this_thread::sleep_for(milliseconds(5));
+    }
+    if (seen.empty()) throw CliError("no ground truth for episode " + std::to_string(seed));
+    const msg::GroundTruth before = seen.front(), after = seen.back();
+    const bool lifted = after.box_pose.position.z - before.box_pose.position.z >= 0.10;
+    const bool success = rep.status.ok && rep.result.certified && rep.result.grasped && lifted;
+    const json line = to_json(rep.result, before, after, success);
+    {
+      std::lock_guard lock(out_mutex);
+      out << line.dump() << "\n";
+      out.flush();
+    }
+    std::lock_guard lock(tally.mutex);
+    ++tally.done;
+    tally.certified += rep.result.certified;
+    tally.successes += success;
+    ++tally.reasons[success ? "success" : rep.result.failure_reason.empty() ? "not_lifted" : rep.result.failure_reason];
+    progress(tally, total, start);
+  }
+  kill(launcher, SIGINT);
+  waitpid(launcher, nullptr, 0);
+}
+
+void eval(const EvalOptions& o) {
+  install_interrupt_handler();
+  std::set<uint64_t> done;
+  if (o.resume && std::filesystem::exists(o.out)) {
+    // A run killed mid-write leaves a partial last line: cut it off, its seed runs again.
+    {
+      std::ifstream raw(o.out, std::ios::binary);
+      const std::string all((std::istreambuf_iterator<char>(raw)), std::istreambuf_iterator<char>());
+      const auto last_newline = all.rfind('\n');
+      const std::size_t keep = last_newline == std::string::npos ? 0 : last_newline + 1;
+      if (keep < all.size()) std::filesystem::resize_file(o.out, keep);
+    }
+    std::ifstream in(o.out);
+    for (std::string line; std::getline(in, line);) {
+      try {
+        done.insert(json::parse(line).at("seed").get<uint64_t>());
+      } catch (const std::exception&) {
+        // a torn last line from a killed run: that seed runs again
+      }
+    }
+  } else if (std::ifstream(o.out).good()) {
+    throw CliError(o.out + " exists; use --resume to continue it or remove it");
+  }
+  std::vector<std::vector<uint64_t>> per_job(o.jobs);
+  int total = 0;
+  for (int k = 0; k < o.episodes; ++k) {
+    const uint64_t s = o.seed + k;
+    if (done.count(s)) continue;
+    per_job[total++ % o.jobs].push_back(s);
+  }
+  std::filesystem::create_directories(std::filesystem::path(o.out).parent_path().empty()
+                                          ? "." : std::filesystem::path(o.out).parent_path());
+  std::ofstream out(o.out, std::ios::app);
+  std::mutex out_mutex;
+  Tally tally;
+  const auto start = steady_clock::now();
+  std::vector<std::thread> jobs;
+  std::vector<std::string> errors(o.jobs);
+  for (int j = 0; j < o.jobs; ++j)
+    jobs.emplace_back([&, j] {
+      try {
+        run_job(j, per_job[j], o, out, out_mutex, tally, total, start);
+      } catch (const std::exception& e) {
+        errors[j] = e.what();
+      }
+    });
+  for (auto& t : jobs) t.join();
+  std::fprintf(stderr, "\n");
+  for (const auto& e : errors)
+    if (!e.empty()) throw CliError(e);
+
+  // Summary over the whole file (resumed runs included).
+  std::ifstream in(o.out);
+  int n = 0, certified = 0, success = 0;
+  std::map<std::string, int> reasons;
+  for (std::string line; std::getline(in, line);) {
+    const json j = json::parse(line, nullptr, false);
+    if (j.is_discarded()) continue;
+    ++n;
+    if (!j["certified"].get<bool>()) {
+      ++reasons["not_certified (excluded)"];
+      continue;
+    }
+    ++certified;
+    if (j["success"].get<bool>()) ++success;
+    ++reasons[j["success"].get<bool>() ? "success" : j["failure_reason"].get<std::string>()];
+  }
+  const auto [lo, hi] = wilson(success, certified);
+  std::printf("%d episodes in %s, %d certified ungraspable at the start\n", n, o.out.c_str(), certified);
+  std::printf("grasp success: %d/%d = %.1f%% (95%% Wilson interval %.1f%% .. %.1f%%)\n", success, certified,
+              certified ? 100.0 * success / certified : 0.0, 100 * lo, 100 * hi);
+  for (const auto& [r, c] : reasons) std::printf("  %-28s %d\n", r.c_str(), c);
+}
+
+}  // namespace
+
+void add_eval_commands(CLI::App& app) {
+  auto o = std::make_shared<EvalOptions>();
+  auto* e = app.add_subcommand("eval", "run seeded episodes and write one JSON line each");
+  e->add_option("--episodes", o->episodes, "how many episodes")->capture_default_str()->check(CLI::PositiveNumber);
+  e->add_option("--seed", o->seed, "first seed")->capture_default_str();
+  e->add_option("--reposer", o->reposer, "reposer to use (none: grasp at once)")->capture_default_str();
+  e->add_option("--jobs", o->jobs, "episodes at a time, each with its own system and DDS domain")
+      ->capture_default_str()->check(CLI::Range(1, 16));
+  e->add_option("--out", o->out, "results file (JSON lines)")->capture_default_str();
+  e->add_flag("--resume", o->resume, "skip seeds already in the results file");
+  e->add_option("--domain-base", o->domain_base, "DDS domain of job 0; job j uses base + j")->capture_default_str();
+  e->callback([o] { eval(*o); });
+}
+
+}  // namespace exg::cli
