@@ -1,33 +1,39 @@
-# The demo system: a talker and a listener in two processes, a second talker to swap
-# in at runtime, and the lifecycle manager that brings them up, watches their
-# heartbeats and restores any that is respawned.
-#   exg launch bringup/demo.yaml [rate_hz:=20]
-#   exg topic echo exg/chatter        exg lifecycle swap talker talker_alt
+# The whole system, one component per process, brought up in order by the lifecycle
+# manager (which also watches them and restores any that is respawned).
+#   exg launch bringup/demo.yaml        then, e.g.:  exg lifecycle list
+# `make demo` runs seeded episodes on it with exg eval and writes the report.
 launch:
-  - arg: {name: rate_hz, default: "10", description: talker messages per second}
-  - arg: {name: respawn, default: "true", description: restart a container that dies}
+  - arg: {name: respawn, default: "true", description: restart a process that dies}
   - container:
-      name: talker_container
+      name: sim_container
       respawn: $(var respawn)
-      respawn_delay: 1.5
       components:
-        - type: demo::Talker
-          name: talker
-          params: {rate_hz: $(var rate_hz), text: hello}
-          remaps: {chatter: exg/chatter}
-        - type: demo::Talker
-          name: talker_alt
-          params: {rate_hz: $(var rate_hz), text: bonjour}
-          remaps: {chatter: exg/chatter}
+        - {type: sim::Sim, name: sim, params: {publish_rate_hz: 0}}
   - container:
-      name: listener_container
+      name: perception_container
       respawn: $(var respawn)
-      respawn_delay: 1.5
       components:
-        - type: demo::Listener
-          name: listener
-          params_file: params/listener.yaml
-          remaps: {input: exg/chatter}
+        - {type: perception::Perception, name: perception, params: {estimate_on_topic: false}}
+  - container:
+      name: grasping_container
+      respawn: $(var respawn)
+      components:
+        - {type: grasping::Grasping, name: grasping}
+  - container:
+      name: pose_reasoner_container
+      respawn: $(var respawn)
+      components:
+        - {type: pose_reasoner::PoseReasoner, name: pose_reasoner}
+  - container:
+      name: motion_container
+      respawn: $(var respawn)
+      components:
+        - {type: motion::Motion, name: motion}
+  - container:
+      name: executive_container
+      respawn: $(var respawn)
+      components:
+        - {type: executive::Executive, name: executive}
   - container:
       name: manager_container
       components:
@@ -35,5 +41,5 @@ launch:
           name: lifecycle_manager
           state: active
           params:
-            components: [talker, listener]
-            heartbeat_timeout_s: 1.0
+            components: [sim, perception, grasping, pose_reasoner, motion, executive]
+            heartbeat_timeout_s: 2.0

@@ -46,7 +46,7 @@ class Demo : public ::testing::Test {
  protected:
   void SetUp() override {
     const std::string exe = std::string(EXG_BIN_DIR) + "/exg";
-    const std::string file = std::string(EXG_SOURCE_DIR) + "/bringup/demo.yaml";
+    const std::string file = std::string(EXG_SOURCE_DIR) + "/bringup/talker_demo.yaml";
     std::vector<std::string> args{exe, "launch", file, "rate_hz:=20"};
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());

@@ -41,6 +41,7 @@ struct EvalOptions {
   std::string out = "out/eval.jsonl";
   bool resume = false;
   int domain_base = 120;
+  std::string launch = EXG_SOURCE_DIR "/bringup/eval.yaml";
 };
 
 struct Tally {
@@ -95,7 +96,7 @@ void run_job(int job, const std::vector<uint64_t>& seeds, const EvalOptions& o, 
              std::mutex& out_mutex, Tally& tally, int total, steady_clock::time_point start) {
   if (seeds.empty()) return;
   const std::string domain = std::to_string(o.domain_base + job);
-  const std::string exe = std::string(EXG_BIN_DIR) + "/exg", file = std::string(EXG_SOURCE_DIR) + "/bringup/eval.yaml";
+  const std::string exe = std::string(EXG_BIN_DIR) + "/exg", file = o.launch;
   std::vector<std::string> args{exe, "launch", file};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
@@ -123,7 +124,17 @@ void run_job(int job, const std::vector<uint64_t>& seeds, const EvalOptions& o, 
   // Deep enough to hold every truth the sim publishes during an episode (one per
   // reset and per command): the first of a seed is the start, the last the end.
   dds::Reader<msg::GroundTruth> truth(pp, "exg/sim/ground_truth", dds::QosProfile::state, 256);
-  if (!run.wait_for_server(seconds(60))) {
+  // Up means the executive is active (a lifecycle manager may still be bringing it up).
+  dds::Client<msg::GetStateRequest, msg::GetStateReply> state(pp, "exg/executive/get_state");
+  bool up = false;
+  for (const auto deadline = steady_clock::now() + seconds(60); !up && steady_clock::now() < deadline;) {
+    try {
+      up = state.call({}, seconds(2)).state == msg::LifecycleStateId::ACTIVE;
+    } catch (const dds::ServiceError&) {
+    }
+    if (!up) std::this_thread::sleep_for(milliseconds(100));
+  }
+  if (!up) {
     kill(launcher, SIGINT);
     waitpid(launcher, nullptr, 0);
     throw CliError("job " + std::to_string(job) + ": the system did not come up within 60 s (see " + log + ")");
@@ -214,6 +225,14 @@ void eval(const EvalOptions& o) {
   std::ifstream in(o.out);
   int n = 0, certified = 0, success = 0;
   std::map<std::string, int> reasons;
+  // Success by the box's larger footprint edge and by friction, certified episodes only.
+  std::map<std::string, std::pair<int, int>> by_size, by_friction;
+  auto bin = [](double x, double lo, double step) {
+    const double a = lo + step * std::floor((x - lo) / step);
+    char buf[48];
+    std::snprintf(buf, sizeof buf, "[%.2f, %.2f)", a, a + step);
+    return std::string(buf);
+  };
   for (std::string line; std::getline(in, line);) {
     const json j = json::parse(line, nullptr, false);
     if (j.is_discarded()) continue;
@@ -223,14 +242,24 @@ void eval(const EvalOptions& o) {
       continue;
     }
     ++certified;
-    if (j["success"].get<bool>()) ++success;
+    const bool ok = j["success"].get<bool>();
+    if (ok) ++success;
+    const double edge = std::max(j["box_size"][0].get<double>(), j["box_size"][1].get<double>());
+    auto& s1 = by_size[bin(edge, 0.10, 0.05)];
+    auto& s2 = by_friction[bin(j["friction"].get<double>(), 0.3, 0.1)];
+    s1.first += ok, ++s1.second, s2.first += ok, ++s2.second;
     ++reasons[j["success"].get<bool>() ? "success" : j["failure_reason"].get<std::string>()];
   }
   const auto [lo, hi] = wilson(success, certified);
   std::printf("%d episodes in %s, %d certified ungraspable at the start\n", n, o.out.c_str(), certified);
   std::printf("grasp success: %d/%d = %.1f%% (95%% Wilson interval %.1f%% .. %.1f%%)\n", success, certified,
               certified ? 100.0 * success / certified : 0.0, 100 * lo, 100 * hi);
+  std::printf("by outcome:\n");
   for (const auto& [r, c] : reasons) std::printf("  %-28s %d\n", r.c_str(), c);
+  std::printf("success by the box's longer footprint edge (m):\n");
+  for (const auto& [b, v] : by_size) std::printf("  %-28s %d/%d\n", b.c_str(), v.first, v.second);
+  std::printf("success by table and bin friction:\n");
+  for (const auto& [b, v] : by_friction) std::printf("  %-28s %d/%d\n", b.c_str(), v.first, v.second);
 }
 
 }  // namespace
@@ -246,6 +275,8 @@ void add_eval_commands(CLI::App& app) {
   e->add_option("--out", o->out, "results file (JSON lines)")->capture_default_str();
   e->add_flag("--resume", o->resume, "skip seeds already in the results file");
   e->add_option("--domain-base", o->domain_base, "DDS domain of job 0; job j uses base + j")->capture_default_str();
+  e->add_option("--launch", o->launch, "launch file of the system each job starts")->capture_default_str()
+      ->check(CLI::ExistingFile);
   e->callback([o] { eval(*o); });
 }
 
