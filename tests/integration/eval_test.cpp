@@ -1,4 +1,5 @@
-// exg eval from the launch file to result lines, resumed without duplicates.
+// exg eval from the launch file to result lines, resumed without duplicates, and
+// exg report from them.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -59,6 +60,17 @@ TEST(Eval, ResultLinesAndResume) {
   }
   EXPECT_EQ(valid, 3);
   EXPECT_EQ(seeds, (std::set<uint64_t>{10, 11, 12}));
+
+  // The report: one HTML page with the summary, plots and frames inline.
+  const std::string dir = out + ".report";
+  std::tie(rc, text) = exg("report " + out + " --out " + dir + " --frames 2");
+  ASSERT_EQ(rc, 0) << text;
+  std::ifstream page(dir + "/index.html");
+  const std::string html((std::istreambuf_iterator<char>(page)), std::istreambuf_iterator<char>());
+  EXPECT_NE(html.find("grasp success</th><td>0/3"), std::string::npos);
+  EXPECT_NE(html.find("<svg"), std::string::npos);
+  EXPECT_NE(html.find("data:image/png;base64,"), std::string::npos);
+  std::filesystem::remove_all(dir);
   std::filesystem::remove(out);
 }
 

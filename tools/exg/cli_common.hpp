@@ -38,5 +38,6 @@ void add_topic_commands(CLI::App& app);
 void add_system_commands(CLI::App& app);
 void add_sim_commands(CLI::App& app);
 void add_eval_commands(CLI::App& app);
+void add_report_commands(CLI::App& app);
 
 }  // namespace exg::cli

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   exg::cli::add_system_commands(app);
   exg::cli::add_sim_commands(app);
   exg::cli::add_eval_commands(app);
+  exg::cli::add_report_commands(app);
   spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
   try {
     app.parse(argc, argv);

@@ -1,0 +1,176 @@
+// exg report FILE --out DIR: one self-contained HTML page (plots as inline SVG,
+// frames as inline PNG) from an exg eval results file, viewable offline.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "components/sim/cloud.hpp"
+#include "components/sim/world.hpp"
+#include "tools/exg/cli_common.hpp"
+
+namespace exg::cli {
+
+namespace {
+
+using json = nlohmann::json;
+namespace fs = std::filesystem;
+
+struct ReportOptions {
+  std::string file;
+  std::string out = "out/report";
+  int frames = 4;
+};
+
+std::string html_escape(const std::string& s) {
+  std::string o;
+  for (char c : s) o += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : std::string(1, c);
+  return o;
+}
+
+std::string base64(const std::string& in) {
+  static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  int val = 0, bits = -6;
+  for (unsigned char c : in) {
+    val = (val << 8) + c;
+    bits += 8;
+    while (bits >= 0) {
+      out.push_back(t[(val >> bits) & 0x3F]);
+      bits -= 6;
+    }
+  }
+  if (bits > -6) out.push_back(t[((val << 8) >> (bits + 8)) & 0x3F]);
+  while (out.size() % 4) out.push_back('=');
+  return out;
+}
+
+// A bar chart of success rate per bin, as inline SVG.
+std::string bars(const std::string& title, const std::map<std::string, std::pair<int, int>>& bins) {
+  const int w = 420, h = 220, left = 40, bottom = 40;
+  std::ostringstream s;
+  s << "<figure><svg width='" << w << "' height='" << h << "' xmlns='http://www.w3.org/2000/svg'>"
+    << "<line x1='" << left << "' y1='" << h - bottom << "' x2='" << w << "' y2='" << h - bottom << "' stroke='#333'/>"
+    << "<line x1='" << left << "' y1='10' x2='" << left << "' y2='" << h - bottom << "' stroke='#333'/>"
+    << "<text x='4' y='16' font-size='10'>100%</text><text x='14' y='" << h - bottom << "' font-size='10'>0%</text>";
+  const int n = std::max<int>(1, static_cast<int>(bins.size()));
+  const double bw = (w - left - 10.0) / n;
+  int i = 0;
+  for (const auto& [label, v] : bins) {
+    const double rate = v.second ? static_cast<double>(v.first) / v.second : 0;
+    const double bh = rate * (h - bottom - 10);
+    const double x = left + 5 + i * bw;
+    s << "<rect x='" << x << "' y='" << h - bottom - bh << "' width='" << bw - 8 << "' height='" << bh
+      << "' fill='#3b7dd8'/><text x='" << x << "' y='" << h - bottom + 14 << "' font-size='9'>" << html_escape(label)
+      << "</text><text x='" << x << "' y='" << h - bottom + 26 << "' font-size='9'>" << v.first << "/" << v.second
+      << "</text>";
+    ++i;
+  }
+  s << "</svg><figcaption>" << html_escape(title) << "</figcaption></figure>";
+  return s.str();
+}
+
+std::string bin(double x, double lo, double step) {
+  const double a = lo + step * std::floor((x - lo) / step);
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.2f-%.2f", a, a + step);
+  return buf;
+}
+
+void report(const ReportOptions& o) {
+  std::ifstream in(o.file);
+  if (!in) throw CliError("cannot read " + o.file);
+  std::vector<json> rows;
+  for (std::string line; std::getline(in, line);) {
+    auto j = json::parse(line, nullptr, false);
+    if (!j.is_discarded()) rows.push_back(j);
+  }
+  if (rows.empty()) throw CliError(o.file + " has no result lines");
+  int certified = 0, success = 0;
+  std::map<std::string, int> outcomes;
+  std::map<std::string, std::pair<int, int>> by_size, by_friction, by_density;
+  std::map<std::string, std::pair<double, int>> stage_time;
+  for (const auto& j : rows) {
+    for (auto& [stage, t] : j["stage_seconds"].items()) {
+      stage_time[stage].first += t.get<double>();
+      ++stage_time[stage].second;
+    }
+    if (!j["certified"].get<bool>()) {
+      ++outcomes["not certified (excluded)"];
+      continue;
+    }
+    ++certified;
+    const bool ok = j["success"].get<bool>();
+    success += ok;
+    ++outcomes[ok ? "success" : j["failure_reason"].get<std::string>()];
+    const auto& sz = j["box_size"];
+    const double volume = sz[0].get<double>() * sz[1].get<double>() * sz[2].get<double>();
+    auto add = [&](auto& m, const std::string& k) { m[k].first += ok, ++m[k].second; };
+    add(by_size, bin(std::max(sz[0].get<double>(), sz[1].get<double>()), 0.10, 0.05));
+    add(by_friction, bin(j["friction"].get<double>(), 0.3, 0.1));
+    add(by_density, bin(j["box_mass"].get<double>() / volume, 50, 30));
+  }
+  const double z = 1.96, p = certified ? static_cast<double>(success) / certified : 0, n = certified;
+  const double centre = n ? (p + z * z / (2 * n)) / (1 + z * z / n) : 0;
+  const double half = n ? z * std::sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n) : 0;
+
+  fs::create_directories(o.out);
+  std::ostringstream h;
+  h << "<!doctype html><html><head><meta charset='utf-8'><title>exgrasp report</title><style>"
+       "body{font-family:sans-serif;max-width:1000px;margin:2em auto;color:#222}table{border-collapse:collapse}"
+       "td,th{border:1px solid #ccc;padding:4px 10px;text-align:left}figure{display:inline-block;margin:1em}"
+       "img{width:320px;border:1px solid #ccc}</style></head><body>";
+  h << "<h1>exgrasp evaluation</h1><p>" << html_escape(o.file) << ": " << rows.size() << " episodes, reposer "
+    << html_escape(rows.front().value("reposer", "?")) << "</p>";
+  h << "<h2>Summary</h2><table><tr><th>episodes</th><td>" << rows.size() << "</td></tr><tr><th>certified ungraspable</th><td>"
+    << certified << "</td></tr><tr><th>grasp success</th><td>" << success << "/" << certified << " = "
+    << (certified ? 100.0 * success / certified : 0.0) << "% (95% Wilson interval " << 100 * std::max(0.0, centre - half)
+    << "% .. " << 100 * std::min(1.0, centre + half) << "%)</td></tr></table>";
+  h << "<h3>Outcomes</h3><table>";
+  for (const auto& [k, v] : outcomes) h << "<tr><td>" << html_escape(k) << "</td><td>" << v << "</td></tr>";
+  h << "</table><h3>Mean time per stage (s)</h3><table>";
+  for (const auto& [k, v] : stage_time) h << "<tr><td>" << html_escape(k) << "</td><td>" << v.first / v.second << "</td></tr>";
+  h << "</table><h2>Success against the physics</h2>";
+  h << bars("success by the box's longer footprint edge (m)", by_size) << bars("success by friction", by_friction)
+    << bars("success by density (kg/m³)", by_density);
+  h << "<h2>Goal flow over re-posing steps</h2><p>These episodes made no re-posing steps (reposer "
+    << html_escape(rows.front().value("reposer", "?")) << ").</p>";
+
+  // Start frames of the first few episodes, rendered again from their seeds.
+  h << "<h2>Rollouts</h2>";
+  sim::World world(EXG_SOURCE_DIR "/models/scene.xml", {});
+  sim::DepthCameras cams(world.model(), 640, 480, {"cam_front"});
+  for (int k = 0; k < o.frames && k < static_cast<int>(rows.size()); ++k) {
+    const auto seed = rows[k]["seed"].get<uint64_t>();
+    world.reset(sim::sample_episode(seed));
+    auto img = cams.render(world.data()).front();
+    img.name = "seed" + std::to_string(seed);
+    sim::write_camera_pngs(o.out + "/frames", img);
+    std::ifstream png(o.out + "/frames/" + img.name + "_rgb.png", std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(png)), std::istreambuf_iterator<char>());
+    h << "<figure><img alt='seed " << seed << "' src='data:image/png;base64," << base64(bytes) << "'><figcaption>seed "
+      << seed << " at the start: " << html_escape(rows[k].value("placement", "")) << ", "
+      << html_escape(rows[k]["success"].get<bool>() ? "grasped" : rows[k].value("failure_reason", "")) << "</figcaption></figure>";
+  }
+  fs::remove_all(o.out + "/frames");
+  h << "</body></html>\n";
+  std::ofstream(o.out + "/index.html") << h.str();
+  std::cout << "report: " << fs::absolute(o.out + "/index.html").string() << "\n";
+}
+
+}  // namespace
+
+void add_report_commands(CLI::App& app) {
+  auto o = std::make_shared<ReportOptions>();
+  auto* r = app.add_subcommand("report", "an HTML page from an exg eval results file");
+  r->add_option("file", o->file, "results file (JSON lines)")->required()->check(CLI::ExistingFile);
+  r->add_option("--out", o->out, "output folder")->capture_default_str();
+  r->add_option("--frames", o->frames, "episodes whose start is rendered")->capture_default_str();
+  r->callback([o] { report(*o); });
+}
+
+}  // namespace exg::cli
