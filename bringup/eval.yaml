@@ -1,5 +1,5 @@
-# The whole system for evaluation, in one process: exg eval starts one of these per
-# job, each in its own DDS domain.   exg launch bringup/eval.yaml
+# The whole system in one process, without the lifecycle manager: the quickest to
+# start.  exg eval --launch bringup/eval.yaml  (the default is bringup/demo.yaml)
 launch:
   - container:
       name: eval_container

@@ -62,6 +62,7 @@ EpisodeResult EpisodeRunner::run(uint64_t seed, const std::string& reposer, cons
     const auto goal = reason_.call(ReasonRequest{{}, object}, timeout);
     result.goal_found = goal.goal.found;
     result.goal_face = goal.goal.face;
+    result.goal_pose = goal.goal.pose;
     if (reposer != "none") throw StageFailure("unknown_reposer", "reposer '" + reposer + "' is not available yet");
     next("detect_grasps");
     const auto grasps = checked(grasps_.call(Detect6DofRequest{{}, object}, timeout), "grasp_detection_failed").grasps;

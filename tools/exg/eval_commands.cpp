@@ -41,7 +41,7 @@ struct EvalOptions {
   std::string out = "out/eval.jsonl";
   bool resume = false;
   int domain_base = 120;
-  std::string launch = EXG_SOURCE_DIR "/bringup/eval.yaml";
+  std::string launch = EXG_SOURCE_DIR "/bringup/demo.yaml";  // lifecycle-managed, a process per component
 };
 
 struct Tally {
@@ -70,6 +70,11 @@ json to_json(const msg::EpisodeResult& r, const msg::GroundTruth& before, const 
   j["certified"] = r.certified;
   j["goal_found"] = r.goal_found;
   j["goal_face"] = r.goal_face;
+  const auto& g = r.goal_pose;
+  j["goal_pose"] = {g.position.x, g.position.y, g.position.z, g.orientation.x, g.orientation.y, g.orientation.z,
+                    g.orientation.w};
+  j["actions"] = json::array();    // re-posing actions: none with the baseline reposer
+  j["goal_flow"] = json::array();  // goal flow after each re-posing step
   j["grasp_candidates"] = r.grasp_candidates;
   j["grasp_attempts"] = r.grasp_attempts;
   j["executive_grasped"] = r.grasped;
@@ -114,10 +119,17 @@ void run_job(int job, const std::vector<uint64_t>& seeds, const EvalOptions& o, 
   const std::string log = o.out + ".job" + std::to_string(job) + ".log";
   posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  // Its own process group: a Ctrl-C at the terminal reaches exg eval only, which
+  // finishes the episode in flight, writes its line, and then stops the system.
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
+  posix_spawnattr_setpgroup(&attr, 0);
   pid_t launcher = -1;
-  if (posix_spawn(&launcher, exe.c_str(), &fa, nullptr, argv.data(), envp.data()) != 0)
+  if (posix_spawn(&launcher, exe.c_str(), &fa, &attr, argv.data(), envp.data()) != 0)
     throw CliError("cannot start " + exe + " launch " + file);
   posix_spawn_file_actions_destroy(&fa);
+  posix_spawnattr_destroy(&attr);
 
   dds::Participant pp("exg/eval", std::stoi(domain));
   dds::Client<msg::RunEpisodeRequest, msg::RunEpisodeReply> run(pp, "exg/executive/run_episode");
