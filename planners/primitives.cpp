@@ -96,6 +96,15 @@ Goal straight_line(RobotModel& robot, const CollisionWorld& world, const Joints&
 
 bool finite(const Eigen::Vector3d& v) { return v.allFinite(); }
 
+// Completes `plan` with its status and planning time; a failed plan has no segments.
+Plan finish(Plan& plan, PlanStatus s, std::string message, Clock::time_point started) {
+  plan.status = s;
+  plan.message = std::move(message);
+  if (s != PlanStatus::SUCCESS) plan.segments.clear();
+  plan.planning_time_s = std::chrono::duration<double>(Clock::now() - started).count();
+  return plan;
+}
+
 }  // namespace
 
 Eigen::Isometry3d downward_tcp(const Eigen::Vector3d& position, const Eigen::Vector3d& heading) {
@@ -115,13 +124,7 @@ Plan plan_push(RobotModel& robot, const CollisionWorld& world, const Joints& sta
                const PlannerOptions& options) {
   const auto t0 = Clock::now();
   Plan plan;
-  auto done = [&](PlanStatus s, std::string msg) {
-    plan.status = s;
-    plan.message = std::move(msg);
-    if (s != PlanStatus::SUCCESS) plan.segments.clear();
-    plan.planning_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
-    return plan;
-  };
+  auto done = [&](PlanStatus s, std::string msg) { return finish(plan, s, std::move(msg), t0); };
   if (!finite(r.contact) || !finite(r.normal) || !finite(r.motion) || r.normal.norm() < 1e-9 || r.motion.norm() < 1e-6)
     return done(PlanStatus::INVALID_REQUEST, "push needs a finite contact point, a non-zero normal and a non-zero motion");
   if (r.motion.norm() > 0.5) return done(PlanStatus::INVALID_REQUEST, "push motion longer than 0.5 m");
@@ -164,13 +167,7 @@ Plan plan_grasp(RobotModel& robot, const CollisionWorld& world, const Joints& st
                 const PlannerOptions& options) {
   const auto t0 = Clock::now();
   Plan plan;
-  auto done = [&](PlanStatus s, std::string msg) {
-    plan.status = s;
-    plan.message = std::move(msg);
-    if (s != PlanStatus::SUCCESS) plan.segments.clear();
-    plan.planning_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
-    return plan;
-  };
+  auto done = [&](PlanStatus s, std::string msg) { return finish(plan, s, std::move(msg), t0); };
   if (!r.tcp.matrix().allFinite() || !(r.opening_m > 0 && r.opening_m <= 0.08) || !(r.approach_m >= 0) ||
       !(r.lift_m >= 0))
     return done(PlanStatus::INVALID_REQUEST, "grasp needs a finite pose, an opening in (0, 0.08] m and non-negative distances");

@@ -9,6 +9,9 @@ namespace exg::grasping {
 
 HandModel::HandModel(planners::RobotModel& robot) : robot_(robot) {}
 
+GraspModels::GraspModels()
+    : robot(EXG_SOURCE_DIR "/models/panda.xml"), world(EXG_SOURCE_DIR "/models/scene.xml"), hand(robot) {}
+
 std::vector<planners::PlacedShape> HandModel::at(const Eigen::Isometry3d& tcp, double width) const {
   robot_.set(planners::RobotModel::kHome, width);
   const Eigen::Isometry3d tcp_inv = robot_.tcp().inverse();

@@ -26,6 +26,15 @@ class HandModel {
   planners::RobotModel& robot_;
 };
 
+// The robot, the static scene and the hand, from models/ (one source of truth), as
+// the grasp sampler and the pose reasoner need them.
+struct GraspModels {
+  GraspModels();
+  planners::RobotModel robot;
+  planners::CollisionWorld world;
+  HandModel hand;  // refers to `robot`
+};
+
 struct AntipodalParams {
   double stroke_m = 0.08;
   double friction = 0.5;

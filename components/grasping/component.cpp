@@ -46,9 +46,7 @@ class Grasping : public component::Component {
       rep.status.ok = true;
       return rep;
     });
-    robot_ = std::make_unique<planners::RobotModel>(EXG_SOURCE_DIR "/models/panda.xml");
-    world_ = std::make_unique<planners::CollisionWorld>(EXG_SOURCE_DIR "/models/scene.xml");
-    hand_ = std::make_unique<HandModel>(*robot_);
+    models_ = std::make_unique<GraspModels>();
     antipodal_ = AntipodalParams{};
     antipodal_.stroke_m = planar_.gripper.stroke_m;
     antipodal_.friction = planar_.friction;
@@ -56,11 +54,12 @@ class Grasping : public component::Component {
     six_dof_ = make_service<Detect6DofRequest, Detect6DofReply>("detect_6dof", [this](const Detect6DofRequest& r) {
       if (state() != component::State::ACTIVE) throw std::runtime_error("grasping is not active");
       if (r.object.completed.empty()) throw std::invalid_argument("the object has no completed points");
-      world_->set_object({from_msg(r.object.box_pose), {r.object.box_size.x, r.object.box_size.y, r.object.box_size.z}});
+      auto& m = *models_;
+      m.world.set_object({from_msg(r.object.box_pose), {r.object.box_size.x, r.object.box_size.y, r.object.box_size.z}});
       Detect6DofReply rep;
-      for (const auto& g : sample_antipodal_grasps(r.object.completed, r.object.completed_normals, *hand_, *world_, antipodal_))
+      for (const auto& g : sample_antipodal_grasps(r.object.completed, r.object.completed_normals, m.hand, m.world, antipodal_))
         rep.grasps.push_back(GraspPose{to_msg(g.tcp), g.width, g.score});
-      world_->clear_object();
+      m.world.clear_object();
       rep.status.ok = true;
       return rep;
     });
@@ -69,9 +68,7 @@ class Grasping : public component::Component {
   CallbackReturn on_cleanup() override {
     service_.reset();
     six_dof_.reset();
-    hand_.reset();
-    world_.reset();
-    robot_.reset();
+    models_.reset();
     return CallbackReturn::SUCCESS;
   }
   CallbackReturn on_shutdown() override { return on_cleanup(); }
@@ -79,9 +76,7 @@ class Grasping : public component::Component {
  private:
   PlanarParams planar_;
   AntipodalParams antipodal_;
-  std::unique_ptr<planners::RobotModel> robot_;
-  std::unique_ptr<planners::CollisionWorld> world_;
-  std::unique_ptr<HandModel> hand_;
+  std::unique_ptr<GraspModels> models_;
   std::unique_ptr<dds::Service<DetectPlanarRequest, DetectPlanarReply>> service_;
   std::unique_ptr<dds::Service<Detect6DofRequest, Detect6DofReply>> six_dof_;
 };

@@ -22,9 +22,7 @@ class PoseReasoner : public component::Component {
 
  protected:
   CallbackReturn on_configure() override {
-    robot_ = std::make_unique<planners::RobotModel>(EXG_SOURCE_DIR "/models/panda.xml");
-    world_ = std::make_unique<planners::CollisionWorld>(EXG_SOURCE_DIR "/models/scene.xml");
-    hand_ = std::make_unique<grasping::HandModel>(*robot_);
+    models_ = std::make_unique<grasping::GraspModels>();
     params_ = ReasonerParams{};
     params_.yaw_samples = param<int>("yaw_samples");
     params_.grasps_checked = param<int>("grasps_checked");
@@ -34,7 +32,8 @@ class PoseReasoner : public component::Component {
       if (state() != component::State::ACTIVE) throw std::runtime_error("pose_reasoner is not active");
       const Eigen::Vector3d size(r.object.box_size.x, r.object.box_size.y, r.object.box_size.z);
       if (!size.allFinite() || size.minCoeff() <= 0) throw std::invalid_argument("the object's box size must be positive");
-      const GoalDecision d = reason_goal(from_msg(r.object.box_pose), size, *robot_, *world_, *hand_, params_);
+      const GoalDecision d = reason_goal(from_msg(r.object.box_pose), size, models_->robot, models_->world,
+                                         models_->hand, params_);
       ReasonReply rep;
       rep.goal.header = r.object.header;
       rep.goal.found = d.found;
@@ -58,18 +57,14 @@ class PoseReasoner : public component::Component {
   CallbackReturn on_cleanup() override {
     service_.reset();
     goal_.reset();
-    hand_.reset();
-    world_.reset();
-    robot_.reset();
+    models_.reset();
     return CallbackReturn::SUCCESS;
   }
   CallbackReturn on_shutdown() override { return on_cleanup(); }
 
  private:
   ReasonerParams params_;
-  std::unique_ptr<planners::RobotModel> robot_;
-  std::unique_ptr<planners::CollisionWorld> world_;
-  std::unique_ptr<grasping::HandModel> hand_;
+  std::unique_ptr<grasping::GraspModels> models_;
   std::unique_ptr<dds::Writer<GoalPose>> goal_;
   std::unique_ptr<dds::Service<ReasonRequest, ReasonReply>> service_;
 };

@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 
 #include "runtime/dds/reader.hpp"
+#include "tests/integration/exg_cli.hpp"
 
 extern char** environ;
 
@@ -23,13 +24,8 @@ struct Result {
 };
 
 Result exg(const std::string& args) {
-  const std::string cmd = std::string(EXG_BIN_DIR) + "/exg " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  auto [rc, out] = exg::testing::run_exg(args);
+  return {rc, out};
 }
 
 template <class Pred>

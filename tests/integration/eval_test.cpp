@@ -10,17 +10,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tests/integration/exg_cli.hpp"
+
 namespace {
 
-std::pair<int, std::string> exg(const std::string& args) {
-  const std::string cmd = std::string(EXG_BIN_DIR) + "/exg " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+std::pair<int, std::string> exg(const std::string& args) { return exg::testing::run_exg(args); }
 
 std::vector<nlohmann::json> lines(const std::string& path) {
   std::vector<nlohmann::json> out;

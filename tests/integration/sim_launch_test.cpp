@@ -7,19 +7,13 @@
 #include <spawn.h>
 #include <sys/wait.h>
 
+#include "tests/integration/exg_cli.hpp"
+
 extern char** environ;
 
 namespace {
 
-std::string exg(const std::string& args) {
-  const std::string cmd = std::string(EXG_BIN_DIR) + "/exg " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  pclose(p);
-  return out;
-}
+std::string exg(const std::string& args) { return exg::testing::run_exg(args).second; }
 
 TEST(SimLaunch, PublishesClouds) {
   const std::string exe = std::string(EXG_BIN_DIR) + "/exg";

@@ -23,6 +23,7 @@
 
 #include "runtime/dds/service.hpp"
 #include "tools/exg/cli_common.hpp"
+#include "tools/exg/stats.hpp"
 
 extern char** environ;
 
@@ -49,15 +50,6 @@ struct Tally {
   int done = 0, certified = 0, successes = 0;
   std::map<std::string, int> reasons;
 };
-
-// Wilson score interval for k successes in n trials, 95%.
-std::pair<double, double> wilson(int k, int n) {
-  if (n == 0) return {0, 0};
-  const double z = 1.96, p = static_cast<double>(k) / n;
-  const double centre = (p + z * z / (2 * n)) / (1 + z * z / n);
-  const double half = z * std::sqrt(p * (1 - p) / n + z * z / (4.0 * n * n)) / (1 + z * z / n);
-  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
-}
 
 json to_json(const msg::EpisodeResult& r, const msg::GroundTruth& before, const msg::GroundTruth& after, bool success) {
   json j;
@@ -239,12 +231,6 @@ void eval(const EvalOptions& o) {
   std::map<std::string, int> reasons;
   // Success by the box's larger footprint edge and by friction, certified episodes only.
   std::map<std::string, std::pair<int, int>> by_size, by_friction;
-  auto bin = [](double x, double lo, double step) {
-    const double a = lo + step * std::floor((x - lo) / step);
-    char buf[48];
-    std::snprintf(buf, sizeof buf, "[%.2f, %.2f)", a, a + step);
-    return std::string(buf);
-  };
   for (std::string line; std::getline(in, line);) {
     const json j = json::parse(line, nullptr, false);
     if (j.is_discarded()) continue;
@@ -257,12 +243,12 @@ void eval(const EvalOptions& o) {
     const bool ok = j["success"].get<bool>();
     if (ok) ++success;
     const double edge = std::max(j["box_size"][0].get<double>(), j["box_size"][1].get<double>());
-    auto& s1 = by_size[bin(edge, 0.10, 0.05)];
-    auto& s2 = by_friction[bin(j["friction"].get<double>(), 0.3, 0.1)];
+    auto& s1 = by_size[bin_label(edge, 0.10, 0.05)];
+    auto& s2 = by_friction[bin_label(j["friction"].get<double>(), 0.3, 0.1)];
     s1.first += ok, ++s1.second, s2.first += ok, ++s2.second;
     ++reasons[j["success"].get<bool>() ? "success" : j["failure_reason"].get<std::string>()];
   }
-  const auto [lo, hi] = wilson(success, certified);
+  const auto [lo, hi] = wilson_interval(success, certified);
   std::printf("%d episodes in %s, %d certified ungraspable at the start\n", n, o.out.c_str(), certified);
   std::printf("grasp success: %d/%d = %.1f%% (95%% Wilson interval %.1f%% .. %.1f%%)\n", success, certified,
               certified ? 100.0 * success / certified : 0.0, 100 * lo, 100 * hi);

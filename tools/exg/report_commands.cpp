@@ -12,6 +12,7 @@
 #include "components/sim/cloud.hpp"
 #include "components/sim/world.hpp"
 #include "tools/exg/cli_common.hpp"
+#include "tools/exg/stats.hpp"
 
 namespace exg::cli {
 
@@ -74,13 +75,6 @@ std::string bars(const std::string& title, const std::map<std::string, std::pair
   return s.str();
 }
 
-std::string bin(double x, double lo, double step) {
-  const double a = lo + step * std::floor((x - lo) / step);
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.2f-%.2f", a, a + step);
-  return buf;
-}
-
 void report(const ReportOptions& o) {
   std::ifstream in(o.file);
   if (!in) throw CliError("cannot read " + o.file);
@@ -110,13 +104,11 @@ void report(const ReportOptions& o) {
     const auto& sz = j["box_size"];
     const double volume = sz[0].get<double>() * sz[1].get<double>() * sz[2].get<double>();
     auto add = [&](auto& m, const std::string& k) { m[k].first += ok, ++m[k].second; };
-    add(by_size, bin(std::max(sz[0].get<double>(), sz[1].get<double>()), 0.10, 0.05));
-    add(by_friction, bin(j["friction"].get<double>(), 0.3, 0.1));
-    add(by_density, bin(j["box_mass"].get<double>() / volume, 50, 30));
+    add(by_size, bin_label(std::max(sz[0].get<double>(), sz[1].get<double>()), 0.10, 0.05));
+    add(by_friction, bin_label(j["friction"].get<double>(), 0.3, 0.1));
+    add(by_density, bin_label(j["box_mass"].get<double>() / volume, 50, 30));
   }
-  const double z = 1.96, p = certified ? static_cast<double>(success) / certified : 0, n = certified;
-  const double centre = n ? (p + z * z / (2 * n)) / (1 + z * z / n) : 0;
-  const double half = n ? z * std::sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n) : 0;
+  const auto [lo, hi] = wilson_interval(success, certified);
 
   fs::create_directories(o.out);
   std::ostringstream h;
@@ -128,8 +120,8 @@ void report(const ReportOptions& o) {
     << html_escape(rows.front().value("reposer", "?")) << "</p>";
   h << "<h2>Summary</h2><table><tr><th>episodes</th><td>" << rows.size() << "</td></tr><tr><th>certified ungraspable</th><td>"
     << certified << "</td></tr><tr><th>grasp success</th><td>" << success << "/" << certified << " = "
-    << (certified ? 100.0 * success / certified : 0.0) << "% (95% Wilson interval " << 100 * std::max(0.0, centre - half)
-    << "% .. " << 100 * std::min(1.0, centre + half) << "%)</td></tr></table>";
+    << (certified ? 100.0 * success / certified : 0.0) << "% (95% Wilson interval " << 100 * lo << "% .. " << 100 * hi
+    << "%)</td></tr></table>";
   h << "<h3>Outcomes</h3><table>";
   for (const auto& [k, v] : outcomes) h << "<tr><td>" << html_escape(k) << "</td><td>" << v << "</td></tr>";
   h << "</table><h3>Mean time per stage (s)</h3><table>";
