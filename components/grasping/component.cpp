@@ -4,7 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "components/grasping/antipodal.hpp"
-#include "components/grasping/convert.hpp"
+#include "exg/msg/eigen.hpp"
 #include "components/grasping/planar.hpp"
 #include "runtime/component/registry.hpp"
 
@@ -55,7 +55,7 @@ class Grasping : public component::Component {
       if (state() != component::State::ACTIVE) throw std::runtime_error("grasping is not active");
       if (r.object.completed.empty()) throw std::invalid_argument("the object has no completed points");
       auto& m = *models_;
-      m.world.set_object({from_msg(r.object.box_pose), {r.object.box_size.x, r.object.box_size.y, r.object.box_size.z}});
+      m.world.set_object({from_msg(r.object.box_pose), from_msg(r.object.box_size)});
       Detect6DofReply rep;
       for (const auto& g : sample_antipodal_grasps(r.object.completed, r.object.completed_normals, m.hand, m.world, antipodal_))
         rep.grasps.push_back(GraspPose{to_msg(g.tcp), g.width, g.score});

@@ -1,6 +1,7 @@
 // motion::Motion — planners/ over DDS. Serves exg/motion/plan: a start state, a
 // primitive (joint goal, push or grasp) and the object to avoid, answered with
 // timed joint trajectories and gripper moves, or the typed failure and its reason.
+#include "exg/msg/eigen.hpp"
 #include "planners/primitives.hpp"
 #include "runtime/component/registry.hpp"
 
@@ -24,17 +25,6 @@ JointTrajectory to_msg(const std::vector<planners::TimedPoint>& pts, double goal
     t.points.push_back(m);
   }
   return t;
-}
-
-Eigen::Vector3d vec(const Vector3& v) { return {v.x, v.y, v.z}; }
-
-Eigen::Isometry3d pose(const Pose& p) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.translation() = vec(p.position);
-  const Eigen::Quaterniond q(p.orientation.w, p.orientation.x, p.orientation.y, p.orientation.z);
-  if (q.norm() < 1e-9 || !std::isfinite(q.norm())) throw std::invalid_argument("pose has an invalid quaternion");
-  T.linear() = q.normalized().toRotationMatrix();
-  return T;
 }
 
 }  // namespace
@@ -75,7 +65,7 @@ class Motion : public component::Component {
     o.planner = r.planner.empty() ? param<std::string>("planner") : r.planner;
     o.timeout_s = r.timeout > 0 ? r.timeout : param<double>("timeout_s");
     world_->clear_object();
-    if (r.world.has_box) world_->set_object({pose(r.world.box_pose), vec(r.world.box_size)});
+    if (r.world.has_box) world_->set_object({from_msg(r.world.box_pose), from_msg(r.world.box_size)});
     else if (!r.world.cloud.empty())
       world_->set_object_cloud(r.world.cloud, r.world.cloud_resolution > 0 ? r.world.cloud_resolution : 0.01);
 
@@ -95,9 +85,9 @@ class Motion : public component::Component {
       }
       case PrimitiveKind::PRIMITIVE_PUSH: {
         planners::PushRequest p;
-        p.contact = vec(r.push.contact);
-        p.normal = vec(r.push.normal);
-        p.motion = vec(r.push.motion);
+        p.contact = from_msg(r.push.contact);
+        p.normal = from_msg(r.push.normal);
+        p.motion = from_msg(r.push.motion);
         if (r.push.standoff > 0) p.standoff_m = r.push.standoff;
         if (r.push.speed > 0) p.speed_mps = r.push.speed;
         result = planners::plan_push(*robot_, *world_, start, p, o);
@@ -105,7 +95,7 @@ class Motion : public component::Component {
       }
       case PrimitiveKind::PRIMITIVE_GRASP: {
         planners::GraspRequest g;
-        g.tcp = pose(r.grasp.tcp);
+        g.tcp = from_msg(r.grasp.tcp);
         g.opening_m = r.grasp.opening;
         if (r.grasp.approach > 0) g.approach_m = r.grasp.approach;
         if (r.grasp.lift > 0) g.lift_m = r.grasp.lift;

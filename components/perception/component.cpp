@@ -3,6 +3,7 @@
 // publishes the latest on exg/perception/object; serves exg/perception/perceive for
 // a given cloud. Bad clouds get an error naming the problem; the component stays up.
 #include "components/perception/perception.hpp"
+#include "exg/msg/eigen.hpp"
 #include "runtime/component/registry.hpp"
 
 namespace exg::perception {
@@ -91,9 +92,7 @@ class Perception : public component::Component {
     m.visible_normals = e.visible_normals;
     m.completed = e.completed;
     m.completed_normals = e.completed_normals;
-    const Eigen::Quaterniond q(e.box_pose.linear());
-    m.box_pose.position = {e.box_pose.translation().x(), e.box_pose.translation().y(), e.box_pose.translation().z()};
-    m.box_pose.orientation = {q.x(), q.y(), q.z(), q.w()};
+    m.box_pose = msg::to_msg(e.box_pose);
     m.box_size = {e.box_size.x(), e.box_size.y(), e.box_size.z()};
     m.fit_residual = e.fit_residual_m;
     m.method = e.method;

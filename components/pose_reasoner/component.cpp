@@ -1,7 +1,7 @@
 // pose_reasoner::PoseReasoner — which resting pose would be graspable. Serves
 // exg/pose_reasoner/reason on perception's object estimate and publishes the
 // answer on exg/pose_reasoner/goal.
-#include "components/grasping/convert.hpp"
+#include "exg/msg/eigen.hpp"
 #include "components/pose_reasoner/pose_reasoner.hpp"
 #include "runtime/component/registry.hpp"
 
@@ -9,8 +9,6 @@ namespace exg::pose_reasoner {
 
 using namespace exg::msg;
 using component::CallbackReturn;
-using grasping::from_msg;
-using grasping::to_msg;
 
 class PoseReasoner : public component::Component {
  public:
@@ -30,7 +28,7 @@ class PoseReasoner : public component::Component {
     goal_ = make_writer<GoalPose>("goal", dds::QosProfile::state);
     service_ = make_service<ReasonRequest, ReasonReply>("reason", [this](const ReasonRequest& r) {
       if (state() != component::State::ACTIVE) throw std::runtime_error("pose_reasoner is not active");
-      const Eigen::Vector3d size(r.object.box_size.x, r.object.box_size.y, r.object.box_size.z);
+      const Eigen::Vector3d size = from_msg(r.object.box_size);
       if (!size.allFinite() || size.minCoeff() <= 0) throw std::invalid_argument("the object's box size must be positive");
       const GoalDecision d = reason_goal(from_msg(r.object.box_pose), size, models_->robot, models_->world,
                                          models_->hand, params_);

@@ -39,27 +39,15 @@ std::pair<std::string, std::string> split_assign(const std::string& s, const cha
   return {s.substr(0, pos), s.substr(pos + 2)};
 }
 
-// Containers are found by their list_components service in discovery.
-std::vector<std::string> discover_containers(const Options& o) {
+// Names X of every "exg/X/<service>" that something serves: containers are found
+// by list_components, components by change_state.
+std::vector<std::string> discover_servers(const std::string& service, const Options& o) {
   graph::Graph g(*participant());
   g.wait(milliseconds(static_cast<int64_t>(o.wait_s * 1000)));
   std::vector<std::string> out;
-  const std::string suffix = "/list_components/request";
+  const std::string suffix = "/" + service + "/request";
   for (const auto& [name, t] : g.topics())
-    if (name.size() > suffix.size() + 4 && name.rfind("exg/", 0) == 0 &&
-        name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0 && !t.readers.empty())
-      out.push_back(name.substr(4, name.size() - suffix.size() - 4));
-  return out;
-}
-
-std::vector<std::string> discover_components(const Options& o) {
-  graph::Graph g(*participant());
-  g.wait(milliseconds(static_cast<int64_t>(o.wait_s * 1000)));
-  std::vector<std::string> out;
-  const std::string suffix = "/change_state/request";
-  for (const auto& [name, t] : g.topics())
-    if (name.size() > suffix.size() + 4 && name.rfind("exg/", 0) == 0 &&
-        name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0 && !t.readers.empty())
+    if (name.size() > suffix.size() + 4 && name.rfind("exg/", 0) == 0 && name.ends_with(suffix) && !t.readers.empty())
       out.push_back(name.substr(4, name.size() - suffix.size() - 4));
   return out;
 }
@@ -80,7 +68,7 @@ void add_component(CLI::App& app, std::shared_ptr<Options> o) {
   list->add_option("container", o->container, "container name");
   list->add_option("--timeout", o->timeout_s, "seconds to wait for each reply")->capture_default_str();
   list->callback([o] {
-    auto containers = o->container.empty() ? discover_containers(*o) : std::vector<std::string>{o->container};
+    auto containers = o->container.empty() ? discover_servers("list_components", *o) : std::vector<std::string>{o->container};
     for (const auto& name : containers) {
       auto rep = call<ListComponentsRequest, ListComponentsReply>("exg/" + name + "/list_components", {}, *o);
       std::cout << name << ":\n";
@@ -157,7 +145,7 @@ void add_lifecycle(CLI::App& app, std::shared_ptr<Options> o) {
   });
   auto* list = l->add_subcommand("list", "every component in the domain with its state");
   list->callback([o] {
-    for (const auto& name : discover_components(*o)) {
+    for (const auto& name : discover_servers("change_state", *o)) {
       std::string state;
       try {
         state = component::to_string(call<GetStateRequest, GetStateReply>("exg/" + name + "/get_state", {}, *o).state);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "components/perception/perception.hpp"
 #include "components/sim/cloud.hpp"
 #include "components/sim/commands.hpp"
 #include "components/sim/world.hpp"
@@ -13,22 +14,13 @@ namespace {
 
 const std::string kScene = std::string(EXG_SOURCE_DIR) + "/models/scene.xml";
 
-// Distance from p to the surface of the box `b` (negative inside).
+// Distance from p to the surface of the true box `b` (negative inside).
 double box_surface_distance(const BoxTruth& b, const float* p) {
-  double R[9];
-  mju_quat2Mat(R, b.quaternion);
-  double local[3];
-  for (int i = 0; i < 3; ++i) {
-    local[i] = 0;
-    for (int j = 0; j < 3; ++j) local[i] += R[3 * j + i] * (p[j] - b.position[j]);
-  }
-  double outside = 0, inside = -1e9;
-  for (int i = 0; i < 3; ++i) {
-    const double q = std::abs(local[i]) - b.size[i] / 2;
-    outside += std::max(q, 0.0) * std::max(q, 0.0);
-    inside = std::max(inside, q);
-  }
-  return outside > 0 ? std::sqrt(outside) : inside;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() = Eigen::Vector3d(b.position[0], b.position[1], b.position[2]);
+  pose.linear() = Eigen::Quaterniond(b.quaternion[0], b.quaternion[1], b.quaternion[2], b.quaternion[3]).toRotationMatrix();
+  return perception::box_surface_distance(pose, Eigen::Vector3d(b.size[0], b.size[1], b.size[2]),
+                                          Eigen::Vector3d(p[0], p[1], p[2]));
 }
 
 TEST(Episode, SameSeedSameEpisodeAndWithinRanges) {

@@ -1,10 +1,14 @@
-// Conversions between the grasping/pose-reasoning libraries' Eigen types and messages.
+// Conversions between messages and the Eigen types the algorithm libraries use.
+// Header only: exg_types itself does not depend on Eigen.
 #pragma once
+#include <cmath>
+#include <stdexcept>
+
 #include <Eigen/Geometry>
 
 #include "exg/msg/types.hpp"
 
-namespace exg::grasping {
+namespace exg::msg {
 
 inline msg::Pose to_msg(const Eigen::Isometry3d& T) {
   const Eigen::Quaterniond q(T.linear());
@@ -21,4 +25,6 @@ inline Eigen::Isometry3d from_msg(const msg::Pose& p) {
   return T;
 }
 
-}  // namespace exg::grasping
+inline Eigen::Vector3d from_msg(const msg::Vector3& v) { return {v.x, v.y, v.z}; }
+
+}  // namespace exg::msg
