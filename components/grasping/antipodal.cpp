@@ -13,22 +13,27 @@ GraspModels::GraspModels()
     : robot(EXG_SOURCE_DIR "/models/panda.xml"), world(EXG_SOURCE_DIR "/models/scene.xml"), hand(robot) {}
 
 std::vector<planners::PlacedShape> HandModel::at(const Eigen::Isometry3d& tcp, double width) const {
-  robot_.set(planners::RobotModel::kHome, width);
-  const Eigen::Isometry3d tcp_inv = robot_.tcp().inverse();
-  const int hand = mj_name2id(robot_.model(), mjOBJ_BODY, "hand");
-  std::vector<planners::PlacedShape> out;
-  for (const auto& g : robot_.collision_geoms()) {
-    // The hand and the fingers: bodies in the hand's subtree.
-    int b = g.body;
-    while (b > 0 && b != hand) b = robot_.model()->body_parentid[b];
-    if (b != hand) continue;
-    planners::PlacedShape s;
-    s.name = g.name;
-    s.type = g.type;
-    std::copy(g.size, g.size + 3, s.size);
-    s.pose = tcp * (tcp_inv * robot_.geom_pose(g.geom));
-    out.push_back(s);
+  if (width != cached_width_) {
+    robot_.set(planners::RobotModel::kHome, width);
+    const Eigen::Isometry3d tcp_inv = robot_.tcp().inverse();
+    const int hand = mj_name2id(robot_.model(), mjOBJ_BODY, "hand");
+    relative_.clear();
+    for (const auto& g : robot_.collision_geoms()) {
+      // The hand and the fingers: bodies in the hand's subtree.
+      int b = g.body;
+      while (b > 0 && b != hand) b = robot_.model()->body_parentid[b];
+      if (b != hand) continue;
+      planners::PlacedShape s;
+      s.name = g.name;
+      s.type = g.type;
+      std::copy(g.size, g.size + 3, s.size);
+      s.pose = tcp_inv * robot_.geom_pose(g.geom);
+      relative_.push_back(s);
+    }
+    cached_width_ = width;
   }
+  std::vector<planners::PlacedShape> out = relative_;
+  for (auto& s : out) s.pose = tcp * s.pose;
   return out;
 }
 

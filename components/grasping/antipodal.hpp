@@ -24,6 +24,10 @@ class HandModel {
 
  private:
   planners::RobotModel& robot_;
+  // The shapes relative to the TCP for the last width asked for: the sampler asks for
+  // the same width at every approach around a contact pair.
+  mutable double cached_width_ = -1;
+  mutable std::vector<planners::PlacedShape> relative_;
 };
 
 // The robot, the static scene and the hand, from models/ (one source of truth), as

@@ -195,12 +195,7 @@ ExecResult run_gripper(World& world, double width_m, double force_N, const ExecO
   double still_since = -1;
   while (stepper.elapsed() < 2.0) {
     if (auto why = stepper.step(); !why.empty()) return stepper.finish(why);
-    const auto* d = world.data();
-    const auto* m = world.model();
-    double speed = 0;
-    for (const char* f : {"finger_left", "finger_right"})
-      speed = std::max(speed, std::abs(d->qvel[m->jnt_dofadr[mj_name2id(m, mjOBJ_JOINT, f)]]));
-    if (speed < 1e-3) {
+    if (world.finger_speed() < 1e-3) {
       if (still_since < 0) still_since = stepper.elapsed();
       if (stepper.elapsed() - still_since > 0.1) break;
     } else {

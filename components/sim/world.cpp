@@ -238,6 +238,10 @@ double World::robot_contact_force() const {
   return total;
 }
 
+double World::finger_speed() const {
+  return std::max(std::abs(d_->qvel[finger_dof_[0]]), std::abs(d_->qvel[finger_dof_[1]]));
+}
+
 bool World::box_between_fingers() const {
   bool left = false, right = false;
   for (int i = 0; i < d_->ncon; ++i) {

@@ -77,6 +77,7 @@ class World {
   // Sum of normal forces of contacts between the robot and anything else.
   double robot_contact_force() const;
   bool box_between_fingers() const;  // both pads touch the box
+  double finger_speed() const;       // the faster finger's |velocity|, m/s
 
   const mjModel* model() const { return m_; }
   const mjData* data() const { return d_; }

@@ -53,8 +53,8 @@ class Reader {
     while (true) {
       std::array<void*, kBatch> samples{};
       std::array<dds_sample_info_t, kBatch> infos;
-      const dds_return_t n =
-          check(dds_take(handle_, samples.data(), infos.data(), kBatch, kBatch), "taking from '" + topic_name_ + "'");
+      const dds_return_t n = dds_take(handle_, samples.data(), infos.data(), kBatch, kBatch);
+      if (n < 0) throw DdsError("taking from '" + topic_name_ + "'", n);
       for (dds_return_t i = 0; i < n; ++i) {
         if (!infos[i].valid_data) continue;
         T& msg = out.emplace_back();

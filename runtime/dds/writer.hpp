@@ -34,7 +34,7 @@ class Writer {
     exg::msg::Arena arena;
     typename Tr::C c;
     Tr::to_c(msg, c, arena);
-    check(dds_write(handle_, &c), "writing to '" + topic_name_ + "'");
+    if (const dds_return_t rc = dds_write(handle_, &c); rc < 0) throw DdsError("writing to '" + topic_name_ + "'", rc);
   }
 
   // Number of readers currently matched.

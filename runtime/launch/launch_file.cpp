@@ -282,11 +282,10 @@ class Parser {
         YAML::Node one(YAML::NodeType::Sequence);
         one.push_back(spec);
         try {
-          container::parse_specs(one);  // the same checks the container makes
+          specs.push_back(container::parse_specs(one).front());  // the same checks the container makes
         } catch (const std::exception& e) {
           fail(s, c, e.what());
         }
-        specs.push_back(container::parse_specs(one).front());
       }
     }
     YAML::Emitter e;
