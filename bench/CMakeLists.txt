@@ -10,3 +10,6 @@ target_link_libraries(exg_bench_planners PRIVATE exg_planners exg_sim_lib exg_wa
 
 add_executable(exg_bench_perception perception_bench.cpp)
 target_link_libraries(exg_bench_perception PRIVATE exg_pose_reasoner_lib exg_sim_lib exg_warnings)
+
+add_executable(exg_bench_reposer reposer_bench.cpp)
+target_link_libraries(exg_bench_reposer PRIVATE exg_reposer_mpc_lib exg_pose_reasoner_lib exg_sim_lib exg_perception_lib exg_warnings)

@@ -30,6 +30,11 @@ launch:
       components:
         - {type: motion::Motion, name: motion}
   - container:
+      name: reposer_mpc_container
+      respawn: $(var respawn)
+      components:
+        - {type: reposer_mpc::ReposerMpc, name: reposer_mpc}
+  - container:
       name: executive_container
       respawn: $(var respawn)
       components:
@@ -41,5 +46,5 @@ launch:
           name: lifecycle_manager
           state: active
           params:
-            components: [sim, perception, grasping, pose_reasoner, motion, executive]
+            components: [sim, perception, grasping, pose_reasoner, motion, reposer_mpc, executive]
             heartbeat_timeout_s: 2.0

@@ -9,4 +9,5 @@ launch:
         - {type: grasping::Grasping, name: grasping, state: active}
         - {type: pose_reasoner::PoseReasoner, name: pose_reasoner, state: active}
         - {type: motion::Motion, name: motion, state: active}
+        - {type: reposer_mpc::ReposerMpc, name: reposer_mpc, state: active}
         - {type: executive::Executive, name: executive, state: active}

@@ -9,6 +9,7 @@ set(EXG_IDL_FILES
   ${CMAKE_CURRENT_SOURCE_DIR}/motion.idl
   ${CMAKE_CURRENT_SOURCE_DIR}/perception.idl
   ${CMAKE_CURRENT_SOURCE_DIR}/grasping.idl
+  ${CMAKE_CURRENT_SOURCE_DIR}/reposer.idl
   ${CMAKE_CURRENT_SOURCE_DIR}/executive.idl)
 
 idlc_generate(TARGET exg_idl_c FILES ${EXG_IDL_FILES}

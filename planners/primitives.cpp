@@ -10,8 +10,6 @@ namespace {
 // Geometry of the closed hand used as a pusher (models/panda.xml): pad faces are
 // 1 cm in front of the TCP axis, fingertips 9 mm below the TCP.
 constexpr double kPadHalfThickness = 0.01;
-constexpr double kFingertipBelowTcp = 0.009;
-constexpr double kLowestFingertip = 0.016;  // world z: the bin floor (0.01) plus a margin
 constexpr double kContactTolerance = 0.08;  // rad, for segments that press on the object
 
 using Clock = std::chrono::steady_clock;
@@ -120,6 +118,16 @@ Eigen::Isometry3d downward_tcp(const Eigen::Vector3d& position, const Eigen::Vec
   return T;
 }
 
+Eigen::Isometry3d push_contact_tcp(const Eigen::Vector3d& contact, const Eigen::Vector3d& motion) {
+  Eigen::Vector3d heading(motion.x(), motion.y(), 0);
+  // A vertical push has no horizontal heading: any pad orientation will do.
+  if (heading.norm() < 1e-6) heading = Eigen::Vector3d::UnitX();
+  heading.normalize();
+  Eigen::Vector3d at = contact - kPadHalfThickness * heading;
+  at.z() = std::max(contact.z(), kLowestPushTcpZ);
+  return downward_tcp(at, heading);
+}
+
 Plan plan_push(RobotModel& robot, const CollisionWorld& world, const Joints& start, const PushRequest& r,
                const PlannerOptions& options) {
   const auto t0 = Clock::now();
@@ -129,10 +137,7 @@ Plan plan_push(RobotModel& robot, const CollisionWorld& world, const Joints& sta
     return done(PlanStatus::INVALID_REQUEST, "push needs a finite contact point, a non-zero normal and a non-zero motion");
   if (r.motion.norm() > 0.5) return done(PlanStatus::INVALID_REQUEST, "push motion longer than 0.5 m");
   // The closed hand pushes with its pad faces: x axis along the horizontal push.
-  const Eigen::Vector3d dir = r.motion.normalized();
-  Eigen::Vector3d at = r.contact - kPadHalfThickness * Eigen::Vector3d(dir.x(), dir.y(), 0).normalized();
-  at.z() = std::max(r.contact.z(), kLowestFingertip + kFingertipBelowTcp);
-  const Eigen::Isometry3d contact_tcp = downward_tcp(at, dir);
+  const Eigen::Isometry3d contact_tcp = push_contact_tcp(r.contact, r.motion);
   Eigen::Isometry3d pre = contact_tcp;
   pre.translation() += r.standoff_m * r.normal.normalized();
   Eigen::Isometry3d end = contact_tcp;
@@ -160,6 +165,17 @@ Plan plan_push(RobotModel& robot, const CollisionWorld& world, const Joints& sta
   if (p.status != PlanStatus::SUCCESS) return done(p.status, p.message);
   push.goal_tolerance_rad = kContactTolerance;
   plan.segments.push_back(std::move(push));
+  if (r.retreat_m > 0) {
+    // Up and off the object; the pads may still brush it on the way.
+    Eigen::Isometry3d away = end;
+    away.translation().z() += r.retreat_m;
+    Segment retreat{Segment::Kind::trajectory, "retreat", {}, 0};
+    const Goal a = straight_line(robot, world, p.q, away, kClosed, Allowed::fingertips_on_object, r.speed_mps, {},
+                                 retreat);
+    if (a.status != PlanStatus::SUCCESS) return done(a.status, a.message);
+    retreat.goal_tolerance_rad = kContactTolerance;
+    plan.segments.push_back(std::move(retreat));
+  }
   return done(PlanStatus::SUCCESS, "");
 }
 

@@ -35,6 +35,7 @@ struct PushRequest {
   Eigen::Vector3d motion = Eigen::Vector3d::Zero();   // how far and where to push, m
   double standoff_m = 0.05;   // pre-contact distance along the normal
   double speed_mps = 0.05;    // along the straight segments
+  double retreat_m = 0.05;    // straight up after the push, so the next motion starts free
 };
 
 struct GraspRequest {
@@ -57,5 +58,14 @@ Plan plan_grasp(RobotModel& robot, const CollisionWorld& world, const Joints& st
 
 // Pose of the TCP pointing straight down with its x axis along `heading` (horizontal).
 Eigen::Isometry3d downward_tcp(const Eigen::Vector3d& position, const Eigen::Vector3d& heading);
+
+// The lowest TCP height of a push: the fingertips (9 mm below the TCP) 6 mm above
+// the bin floor (z = 0.01).
+constexpr double kLowestPushTcpZ = 0.025;
+
+// Where plan_push puts the TCP when the closed hand touches `contact` before pushing
+// along `motion`: pointing down, a pad face on the point, never below the bin floor.
+// Reposers that model a push use it too, so model and execution agree.
+Eigen::Isometry3d push_contact_tcp(const Eigen::Vector3d& contact, const Eigen::Vector3d& motion);
 
 }  // namespace exg::planners

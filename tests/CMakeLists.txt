@@ -47,3 +47,5 @@ exg_add_test(episode_test SOURCES components/executive/episode_test.cpp LIBS exg
 add_dependencies(episode_test exg_sim exg_perception exg_grasping exg_pose_reasoner exg_motion exg_executive)
 exg_add_test(eval_test SOURCES integration/eval_test.cpp LIBS nlohmann_json::nlohmann_json TIMEOUT 300)
 add_dependencies(eval_test exg exg_container exg_sim exg_perception exg_grasping exg_pose_reasoner exg_motion exg_executive)
+exg_add_test(reposer_mpc_test SOURCES components/reposer_mpc/mpc_test.cpp
+  LIBS exg_reposer_mpc_lib exg_pose_reasoner_lib exg_sim_lib exg_perception_lib TIMEOUT 300)

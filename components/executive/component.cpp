@@ -16,6 +16,10 @@ class Executive : public component::Component {
     params().declare("plan_timeout_s", 60.0, "timeout of a motion plan", 0.1, 600.0);
     params().declare("max_grasp_attempts", int64_t{3}, "best grasps tried in turn when planning fails", 1.0, 100.0);
     params().declare("hold_s", 1.0, "the lifted object must stay between the fingers this long", 0.0, 30.0);
+    params().declare("max_steps", int64_t{10}, "re-posing steps when the request does not say", 0.0, 100.0);
+    params().declare("propose_timeout_s", 60.0, "timeout of a reposer's decision", 0.1, 600.0);
+    params().declare("push_speed_mps", 0.05, "hand speed along a push", 0.005, 0.5);
+    params().declare("push_standoff_m", 0.05, "pre-contact distance of a push's approach", 0.0, 0.3);
   }
 
  protected:
@@ -28,6 +32,10 @@ class Executive : public component::Component {
       o.plan_timeout = std::chrono::milliseconds(static_cast<int64_t>(1000 * param<double>("plan_timeout_s")));
       o.max_grasp_attempts = param<int>("max_grasp_attempts");
       o.hold_s = param<double>("hold_s");
+      o.max_steps = r.max_steps > 0 ? r.max_steps : param<int>("max_steps");
+      o.propose_timeout = std::chrono::milliseconds(static_cast<int64_t>(1000 * param<double>("propose_timeout_s")));
+      o.push_speed_mps = param<double>("push_speed_mps");
+      o.push_standoff_m = param<double>("push_standoff_m");
       RunEpisodeReply rep;
       rep.result = runner_->run(r.seed, r.reposer.empty() ? "none" : r.reposer, o);
       rep.status.ok = true;

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "components/reposing/goal_flow.hpp"
+#include "exg/msg/eigen.hpp"
+
 namespace exg::executive {
 
 using namespace exg::msg;
@@ -22,6 +25,14 @@ Rep checked(Rep rep, const char* reason) {
   return rep;
 }
 
+WorldDescription world_of(const ObjectEstimate& object) {
+  WorldDescription w{};
+  w.has_box = true;
+  w.box_pose = object.box_pose;
+  w.box_size = object.box_size;
+  return w;
+}
+
 }  // namespace
 
 EpisodeRunner::EpisodeRunner(dds::Participant& pp)
@@ -32,7 +43,8 @@ EpisodeRunner::EpisodeRunner(dds::Participant& pp)
       grasps_(pp, "exg/grasping/detect_6dof"),
       reason_(pp, "exg/pose_reasoner/reason"),
       plan_(pp, "exg/motion/plan"),
-      execute_(pp, "exg/sim/execute") {}
+      execute_(pp, "exg/sim/execute"),
+      propose_(pp, "exg/reposer/propose") {}
 
 EpisodeResult EpisodeRunner::run(uint64_t seed, const std::string& reposer, const EpisodeOptions& o) {
   EpisodeResult result;
@@ -46,6 +58,45 @@ EpisodeResult EpisodeRunner::run(uint64_t seed, const std::string& reposer, cons
     t0 = Clock::now();
   };
   const auto timeout = o.service_timeout;
+
+  // Runs plan segments in turn; the first that stops early ends the run and says why.
+  auto execute_segments = [&](const std::vector<PlanSegment>& segments, ExecuteReply& last) -> std::string {
+    for (const auto& seg : segments) {
+      ExecuteRequest ex{};
+      if (seg.is_gripper) {
+        ex.kind = ExecuteKind::EXECUTE_GRIPPER;
+        ex.gripper = {seg.gripper_width, 0};
+      } else {
+        ex.kind = ExecuteKind::EXECUTE_TRAJECTORY;
+        ex.trajectory = seg.trajectory;
+      }
+      last = execute_.call(ex, timeout);
+      if (!last.status.ok) return seg.label + ": " + last.status.message;
+    }
+    return "";
+  };
+  // The arm's state: the reply of an (idle) gripper opening says where it is.
+  auto open_gripper = [&] {
+    ExecuteRequest open{};
+    open.kind = ExecuteKind::EXECUTE_GRIPPER;
+    open.gripper = {0.08, 0};
+    return checked(execute_.call(open, timeout), "execute_failed").final_state;
+  };
+  auto observe = [&](const Vector3& reference_size) {
+    next("capture");
+    const auto cloud = checked(capture_.call({}, timeout), "capture_failed").cloud;
+    next("perceive");
+    PerceiveRequest pr;
+    pr.cloud = cloud;
+    ObjectEstimate object = checked(perceive_.call(pr, timeout), "perception_failed").object;
+    // Keep the box's axes in the order of the first fit, which the goal pose refers to.
+    Eigen::Vector3d size;
+    object.box_pose = to_msg(reposing::align_axes(from_msg(object.box_pose), from_msg(object.box_size),
+                                                  from_msg(reference_size), &size));
+    object.box_size = to_msg(size);
+    return object;
+  };
+
   try {
     checked(reset_.call(ResetRequest{{}, seed}, timeout), "reset_failed");
     next("capture");
@@ -53,7 +104,8 @@ EpisodeResult EpisodeRunner::run(uint64_t seed, const std::string& reposer, cons
     next("perceive");
     PerceiveRequest pr;
     pr.cloud = cloud;
-    const ObjectEstimate object = checked(perceive_.call(pr, timeout), "perception_failed").object;
+    ObjectEstimate object = checked(perceive_.call(pr, timeout), "perception_failed").object;
+    const Vector3 first_size = object.box_size;
     next("certify");
     const auto planar = checked(planar_.call(DetectPlanarRequest{{}, object}, timeout), "certify_failed");
     result.certified = planar.grasps.empty();
@@ -63,62 +115,120 @@ EpisodeResult EpisodeRunner::run(uint64_t seed, const std::string& reposer, cons
     result.goal_found = goal.goal.found;
     result.goal_face = goal.goal.face;
     result.goal_pose = goal.goal.pose;
-    if (reposer != "none") throw StageFailure("unknown_reposer", "reposer '" + reposer + "' is not available yet");
-    next("detect_grasps");
-    const auto grasps = checked(grasps_.call(Detect6DofRequest{{}, object}, timeout), "grasp_detection_failed").grasps;
-    result.grasp_candidates = static_cast<uint32_t>(grasps.size());
-    if (grasps.empty()) throw StageFailure("no_grasp", "no 6-DoF grasp on the object as it lies");
+    const bool reposing = reposer != "none";
+    if (reposing && !goal.goal.found) throw StageFailure("no_goal", goal.status.message);
+    const Eigen::Isometry3d goal_pose = reposing ? from_msg(goal.goal.pose) : Eigen::Isometry3d::Identity();
+    auto flow_of = [&](const ObjectEstimate& obj) {
+      const Eigen::Isometry3d pose = from_msg(obj.box_pose);
+      return reposing::goal_flow(reposing::object_points(obj.completed, pose), pose, goal_pose);
+    };
+    if (reposing) result.initial_goal_flow = flow_of(object);
+    RobotState arm = open_gripper();
+    const RobotState home = arm;
+    const int steps = reposing ? std::max(0, o.max_steps) : 0;
 
-    next("plan_grasp");
-    // Where the arm is: the reply of an (idle) gripper opening says.
-    ExecuteRequest open{};
-    open.kind = ExecuteKind::EXECUTE_GRIPPER;
-    open.gripper = {0.08, 0};
-    const auto start = checked(execute_.call(open, timeout), "execute_failed").final_state;
-    PlanReply plan;
-    std::string last_error;
-    for (std::size_t g = 0; g < grasps.size() && static_cast<int>(g) < o.max_grasp_attempts; ++g) {
-      ++result.grasp_attempts;
-      PlanRequest req{};
-      req.start = start.positions;
-      req.kind = PrimitiveKind::PRIMITIVE_GRASP;
-      req.grasp.tcp = grasps[g].tcp;
-      req.grasp.opening = std::min(0.08, grasps[g].width + 0.02);
-      req.world.has_box = true;
-      req.world.box_pose = object.box_pose;
-      req.world.box_size = object.box_size;
-      plan = plan_.call(req, o.plan_timeout);
-      if (plan.status.ok) break;
-      last_error = plan.status.message;
-    }
-    if (!plan.status.ok) throw StageFailure("plan_failed", last_error);
-
-    next("execute_grasp");
-    ExecuteReply done;
-    for (const auto& seg : plan.segments) {
-      ExecuteRequest ex{};
-      if (seg.is_gripper) {
-        ex.kind = ExecuteKind::EXECUTE_GRIPPER;
-        ex.gripper = {seg.gripper_width, 0};
-      } else {
-        ex.kind = ExecuteKind::EXECUTE_TRAJECTORY;
-        ex.trajectory = seg.trajectory;
+    for (int step = 0;; ++step) {
+      next("detect_grasps");
+      const auto grasps = checked(grasps_.call(Detect6DofRequest{{}, object}, timeout), "grasp_detection_failed").grasps;
+      result.grasp_candidates = static_cast<uint32_t>(grasps.size());
+      if (!result.steps.empty()) result.steps.back().grasp_candidates = result.grasp_candidates;
+      if (!grasps.empty()) {
+        next("plan_grasp");
+        PlanReply plan;
+        std::string last_error;
+        for (std::size_t g = 0; g < grasps.size() && static_cast<int>(g) < o.max_grasp_attempts; ++g) {
+          ++result.grasp_attempts;
+          PlanRequest req{};
+          req.start = arm.positions;
+          req.kind = PrimitiveKind::PRIMITIVE_GRASP;
+          req.grasp.tcp = grasps[g].tcp;
+          req.grasp.opening = std::min(0.08, grasps[g].width + 0.02);
+          req.world = world_of(object);
+          plan = plan_.call(req, o.plan_timeout);
+          if (plan.status.ok) break;
+          last_error = plan.status.message;
+        }
+        if (plan.status.ok) {
+          next("execute_grasp");
+          ExecuteReply done;
+          if (auto why = execute_segments(plan.segments, done); !why.empty()) throw StageFailure("execute_failed", why);
+          next("hold");
+          ExecuteRequest hold{};
+          hold.kind = ExecuteKind::EXECUTE_TRAJECTORY;
+          TrajectoryPoint still{};
+          still.time_from_start = o.hold_s;
+          still.positions = done.final_state.positions;
+          hold.trajectory.points = {still};
+          hold.trajectory.goal_tolerance = 0.1;
+          done = execute_.call(hold, timeout);
+          result.grasped = done.object_between_fingers;
+          if (!result.grasped) throw StageFailure("dropped", "the object is not between the fingers after the hold");
+          break;
+        }
+        // No plan for the grasps there are: re-pose further while steps remain.
+        if (step >= steps) throw StageFailure("plan_failed", last_error);
       }
-      done = execute_.call(ex, timeout);
-      if (!done.status.ok) throw StageFailure("execute_failed", seg.label + ": " + done.status.message);
-    }
+      if (step >= steps) {
+        if (!reposing) throw StageFailure("no_grasp", "no 6-DoF grasp on the object as it lies");
+        throw StageFailure("no_grasp_after_reposing",
+                           "no graspable pose after " + std::to_string(steps) + " re-posing steps");
+      }
 
-    next("hold");
-    ExecuteRequest hold{};
-    hold.kind = ExecuteKind::EXECUTE_TRAJECTORY;
-    TrajectoryPoint still{};
-    still.time_from_start = o.hold_s;
-    still.positions = done.final_state.positions;
-    hold.trajectory.points = {still};
-    hold.trajectory.goal_tolerance = 0.1;
-    done = execute_.call(hold, timeout);
-    result.grasped = done.object_between_fingers;
-    if (!result.grasped) throw StageFailure("dropped", "the object is not between the fingers after the hold");
+      next("propose");
+      ReposeStep record{};
+      ProposeRequest ask{};
+      ask.object = object;
+      ask.goal_pose = goal.goal.pose;
+      ask.joints = arm.positions;
+      ask.step = step;
+      const auto proposal = checked(propose_.call(ask, o.propose_timeout), "reposer_failed");
+      result.reposer = proposal.reposer;
+      record.decision_time = proposal.decision_time;
+      record.rollouts = proposal.rollouts;
+      record.predicted_goal_flow = proposal.predicted_goal_flow;
+      if (!proposal.found) throw StageFailure("no_action", proposal.status.message);
+      record.action = proposal.action;
+
+      next("plan_push");
+      PlanRequest req{};
+      req.start = arm.positions;
+      req.kind = PrimitiveKind::PRIMITIVE_PUSH;
+      req.push = PushPrimitive{proposal.action.contact, proposal.action.normal, proposal.action.motion,
+                               o.push_standoff_m, o.push_speed_mps};
+      req.world = world_of(object);
+      const auto plan = plan_.call(req, o.plan_timeout);
+      if (!plan.status.ok) {
+        record.outcome = "plan_failed";
+        record.detail = plan.status.message;
+      } else {
+        next("execute_push");
+        ExecuteReply done;
+        const std::string why = execute_segments(plan.segments, done);
+        record.outcome = why.empty() ? "executed" : "blocked";
+        record.detail = why;
+        if (!why.empty()) {
+          // Stopped early, perhaps pressing on the box: back straight up before anything else.
+          ExecuteRequest up{};
+          up.kind = ExecuteKind::EXECUTE_PUSH;
+          up.push = CartesianPush{{0, 0, 1}, 0.06, o.push_speed_mps, 0};
+          done = execute_.call(up, timeout);
+        }
+        arm = done.final_state;
+        // Out of the cameras' view before looking again: back to where the episode began.
+        next("return");
+        PlanRequest back{};
+        back.start = arm.positions;
+        back.kind = PrimitiveKind::PRIMITIVE_JOINT_GOAL;
+        back.joint_goal = home.positions;  // the box has moved: no object to avoid but what the pads may brush
+        const auto path = plan_.call(back, o.plan_timeout);
+        if (!path.status.ok) throw StageFailure("return_failed", path.status.message);
+        if (auto w = execute_segments(path.segments, done); !w.empty()) throw StageFailure("return_failed", w);
+        arm = done.final_state;
+        object = observe(first_size);
+      }
+      record.goal_flow = flow_of(object);
+      result.steps.push_back(record);
+    }
   } catch (const StageFailure& f) {
     result.failure_reason = f.reason;
     result.failure_detail = f.what();

@@ -1,9 +1,11 @@
 // One episode as an explicit state machine over the system's services:
-//   reset -> capture -> perceive -> certify -> reason -> [re-pose] -> detect grasps
-//   -> plan grasp -> execute -> hold -> done
+//   reset -> capture -> perceive -> certify -> reason
+//   -> { detect grasps -> [plan grasp -> execute -> hold -> done]
+//        propose (reposer) -> plan push -> execute push -> capture -> perceive } x steps
 // Every stage is timed and has a timeout; the first failing stage names the
-// episode's failure reason. Re-posing (issue 7/8's reposers) is not here yet: with
-// reposer "none" the episode grasps at once, the baseline.
+// episode's failure reason. With reposer "none" there are no re-posing steps: the
+// episode grasps at once, the baseline. Otherwise the active reposer (the one
+// serving exg/reposer/propose) proposes each push.
 #pragma once
 #include <chrono>
 #include <string>
@@ -16,8 +18,12 @@ namespace exg::executive {
 struct EpisodeOptions {
   std::chrono::milliseconds service_timeout{30000};
   std::chrono::milliseconds plan_timeout{60000};
+  std::chrono::milliseconds propose_timeout{60000};
   int max_grasp_attempts = 3;   // best grasps tried in turn when planning fails
   double hold_s = 1.0;          // the lifted object must stay between the fingers this long
+  int max_steps = 10;           // re-posing steps
+  double push_speed_mps = 0.05;
+  double push_standoff_m = 0.05;
 };
 
 class EpisodeRunner {
@@ -36,6 +42,7 @@ class EpisodeRunner {
   dds::Client<msg::ReasonRequest, msg::ReasonReply> reason_;
   dds::Client<msg::PlanRequest, msg::PlanReply> plan_;
   dds::Client<msg::ExecuteRequest, msg::ExecuteReply> execute_;
+  dds::Client<msg::ProposeRequest, msg::ProposeReply> propose_;
 };
 
 }  // namespace exg::executive

@@ -112,7 +112,9 @@ std::string validate_trajectory(const World& world, const std::vector<Trajectory
   if (points.front().time_from_start == 0) {
     const auto q = world.robot_state().q;
     for (int i = 0; i < kArmDof; ++i)
-      if (std::abs(points.front().positions[i] - q[i]) > 0.05)
+      // Looser than the 0.08 rad to which segments that press on the object are held, so
+      // the segment after a push starts from wherever the push left the arm.
+      if (std::abs(points.front().positions[i] - q[i]) > 0.1)
         return "point 0 at t = 0 is " + std::to_string(std::abs(points.front().positions[i] - q[i])) +
                " rad away from joint" + std::to_string(i + 1) + "'s current position";
   }

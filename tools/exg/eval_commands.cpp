@@ -65,8 +65,24 @@ json to_json(const msg::EpisodeResult& r, const msg::GroundTruth& before, const 
   const auto& g = r.goal_pose;
   j["goal_pose"] = {g.position.x, g.position.y, g.position.z, g.orientation.x, g.orientation.y, g.orientation.z,
                     g.orientation.w};
-  j["actions"] = json::array();    // re-posing actions: none with the baseline reposer
-  j["goal_flow"] = json::array();  // goal flow after each re-posing step
+  // Re-posing: each action (contact, normal, motion, world frame) and the goal flow
+  // measured after it; both empty with the baseline reposer.
+  j["initial_goal_flow"] = r.initial_goal_flow;
+  j["actions"] = json::array();
+  j["goal_flow"] = json::array();
+  for (const auto& s : r.steps) {
+    const auto& a = s.action;
+    j["actions"].push_back({{"contact", {a.contact.x, a.contact.y, a.contact.z}},
+                            {"normal", {a.normal.x, a.normal.y, a.normal.z}},
+                            {"motion", {a.motion.x, a.motion.y, a.motion.z}},
+                            {"outcome", s.outcome},
+                            {"detail", s.detail},
+                            {"predicted_goal_flow", s.predicted_goal_flow},
+                            {"decision_s", s.decision_time},
+                            {"rollouts", s.rollouts},
+                            {"grasp_candidates", s.grasp_candidates}});
+    j["goal_flow"].push_back(s.goal_flow);
+  }
   j["grasp_candidates"] = r.grasp_candidates;
   j["grasp_attempts"] = r.grasp_attempts;
   j["executive_grasped"] = r.grasped;
@@ -75,7 +91,8 @@ json to_json(const msg::EpisodeResult& r, const msg::GroundTruth& before, const 
   j["failure_reason"] = r.failure_reason;
   j["failure_detail"] = r.failure_detail;
   json stages = json::object();
-  for (const auto& s : r.stages) stages[s.stage] = s.seconds;
+  // Stages repeat with each re-posing step: their times add up.
+  for (const auto& s : r.stages) stages[s.stage] = stages.value(s.stage, 0.0) + s.seconds;
   j["stage_seconds"] = stages;
   return j;
 }

@@ -26,5 +26,6 @@ inline Eigen::Isometry3d from_msg(const msg::Pose& p) {
 }
 
 inline Eigen::Vector3d from_msg(const msg::Vector3& v) { return {v.x, v.y, v.z}; }
+inline msg::Vector3 to_msg(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
 }  // namespace exg::msg

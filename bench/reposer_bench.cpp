@@ -1,0 +1,163 @@
+// The model-predictive reposer against the simulator, without DDS: for each seed,
+// observe (render + perception), reason the goal, decide a push, plan it, run it
+// in the sim, observe again. Prints per step the goal flow predicted by the
+// internal model and the one measured after the real push, the decision time and
+// where prediction and outcome part. A tool to tune the internal model by; the
+// benchmark figures of the whole system come from `exg eval`.
+//   exg_bench_reposer [episodes] [steps] [budget_s] [model_timestep_s]
+#include <algorithm>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "components/grasping/antipodal.hpp"
+#include "components/perception/perception.hpp"
+#include "components/pose_reasoner/pose_reasoner.hpp"
+#include "components/reposer_mpc/reachability.hpp"
+#include "components/sim/cameras.hpp"
+#include "components/sim/cloud.hpp"
+#include "components/sim/commands.hpp"
+#include "components/sim/world.hpp"
+
+using namespace exg;
+
+namespace {
+
+const std::string kScene = EXG_SOURCE_DIR "/models/scene.xml";
+
+reposer_mpc::ObjectView view_of(const perception::ObjectEstimate& o) {
+  return {o.box_pose, o.box_size, o.completed, o.completed_normals};
+}
+
+// Runs the plan's segments in the sim; false (and why) at the first that stops early.
+std::string execute(sim::World& world, const planners::Plan& plan) {
+  for (const auto& seg : plan.segments) {
+    sim::ExecOptions o;
+    sim::ExecResult r;
+    if (seg.kind == planners::Segment::Kind::gripper) {
+      r = sim::run_gripper(world, seg.gripper_width_m, world.gripper().grip_force_N, o);
+    } else {
+      std::vector<sim::TrajectoryPoint> pts;
+      for (const auto& p : seg.points) pts.push_back({p.time_from_start, p.positions, p.velocities, true});
+      if (seg.goal_tolerance_rad > 0) o.goal_tolerance_rad = seg.goal_tolerance_rad;
+      r = sim::run_trajectory(world, pts, o);
+    }
+    if (!r.ok) return seg.label + ": " + r.abort_reason;
+  }
+  return "";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int episodes = argc > 1 ? std::atoi(argv[1]) : 5;
+  const int steps = argc > 2 ? std::atoi(argv[2]) : 3;
+  const double budget = argc > 3 ? std::atof(argv[3]) : 1.0;
+  const double timestep = argc > 4 ? std::atof(argv[4]) : 0.002;
+  grasping::GraspModels models;
+  const auto statics = reposer_mpc::load_statics(kScene);
+  const auto hand = models.hand.at(Eigen::Isometry3d::Identity(), 0.0);
+  sim::World world(kScene, {});
+  sim::DepthCameras cams(world.model(), 640, 480);
+  auto observe = [&] { return perception::estimate_object(sim::fuse_cloud(cams.render(world.data()), {}).xyz); };
+  auto truth = [&] {
+    const auto b = world.box_truth();
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.translation() = Eigen::Vector3d(b.position[0], b.position[1], b.position[2]);
+    T.linear() = Eigen::Quaterniond(b.quaternion[0], b.quaternion[1], b.quaternion[2], b.quaternion[3]).toRotationMatrix();
+    return T;
+  };
+  // Angle of the box's thinnest axis from the vertical: 0 flat, 90 on its side.
+  auto tilt_deg = [](const Eigen::Isometry3d& T, const Eigen::Vector3d& size) {
+    int thin = 0;
+    size.minCoeff(&thin);
+    return std::acos(std::min(1.0, std::abs(T.linear().col(thin).z()))) * 180 / M_PI;
+  };
+  const Eigen::Vector3d z_thin(1, 1, 0);  // the sim's box: z is its thinnest edge
+  std::vector<double> decision_s;
+  for (int e = 0; e < episodes; ++e) {
+    const auto spec = sim::sample_episode(static_cast<uint64_t>(e));
+    world.reset(spec);
+    auto obj = observe();
+    const auto goal = pose_reasoner::reason_goal(obj.box_pose, obj.box_size, models.robot, models.world, models.hand);
+    std::printf("seed %d: %.3f x %.3f x %.3f, friction %.2f, %s, goal %s\n", e, spec.size[0], spec.size[1],
+                spec.size[2], spec.friction, spec.placement.c_str(), goal.found ? goal.goal.face.c_str() : "none");
+    if (!goal.found) continue;
+    {
+      const auto& g = goal.goal.pose;
+      std::printf("  now at %.3f %.3f %.3f; goal at %.3f %.3f %.3f, tilt %.0f deg, %d grasps\n", obj.box_pose.translation().x(),
+                  obj.box_pose.translation().y(), obj.box_pose.translation().z(), g.translation().x(), g.translation().y(),
+                  g.translation().z(), tilt_deg(g, obj.box_size), goal.goal.grasps);
+    }
+    const Eigen::Vector3d first_size = obj.box_size;
+    for (int s = 0; s < steps; ++s) {
+      reposer_mpc::InternalModel model(statics, hand, obj.box_size, {}, timestep);
+      reposer_mpc::MpcParams p;
+      p.time_budget_s = budget;
+      p.seed = 1 + s;
+      models.world.set_object({obj.box_pose, obj.box_size});
+      sim::JointVector q = world.robot_state().q;
+      planners::Joints start;
+      std::copy(q.begin(), q.end(), start.begin());
+      const auto d = reposer_mpc::decide(model, view_of(obj), goal.goal.pose,
+                                         reposer_mpc::push_plan_check(models.robot, models.world, start, {}), p,
+                                         reposer_mpc::hand_clear_check(models.hand, models.world, 0.05));
+      decision_s.push_back(d.seconds);
+      if (!d.found) {
+        std::printf("  step %d: no action (%s)\n", s, d.why_not.c_str());
+        break;
+      }
+      double model_tilt = 0;
+      {
+        reposer_mpc::InternalModel::Data replay(model);
+        replay.start(obj.box_pose, 0.2);
+        replay.push(d.action, p.rollout);
+        model_tilt = tilt_deg(replay.box_pose(), obj.box_size);
+      }
+      planners::PushRequest r;
+      r.contact = d.action.contact;
+      r.normal = d.action.normal;
+      r.motion = d.action.motion;
+      const auto plan = planners::plan_push(models.robot, models.world, start, r, {});
+      std::string why = plan.ok() ? execute(world, plan) : "plan: " + plan.message;
+      const double pushed_tilt = tilt_deg(truth(), z_thin);
+      if (!why.empty()) {
+        sim::ExecOptions o;
+        const double up[3] = {0, 0, 1};
+        sim::run_push(world, up, 0.06, 0.05, o);
+      }
+      {  // out of the cameras' view
+        const sim::JointVector qn = world.robot_state().q;
+        planners::Joints now, home;
+        std::copy(qn.begin(), qn.end(), now.begin());
+        std::copy(sim::kHomeJoints.begin(), sim::kHomeJoints.end(), home.begin());
+        models.world.clear_object();
+        const auto back = planners::plan_joint_path(models.robot, models.world, now, home, {});
+        planners::Plan p2;
+        if (back.status == planners::PlanStatus::SUCCESS)
+          p2.segments.push_back({planners::Segment::Kind::trajectory, "return", planners::time_parameterize(back.waypoints), 0});
+        const std::string w = back.status == planners::PlanStatus::SUCCESS ? execute(world, p2) : back.message;
+        if (!w.empty()) std::printf("    return: %s\n", w.c_str());
+      }
+      obj = observe();
+      Eigen::Vector3d size;
+      obj.box_pose = reposing::align_axes(obj.box_pose, obj.box_size, first_size, &size);
+      obj.box_size = size;
+      const auto pts = reposing::object_points(obj.completed, obj.box_pose);
+      const Eigen::Vector3d tp = truth().translation();
+      std::printf("    perceived %s size %.3f %.3f %.3f at %.3f %.3f %.3f tilt %.0f (true %.3f %.3f %.3f) residual %.4f\n",
+                  obj.method.c_str(), obj.box_size.x(), obj.box_size.y(), obj.box_size.z(), obj.box_pose.translation().x(),
+                  obj.box_pose.translation().y(), obj.box_pose.translation().z(), tilt_deg(obj.box_pose, obj.box_size), tp.x(), tp.y(),
+                  tp.z(), obj.fit_residual_m);
+      const double measured = reposing::goal_flow(pts, obj.box_pose, goal.goal.pose);
+      const double true_flow = reposing::goal_flow(pts, truth(), goal.goal.pose);
+      std::printf("  step %d: flow %.3f -> predicted %.3f, measured %.3f (truth %.3f); tilt model %.0f, after push %.0f, at rest %.0f deg; "
+                  "%d rollouts (%d redrawn, %d unreachable) %.2f s; contact (%.3f %.3f %.3f) n (%.2f %.2f %.2f) motion (%.3f %.3f %.3f) %s\n",
+                  s, d.goal_flow_now, d.predicted_goal_flow, measured, true_flow, model_tilt, pushed_tilt, tilt_deg(truth(), z_thin), d.rollouts, d.clear_rejected, d.reach_rejected,
+                  d.seconds, r.contact.x(), r.contact.y(), r.contact.z(), r.normal.x(), r.normal.y(), r.normal.z(),
+                  r.motion.x(), r.motion.y(), r.motion.z(), why.c_str());
+    }
+  }
+  std::sort(decision_s.begin(), decision_s.end());
+  if (!decision_s.empty()) std::printf("decision time median %.2f s over %zu\n", decision_s[decision_s.size() / 2], decision_s.size());
+}

@@ -1,0 +1,233 @@
+#include "components/reposer_mpc/internal_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <sstream>
+#include <stdexcept>
+
+#include "planners/primitives.hpp"
+
+namespace exg::reposer_mpc {
+
+namespace {
+
+constexpr double kHandMass = 1.0;          // kg; the servos, not the mass, set how it moves
+constexpr double kYawStiffness = 200;      // N m / rad
+const Eigen::Vector3d kHandAway(0.5, 0.0, 0.8);  // high above the bin, touching nothing
+
+const char* geom_type_name(int type) {
+  switch (type) {
+    case mjGEOM_PLANE: return "plane";
+    case mjGEOM_SPHERE: return "sphere";
+    case mjGEOM_CAPSULE: return "capsule";
+    case mjGEOM_ELLIPSOID: return "ellipsoid";
+    case mjGEOM_CYLINDER: return "cylinder";
+    case mjGEOM_BOX: return "box";
+    default: return nullptr;
+  }
+}
+
+void write_geom(std::ostringstream& x, int type, const double size[3], const Eigen::Isometry3d& pose,
+                double friction, const char* extra = "") {
+  const char* name = geom_type_name(type);
+  if (!name) return;  // meshes and height fields are not in our scene
+  const Eigen::Quaterniond q(pose.linear());
+  const Eigen::Vector3d& p = pose.translation();
+  x << "<geom type=\"" << name << "\" size=\"" << size[0] << ' ' << size[1] << ' ' << size[2] << "\" pos=\"" << p.x()
+    << ' ' << p.y() << ' ' << p.z() << "\" quat=\"" << q.w() << ' ' << q.x() << ' ' << q.y() << ' ' << q.z()
+    << "\" friction=\"" << friction << " 0.005 0.0001\" " << extra << "/>\n";
+}
+
+double yaw_of(const Eigen::Isometry3d& tcp) {
+  const Eigen::Vector3d x = tcp.linear().col(0);
+  return std::atan2(x.y(), x.x());
+}
+
+}  // namespace
+
+std::vector<StaticGeom> load_statics(const std::string& scene_xml) {
+  char error[1024] = "";
+  mjModel* m = mj_loadXML(scene_xml.c_str(), nullptr, error, sizeof error);
+  if (!m) throw std::runtime_error("cannot load " + scene_xml + ": " + error);
+  mjData* d = mj_makeData(m);
+  mj_kinematics(m, d);
+  const int link0 = mj_name2id(m, mjOBJ_BODY, "link0");
+  const int box = mj_name2id(m, mjOBJ_BODY, "box");
+  std::vector<StaticGeom> out;
+  for (int g = 0; g < m->ngeom; ++g) {
+    const int body = m->geom_bodyid[g];
+    if (m->body_rootid[body] == link0 || body == box) continue;
+    if (m->geom_contype[g] == 0 && m->geom_conaffinity[g] == 0) continue;
+    StaticGeom s;
+    s.type = m->geom_type[g];
+    for (int i = 0; i < 3; ++i) s.size[i] = m->geom_size[3 * g + i];
+    for (int r = 0; r < 3; ++r) {
+      s.pose.translation()(r) = d->geom_xpos[3 * g + r];
+      for (int c = 0; c < 3; ++c) s.pose.linear()(r, c) = d->geom_xmat[9 * g + 3 * r + c];
+    }
+    out.push_back(s);
+  }
+  mj_deleteData(d);
+  mj_deleteModel(m);
+  return out;
+}
+
+InternalModel::InternalModel(const std::vector<StaticGeom>& statics, const std::vector<planners::PlacedShape>& hand,
+                             const Eigen::Vector3d& box_size, const NominalPhysics& physics, double timestep_s)
+    : hand_mass_(kHandMass), stiffness_(physics.pusher_stiffness) {
+  if (!box_size.allFinite() || box_size.minCoeff() <= 0) throw std::runtime_error("the box size must be positive");
+  const double mass = physics.density * box_size.prod();
+  const double damping = 2 * std::sqrt(stiffness_ * kHandMass);  // critically damped servos
+  std::ostringstream x;
+  x.precision(9);
+  x << "<mujoco model=\"reposer_internal\">\n"
+    << "<option timestep=\"" << timestep_s << "\" gravity=\"0 0 -9.81\" cone=\"elliptic\" impratio=\"10\"/>\n"
+    << "<size njmax=\"600\" nconmax=\"200\"/>\n<worldbody>\n";
+  for (const auto& s : statics) write_geom(x, s.type, s.size, s.pose, physics.friction, "condim=\"3\"");
+  // The box's own friction is low, as in models/scene.xml: MuJoCo takes the larger of
+  // two geoms' frictions, so the floor's and the pads' decide.
+  x << "<body name=\"box\" pos=\"0 0 1\"><freejoint/>\n";
+  const double half[3] = {box_size.x() / 2, box_size.y() / 2, box_size.z() / 2};
+  std::ostringstream mass_attr;
+  mass_attr << "condim=\"4\" mass=\"" << mass << "\"";
+  write_geom(x, mjGEOM_BOX, half, Eigen::Isometry3d::Identity(), 0.2, mass_attr.str().c_str());
+  x << "</body>\n";
+  // The hand: slides along world x, y, z and a turn about world z. Its body frame is
+  // the TCP's pointing down at yaw 0, i.e. a half turn about x from the world's.
+  x << "<body name=\"hand\" pos=\"0 0 0\">\n<inertial pos=\"0 0 0\" mass=\"" << kHandMass
+    << "\" diaginertia=\"0.01 0.01 0.01\"/>\n";
+  const char* slides[3][2] = {{"hand_x", "1 0 0"}, {"hand_y", "0 1 0"}, {"hand_z", "0 0 1"}};
+  for (const auto& j : slides)
+    x << "<joint name=\"" << j[0] << "\" type=\"slide\" axis=\"" << j[1] << "\" damping=\"" << damping << "\"/>\n";
+  x << "<joint name=\"hand_yaw\" type=\"hinge\" axis=\"0 0 1\" damping=\"" << 2 * std::sqrt(kYawStiffness * 0.01)
+    << "\"/>\n";
+  const Eigen::Isometry3d down(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()));
+  for (const auto& s : hand) write_geom(x, s.type, s.size, down * s.pose, physics.pad_friction, "condim=\"3\"");
+  x << "</body>\n</worldbody>\n<actuator>\n";
+  for (const auto& j : slides) x << "<position joint=\"" << j[0] << "\" kp=\"" << stiffness_ << "\"/>\n";
+  x << "<position joint=\"hand_yaw\" kp=\"" << kYawStiffness << "\"/>\n</actuator>\n</mujoco>\n";
+  xml_ = x.str();
+
+  mjVFS vfs;
+  mj_defaultVFS(&vfs);
+  mj_makeEmptyFileVFS(&vfs, "internal.xml", static_cast<int>(xml_.size()));
+  const int f = mj_findFileVFS(&vfs, "internal.xml");
+  std::memcpy(vfs.filedata[f], xml_.data(), xml_.size());
+  char error[1024] = "";
+  m_ = mj_loadXML("internal.xml", &vfs, error, sizeof error);
+  mj_deleteVFS(&vfs);
+  if (!m_) throw std::runtime_error(std::string("the reposer's internal model does not compile: ") + error);
+  box_body_ = mj_name2id(m_, mjOBJ_BODY, "box");
+  const int hand_x = mj_name2id(m_, mjOBJ_JOINT, "hand_x");
+  hand_qpos_ = m_->jnt_qposadr[hand_x];
+  hand_dof_ = m_->jnt_dofadr[hand_x];
+}
+
+InternalModel::~InternalModel() { mj_deleteModel(m_); }
+
+InternalModel::Data::Data(const InternalModel& model) : model_(model), d_(mj_makeData(model.m_)) {}
+InternalModel::Data::~Data() { mj_deleteData(d_); }
+
+void InternalModel::Data::hold_hand(const Eigen::Vector3d& tcp, double yaw) {
+  d_->ctrl[0] = tcp.x();
+  d_->ctrl[1] = tcp.y();
+  // The servo carries the hand's weight with this much offset.
+  d_->ctrl[2] = tcp.z() + model_.hand_mass_ * 9.81 / model_.stiffness_;
+  d_->ctrl[3] = yaw;
+}
+
+void InternalModel::Data::start(const Eigen::Isometry3d& pose, double settle_s) {
+  const mjModel* m = model_.m_;
+  mj_resetData(m, d_);
+  const int q = m->jnt_qposadr[m->body_jntadr[model_.box_body_]];
+  const Eigen::Quaterniond r(pose.linear());
+  for (int i = 0; i < 3; ++i) d_->qpos[q + i] = pose.translation()(i);
+  d_->qpos[q + 3] = r.w();
+  d_->qpos[q + 4] = r.x();
+  d_->qpos[q + 5] = r.y();
+  d_->qpos[q + 6] = r.z();
+  for (int i = 0; i < 3; ++i) d_->qpos[model_.hand_qpos_ + i] = kHandAway(i);
+  hold_hand(kHandAway, 0);
+  const int steps = static_cast<int>(std::ceil(settle_s / m->opt.timestep));
+  for (int k = 0; k < steps; ++k) mj_step(m, d_);
+}
+
+void InternalModel::Data::run_to(const Eigen::Vector3d& to, double yaw, double speed) {
+  const mjModel* m = model_.m_;
+  const Eigen::Vector3d from(d_->ctrl[0], d_->ctrl[1], d_->ctrl[2] - model_.hand_mass_ * 9.81 / model_.stiffness_);
+  const double length = (to - from).norm();
+  const int steps = std::max(1, static_cast<int>(std::ceil(length / speed / m->opt.timestep)));
+  for (int k = 1; k <= steps; ++k) {
+    hold_hand(from + (to - from) * (static_cast<double>(k) / steps), yaw);
+    mj_step(m, d_);
+  }
+}
+
+void InternalModel::Data::push(const PushAction& a, const RolloutOptions& o) {
+  const mjModel* m = model_.m_;
+  const Eigen::Isometry3d at = planners::push_contact_tcp(a.contact, a.motion);
+  const double yaw = yaw_of(at);
+  // Start just off the contact, still, as the real approach arrives there.
+  const Eigen::Vector3d start = at.translation() + o.standoff_m * a.normal.normalized();
+  for (int i = 0; i < 3; ++i) d_->qpos[model_.hand_qpos_ + i] = start(i);
+  d_->qpos[model_.hand_qpos_ + 3] = yaw;
+  for (int i = 0; i < 4; ++i) d_->qvel[model_.hand_dof_ + i] = 0;
+  hold_hand(start, yaw);
+  run_to(at.translation(), yaw, o.speed_mps);
+  run_to(at.translation() + a.motion, yaw, o.speed_mps);
+  run_to(at.translation() + a.motion + Eigen::Vector3d(0, 0, o.retreat_m), yaw, o.speed_mps);
+  // The arm then leaves for its home pose before the next look: whatever only the
+  // hand held up falls now.
+  for (int i = 0; i < 3; ++i) d_->qpos[model_.hand_qpos_ + i] = kHandAway(i);
+  for (int i = 0; i < 4; ++i) d_->qvel[model_.hand_dof_ + i] = 0;
+  hold_hand(kHandAway, yaw);
+  // Settle until the box is still, at most `settle_s`.
+  const int dof = m->jnt_dofadr[m->body_jntadr[model_.box_body_]];
+  const int steps = static_cast<int>(std::ceil(o.settle_s / m->opt.timestep));
+  for (int k = 0; k < steps; ++k) {
+    mj_step(m, d_);
+    double v = 0;
+    for (int i = 0; i < 6; ++i) v = std::max(v, std::abs(d_->qvel[dof + i]));
+    if (k > 10 && v < 0.005) break;
+  }
+}
+
+Eigen::Isometry3d InternalModel::Data::box_pose() const {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  const int b = model_.box_body_;
+  for (int r = 0; r < 3; ++r) {
+    T.translation()(r) = d_->xpos[3 * b + r];
+    for (int c = 0; c < 3; ++c) T.linear()(r, c) = d_->xmat[9 * b + 3 * r + c];
+  }
+  return T;
+}
+
+double InternalModel::Data::sim_time() const { return d_->time; }
+
+void InternalModel::Data::save() {
+  const mjModel* m = model_.m_;
+  saved_.assign(d_->qpos, d_->qpos + m->nq);
+  saved_.insert(saved_.end(), d_->qvel, d_->qvel + m->nv);
+  saved_.insert(saved_.end(), d_->qacc_warmstart, d_->qacc_warmstart + m->nv);
+  saved_.insert(saved_.end(), d_->ctrl, d_->ctrl + m->nu);
+  saved_.push_back(d_->time);
+}
+
+void InternalModel::Data::restore() {
+  const mjModel* m = model_.m_;
+  if (saved_.empty()) throw std::logic_error("restore() before save()");
+  const mjtNum* s = saved_.data();
+  std::copy(s, s + m->nq, d_->qpos);
+  s += m->nq;
+  std::copy(s, s + m->nv, d_->qvel);
+  s += m->nv;
+  std::copy(s, s + m->nv, d_->qacc_warmstart);
+  s += m->nv;
+  std::copy(s, s + m->nu, d_->ctrl);
+  s += m->nu;
+  d_->time = *s;
+  mj_forward(m, d_);
+}
+
+}  // namespace exg::reposer_mpc

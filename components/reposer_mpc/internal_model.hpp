@@ -1,0 +1,98 @@
+// The reposer's own physics: a MuJoCo model of the static scene (table and bin,
+// read from models/scene.xml), the box as perception fitted it with nominal mass
+// and friction, and the closed hand as a free-floating pusher that follows a push
+// on stiff servos, so friction at the pads acts as it does on the real arm. It
+// never sees the simulator's true box. No DDS.
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <mujoco/mujoco.h>
+
+#include "planners/collision_world.hpp"
+
+namespace exg::reposer_mpc {
+
+// The physics the model assumes; the true ones vary per episode.
+struct NominalPhysics {
+  double density = 110;            // kg/m^3, the middle of the sim's range
+  double friction = 0.55;          // table and bin sliding friction
+  double pad_friction = 1.5;       // the finger pads (bringup/params/gripper.yaml)
+  double pusher_stiffness = 3000;  // N/m of the servos that move the hand
+};
+
+// One push in the HACMan action space, world frame.
+struct PushAction {
+  Eigen::Vector3d contact = Eigen::Vector3d::Zero();  // on the object's surface
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // outward there
+  Eigen::Vector3d motion = Eigen::Vector3d::Zero();   // m
+};
+
+struct RolloutOptions {
+  double speed_mps = 0.05;    // along the push, as executed
+  double standoff_m = 0.01;   // the hand starts this far off the contact (the real approach is longer but free)
+  double retreat_m = 0.05;    // straight up after the push, as executed
+  double settle_s = 0.5;      // physics after the hand has gone, before the pose is read
+};
+
+// A static geom of the scene, copied into the model.
+struct StaticGeom {
+  int type = 0;  // mjtGeom
+  double size[3]{};
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+};
+
+// Everything of `scene_xml` that is neither the robot (under "link0") nor the free box.
+// @throws std::runtime_error when the scene cannot be loaded.
+std::vector<StaticGeom> load_statics(const std::string& scene_xml);
+
+class InternalModel {
+ public:
+  // `hand` is the closed hand's shapes with the TCP at the origin (grasping's HandModel).
+  // @throws std::runtime_error when MuJoCo rejects the model (e.g. a non-positive size).
+  InternalModel(const std::vector<StaticGeom>& statics, const std::vector<planners::PlacedShape>& hand,
+                const Eigen::Vector3d& box_size, const NominalPhysics& physics, double timestep_s = 0.002);
+  ~InternalModel();
+  InternalModel(const InternalModel&) = delete;
+  InternalModel& operator=(const InternalModel&) = delete;
+
+  // One per thread: rollouts only write their own data.
+  class Data {
+   public:
+    explicit Data(const InternalModel& model);
+    ~Data();
+    Data(const Data&) = delete;
+    Data& operator=(const Data&) = delete;
+
+    // Puts the box at `pose`, the hand out of the way, and runs `settle_s` of physics.
+    void start(const Eigen::Isometry3d& pose, double settle_s);
+    // Runs `actions` in turn from the last start (or the state `restore` saved).
+    void push(const PushAction& action, const RolloutOptions& options);
+    Eigen::Isometry3d box_pose() const;
+    double sim_time() const;
+    // Saves / restores the whole physical state, so many rollouts share one start.
+    void save();
+    void restore();
+
+   private:
+    void hold_hand(const Eigen::Vector3d& tcp, double yaw);
+    void run_to(const Eigen::Vector3d& tcp, double yaw, double speed);
+    const InternalModel& model_;
+    mjData* d_;
+    std::vector<mjtNum> saved_;
+  };
+
+  const mjModel* model() const { return m_; }
+  std::string xml() const { return xml_; }  // what was compiled, for debugging
+
+ private:
+  friend class Data;
+  std::string xml_;
+  mjModel* m_ = nullptr;
+  int box_body_ = -1, hand_qpos_ = -1, hand_dof_ = -1;
+  double hand_mass_ = 1.0, stiffness_ = 3000;
+};
+
+}  // namespace exg::reposer_mpc

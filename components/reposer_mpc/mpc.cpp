@@ -1,0 +1,218 @@
+#include "components/reposer_mpc/mpc.hpp"
+
+#include "planners/primitives.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <limits>
+#include <memory>
+#include <random>
+#include <thread>
+
+namespace exg::reposer_mpc {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Contact candidates in the box's frame, so later pushes of a sequence move with it.
+struct Surface {
+  std::vector<Eigen::Vector3d> point, normal;
+};
+
+struct LocalAction {
+  int point = 0;
+  Eigen::Vector3d motion = Eigen::Vector3d::Zero();  // world frame
+};
+
+struct Candidate {
+  std::vector<LocalAction> actions;
+  double cost = kInf;
+};
+
+Surface make_surface(const ObjectView& o, int max_points) {
+  Surface s;
+  const std::size_t n = std::min(o.surface.size(), o.surface_normals.size()) / 3;
+  if (n == 0 || max_points <= 0) return s;
+  const std::size_t stride = std::max<std::size_t>(1, n / static_cast<std::size_t>(max_points));
+  const Eigen::Isometry3d to_local = o.pose.inverse();
+  for (std::size_t i = 0; i < n; i += stride) {
+    const Eigen::Vector3d p(o.surface[3 * i], o.surface[3 * i + 1], o.surface[3 * i + 2]);
+    const Eigen::Vector3d nrm(o.surface_normals[3 * i], o.surface_normals[3 * i + 1], o.surface_normals[3 * i + 2]);
+    // The face on the floor cannot be touched.
+    if (!p.allFinite() || !nrm.allFinite() || nrm.norm() < 0.5 || nrm.normalized().z() < -0.5) continue;
+    s.point.push_back(to_local * p);
+    s.normal.push_back(to_local.linear() * nrm.normalized());
+  }
+  return s;
+}
+
+PushAction to_world(const Surface& s, const LocalAction& a, const Eigen::Isometry3d& pose) {
+  return {pose * s.point[a.point], pose.linear() * s.normal[a.point], a.motion};
+}
+
+class Sampler {
+ public:
+  Sampler(const Surface& s, const Eigen::Isometry3d& pose, const MpcParams& p)
+      : s_(s), pose_(pose), p_(p), rng_(p.seed) {}
+
+  LocalAction fresh() {
+    LocalAction a;
+    a.point = std::uniform_int_distribution<int>(0, static_cast<int>(s_.point.size()) - 1)(rng_);
+    // Mostly into the surface, with any sideways or vertical part.
+    const Eigen::Vector3d into = -(pose_.linear() * s_.normal[a.point]);
+    a.motion = clamp((into + 0.9 * unit()).normalized() * length());
+    return a;
+  }
+
+  // Near `elite`: a contact within `radius` of its contact, a motion within `sigma`.
+  LocalAction near(const LocalAction& elite, double radius, double sigma) {
+    LocalAction a = elite;
+    for (int tries = 0; tries < 30; ++tries) {
+      const int i = std::uniform_int_distribution<int>(0, static_cast<int>(s_.point.size()) - 1)(rng_);
+      if ((s_.point[i] - s_.point[elite.point]).norm() <= radius) {
+        a.point = i;
+        break;
+      }
+    }
+    std::normal_distribution<double> g(0.0, sigma);
+    a.motion = clamp(elite.motion + Eigen::Vector3d(g(rng_), g(rng_), g(rng_)));
+    return a;
+  }
+
+  // Keeps the end of the push above the floor: the fingertips cannot go through it.
+  LocalAction above_floor(LocalAction a) const {
+    const Eigen::Vector3d c = pose_ * s_.point[a.point];
+    const double start_z = planners::push_contact_tcp(c, a.motion).translation().z();
+    a.motion.z() = std::max(a.motion.z(), planners::kLowestPushTcpZ - start_z);
+    return a;
+  }
+
+ private:
+  Eigen::Vector3d unit() {
+    std::normal_distribution<double> g;
+    Eigen::Vector3d v(g(rng_), g(rng_), g(rng_));
+    return v.norm() > 1e-9 ? v.normalized() : Eigen::Vector3d::UnitX();
+  }
+  double length() { return std::uniform_real_distribution<double>(p_.min_push_m, p_.max_push_m)(rng_); }
+  Eigen::Vector3d clamp(const Eigen::Vector3d& m) const {
+    const double l = m.norm();
+    if (l < 1e-9) return Eigen::Vector3d(p_.min_push_m, 0, 0);
+    return m * (std::clamp(l, p_.min_push_m, p_.max_push_m) / l);
+  }
+
+  const Surface& s_;
+  Eigen::Isometry3d pose_;
+  const MpcParams& p_;
+  std::mt19937_64 rng_;
+};
+
+}  // namespace
+
+Decision decide(const InternalModel& model, const ObjectView& object, const Eigen::Isometry3d& goal,
+                const ReachCheck& reachable, const MpcParams& p, const ClearCheck& clear) {
+  const auto t0 = Clock::now();
+  const auto budget = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(p.time_budget_s));
+  const auto search_end = t0 + std::chrono::duration_cast<Clock::duration>(budget * (1 - p.reach_share));
+  const auto end = t0 + budget;
+  Decision out;
+  const reposing::ObjectPoints points = reposing::object_points(object.surface, object.pose);
+  out.goal_flow_now = reposing::goal_flow(points, object.pose, goal);
+  const Surface surface = make_surface(object, static_cast<int>(p.surface_points));
+  auto finish = [&](Decision& d) -> Decision {
+    d.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    return d;
+  };
+  if (surface.point.empty()) {
+    out.why_not = "the object has no surface points with normals to push on";
+    return finish(out);
+  }
+
+  const int threads = std::max(1, p.threads > 0 ? p.threads : static_cast<int>(std::thread::hardware_concurrency()));
+  std::vector<std::unique_ptr<InternalModel::Data>> data;
+  for (int t = 0; t < threads; ++t) {
+    data.push_back(std::make_unique<InternalModel::Data>(model));
+    data.back()->start(object.pose, 0.2);  // let the fitted box settle on the model's floor
+    data.back()->save();
+  }
+
+  // Rolls `batch` out on all threads until done or the search time is up; every
+  // thread finishes at least one rollout so a tiny budget still decides something.
+  std::atomic<int> rollouts{0};
+  auto evaluate = [&](std::vector<Candidate>& batch) {
+    std::atomic<std::size_t> next{0};
+    auto work = [&](InternalModel::Data& d) {
+      bool first = true;
+      for (std::size_t i; (i = next++) < batch.size();) {
+        if (!first && Clock::now() > search_end) break;
+        first = false;
+        d.restore();
+        for (std::size_t k = 0; k < batch[i].actions.size(); ++k)
+          d.push(to_world(surface, batch[i].actions[k], k == 0 ? object.pose : d.box_pose()), p.rollout);
+        batch[i].cost = reposing::goal_flow(points, d.box_pose(), goal);
+        ++rollouts;
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t) pool.emplace_back(work, std::ref(*data[t]));
+    work(*data[0]);
+    for (auto& th : pool) th.join();
+  };
+
+  Sampler sampler(surface, object.pose, p);
+  const int horizon = std::max(1, p.horizon);
+  std::vector<Candidate> evaluated, elites;
+  for (int iter = 0; iter == 0 || Clock::now() < search_end; ++iter) {
+    const double shrink = std::pow(0.6, iter);
+    std::vector<Candidate> batch(static_cast<std::size_t>(std::max(1, p.samples)));
+    for (std::size_t b = 0; b < batch.size(); ++b) {
+      // A quarter stays fresh so the search keeps looking elsewhere.
+      const bool fresh = elites.empty() || b % 4 == 3;
+      const Candidate* e = fresh ? nullptr : &elites[b % elites.size()];
+      for (int k = 0; k < horizon; ++k) {
+        auto draw = [&] {
+          return sampler.above_floor(fresh ? sampler.fresh()
+                                           : sampler.near(e->actions[k], std::max(0.005, 0.04 * shrink),
+                                                          std::max(0.01, 0.04 * shrink)));
+        };
+        LocalAction a = draw();
+        // Later pushes of a sequence start from a pose only the rollout knows.
+        for (int tries = 0; k == 0 && clear && tries < 20 && !clear(to_world(surface, a, object.pose)); ++tries) {
+          ++out.clear_rejected;
+          a = draw();
+        }
+        batch[b].actions.push_back(a);
+      }
+    }
+    evaluate(batch);
+    for (auto& c : batch)
+      if (c.cost < kInf) evaluated.push_back(std::move(c));
+    std::sort(evaluated.begin(), evaluated.end(), [](const Candidate& a, const Candidate& b) { return a.cost < b.cost; });
+    elites.assign(evaluated.begin(), evaluated.begin() + std::min<std::size_t>(evaluated.size(), std::max(1, p.elites)));
+    out.iterations = iter + 1;
+  }
+  out.rollouts = rollouts.load();
+
+  // The best candidates in turn, until one the arm can carry out.
+  std::string last_why;
+  for (std::size_t i = 0; i < evaluated.size() && static_cast<int>(i) < p.max_reach_checks; ++i) {
+    if (i > 0 && Clock::now() > end) break;
+    const PushAction a = to_world(surface, evaluated[i].actions.front(), object.pose);
+    const std::string why = reachable ? reachable(a) : std::string();
+    if (why.empty()) {
+      out.found = true;
+      out.action = a;
+      out.predicted_goal_flow = evaluated[i].cost;
+      return finish(out);
+    }
+    ++out.reach_rejected;
+    last_why = why;
+  }
+  out.why_not = evaluated.empty() ? "no rollout finished in the time budget"
+                                  : "none of the best candidates is reachable: " + last_why;
+  return finish(out);
+}
+
+}  // namespace exg::reposer_mpc

@@ -1,0 +1,65 @@
+// The model-predictive reposer: the cross-entropy method over HACMan actions (a
+// contact point on the completed object surface and a 3-D push), each candidate
+// rolled out in the internal model and scored by the goal flow of the box's
+// predicted pose; the best candidates are then checked for an approach the arm can
+// reach without collision. Works to a wall-clock budget, on several threads (one
+// MjData each over one MjModel). No DDS.
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "components/reposer_mpc/internal_model.hpp"
+#include "components/reposing/goal_flow.hpp"
+
+namespace exg::reposer_mpc {
+
+struct MpcParams {
+  double time_budget_s = 1.0;   // wall clock per decision, reachability checks included
+  int threads = 0;              // 0: one per core
+  int samples = 32;             // candidates per CEM iteration
+  int elites = 6;               // kept to shape the next iteration
+  int horizon = 1;              // pushes per candidate; only the first is executed
+  double min_push_m = 0.03;
+  double max_push_m = 0.15;
+  double reach_share = 0.2;     // of the budget kept for the reachability checks
+  int max_reach_checks = 12;
+  double surface_points = 300;  // contact candidates drawn from the completed surface
+  uint64_t seed = 1;
+  RolloutOptions rollout;
+};
+
+// The object as perception sees it.
+struct ObjectView {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // fitted box
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();
+  std::vector<float> surface;          // completed surface points, world, x y z ...
+  std::vector<float> surface_normals;  // their outward normals
+};
+
+// Empty when the arm can carry out `action`'s approach, contact and push, else why not.
+// Costly (a motion plan): asked of the best candidates only.
+using ReachCheck = std::function<std::string(const PushAction& action)>;
+// True when the hand alone is clear of the scene at the action's approach and contact.
+// Cheap: asked of every sample, so no rollout is spent on a push the hand cannot start.
+using ClearCheck = std::function<bool(const PushAction& action)>;
+
+struct Decision {
+  bool found = false;
+  PushAction action;
+  std::string why_not;            // when not found
+  double goal_flow_now = 0;       // m
+  double predicted_goal_flow = 0; // m, after the whole candidate sequence in the model
+  int rollouts = 0;
+  int iterations = 0;
+  int reach_rejected = 0;
+  int clear_rejected = 0;         // samples drawn again because the hand would hit the scene
+  double seconds = 0;
+};
+
+// The cost of a candidate's predicted final pose: its goal flow.
+Decision decide(const InternalModel& model, const ObjectView& object, const Eigen::Isometry3d& goal,
+                const ReachCheck& reachable, const MpcParams& params, const ClearCheck& clear = nullptr);
+
+}  // namespace exg::reposer_mpc

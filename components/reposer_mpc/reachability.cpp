@@ -1,0 +1,29 @@
+#include "components/reposer_mpc/reachability.hpp"
+
+namespace exg::reposer_mpc {
+
+ReachCheck push_plan_check(planners::RobotModel& robot, const planners::CollisionWorld& world,
+                           const planners::Joints& start, const ReachOptions& o) {
+  return [&robot, &world, start, o](const PushAction& a) -> std::string {
+    planners::PushRequest r;
+    r.contact = a.contact;
+    r.normal = a.normal;
+    r.motion = a.motion;
+    r.standoff_m = o.standoff_m;
+    r.speed_mps = o.speed_mps;
+    const planners::Plan plan = planners::plan_push(robot, world, start, r, o.planner);
+    return plan.ok() ? std::string() : plan.message;
+  };
+}
+
+ClearCheck hand_clear_check(const grasping::HandModel& hand, const planners::CollisionWorld& world,
+                            double standoff_m) {
+  return [&hand, &world, standoff_m](const PushAction& a) {
+    const Eigen::Isometry3d at = planners::push_contact_tcp(a.contact, a.motion);
+    Eigen::Isometry3d pre = at;
+    pre.translation() += standoff_m * a.normal.normalized();
+    return !world.check_shapes(hand.at(pre, 0.0), true).collides && !world.check_shapes(hand.at(at, 0.0), false).collides;
+  };
+}
+
+}  // namespace exg::reposer_mpc

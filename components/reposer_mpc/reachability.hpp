@@ -1,0 +1,26 @@
+// The reposer's checks that the arm can carry a push out: the very plan the motion
+// component will make (planners' plan_push: free approach, move to contact, push,
+// retreat), with a short planning timeout. No DDS.
+#pragma once
+#include "components/grasping/antipodal.hpp"
+#include "components/reposer_mpc/mpc.hpp"
+#include "planners/primitives.hpp"
+
+namespace exg::reposer_mpc {
+
+struct ReachOptions {
+  double standoff_m = 0.05;   // as the executive asks motion for
+  double speed_mps = 0.05;
+  planners::PlannerOptions planner{"RRTConnect", 0.2};
+};
+
+// A check against `world` (whose object should be the fitted box) from joints `start`.
+ReachCheck push_plan_check(planners::RobotModel& robot, const planners::CollisionWorld& world,
+                           const planners::Joints& start, const ReachOptions& options);
+
+// The hand alone (closed) at the push's pre-contact pose, clear of scene and object,
+// and at the contact, clear of the scene (its pads touch the object there).
+ClearCheck hand_clear_check(const grasping::HandModel& hand, const planners::CollisionWorld& world,
+                            double standoff_m);
+
+}  // namespace exg::reposer_mpc
