@@ -74,7 +74,8 @@ int main(int argc, char** argv) {
     return std::acos(std::min(1.0, std::abs(T.linear().col(thin).z()))) * 180 / M_PI;
   };
   const Eigen::Vector3d z_thin(1, 1, 0);  // the sim's box: z is its thinnest edge
-  std::vector<double> decision_s;
+  std::vector<double> decision_s, flow_error;
+  int tilted_model = 0, tilted_real = 0, tilted_both = 0;
   for (int e = 0; e < episodes; ++e) {
     const auto spec = sim::sample_episode(static_cast<uint64_t>(e));
     world.reset(spec);
@@ -151,6 +152,11 @@ int main(int argc, char** argv) {
                   tp.z(), obj.fit_residual_m);
       const double measured = reposing::goal_flow(pts, obj.box_pose, goal.goal.pose);
       const double true_flow = reposing::goal_flow(pts, truth(), goal.goal.pose);
+      flow_error.push_back(std::abs(measured - d.predicted_goal_flow));
+      const bool mt = model_tilt > 45, rt = tilt_deg(truth(), z_thin) > 45;
+      tilted_model += mt;
+      tilted_real += rt;
+      tilted_both += mt && rt;
       std::printf("  step %d: flow %.3f -> predicted %.3f, measured %.3f (truth %.3f); tilt model %.0f, after push %.0f, at rest %.0f deg; "
                   "%d rollouts (%d redrawn, %d unreachable) %.2f s; contact (%.3f %.3f %.3f) n (%.2f %.2f %.2f) motion (%.3f %.3f %.3f) %s\n",
                   s, d.goal_flow_now, d.predicted_goal_flow, measured, true_flow, model_tilt, pushed_tilt, tilt_deg(truth(), z_thin), d.rollouts, d.clear_rejected, d.reach_rejected,
@@ -160,4 +166,9 @@ int main(int argc, char** argv) {
   }
   std::sort(decision_s.begin(), decision_s.end());
   if (!decision_s.empty()) std::printf("decision time median %.2f s over %zu\n", decision_s[decision_s.size() / 2], decision_s.size());
+  std::sort(flow_error.begin(), flow_error.end());
+  if (!flow_error.empty())
+    std::printf("|predicted - measured goal flow| median %.4f m, p90 %.4f m over %zu pushes; tilted > 45 deg: "
+                "model %d, sim %d, both %d\n", flow_error[flow_error.size() / 2], flow_error[flow_error.size() * 9 / 10],
+                flow_error.size(), tilted_model, tilted_real, tilted_both);
 }

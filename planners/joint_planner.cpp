@@ -120,13 +120,19 @@ JointPath plan_joint_path(RobotModel& robot, const CollisionWorld& world, const 
     return finish(PlanStatus::INVALID_REQUEST, "unknown planner '" + o.planner + "' (known: " + known + ")");
   }
   std::string what;
-  if (!state_valid(robot, world, start, o.finger_width_m, o.allowed, &what))
+  // An arm that pressed on something reads a hair past its limits; plan from the limit.
+  Joints from = start;
+  constexpr double kLimitSlack = 0.02;  // rad
+  for (int i = 0; i < kDof; ++i)
+    if (from[i] < robot.lower()[i] && from[i] > robot.lower()[i] - kLimitSlack) from[i] = robot.lower()[i];
+    else if (from[i] > robot.upper()[i] && from[i] < robot.upper()[i] + kLimitSlack) from[i] = robot.upper()[i];
+  if (!state_valid(robot, world, from, o.finger_width_m, o.allowed, &what))
     return finish(PlanStatus::START_IN_COLLISION, "start: " + what);
   if (!state_valid(robot, world, goal, o.finger_width_m, o.allowed, &what))
     return finish(PlanStatus::GOAL_IN_COLLISION, "goal: " + what);
   // The straight line is often free; no need for a planner then.
-  if (motion_valid(robot, world, start, goal, o.finger_width_m, o.allowed, o.check_resolution_rad)) {
-    out.waypoints = {start, goal};
+  if (motion_valid(robot, world, from, goal, o.finger_width_m, o.allowed, o.check_resolution_rad)) {
+    out.waypoints = {from, goal};
     return finish(PlanStatus::SUCCESS, "");
   }
 
@@ -152,7 +158,7 @@ JointPath plan_joint_path(RobotModel& robot, const CollisionWorld& world, const 
   ss.getSpaceInformation()->setStateValidityCheckingResolution(o.check_resolution_rad / space->getMaximumExtent());
   ob::ScopedState<> s(space), g(space);
   for (int i = 0; i < kDof; ++i) {
-    s[i] = start[i];
+    s[i] = from[i];
     g[i] = goal[i];
   }
   ss.setStartAndGoalStates(s, g);

@@ -160,18 +160,19 @@ Plan plan_push(RobotModel& robot, const CollisionWorld& world, const Joints& sta
   if (c.status != PlanStatus::SUCCESS) return done(c.status, c.message);
   to_contact.goal_tolerance_rad = kContactTolerance;
   plan.segments.push_back(std::move(to_contact));
+  // The push moves the object, so where it was says nothing about the hand from here
+  // on: the push and the retreat are checked against the scene alone.
   Segment push{Segment::Kind::trajectory, "push", {}, 0};
-  const Goal p = straight_line(robot, world, c.q, end, kClosed, Allowed::fingertips_on_object, r.speed_mps, {}, push);
+  const Goal p = straight_line(robot, world, c.q, end, kClosed, Allowed::object_ignored, r.speed_mps, {}, push);
   if (p.status != PlanStatus::SUCCESS) return done(p.status, p.message);
   push.goal_tolerance_rad = kContactTolerance;
   plan.segments.push_back(std::move(push));
   if (r.retreat_m > 0) {
-    // Up and off the object; the pads may still brush it on the way.
+    // Up and off the object.
     Eigen::Isometry3d away = end;
     away.translation().z() += r.retreat_m;
     Segment retreat{Segment::Kind::trajectory, "retreat", {}, 0};
-    const Goal a = straight_line(robot, world, p.q, away, kClosed, Allowed::fingertips_on_object, r.speed_mps, {},
-                                 retreat);
+    const Goal a = straight_line(robot, world, p.q, away, kClosed, Allowed::object_ignored, r.speed_mps, {}, retreat);
     if (a.status != PlanStatus::SUCCESS) return done(a.status, a.message);
     retreat.goal_tolerance_rad = kContactTolerance;
     plan.segments.push_back(std::move(retreat));

@@ -13,6 +13,10 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
+// Straight up off whatever the hand presses on: the pads may be pinned on the floor
+// or the box, so the sim's usual push force limit would stop it at once.
+constexpr double kRetreatForceN = 500;
+
 // Thrown by a stage to end the episode with `reason`.
 struct StageFailure : std::runtime_error {
   StageFailure(std::string why, const std::string& detail) : std::runtime_error(detail), reason(std::move(why)) {}
@@ -181,6 +185,8 @@ EpisodeResult EpisodeRunner::run(uint64_t seed, const std::string& reposer, cons
       ask.goal_pose = goal.goal.pose;
       ask.joints = arm.positions;
       ask.step = step;
+      ask.push_speed = o.push_speed_mps;
+      ask.push_standoff = o.push_standoff_m;
       const auto proposal = checked(propose_.call(ask, o.propose_timeout), "reposer_failed");
       result.reposer = proposal.reposer;
       record.decision_time = proposal.decision_time;
@@ -210,7 +216,7 @@ EpisodeResult EpisodeRunner::run(uint64_t seed, const std::string& reposer, cons
           // Stopped early, perhaps pressing on the box: back straight up before anything else.
           ExecuteRequest up{};
           up.kind = ExecuteKind::EXECUTE_PUSH;
-          up.push = CartesianPush{{0, 0, 1}, 0.06, o.push_speed_mps, 0};
+          up.push = CartesianPush{{0, 0, 1}, 0.06, o.push_speed_mps, kRetreatForceN};
           done = execute_.call(up, timeout);
         }
         arm = done.final_state;
@@ -220,7 +226,15 @@ EpisodeResult EpisodeRunner::run(uint64_t seed, const std::string& reposer, cons
         back.start = arm.positions;
         back.kind = PrimitiveKind::PRIMITIVE_JOINT_GOAL;
         back.joint_goal = home.positions;  // the box has moved: no object to avoid but what the pads may brush
-        const auto path = plan_.call(back, o.plan_timeout);
+        auto path = plan_.call(back, o.plan_timeout);
+        if (!path.status.ok && path.result == PlanStatusId::PLAN_START_IN_COLLISION) {
+          // Still touching a wall or the box: straight up first, then plan again.
+          ExecuteRequest up{};
+          up.kind = ExecuteKind::EXECUTE_PUSH;
+          up.push = CartesianPush{{0, 0, 1}, 0.08, o.push_speed_mps, kRetreatForceN};
+          back.start = execute_.call(up, timeout).final_state.positions;
+          path = plan_.call(back, o.plan_timeout);
+        }
         if (!path.status.ok) throw StageFailure("return_failed", path.status.message);
         if (auto w = execute_segments(path.segments, done); !w.empty()) throw StageFailure("return_failed", w);
         arm = done.final_state;

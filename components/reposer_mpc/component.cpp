@@ -28,11 +28,9 @@ class ReposerMpc : public component::Component {
     p.declare("elites", int64_t{6}, "best candidates that shape the next iteration", 1.0, 1000.0);
     p.declare("horizon", int64_t{1}, "pushes per candidate sequence (the first is executed)", 1.0, 5.0);
     p.declare("min_push_m", 0.03, "shortest push", 0.005, 0.5);
-    p.declare("max_push_m", 0.15, "longest push", 0.01, 0.5);
+    p.declare("max_push_m", 0.25, "longest push", 0.01, 0.5);
     p.declare("density", 110.0, "nominal box density of the model (kg/m^3)", 1.0, 10000.0);
     p.declare("friction", 0.55, "nominal table and bin friction of the model", 0.0, 3.0);
-    p.declare("push_speed_mps", 0.05, "hand speed along a push, as the executive asks motion for", 0.005, 0.5);
-    p.declare("standoff_m", 0.05, "pre-contact distance of the approach, as the executive asks motion for", 0.0, 0.3);
     p.declare("timestep_s", 0.002, "physics step of the model", 0.0005, 0.01);
     p.declare("seed", int64_t{1}, "random seed of the sampler (each decision adds its step)", 0.0, 1e15);
   }
@@ -92,14 +90,16 @@ class ReposerMpc : public component::Component {
     p.min_push_m = param<double>("min_push_m");
     p.max_push_m = param<double>("max_push_m");
     p.seed = static_cast<uint64_t>(param<int64_t>("seed")) + static_cast<uint64_t>(std::max(0, r.step));
-    p.rollout.speed_mps = param<double>("push_speed_mps");
+    // The push as the executive will carry it out.
+    if (!(r.push_speed > 0) || !(r.push_standoff >= 0)) throw std::invalid_argument("push_speed must be positive and push_standoff non-negative");
+    p.rollout.speed_mps = r.push_speed;
     const InternalModel model(statics_, hand_, view.size, physics_, param<double>("timestep_s"));
 
     models_->world.set_object({view.pose, view.size});
     planners::Joints start;
     std::copy(r.joints.begin(), r.joints.end(), start.begin());
     ReachOptions reach;
-    reach.standoff_m = param<double>("standoff_m");
+    reach.standoff_m = r.push_standoff;
     reach.speed_mps = p.rollout.speed_mps;
     const Decision d = decide(model, view, goal, push_plan_check(models_->robot, models_->world, start, reach), p,
                               hand_clear_check(models_->hand, models_->world, reach.standoff_m));

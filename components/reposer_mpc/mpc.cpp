@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <chrono>
 #include <limits>
 #include <memory>
@@ -56,9 +57,30 @@ PushAction to_world(const Surface& s, const LocalAction& a, const Eigen::Isometr
 class Sampler {
  public:
   Sampler(const Surface& s, const Eigen::Isometry3d& pose, const MpcParams& p)
-      : s_(s), pose_(pose), p_(p), rng_(p.seed) {}
+      : s_(s), pose_(pose), p_(p), rng_(p.seed) {
+    // Side points in the lower half of the box, as it lies now.
+    for (std::size_t i = 0; i < s_.point.size(); ++i) {
+      const Eigen::Vector3d n = pose_.linear() * s_.normal[i];
+      if (std::abs(n.z()) < 0.3 && (pose_ * s_.point[i]).z() < pose_.translation().z()) low_sides_.push_back(static_cast<int>(i));
+    }
+  }
 
+  // Half of the fresh samples are tipping pushes: low on a side, into it and upwards,
+  // so the pad's friction lifts that side (the pushes that stand boxes up are rare
+  // among uniform samples). The rest are any push into the surface.
   LocalAction fresh() {
+    std::uniform_real_distribution<double> u(0, 1);
+    if (u(rng_) < 0.5 && !low_sides_.empty()) {
+      LocalAction a;
+      a.point = low_sides_[std::uniform_int_distribution<std::size_t>(0, low_sides_.size() - 1)(rng_)];
+      Eigen::Vector3d into = -(pose_.linear() * s_.normal[a.point]);
+      into.z() = 0;
+      const double yaw = (u(rng_) - 0.5) * M_PI / 3, lift = (10 + 60 * u(rng_)) * M_PI / 180;
+      const Eigen::Vector3d h = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * into.normalized();
+      const double len = p_.min_push_m + (0.4 + 0.6 * u(rng_)) * (p_.max_push_m - p_.min_push_m);
+      a.motion = clamp((std::cos(lift) * h + std::sin(lift) * Eigen::Vector3d::UnitZ()) * len);
+      return a;
+    }
     LocalAction a;
     a.point = std::uniform_int_distribution<int>(0, static_cast<int>(s_.point.size()) - 1)(rng_);
     // Mostly into the surface, with any sideways or vertical part.
@@ -104,6 +126,7 @@ class Sampler {
   }
 
   const Surface& s_;
+  std::vector<int> low_sides_;
   Eigen::Isometry3d pose_;
   const MpcParams& p_;
   std::mt19937_64 rng_;
@@ -119,7 +142,14 @@ Decision decide(const InternalModel& model, const ObjectView& object, const Eige
   const auto end = t0 + budget;
   Decision out;
   const reposing::ObjectPoints points = reposing::object_points(object.surface, object.pose);
-  out.goal_flow_now = reposing::goal_flow(points, object.pose, goal);
+  auto goal_at = [&](const Eigen::Isometry3d& predicted) {
+    if (!p.goal_anywhere) return goal;
+    Eigen::Isometry3d g = goal;
+    g.translation().x() = predicted.translation().x();
+    g.translation().y() = predicted.translation().y();
+    return g;
+  };
+  out.goal_flow_now = reposing::goal_flow(points, object.pose, goal_at(object.pose));
   const Surface surface = make_surface(object, static_cast<int>(p.surface_points));
   auto finish = [&](Decision& d) -> Decision {
     d.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -151,7 +181,7 @@ Decision decide(const InternalModel& model, const ObjectView& object, const Eige
         d.restore();
         for (std::size_t k = 0; k < batch[i].actions.size(); ++k)
           d.push(to_world(surface, batch[i].actions[k], k == 0 ? object.pose : d.box_pose()), p.rollout);
-        batch[i].cost = reposing::goal_flow(points, d.box_pose(), goal);
+        batch[i].cost = reposing::goal_flow(points, d.box_pose(), goal_at(d.box_pose()));
         ++rollouts;
       }
     };

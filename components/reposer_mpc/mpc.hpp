@@ -22,10 +22,14 @@ struct MpcParams {
   int elites = 6;               // kept to shape the next iteration
   int horizon = 1;              // pushes per candidate; only the first is executed
   double min_push_m = 0.03;
-  double max_push_m = 0.15;
+  double max_push_m = 0.25;
   double reach_share = 0.2;     // of the budget kept for the reachability checks
   int max_reach_checks = 12;
   double surface_points = 300;  // contact candidates drawn from the completed surface
+  // Score the goal's resting pose wherever on the floor the box ends up: a box standing
+  // on the goal face is as graspable a few centimetres to the side, and pushing it
+  // there first (to a wall, say) should not count against an action.
+  bool goal_anywhere = true;
   uint64_t seed = 1;
   RolloutOptions rollout;
 };
@@ -58,7 +62,8 @@ struct Decision {
   double seconds = 0;
 };
 
-// The cost of a candidate's predicted final pose: its goal flow.
+// The cost of a candidate's predicted final pose: its goal flow (with the goal moved
+// over the floor to the predicted position when `goal_anywhere`).
 Decision decide(const InternalModel& model, const ObjectView& object, const Eigen::Isometry3d& goal,
                 const ReachCheck& reachable, const MpcParams& params, const ClearCheck& clear = nullptr);
 
