@@ -32,6 +32,7 @@ struct PlacedShape {
   int type = 0;        // mjtGeom
   double size[3]{};    // MuJoCo's geom size
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  bool fingertip = false;  // a finger pad
 };
 
 struct CollisionCheck {

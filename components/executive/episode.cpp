@@ -192,7 +192,14 @@ EpisodeResult EpisodeRunner::run(uint64_t seed, const std::string& reposer, cons
       record.decision_time = proposal.decision_time;
       record.rollouts = proposal.rollouts;
       record.predicted_goal_flow = proposal.predicted_goal_flow;
-      if (!proposal.found) throw StageFailure("no_action", proposal.status.message);
+      if (!proposal.found) {
+        // Nothing the arm can carry out this time; the next step samples afresh.
+        record.outcome = "no_action";
+        record.detail = proposal.status.message;
+        record.goal_flow = flow_of(object);
+        result.steps.push_back(record);
+        continue;
+      }
       record.action = proposal.action;
 
       next("plan_push");

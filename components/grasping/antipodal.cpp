@@ -26,6 +26,7 @@ std::vector<planners::PlacedShape> HandModel::at(const Eigen::Isometry3d& tcp, d
       planners::PlacedShape s;
       s.name = g.name;
       s.type = g.type;
+      s.fingertip = g.fingertip;
       std::copy(g.size, g.size + 3, s.size);
       s.pose = tcp_inv * robot_.geom_pose(g.geom);
       relative_.push_back(s);

@@ -22,7 +22,11 @@ ClearCheck hand_clear_check(const grasping::HandModel& hand, const planners::Col
     const Eigen::Isometry3d at = planners::push_contact_tcp(a.contact, a.motion);
     Eigen::Isometry3d pre = at;
     pre.translation() += standoff_m * a.normal.normalized();
-    return !world.check_shapes(hand.at(pre, 0.0), true).collides && !world.check_shapes(hand.at(at, 0.0), false).collides;
+    if (world.check_shapes(hand.at(pre, 0.0), true).collides) return false;
+    std::vector<planners::PlacedShape> at_contact = hand.at(at, 0.0), above;
+    for (const auto& s : at_contact)
+      if (!s.fingertip) above.push_back(s);
+    return !world.check_shapes(at_contact, false).collides && !world.check_shapes(above, true).collides;
   };
 }
 
