@@ -129,6 +129,27 @@ EpisodeResult EpisodeRunner::run(uint64_t seed, const std::string& reposer, cons
     if (reposing) result.initial_goal_flow = flow_of(object);
     RobotState arm = open_gripper();
     const RobotState home = arm;
+    // Out of the cameras' view before looking again: back to where the episode began.
+    auto go_home = [&](const RobotState& from) {
+      next("return");
+      PlanRequest back{};
+      back.start = from.positions;
+      back.kind = PrimitiveKind::PRIMITIVE_JOINT_GOAL;
+      back.joint_goal = home.positions;  // the box has moved: no object to avoid but what the pads may brush
+      auto path = plan_.call(back, o.plan_timeout);
+      if (!path.status.ok && path.result == PlanStatusId::PLAN_START_IN_COLLISION) {
+        // Still touching a wall or the box: straight up first, then plan again.
+        ExecuteRequest up{};
+        up.kind = ExecuteKind::EXECUTE_PUSH;
+        up.push = CartesianPush{{0, 0, 1}, 0.08, o.push_speed_mps, kRetreatForceN};
+        back.start = execute_.call(up, timeout).final_state.positions;
+        path = plan_.call(back, o.plan_timeout);
+      }
+      if (!path.status.ok) throw StageFailure("return_failed", path.status.message);
+      ExecuteReply done;
+      if (auto w = execute_segments(path.segments, done); !w.empty()) throw StageFailure("return_failed", w);
+      return done.final_state;
+    };
     const int steps = reposing ? std::max(0, o.max_steps) : 0;
 
     for (int step = 0;; ++step) {
@@ -166,8 +187,16 @@ EpisodeResult EpisodeRunner::run(uint64_t seed, const std::string& reposer, cons
           hold.trajectory.goal_tolerance = 0.1;
           done = execute_.call(hold, timeout);
           result.grasped = done.object_between_fingers;
-          if (!result.grasped) throw StageFailure("dropped", "the object is not between the fingers after the hold");
-          break;
+          if (result.grasped) break;
+          if (step >= steps) throw StageFailure("dropped", "the object is not between the fingers after the hold");
+          // It slipped: let go, look again and carry on while steps remain.
+          ++result.drops;
+          ExecuteRequest release{};
+          release.kind = ExecuteKind::EXECUTE_GRIPPER;
+          release.gripper = {0.08, 0};
+          arm = go_home(checked(execute_.call(release, timeout), "execute_failed").final_state);
+          object = observe(first_size);
+          continue;
         }
         // No plan for the grasps there are: re-pose further while steps remain.
         if (step >= steps) throw StageFailure("plan_failed", last_error);
@@ -226,25 +255,7 @@ EpisodeResult EpisodeRunner::run(uint64_t seed, const std::string& reposer, cons
           up.push = CartesianPush{{0, 0, 1}, 0.06, o.push_speed_mps, kRetreatForceN};
           done = execute_.call(up, timeout);
         }
-        arm = done.final_state;
-        // Out of the cameras' view before looking again: back to where the episode began.
-        next("return");
-        PlanRequest back{};
-        back.start = arm.positions;
-        back.kind = PrimitiveKind::PRIMITIVE_JOINT_GOAL;
-        back.joint_goal = home.positions;  // the box has moved: no object to avoid but what the pads may brush
-        auto path = plan_.call(back, o.plan_timeout);
-        if (!path.status.ok && path.result == PlanStatusId::PLAN_START_IN_COLLISION) {
-          // Still touching a wall or the box: straight up first, then plan again.
-          ExecuteRequest up{};
-          up.kind = ExecuteKind::EXECUTE_PUSH;
-          up.push = CartesianPush{{0, 0, 1}, 0.08, o.push_speed_mps, kRetreatForceN};
-          back.start = execute_.call(up, timeout).final_state.positions;
-          path = plan_.call(back, o.plan_timeout);
-        }
-        if (!path.status.ok) throw StageFailure("return_failed", path.status.message);
-        if (auto w = execute_segments(path.segments, done); !w.empty()) throw StageFailure("return_failed", w);
-        arm = done.final_state;
+        arm = go_home(done.final_state);
         object = observe(first_size);
       }
       record.goal_flow = flow_of(object);

@@ -23,7 +23,7 @@ struct MpcParams {
   int horizon = 1;              // pushes per candidate; only the first is executed
   double min_push_m = 0.03;
   double max_push_m = 0.25;
-  double reach_share = 0.2;     // of the budget kept for the reachability checks
+  double reach_share = 0.1;     // of the budget kept for the reachability checks
   int max_reach_checks = 12;
   double surface_points = 300;  // contact candidates drawn from the completed surface
   // Score the goal's resting pose wherever on the floor the box ends up: a box standing

@@ -85,6 +85,7 @@ json to_json(const msg::EpisodeResult& r, const msg::GroundTruth& before, const 
   }
   j["grasp_candidates"] = r.grasp_candidates;
   j["grasp_attempts"] = r.grasp_attempts;
+  j["drops"] = r.drops;
   j["executive_grasped"] = r.grasped;
   j["lift_m"] = after.box_pose.position.z - before.box_pose.position.z;
   j["success"] = success;
