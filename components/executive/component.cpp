@@ -18,7 +18,7 @@ class Executive : public component::Component {
     params().declare("hold_s", 1.0, "the lifted object must stay between the fingers this long", 0.0, 30.0);
     params().declare("max_steps", int64_t{10}, "re-posing steps when the request does not say", 0.0, 100.0);
     params().declare("propose_timeout_s", 60.0, "timeout of a reposer's decision", 0.1, 600.0);
-    params().declare("push_speed_mps", 0.05, "hand speed along a push", 0.005, 0.5);
+    params().declare("push_speed_mps", 0.08, "hand speed along a push", 0.005, 0.5);
     params().declare("push_standoff_m", 0.05, "pre-contact distance of a push's approach", 0.0, 0.3);
   }
 

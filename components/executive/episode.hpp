@@ -22,7 +22,7 @@ struct EpisodeOptions {
   int max_grasp_attempts = 3;   // best grasps tried in turn when planning fails
   double hold_s = 1.0;          // the lifted object must stay between the fingers this long
   int max_steps = 10;           // re-posing steps
-  double push_speed_mps = 0.05;
+  double push_speed_mps = 0.08;
   double push_standoff_m = 0.05;
 };
 
