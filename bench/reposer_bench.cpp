@@ -5,6 +5,7 @@
 // where prediction and outcome part. A tool to tune the internal model by; the
 // benchmark figures of the whole system come from `exg eval`.
 //   exg_bench_reposer [episodes] [steps] [budget_s] [model_timestep_s]
+//   exg_bench_reposer stiffness      how hard the arm presses past a contact
 #include <algorithm>
 #include <cstdio>
 #include <string>
@@ -18,6 +19,7 @@
 #include "components/sim/cloud.hpp"
 #include "components/sim/commands.hpp"
 #include "components/sim/world.hpp"
+#include "tests/support/sim_plan.hpp"
 
 using namespace exg;
 
@@ -26,30 +28,52 @@ namespace {
 const std::string kScene = EXG_SOURCE_DIR "/models/scene.xml";
 
 reposer_mpc::ObjectView view_of(const perception::ObjectEstimate& o) {
-  return {o.box_pose, o.box_size, o.completed, o.completed_normals};
-}
-
-// Runs the plan's segments in the sim; false (and why) at the first that stops early.
-std::string execute(sim::World& world, const planners::Plan& plan) {
-  for (const auto& seg : plan.segments) {
-    sim::ExecOptions o;
-    sim::ExecResult r;
-    if (seg.kind == planners::Segment::Kind::gripper) {
-      r = sim::run_gripper(world, seg.gripper_width_m, world.gripper().grip_force_N, o);
-    } else {
-      std::vector<sim::TrajectoryPoint> pts;
-      for (const auto& p : seg.points) pts.push_back({p.time_from_start, p.positions, p.velocities, true});
-      if (seg.goal_tolerance_rad > 0) o.goal_tolerance_rad = seg.goal_tolerance_rad;
-      r = sim::run_trajectory(world, pts, o);
-    }
-    if (!r.ok) return seg.label + ": " + r.abort_reason;
-  }
-  return "";
+  return {o.box_pose, o.box_size, o.completed, o.completed_normals, o.floor_z};
 }
 
 }  // namespace
 
+// How hard the arm presses when commanded `depth` past a contact: the pads pushed
+// down onto the top of a box, and sideways into a box lying against a wall, through
+// the same plans the pushes use. The internal model's hand servos should match.
+int stiffness(grasping::GraspModels& models) {
+  sim::World world(kScene, {});
+  const auto spec = sim::sample_episode(3);  // against the +y wall
+  for (const bool down : {true, false}) {
+    for (double depth : {0.005, 0.01, 0.02, 0.04, 0.07, 0.1, 0.15}) {
+      world.reset(spec);
+      const auto b = world.box_truth();
+      const Eigen::Vector3d centre(b.position[0], b.position[1], b.position[2]);
+      Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+      pose.translation() = centre;
+      pose.linear() = Eigen::Quaterniond(b.quaternion[0], b.quaternion[1], b.quaternion[2], b.quaternion[3]).toRotationMatrix();
+      models.world.set_object({pose, Eigen::Vector3d(b.size[0], b.size[1], b.size[2])});
+      const double half_y = std::abs(pose.linear()(1, 0)) * b.size[0] / 2 + std::abs(pose.linear()(1, 1)) * b.size[1] / 2;
+      planners::PushRequest r;
+      const Eigen::Vector3d out = down ? Eigen::Vector3d(0, 0, 1) : Eigen::Vector3d(0, -1, 0);
+      r.contact = centre + (down ? b.size[2] / 2 : half_y) * out;
+      r.normal = out;
+      r.motion = -depth * out;
+      r.retreat_m = 0;
+      r.speed_mps = 0.08;
+      const auto plan = planners::plan_push(models.robot, models.world, testing::arm_joints(world), r, {});
+      const char* what = down ? "down onto the box" : "sideways, box against the wall";
+      if (!plan.ok()) {
+        std::printf("%s %.3f: %s\n", what, depth, plan.message.c_str());
+        continue;
+      }
+      testing::run_segments(world, plan.segments);
+      std::printf("%s, %.3f m past contact: contact force %.1f N\n", what, depth, world.robot_contact_force());
+    }
+  }
+  return 0;
+}
+
 int main(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "stiffness") {
+    grasping::GraspModels models;
+    return stiffness(models);
+  }
   const int episodes = argc > 1 ? std::atoi(argv[1]) : 5;
   const int steps = argc > 2 ? std::atoi(argv[2]) : 3;
   const double budget = argc > 3 ? std::atof(argv[3]) : 1.0;
@@ -97,9 +121,7 @@ int main(int argc, char** argv) {
       p.time_budget_s = budget;
       p.seed = 1 + s;
       models.world.set_object({obj.box_pose, obj.box_size});
-      sim::JointVector q = world.robot_state().q;
-      planners::Joints start;
-      std::copy(q.begin(), q.end(), start.begin());
+      const planners::Joints start = testing::arm_joints(world);
       const auto d = reposer_mpc::decide(model, view_of(obj), goal.goal.pose,
                                          reposer_mpc::push_plan_check(models.robot, models.world, start, {}), p,
                                          reposer_mpc::hand_clear_check(models.hand, models.world, 0.05));
@@ -120,26 +142,10 @@ int main(int argc, char** argv) {
       r.normal = d.action.normal;
       r.motion = d.action.motion;
       const auto plan = planners::plan_push(models.robot, models.world, start, r, {});
-      std::string why = plan.ok() ? execute(world, plan) : "plan: " + plan.message;
+      std::string why = plan.ok() ? testing::run_segments(world, plan.segments) : "plan: " + plan.message;
       const double pushed_tilt = tilt_deg(truth(), z_thin);
-      if (!why.empty()) {
-        sim::ExecOptions o;
-        const double up[3] = {0, 0, 1};
-        sim::run_push(world, up, 0.06, 0.05, o);
-      }
-      {  // out of the cameras' view
-        const sim::JointVector qn = world.robot_state().q;
-        planners::Joints now, home;
-        std::copy(qn.begin(), qn.end(), now.begin());
-        std::copy(sim::kHomeJoints.begin(), sim::kHomeJoints.end(), home.begin());
-        models.world.clear_object();
-        const auto back = planners::plan_joint_path(models.robot, models.world, now, home, {});
-        planners::Plan p2;
-        if (back.status == planners::PlanStatus::SUCCESS)
-          p2.segments.push_back({planners::Segment::Kind::trajectory, "return", planners::time_parameterize(back.waypoints), 0});
-        const std::string w = back.status == planners::PlanStatus::SUCCESS ? execute(world, p2) : back.message;
-        if (!w.empty()) std::printf("    return: %s\n", w.c_str());
-      }
+      if (const auto w = testing::return_home(world, models.robot, models.world); !w.empty())
+        std::printf("    return: %s\n", w.c_str());
       obj = observe();
       Eigen::Vector3d size;
       obj.box_pose = reposing::align_axes(obj.box_pose, obj.box_size, first_size, &size);

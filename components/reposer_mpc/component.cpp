@@ -78,6 +78,7 @@ class ReposerMpc : public component::Component {
     if (r.object.completed.empty()) throw std::invalid_argument("the object has no completed surface points");
     view.surface = r.object.completed;
     view.surface_normals = r.object.completed_normals;
+    view.floor_z = r.object.floor_z;
     const Eigen::Isometry3d goal = from_msg(r.goal_pose);
     if (!goal.matrix().allFinite()) throw std::invalid_argument("the goal pose is not finite");
 
@@ -109,6 +110,7 @@ class ReposerMpc : public component::Component {
     rep.found = d.found;
     rep.status.message = d.why_not;
     rep.reposer = "mpc";
+    rep.component = full_name();
     rep.action = ReposeAction{to_msg(d.action.contact), to_msg(d.action.normal), to_msg(d.action.motion)};
     rep.goal_flow_now = d.goal_flow_now;
     rep.predicted_goal_flow = d.predicted_goal_flow;

@@ -153,14 +153,20 @@ void InternalModel::Data::start(const Eigen::Isometry3d& pose, double settle_s) 
   for (int k = 0; k < steps; ++k) mj_step(m, d_);
 }
 
-void InternalModel::Data::run_to(const Eigen::Vector3d& to, double yaw, double speed) {
+void InternalModel::Data::step(const RolloutOptions& o) {
+  mj_step(model_.m_, d_);
+  if (o.observer && ++steps_ % std::max(1, o.observe_every) == 0)
+    o.observer(d_->time, box_pose(), Eigen::Vector3d(d_->qpos + model_.hand_qpos_));
+}
+
+void InternalModel::Data::run_to(const Eigen::Vector3d& to, double yaw, const RolloutOptions& o) {
   const mjModel* m = model_.m_;
   const Eigen::Vector3d from(d_->ctrl[0], d_->ctrl[1], d_->ctrl[2] - model_.hand_mass_ * 9.81 / model_.stiffness_);
   const double length = (to - from).norm();
-  const int steps = std::max(1, static_cast<int>(std::ceil(length / speed / m->opt.timestep)));
+  const int steps = std::max(1, static_cast<int>(std::ceil(length / o.speed_mps / m->opt.timestep)));
   for (int k = 1; k <= steps; ++k) {
     hold_hand(from + (to - from) * (static_cast<double>(k) / steps), yaw);
-    mj_step(m, d_);
+    step(o);
   }
 }
 
@@ -174,9 +180,9 @@ void InternalModel::Data::push(const PushAction& a, const RolloutOptions& o) {
   d_->qpos[model_.hand_qpos_ + 3] = yaw;
   for (int i = 0; i < 4; ++i) d_->qvel[model_.hand_dof_ + i] = 0;
   hold_hand(start, yaw);
-  run_to(at.translation(), yaw, o.speed_mps);
-  run_to(at.translation() + a.motion, yaw, o.speed_mps);
-  run_to(at.translation() + a.motion + Eigen::Vector3d(0, 0, o.retreat_m), yaw, o.speed_mps);
+  run_to(at.translation(), yaw, o);
+  run_to(at.translation() + a.motion, yaw, o);
+  run_to(at.translation() + a.motion + Eigen::Vector3d(0, 0, o.retreat_m), yaw, o);
   // The arm then leaves for its home pose before the next look: whatever only the
   // hand held up falls now.
   for (int i = 0; i < 3; ++i) d_->qpos[model_.hand_qpos_ + i] = kHandAway(i);
@@ -186,7 +192,7 @@ void InternalModel::Data::push(const PushAction& a, const RolloutOptions& o) {
   const int dof = m->jnt_dofadr[m->body_jntadr[model_.box_body_]];
   const int steps = static_cast<int>(std::ceil(o.settle_s / m->opt.timestep));
   for (int k = 0; k < steps; ++k) {
-    mj_step(m, d_);
+    step(o);
     double v = 0;
     for (int i = 0; i < 6; ++i) v = std::max(v, std::abs(d_->qvel[dof + i]));
     if (k > 10 && v < 0.005) break;

@@ -4,6 +4,7 @@
 // on stiff servos, so friction at the pads acts as it does on the real arm. It
 // never sees the simulator's true box. No DDS.
 #pragma once
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -20,7 +21,9 @@ struct NominalPhysics {
   double density = 110;            // kg/m^3, the middle of the sim's range
   double friction = 0.55;          // table and bin sliding friction
   double pad_friction = 1.5;       // the finger pads (bringup/params/gripper.yaml)
-  double pusher_stiffness = 3000;  // N/m of the servos that move the hand
+  // N/m of the servos that move the hand: the arm presses about this hard past a contact
+  // (`exg_bench_reposer stiffness`: 48 N at 4 cm into a box held by a wall).
+  double pusher_stiffness = 1200;
 };
 
 // One push in the HACMan action space, world frame.
@@ -35,6 +38,10 @@ struct RolloutOptions {
   double standoff_m = 0.01;   // the hand starts this far off the contact (the real approach is longer but free)
   double retreat_m = 0.05;    // straight up after the push, as executed
   double settle_s = 0.5;      // physics after the hand has gone, before the pose is read
+  // Called every `observe_every` steps with the sim time, the box's pose and the TCP's
+  // position, e.g. to trace a rollout; may be empty.
+  std::function<void(double, const Eigen::Isometry3d&, const Eigen::Vector3d&)> observer;
+  int observe_every = 50;
 };
 
 // A static geom of the scene, copied into the model.
@@ -78,10 +85,12 @@ class InternalModel {
 
    private:
     void hold_hand(const Eigen::Vector3d& tcp, double yaw);
-    void run_to(const Eigen::Vector3d& tcp, double yaw, double speed);
+    void run_to(const Eigen::Vector3d& tcp, double yaw, const RolloutOptions& o);
+    void step(const RolloutOptions& o);
     const InternalModel& model_;
     mjData* d_;
     std::vector<mjtNum> saved_;
+    long steps_ = 0;
   };
 
   const mjModel* model() const { return m_; }

@@ -17,6 +17,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kOffTheFloor = 1.0;  // m of goal flow: worse than any pose in the bin
 
 // Contact candidates in the box's frame, so later pushes of a sequence move with it.
 struct Surface {
@@ -150,6 +151,12 @@ Decision decide(const InternalModel& model, const ObjectView& object, const Eige
     return g;
   };
   out.goal_flow_now = reposing::goal_flow(points, object.pose, goal_at(object.pose));
+  // Its lowest corner is still on the floor it started on.
+  auto on_floor = [&](const Eigen::Isometry3d& T) {
+    double low = T.translation().z();
+    for (int i = 0; i < 3; ++i) low -= std::abs(T.linear()(2, i)) * object.size(i) / 2;
+    return std::abs(low - object.floor_z) < 0.015;
+  };
   const Surface surface = make_surface(object, static_cast<int>(p.surface_points));
   auto finish = [&](Decision& d) -> Decision {
     d.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -171,17 +178,19 @@ Decision decide(const InternalModel& model, const ObjectView& object, const Eige
   // Rolls `batch` out on all threads until done or the search time is up; every
   // thread finishes at least one rollout so a tiny budget still decides something.
   std::atomic<int> rollouts{0};
+  auto out_of_rollouts = [&] { return p.max_rollouts > 0 && rollouts.load() >= p.max_rollouts; };
   auto evaluate = [&](std::vector<Candidate>& batch) {
     std::atomic<std::size_t> next{0};
     auto work = [&](InternalModel::Data& d) {
       bool first = true;
       for (std::size_t i; (i = next++) < batch.size();) {
-        if (!first && Clock::now() > search_end) break;
+        if (!first && (Clock::now() > search_end || out_of_rollouts())) break;
         first = false;
         d.restore();
         for (std::size_t k = 0; k < batch[i].actions.size(); ++k)
           d.push(to_world(surface, batch[i].actions[k], k == 0 ? object.pose : d.box_pose()), p.rollout);
-        batch[i].cost = reposing::goal_flow(points, d.box_pose(), goal_at(d.box_pose()));
+        const Eigen::Isometry3d rest = d.box_pose();
+        batch[i].cost = reposing::goal_flow(points, rest, goal_at(rest)) + (on_floor(rest) ? 0.0 : kOffTheFloor);
         ++rollouts;
       }
     };
@@ -194,7 +203,7 @@ Decision decide(const InternalModel& model, const ObjectView& object, const Eige
   Sampler sampler(surface, object.pose, p);
   const int horizon = std::max(1, p.horizon);
   std::vector<Candidate> evaluated, elites;
-  for (int iter = 0; iter == 0 || Clock::now() < search_end; ++iter) {
+  for (int iter = 0; iter == 0 || (Clock::now() < search_end && !out_of_rollouts()); ++iter) {
     const double shrink = std::pow(0.6, iter);
     std::vector<Candidate> batch(static_cast<std::size_t>(std::max(1, p.samples)));
     for (std::size_t b = 0; b < batch.size(); ++b) {

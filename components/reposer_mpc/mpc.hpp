@@ -17,6 +17,8 @@ namespace exg::reposer_mpc {
 
 struct MpcParams {
   double time_budget_s = 1.0;   // wall clock per decision, reachability checks included
+  int max_rollouts = 0;         // stop the search after this many too (0: the budget alone);
+                                // with one thread, a decision is then the same every time
   int threads = 0;              // 0: one per core
   int samples = 32;             // candidates per CEM iteration
   int elites = 6;               // kept to shape the next iteration
@@ -40,6 +42,7 @@ struct ObjectView {
   Eigen::Vector3d size = Eigen::Vector3d::Zero();
   std::vector<float> surface;          // completed surface points, world, x y z ...
   std::vector<float> surface_normals;  // their outward normals
+  double floor_z = 0.01;               // the support plane it rests on
 };
 
 // Empty when the arm can carry out `action`'s approach, contact and push, else why not.
@@ -63,7 +66,8 @@ struct Decision {
 };
 
 // The cost of a candidate's predicted final pose: its goal flow (with the goal moved
-// over the floor to the predicted position when `goal_anywhere`).
+// over the floor to the predicted position when `goal_anywhere`), plus a metre when
+// the box no longer rests on the floor (pushed over a wall or perched on its rim).
 Decision decide(const InternalModel& model, const ObjectView& object, const Eigen::Isometry3d& goal,
                 const ReachCheck& reachable, const MpcParams& params, const ClearCheck& clear = nullptr);
 

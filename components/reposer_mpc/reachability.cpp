@@ -26,7 +26,11 @@ ClearCheck hand_clear_check(const grasping::HandModel& hand, const planners::Col
     std::vector<planners::PlacedShape> at_contact = hand.at(at, 0.0), above;
     for (const auto& s : at_contact)
       if (!s.fingertip) above.push_back(s);
-    return !world.check_shapes(at_contact, false).collides && !world.check_shapes(above, true).collides;
+    if (world.check_shapes(at_contact, false).collides || world.check_shapes(above, true).collides) return false;
+    // And at the end of the push, clear of the scene (the object has moved on by then).
+    Eigen::Isometry3d end = at;
+    end.translation() += a.motion;
+    return !world.check_shapes(hand.at(end, 0.0), false).collides;
   };
 }
 

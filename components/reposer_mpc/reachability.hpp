@@ -19,7 +19,8 @@ ReachCheck push_plan_check(planners::RobotModel& robot, const planners::Collisio
                            const planners::Joints& start, const ReachOptions& options);
 
 // The hand alone (closed) at the push's pre-contact pose, clear of scene and object,
-// and at the contact, clear of the scene, with only its pads touching the object.
+// at the contact, clear of the scene with only its pads touching the object, and at
+// the end of the push, clear of the scene.
 ClearCheck hand_clear_check(const grasping::HandModel& hand, const planners::CollisionWorld& world,
                             double standoff_m);
 

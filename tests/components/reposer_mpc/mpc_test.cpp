@@ -14,6 +14,7 @@
 #include "components/sim/cameras.hpp"
 #include "components/sim/cloud.hpp"
 #include "components/sim/world.hpp"
+#include "tests/support/sim_plan.hpp"
 
 namespace exg::reposer_mpc {
 namespace {
@@ -47,6 +48,7 @@ Seen observe(uint64_t seed) {
   s.view.size = obj.box_size;
   s.view.surface = obj.completed;
   s.view.surface_normals = obj.completed_normals;
+  s.view.floor_z = obj.floor_z;
   auto& f = fixture();
   const auto d = pose_reasoner::reason_goal(obj.box_pose, obj.box_size, f.models.robot, f.models.world, f.models.hand);
   EXPECT_TRUE(d.found);
@@ -92,7 +94,9 @@ TEST(Mpc, TheChosenActionLowersGoalFlowInTheModel) {
   InternalModel::Data replay(model);
   replay.start(s.view.pose, 0.2);
   replay.push(d.action, p.rollout);
-  EXPECT_NEAR(reposing::goal_flow(reposing::object_points(s.view.surface, s.view.pose), replay.box_pose(), s.goal),
+  Eigen::Isometry3d goal_there = s.goal;  // the goal's resting pose where the box ends up (goal_anywhere)
+  goal_there.translation().head<2>() = replay.box_pose().translation().head<2>();
+  EXPECT_NEAR(reposing::goal_flow(reposing::object_points(s.view.surface, s.view.pose), replay.box_pose(), goal_there),
               d.predicted_goal_flow, 0.01);
 }
 
@@ -117,5 +121,64 @@ TEST(Mpc, KeepsToItsTimeBudget) {
   }
 }
 
+// The whole loop against the simulator: observe, decide, plan the push, run it on the
+// arm, go home, observe again. A box lying flat against a wall ends up tilted.
+TEST(Mpc, ChosenPushesTiltABoxAgainstAWallInTheSim) {
+  auto& f = fixture();
+  const uint64_t kSeed = 0;  // a flat box against the +y wall
+  const auto spec = sim::sample_episode(kSeed);
+  ASSERT_NE(spec.placement, "open");  // a flat box against a wall
+  sim::World world(kScene, {});
+  sim::DepthCameras cams(world.model(), 640, 480);
+  world.reset(spec);
+  auto observe = [&] { return perception::estimate_object(sim::fuse_cloud(cams.render(world.data()), {}).xyz); };
+  auto obj = observe();
+  const auto goal = pose_reasoner::reason_goal(obj.box_pose, obj.box_size, f.models.robot, f.models.world, f.models.hand);
+  ASSERT_TRUE(goal.found);
+  const Eigen::Vector3d first_size = obj.box_size;
+  double tilt_deg = 0;
+  for (int step = 0; step < 6 && tilt_deg < 45; ++step) {
+    InternalModel model(f.statics, f.hand, obj.box_size, {});
+    MpcParams p;
+    p.time_budget_s = 60;  // a fixed number of rollouts on one thread: the same decisions every run
+    p.max_rollouts = 100;
+    p.threads = 1;
+    p.seed = 1 + step;
+    p.rollout.speed_mps = 0.08;
+    f.models.world.set_object({obj.box_pose, obj.box_size});
+    const planners::Joints start = testing::arm_joints(world);
+    ReachOptions reach;
+    reach.speed_mps = p.rollout.speed_mps;
+    const ObjectView view{obj.box_pose, obj.box_size, obj.completed, obj.completed_normals, obj.floor_z};
+    const Decision d = decide(model, view, goal.goal.pose, push_plan_check(f.models.robot, f.models.world, start, reach),
+                              p, hand_clear_check(f.models.hand, f.models.world, reach.standoff_m));
+    if (!d.found) {
+      std::printf("step %d: no action: %s\n", step, d.why_not.c_str());
+      continue;
+    }
+    planners::PushRequest r;
+    r.contact = d.action.contact;
+    r.normal = d.action.normal;
+    r.motion = d.action.motion;
+    r.speed_mps = p.rollout.speed_mps;
+    const auto plan = planners::plan_push(f.models.robot, f.models.world, start, r, {});
+    ASSERT_TRUE(plan.ok()) << plan.message;  // the reachability check made this very plan
+    const std::string stopped = testing::run_segments(world, plan.segments);  // may stop early against the wall
+    std::printf("  contact %.3f %.3f %.3f motion %.3f %.3f %.3f %s\n", r.contact.x(), r.contact.y(), r.contact.z(), r.motion.x(), r.motion.y(), r.motion.z(), stopped.c_str());
+    ASSERT_EQ(testing::return_home(world, f.models.robot, f.models.world), "");
+    // Ground truth only to judge the outcome: the box's thin (z) axis against the vertical.
+    const auto b = world.box_truth();
+    const Eigen::Quaterniond q(b.quaternion[0], b.quaternion[1], b.quaternion[2], b.quaternion[3]);
+    tilt_deg = std::acos(std::min(1.0, std::abs((q * Eigen::Vector3d::UnitZ()).z()))) * 180 / M_PI;
+    std::printf("step %d: predicted goal flow %.3f, box tilted %.0f deg at rest\n", step, d.predicted_goal_flow, tilt_deg);
+    obj = observe();
+    Eigen::Vector3d size;
+    obj.box_pose = reposing::align_axes(obj.box_pose, obj.box_size, first_size, &size);
+    obj.box_size = size;
+  }
+  EXPECT_GT(tilt_deg, 45);
+}
+
 }  // namespace
 }  // namespace exg::reposer_mpc
+
