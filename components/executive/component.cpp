@@ -14,7 +14,7 @@ class Executive : public component::Component {
   explicit Executive(const component::ComponentOptions& o) : Component(o) {
     params().declare("service_timeout_s", 30.0, "timeout of each call to another component", 0.1, 600.0);
     params().declare("plan_timeout_s", 60.0, "timeout of a motion plan", 0.1, 600.0);
-    params().declare("max_grasp_attempts", int64_t{3}, "best grasps tried in turn when planning fails", 1.0, 100.0);
+    params().declare("max_grasp_attempts", int64_t{10}, "best grasps tried in turn when planning fails", 1.0, 100.0);
     params().declare("hold_s", 1.0, "the lifted object must stay between the fingers this long", 0.0, 30.0);
     params().declare("max_steps", int64_t{10}, "re-posing steps when the request does not say", 0.0, 100.0);
     params().declare("propose_timeout_s", 60.0, "timeout of a reposer's decision", 0.1, 600.0);

@@ -19,7 +19,7 @@ struct EpisodeOptions {
   std::chrono::milliseconds service_timeout{30000};
   std::chrono::milliseconds plan_timeout{60000};
   std::chrono::milliseconds propose_timeout{60000};
-  int max_grasp_attempts = 3;   // best grasps tried in turn when planning fails
+  int max_grasp_attempts = 10;  // best grasps tried in turn when planning fails
   double hold_s = 1.0;          // the lifted object must stay between the fingers this long
   int max_steps = 10;           // re-posing steps
   double push_speed_mps = 0.08;
