@@ -49,3 +49,7 @@ exg_add_test(eval_test SOURCES integration/eval_test.cpp LIBS nlohmann_json::nlo
 add_dependencies(eval_test exg exg_container exg_sim exg_perception exg_grasping exg_pose_reasoner exg_motion exg_executive)
 exg_add_test(reposer_mpc_test SOURCES components/reposer_mpc/mpc_test.cpp
   LIBS exg_reposer_mpc_lib exg_pose_reasoner_lib exg_sim_lib exg_perception_lib TIMEOUT 300)
+exg_add_test(reposer_swap_test SOURCES integration/reposer_swap_test.cpp LIBS exg_dds TIMEOUT 300)
+add_dependencies(reposer_swap_test exg exg_container exg_sim exg_perception exg_grasping exg_pose_reasoner exg_motion
+  exg_reposer_mpc exg_executive exg_lifecycle_manager)
+exg_add_test(goal_flow_test SOURCES components/reposing/goal_flow_test.cpp LIBS exg_reposing_lib)

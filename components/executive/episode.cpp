@@ -218,6 +218,7 @@ EpisodeResult EpisodeRunner::run(uint64_t seed, const std::string& reposer, cons
       ask.push_standoff = o.push_standoff_m;
       const auto proposal = checked(propose_.call(ask, o.propose_timeout), "reposer_failed");
       result.reposer = proposal.reposer;
+      record.component = proposal.component;
       record.decision_time = proposal.decision_time;
       record.rollouts = proposal.rollouts;
       record.predicted_goal_flow = proposal.predicted_goal_flow;

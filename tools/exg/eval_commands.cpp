@@ -75,6 +75,7 @@ json to_json(const msg::EpisodeResult& r, const msg::GroundTruth& before, const 
     j["actions"].push_back({{"contact", {a.contact.x, a.contact.y, a.contact.z}},
                             {"normal", {a.normal.x, a.normal.y, a.normal.z}},
                             {"motion", {a.motion.x, a.motion.y, a.motion.z}},
+                            {"component", s.component},
                             {"outcome", s.outcome},
                             {"detail", s.detail},
                             {"predicted_goal_flow", s.predicted_goal_flow},

@@ -75,6 +75,38 @@ std::string bars(const std::string& title, const std::map<std::string, std::pair
   return s.str();
 }
 
+// Goal flow of each episode over its re-posing steps, as inline SVG polylines:
+// green for episodes that ended grasped, grey for the rest.
+std::string flow_lines(const std::vector<json>& rows) {
+  const int w = 640, h = 260, left = 44, bottom = 30;
+  double top = 0.05;
+  std::size_t steps = 1;
+  for (const auto& j : rows) {
+    top = std::max(top, j.value("initial_goal_flow", 0.0));
+    for (const auto& f : j["goal_flow"]) top = std::max(top, f.get<double>());
+    steps = std::max(steps, j["goal_flow"].size());
+  }
+  auto x = [&](std::size_t k) { return left + (w - left - 10.0) * static_cast<double>(k) / static_cast<double>(steps); };
+  auto y = [&](double f) { return (h - bottom) - (h - bottom - 10.0) * f / top; };
+  std::ostringstream s;
+  s << "<figure><svg width='" << w << "' height='" << h << "' xmlns='http://www.w3.org/2000/svg'>"
+    << "<line x1='" << left << "' y1='" << h - bottom << "' x2='" << w << "' y2='" << h - bottom << "' stroke='#333'/>"
+    << "<line x1='" << left << "' y1='10' x2='" << left << "' y2='" << h - bottom << "' stroke='#333'/>"
+    << "<text x='2' y='16' font-size='10'>" << static_cast<int>(top * 1000) << " mm</text><text x='" << left
+    << "' y='" << h - 8 << "' font-size='10'>start</text><text x='" << w - 60 << "' y='" << h - 8
+    << "' font-size='10'>step " << steps << "</text>";
+  for (const auto& j : rows) {
+    if (!j.value("certified", false) || j["goal_flow"].empty()) continue;
+    s << "<polyline fill='none' stroke-width='1' stroke='" << (j.value("success", false) ? "#2a9d4a" : "#999")
+      << "' stroke-opacity='0.6' points='" << x(0) << "," << y(j.value("initial_goal_flow", 0.0));
+    std::size_t k = 0;
+    for (const auto& f : j["goal_flow"]) s << " " << x(++k) << "," << y(f.get<double>());
+    s << "'/>";
+  }
+  s << "</svg><figcaption>goal flow after each re-posing step (green: grasped in the end)</figcaption></figure>";
+  return s.str();
+}
+
 void report(const ReportOptions& o) {
   std::ifstream in(o.file);
   if (!in) throw CliError("cannot read " + o.file);
@@ -129,8 +161,25 @@ void report(const ReportOptions& o) {
   h << "</table><h2>Success against the physics</h2>";
   h << bars("success by the box's longer footprint edge (m)", by_size) << bars("success by friction", by_friction)
     << bars("success by density (kg/m³)", by_density);
-  h << "<h2>Goal flow over re-posing steps</h2><p>These episodes made no re-posing steps (reposer "
-    << html_escape(rows.front().value("reposer", "?")) << ").</p>";
+  h << "<h2>Goal flow over re-posing steps</h2>";
+  std::map<std::string, std::pair<int, int>> by_steps;  // steps taken, among the grasped
+  bool any_steps = false;
+  for (const auto& j : rows) {
+    any_steps = any_steps || !j["actions"].empty();
+    if (j.value("certified", false) && j.value("success", false)) {
+      const std::size_t n = j["actions"].size();
+      ++by_steps[(n < 10 ? " " : "") + std::to_string(n)].first;
+    }
+  }
+  int most = 0;  // bar heights relative to the tallest
+  for (const auto& [k, v] : by_steps) most = std::max(most, v.first);
+  for (auto& [k, v] : by_steps) v.second = most;
+  if (!any_steps) {
+    h << "<p>These episodes made no re-posing steps (reposer " << html_escape(rows.front().value("reposer", "?"))
+      << ").</p>";
+  } else {
+    h << flow_lines(rows) << bars("grasped episodes by the re-posing steps they took (count / most in one bin)", by_steps);
+  }
 
   // Start frames of the first few episodes, rendered again from their seeds.
   h << "<h2>Rollouts</h2>";

@@ -16,7 +16,7 @@ TEST(Episode, BaselineEpisodeIsCertifiedAndFindsNoGraspOnAFlatBox) {
            " {type: grasping::Grasping, name: grasping, state: active},"
            " {type: pose_reasoner::PoseReasoner, name: pose_reasoner, state: active},"
            " {type: motion::Motion, name: motion, state: active},"
-           " {type: executive::Executive, name: executive, state: active}]")))
+           " {type: executive::Executive, name: executive, state: active, params: {propose_timeout_s: 2}}]")))
     c.load(s);
   exg::dds::Participant pp("episode_test");
   exg::dds::Client<RunEpisodeRequest, RunEpisodeReply> run(pp, "exg/executive/run_episode");
@@ -32,8 +32,10 @@ TEST(Episode, BaselineEpisodeIsCertifiedAndFindsNoGraspOnAFlatBox) {
   for (const auto& s : r.stages) stages.push_back(s.stage);
   EXPECT_EQ(stages, (std::vector<std::string>{"reset", "capture", "perceive", "certify", "reason", "detect_grasps"}));
 
+  // A reposer that is not running: the episode says so instead of hanging.
   rep = run.call(RunEpisodeRequest{{}, 5, "mpc", 0}, 120s);
-  EXPECT_EQ(rep.result.failure_reason, "unknown_reposer");
+  EXPECT_EQ(rep.result.failure_reason, "propose_unavailable") << rep.result.failure_detail;
+  EXPECT_NE(rep.result.failure_detail.find("exg/reposer/propose"), std::string::npos) << rep.result.failure_detail;
 }
 
 }  // namespace
