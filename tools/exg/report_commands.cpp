@@ -86,8 +86,9 @@ std::string flow_lines(const std::vector<json>& rows) {
     for (const auto& f : j["goal_flow"]) top = std::max(top, f.get<double>());
     steps = std::max(steps, j["goal_flow"].size());
   }
+  top = std::min(top, 0.2);  // a box knocked far off would flatten every other line; it sits on the top edge
   auto x = [&](std::size_t k) { return left + (w - left - 10.0) * static_cast<double>(k) / static_cast<double>(steps); };
-  auto y = [&](double f) { return (h - bottom) - (h - bottom - 10.0) * f / top; };
+  auto y = [&](double f) { return (h - bottom) - (h - bottom - 10.0) * std::min(f, top) / top; };
   std::ostringstream s;
   s << "<figure><svg width='" << w << "' height='" << h << "' xmlns='http://www.w3.org/2000/svg'>"
     << "<line x1='" << left << "' y1='" << h - bottom << "' x2='" << w << "' y2='" << h - bottom << "' stroke='#333'/>"
