@@ -51,6 +51,9 @@ std::vector<Grasp6D> sample_antipodal_grasps(const std::vector<float>& xyz, cons
   const double cos_cone = std::cos(std::atan(p.friction));
   std::mt19937_64 rng(p.seed);
   const Eigen::Vector3d down(0, 0, -1);
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < n; ++i) centroid += P(i);
+  centroid /= static_cast<double>(n);
 
   for (int k = 0; k < p.samples; ++k) {
     const std::size_t i = rng() % n;
@@ -75,6 +78,8 @@ std::vector<Grasp6D> sample_antipodal_grasps(const std::vector<float>& xyz, cons
     const double width = (pj - pi).norm();
     if (width > p.stroke_m - 0.004) continue;
     const Eigen::Vector3d mid = (pi + pj) / 2;
+    // Gravity's lever about the closing line once lifted: the centroid's offset across it.
+    const double off_centre = std::abs((centroid - mid).dot(Eigen::Vector3d::UnitZ().cross(axis)));
     // Approach directions around the closing axis; prefer from above.
     const Eigen::Vector3d u = axis.unitOrthogonal(), v = axis.cross(u);
     for (int a = 0; a < p.approaches; ++a) {
@@ -94,7 +99,8 @@ std::vector<Grasp6D> sample_antipodal_grasps(const std::vector<float>& xyz, cons
       g.width = width;
       g.antipodality = std::min(c1, c2);
       g.approach = up;
-      g.score = g.antipodality + 0.5 * up;
+      g.off_centre = off_centre;
+      g.score = g.antipodality + 0.5 * up - p.off_centre_per_m * off_centre;
       out.push_back(g);
     }
   }

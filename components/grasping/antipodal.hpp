@@ -47,6 +47,10 @@ struct AntipodalParams {
   int approaches = 8;                     // approach directions tried around each closing axis
   double ray_radius_m = 0.004;            // how close to the closing line a second contact must be
   double min_up_approach = -0.2;          // cos of approach vs straight down; below: not tried
+  // Score lost per metre of gravity's lever about the closing line (the points' centroid
+  // beside it): a grasp far from the centre of mass lets the lifted object swing about
+  // the fingers and slip out.
+  double off_centre_per_m = 3.0;
   uint64_t seed = 1;
 };
 
@@ -55,6 +59,7 @@ struct Grasp6D {
   double width = 0;          // between the contacts
   double antipodality = 0;   // min cosine of the contact normals to the closing line
   double approach = 0;       // cos of the approach to straight down
+  double off_centre = 0;     // m, gravity's lever about the closing line
   double score = 0;
 };
 
