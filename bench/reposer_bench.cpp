@@ -26,6 +26,7 @@ using namespace exg;
 namespace {
 
 const std::string kScene = EXG_SOURCE_DIR "/models/scene.xml";
+constexpr double kPushSpeed = 0.08;  // m/s, the executive's default
 
 reposer_mpc::ObjectView view_of(const perception::ObjectEstimate& o) {
   return {o.box_pose, o.box_size, o.completed, o.completed_normals, o.floor_z};
@@ -120,10 +121,13 @@ int main(int argc, char** argv) {
       reposer_mpc::MpcParams p;
       p.time_budget_s = budget;
       p.seed = 1 + s;
+      p.rollout.speed_mps = kPushSpeed;
       models.world.set_object({obj.box_pose, obj.box_size});
       const planners::Joints start = testing::arm_joints(world);
+      reposer_mpc::ReachOptions reach;
+      reach.speed_mps = kPushSpeed;
       const auto d = reposer_mpc::decide(model, view_of(obj), goal.goal.pose,
-                                         reposer_mpc::push_plan_check(models.robot, models.world, start, {}), p,
+                                         reposer_mpc::push_plan_check(models.robot, models.world, start, reach), p,
                                          reposer_mpc::hand_clear_check(models.hand, models.world, 0.05));
       decision_s.push_back(d.seconds);
       if (!d.found) {
@@ -141,6 +145,7 @@ int main(int argc, char** argv) {
       r.contact = d.action.contact;
       r.normal = d.action.normal;
       r.motion = d.action.motion;
+      r.speed_mps = kPushSpeed;
       const auto plan = planners::plan_push(models.robot, models.world, start, r, {});
       std::string why = plan.ok() ? testing::run_segments(world, plan.segments) : "plan: " + plan.message;
       const double pushed_tilt = tilt_deg(truth(), z_thin);
@@ -158,7 +163,10 @@ int main(int argc, char** argv) {
                   tp.z(), obj.fit_residual_m);
       const double measured = reposing::goal_flow(pts, obj.box_pose, goal.goal.pose);
       const double true_flow = reposing::goal_flow(pts, truth(), goal.goal.pose);
-      flow_error.push_back(std::abs(measured - d.predicted_goal_flow));
+      // The reposer scores the goal's resting pose where the box ends up: compare like with like.
+      Eigen::Isometry3d goal_there = goal.goal.pose;
+      goal_there.translation().head<2>() = obj.box_pose.translation().head<2>();
+      flow_error.push_back(std::abs(reposing::goal_flow(pts, obj.box_pose, goal_there) - d.predicted_goal_flow));
       const bool mt = model_tilt > 45, rt = tilt_deg(truth(), z_thin) > 45;
       tilted_model += mt;
       tilted_real += rt;
@@ -174,7 +182,7 @@ int main(int argc, char** argv) {
   if (!decision_s.empty()) std::printf("decision time median %.2f s over %zu\n", decision_s[decision_s.size() / 2], decision_s.size());
   std::sort(flow_error.begin(), flow_error.end());
   if (!flow_error.empty())
-    std::printf("|predicted - measured goal flow| median %.4f m, p90 %.4f m over %zu pushes; tilted > 45 deg: "
+    std::printf("|predicted - measured goal flow (goal where the box is)| median %.4f m, p90 %.4f m over %zu pushes; tilted > 45 deg: "
                 "model %d, sim %d, both %d\n", flow_error[flow_error.size() / 2], flow_error[flow_error.size() * 9 / 10],
                 flow_error.size(), tilted_model, tilted_real, tilted_both);
 }
