@@ -80,7 +80,7 @@ int main(int argc, char** argv) {
   const double budget = argc > 3 ? std::atof(argv[3]) : 1.0;
   const double timestep = argc > 4 ? std::atof(argv[4]) : 0.002;
   grasping::GraspModels models;
-  const auto statics = reposer_mpc::load_statics(kScene);
+  const auto statics = planners::load_scene_statics(kScene);
   const auto hand = models.hand.at(Eigen::Isometry3d::Identity(), 0.0);
   sim::World world(kScene, {});
   sim::DepthCameras cams(world.model(), 640, 480);

@@ -1,5 +1,7 @@
 #include "planners/collision_world.hpp"
 
+#include "planners/scene_statics.hpp"
+
 #include <map>
 #include <stdexcept>
 
@@ -41,29 +43,14 @@ struct CollisionWorld::Impl {
 
 CollisionWorld::CollisionWorld(const std::string& scene_xml, double padding_m) : impl_(std::make_unique<Impl>()) {
   impl_->padding = padding_m;
-  char error[1024] = "";
-  mjModel* m = mj_loadXML(scene_xml.c_str(), nullptr, error, sizeof error);
-  if (!m) throw std::runtime_error("cannot load " + scene_xml + ": " + error);
-  mjData* d = mj_makeData(m);
-  mj_kinematics(m, d);
-  const int link0 = mj_name2id(m, mjOBJ_BODY, "link0");
-  const int box = mj_name2id(m, mjOBJ_BODY, "box");
-  for (int g = 0; g < m->ngeom; ++g) {
-    const int root = m->body_rootid[m->geom_bodyid[g]];
-    if (root == link0 || m->geom_bodyid[g] == box) continue;
-    if (m->geom_contype[g] == 0 && m->geom_conaffinity[g] == 0) continue;
-    auto shape = shape_of(m->geom_type[g], m->geom_size + 3 * g, 0.0);
+  for (const auto& g : load_scene_statics(scene_xml)) {
+    auto shape = shape_of(g.type, g.size, 0.0);
     if (!shape) continue;
     fcl::Transform3d T = fcl::Transform3d::Identity();
-    for (int r = 0; r < 3; ++r) {
-      T.translation()(r) = d->geom_xpos[3 * g + r];
-      for (int c = 0; c < 3; ++c) T.linear()(r, c) = d->geom_xmat[9 * g + 3 * r + c];
-    }
-    const char* n = mj_id2name(m, mjOBJ_GEOM, g);
-    impl_->statics.push_back({n ? n : "geom" + std::to_string(g), std::make_unique<fcl::CollisionObjectd>(shape, T)});
+    T.translation() = g.pose.translation();
+    T.linear() = g.pose.linear();
+    impl_->statics.push_back({g.name, std::make_unique<fcl::CollisionObjectd>(shape, T)});
   }
-  mj_deleteData(d);
-  mj_deleteModel(m);
 }
 
 CollisionWorld::~CollisionWorld() = default;

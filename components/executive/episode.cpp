@@ -86,29 +86,26 @@ EpisodeResult EpisodeRunner::run(uint64_t seed, const std::string& reposer, cons
     open.gripper = {0.08, 0};
     return checked(execute_.call(open, timeout), "execute_failed").final_state;
   };
-  auto observe = [&](const Vector3& reference_size) {
+  // Capture and perceive; with a `reference_size` (the first fit's), the box's axes are
+  // put in the first fit's order, which the goal pose refers to.
+  auto observe = [&](const Vector3* reference_size) {
     next("capture");
     const auto cloud = checked(capture_.call({}, timeout), "capture_failed").cloud;
     next("perceive");
     PerceiveRequest pr;
     pr.cloud = cloud;
     ObjectEstimate object = checked(perceive_.call(pr, timeout), "perception_failed").object;
-    // Keep the box's axes in the order of the first fit, which the goal pose refers to.
+    if (!reference_size) return object;
     Eigen::Vector3d size;
     object.box_pose = to_msg(reposing::align_axes(from_msg(object.box_pose), from_msg(object.box_size),
-                                                  from_msg(reference_size), &size));
+                                                  from_msg(*reference_size), &size));
     object.box_size = to_msg(size);
     return object;
   };
 
   try {
     checked(reset_.call(ResetRequest{{}, seed}, timeout), "reset_failed");
-    next("capture");
-    const auto cloud = checked(capture_.call({}, timeout), "capture_failed").cloud;
-    next("perceive");
-    PerceiveRequest pr;
-    pr.cloud = cloud;
-    ObjectEstimate object = checked(perceive_.call(pr, timeout), "perception_failed").object;
+    ObjectEstimate object = observe(nullptr);
     const Vector3 first_size = object.box_size;
     next("certify");
     const auto planar = checked(planar_.call(DetectPlanarRequest{{}, object}, timeout), "certify_failed");
@@ -195,7 +192,7 @@ EpisodeResult EpisodeRunner::run(uint64_t seed, const std::string& reposer, cons
           release.kind = ExecuteKind::EXECUTE_GRIPPER;
           release.gripper = {0.08, 0};
           arm = go_home(checked(execute_.call(release, timeout), "execute_failed").final_state);
-          object = observe(first_size);
+          object = observe(&first_size);
           continue;
         }
         // No plan for the grasps there are: re-pose further while steps remain.
@@ -257,7 +254,7 @@ EpisodeResult EpisodeRunner::run(uint64_t seed, const std::string& reposer, cons
           done = execute_.call(up, timeout);
         }
         arm = go_home(done.final_state);
-        object = observe(first_size);
+        object = observe(&first_size);
       }
       record.goal_flow = flow_of(object);
       result.steps.push_back(record);

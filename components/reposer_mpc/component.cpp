@@ -44,7 +44,7 @@ class ReposerMpc : public component::Component {
       return fail("gripper_file: " + std::string(e.what()));
     }
     if (param<double>("min_push_m") > param<double>("max_push_m")) return fail("min_push_m must not exceed max_push_m");
-    statics_ = load_statics(param<std::string>("scene"));
+    statics_ = planners::load_scene_statics(param<std::string>("scene"));
     models_ = std::make_unique<grasping::GraspModels>();
     hand_ = models_->hand.at(Eigen::Isometry3d::Identity(), 0.0);
     physics_.density = param<double>("density");

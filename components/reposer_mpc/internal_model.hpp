@@ -13,6 +13,7 @@
 #include <mujoco/mujoco.h>
 
 #include "planners/collision_world.hpp"
+#include "planners/scene_statics.hpp"
 
 namespace exg::reposer_mpc {
 
@@ -44,17 +45,7 @@ struct RolloutOptions {
   int observe_every = 50;
 };
 
-// A static geom of the scene, copied into the model.
-struct StaticGeom {
-  int type = 0;  // mjtGeom
-  double size[3]{};
-  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-};
-
-// Everything of `scene_xml` that is neither the robot (under "link0") nor the free box.
-// @throws std::runtime_error when the scene cannot be loaded.
-std::vector<StaticGeom> load_statics(const std::string& scene_xml);
-
+using planners::StaticGeom;  // planners::load_scene_statics gives the scene's
 class InternalModel {
  public:
   // `hand` is the closed hand's shapes with the TCP at the origin (grasping's HandModel).

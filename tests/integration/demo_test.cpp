@@ -11,8 +11,6 @@
 #include "runtime/dds/reader.hpp"
 #include "tests/integration/exg_cli.hpp"
 
-extern char** environ;
-
 namespace {
 
 using namespace std::chrono_literals;
@@ -28,35 +26,12 @@ Result exg(const std::string& args) {
   return {rc, out};
 }
 
-template <class Pred>
-bool eventually(Pred p, std::chrono::milliseconds limit) {
-  const auto deadline = std::chrono::steady_clock::now() + limit;
-  while (!p()) {
-    if (std::chrono::steady_clock::now() > deadline) return false;
-    std::this_thread::sleep_for(100ms);
-  }
-  return true;
-}
+using exg::testing::eventually;
 
 class Demo : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const std::string exe = std::string(EXG_BIN_DIR) + "/exg";
-    const std::string file = std::string(EXG_SOURCE_DIR) + "/bringup/talker_demo.yaml";
-    std::vector<std::string> args{exe, "launch", file, "rate_hz:=20"};
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    ASSERT_EQ(posix_spawn(&launcher_, exe.c_str(), nullptr, nullptr, argv.data(), environ), 0);
-  }
-  void TearDown() override {
-    if (launcher_ > 0) {
-      kill(launcher_, SIGINT);
-      int status = 0;
-      waitpid(launcher_, &status, 0);
-    }
-  }
-  pid_t launcher_ = -1;
+  exg::testing::Launch launch_{std::string(EXG_SOURCE_DIR) + "/bringup/talker_demo.yaml", {"rate_hz:=20"}};
+  void SetUp() override { ASSERT_TRUE(launch_.started()); }
 };
 
 TEST_F(Demo, EchoSwapKillRestore) {
@@ -138,10 +113,7 @@ TEST_F(Demo, EchoSwapKillRestore) {
   EXPECT_TRUE(eventually([] { return exg("topic echo exg/listener/heard --count 1").out.find("sender: talker_alt\n") != std::string::npos; }, 10s));
 
   // Ctrl-C on the launcher shuts everything down cleanly.
-  ASSERT_EQ(kill(launcher_, SIGINT), 0);
-  int status = 0;
-  ASSERT_EQ(waitpid(launcher_, &status, 0), launcher_);
-  launcher_ = -1;
+  const int status = launch_.stop();
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
 }
 

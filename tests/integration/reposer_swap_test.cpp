@@ -3,31 +3,16 @@
 // new one through the same exg/reposer/propose service.
 #include <gtest/gtest.h>
 
-#include <csignal>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <thread>
-
 #include "exg/msg/types.hpp"
 #include "runtime/dds/service.hpp"
 #include "tests/integration/exg_cli.hpp"
-
-extern char** environ;
 
 namespace {
 
 using namespace std::chrono_literals;
 using namespace exg::msg;
 
-template <class Pred>
-bool eventually(Pred p, std::chrono::milliseconds limit) {
-  const auto deadline = std::chrono::steady_clock::now() + limit;
-  while (!p()) {
-    if (std::chrono::steady_clock::now() > deadline) return false;
-    std::this_thread::sleep_for(200ms);
-  }
-  return true;
-}
+using exg::testing::eventually;
 
 std::string state_of(const std::string& component) {
   return exg::testing::run_exg("lifecycle get " + component + " --timeout 1").second;
@@ -35,23 +20,8 @@ std::string state_of(const std::string& component) {
 
 class ReposerSwap : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const std::string exe = std::string(EXG_BIN_DIR) + "/exg";
-    const std::string file = std::string(EXG_SOURCE_DIR) + "/tests/integration/reposer_swap.yaml";
-    std::vector<std::string> args{exe, "launch", file};
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    ASSERT_EQ(posix_spawn(&launcher_, exe.c_str(), nullptr, nullptr, argv.data(), environ), 0);
-  }
-  void TearDown() override {
-    if (launcher_ > 0) {
-      kill(launcher_, SIGINT);
-      int status = 0;
-      waitpid(launcher_, &status, 0);
-    }
-  }
-  pid_t launcher_ = -1;
+  exg::testing::Launch launch_{std::string(EXG_SOURCE_DIR) + "/tests/integration/reposer_swap.yaml"};
+  void SetUp() override { ASSERT_TRUE(launch_.started()); }
 };
 
 TEST_F(ReposerSwap, TheSwappedInReposerProposesTheNextStep) {
@@ -68,6 +38,9 @@ TEST_F(ReposerSwap, TheSwappedInReposerProposesTheNextStep) {
                                     : rep.result.steps.front().component;
   };
   EXPECT_EQ(first_step_by(0), "reposer_mpc");
+  // The whole system ran an episode and no decision-maker reads the truth (DESIGN's rule).
+  const auto truth = exg::testing::run_exg("topic info exg/sim/ground_truth").second;
+  EXPECT_NE(truth.find("subscribers: 0\n"), std::string::npos) << truth;
 
   const auto swap = exg::testing::run_exg("lifecycle swap reposer_mpc reposer_mpc_alt");
   ASSERT_EQ(swap.first, 0) << swap.second;

@@ -23,7 +23,7 @@ const std::string kScene = EXG_SOURCE_DIR "/models/scene.xml";
 
 struct Fixture {
   grasping::GraspModels models;
-  std::vector<StaticGeom> statics = load_statics(kScene);
+  std::vector<StaticGeom> statics = planners::load_scene_statics(kScene);
   std::vector<planners::PlacedShape> hand = models.hand.at(Eigen::Isometry3d::Identity(), 0.0);
 };
 
