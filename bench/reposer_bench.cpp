@@ -164,8 +164,7 @@ int main(int argc, char** argv) {
       const double measured = reposing::goal_flow(pts, obj.box_pose, goal.goal.pose);
       const double true_flow = reposing::goal_flow(pts, truth(), goal.goal.pose);
       // The reposer scores the goal's resting pose where the box ends up: compare like with like.
-      Eigen::Isometry3d goal_there = goal.goal.pose;
-      goal_there.translation().head<2>() = obj.box_pose.translation().head<2>();
+      const Eigen::Isometry3d goal_there = reposing::goal_at(goal.goal.pose, obj.box_pose);
       flow_error.push_back(std::abs(reposing::goal_flow(pts, obj.box_pose, goal_there) - d.predicted_goal_flow));
       const bool mt = model_tilt > 45, rt = tilt_deg(truth(), z_thin) > 45;
       tilted_model += mt;

@@ -3,8 +3,6 @@
 // serves, so the lifecycle manager can swap them): perception's object, the goal
 // pose and the arm's joints in, the push to make out. It never reads the ground
 // truth; mass and friction are nominal parameters.
-#include <thread>
-
 #include <yaml-cpp/yaml.h>
 
 #include "components/reposer_mpc/reachability.hpp"
@@ -81,6 +79,8 @@ class ReposerMpc : public component::Component {
     view.floor_z = r.object.floor_z;
     const Eigen::Isometry3d goal = from_msg(r.goal_pose);
     if (!goal.matrix().allFinite()) throw std::invalid_argument("the goal pose is not finite");
+    if (!(r.push_speed > 0) || !(r.push_standoff >= 0))
+      throw std::invalid_argument("push_speed must be positive and push_standoff non-negative");
 
     MpcParams p;
     p.time_budget_s = param<double>("time_budget_s");
@@ -91,9 +91,7 @@ class ReposerMpc : public component::Component {
     p.min_push_m = param<double>("min_push_m");
     p.max_push_m = param<double>("max_push_m");
     p.seed = static_cast<uint64_t>(param<int64_t>("seed")) + static_cast<uint64_t>(std::max(0, r.step));
-    // The push as the executive will carry it out.
-    if (!(r.push_speed > 0) || !(r.push_standoff >= 0)) throw std::invalid_argument("push_speed must be positive and push_standoff non-negative");
-    p.rollout.speed_mps = r.push_speed;
+    p.rollout.speed_mps = r.push_speed;  // the push as the executive will carry it out
     const InternalModel model(statics_, hand_, view.size, physics_, param<double>("timestep_s"));
 
     models_->world.set_object({view.pose, view.size});

@@ -48,7 +48,7 @@ double yaw_of(const Eigen::Isometry3d& tcp) {
 
 InternalModel::InternalModel(const std::vector<StaticGeom>& statics, const std::vector<planners::PlacedShape>& hand,
                              const Eigen::Vector3d& box_size, const NominalPhysics& physics, double timestep_s)
-    : hand_mass_(kHandMass), stiffness_(physics.pusher_stiffness) {
+    : stiffness_(physics.pusher_stiffness) {
   if (!box_size.allFinite() || box_size.minCoeff() <= 0) throw std::runtime_error("the box size must be positive");
   const double mass = physics.density * box_size.prod();
   const double damping = 2 * std::sqrt(stiffness_ * kHandMass);  // critically damped servos
@@ -80,13 +80,13 @@ InternalModel::InternalModel(const std::vector<StaticGeom>& statics, const std::
   x << "</body>\n</worldbody>\n<actuator>\n";
   for (const auto& j : slides) x << "<position joint=\"" << j[0] << "\" kp=\"" << stiffness_ << "\"/>\n";
   x << "<position joint=\"hand_yaw\" kp=\"" << kYawStiffness << "\"/>\n</actuator>\n</mujoco>\n";
-  xml_ = x.str();
+  const std::string xml = x.str();
 
   mjVFS vfs;
   mj_defaultVFS(&vfs);
-  mj_makeEmptyFileVFS(&vfs, "internal.xml", static_cast<int>(xml_.size()));
+  mj_makeEmptyFileVFS(&vfs, "internal.xml", static_cast<int>(xml.size()));
   const int f = mj_findFileVFS(&vfs, "internal.xml");
-  std::memcpy(vfs.filedata[f], xml_.data(), xml_.size());
+  std::memcpy(vfs.filedata[f], xml.data(), xml.size());
   char error[1024] = "";
   m_ = mj_loadXML("internal.xml", &vfs, error, sizeof error);
   mj_deleteVFS(&vfs);
@@ -103,11 +103,19 @@ InternalModel::Data::Data(const InternalModel& model) : model_(model), d_(mj_mak
 InternalModel::Data::~Data() { mj_deleteData(d_); }
 
 void InternalModel::Data::hold_hand(const Eigen::Vector3d& tcp, double yaw) {
+  target_ = tcp;
   d_->ctrl[0] = tcp.x();
   d_->ctrl[1] = tcp.y();
   // The servo carries the hand's weight with this much offset.
-  d_->ctrl[2] = tcp.z() + model_.hand_mass_ * 9.81 / model_.stiffness_;
+  d_->ctrl[2] = tcp.z() + kHandMass * 9.81 / model_.stiffness_;
   d_->ctrl[3] = yaw;
+}
+
+void InternalModel::Data::place_hand(const Eigen::Vector3d& tcp, double yaw) {
+  for (int i = 0; i < 3; ++i) d_->qpos[model_.hand_qpos_ + i] = tcp(i);
+  d_->qpos[model_.hand_qpos_ + 3] = yaw;
+  for (int i = 0; i < 4; ++i) d_->qvel[model_.hand_dof_ + i] = 0;
+  hold_hand(tcp, yaw);
 }
 
 void InternalModel::Data::start(const Eigen::Isometry3d& pose, double settle_s) {
@@ -120,8 +128,7 @@ void InternalModel::Data::start(const Eigen::Isometry3d& pose, double settle_s) 
   d_->qpos[q + 4] = r.x();
   d_->qpos[q + 5] = r.y();
   d_->qpos[q + 6] = r.z();
-  for (int i = 0; i < 3; ++i) d_->qpos[model_.hand_qpos_ + i] = kHandAway(i);
-  hold_hand(kHandAway, 0);
+  place_hand(kHandAway, 0);
   const int steps = static_cast<int>(std::ceil(settle_s / m->opt.timestep));
   for (int k = 0; k < steps; ++k) mj_step(m, d_);
 }
@@ -134,7 +141,7 @@ void InternalModel::Data::step(const RolloutOptions& o) {
 
 void InternalModel::Data::run_to(const Eigen::Vector3d& to, double yaw, const RolloutOptions& o) {
   const mjModel* m = model_.m_;
-  const Eigen::Vector3d from(d_->ctrl[0], d_->ctrl[1], d_->ctrl[2] - model_.hand_mass_ * 9.81 / model_.stiffness_);
+  const Eigen::Vector3d from = target_;
   const double length = (to - from).norm();
   const int steps = std::max(1, static_cast<int>(std::ceil(length / o.speed_mps / m->opt.timestep)));
   for (int k = 1; k <= steps; ++k) {
@@ -148,19 +155,13 @@ void InternalModel::Data::push(const PushAction& a, const RolloutOptions& o) {
   const Eigen::Isometry3d at = planners::push_contact_tcp(a.contact, a.motion);
   const double yaw = yaw_of(at);
   // Start just off the contact, still, as the real approach arrives there.
-  const Eigen::Vector3d start = at.translation() + o.standoff_m * a.normal.normalized();
-  for (int i = 0; i < 3; ++i) d_->qpos[model_.hand_qpos_ + i] = start(i);
-  d_->qpos[model_.hand_qpos_ + 3] = yaw;
-  for (int i = 0; i < 4; ++i) d_->qvel[model_.hand_dof_ + i] = 0;
-  hold_hand(start, yaw);
+  place_hand(at.translation() + o.standoff_m * a.normal.normalized(), yaw);
   run_to(at.translation(), yaw, o);
   run_to(at.translation() + a.motion, yaw, o);
   run_to(at.translation() + a.motion + Eigen::Vector3d(0, 0, o.retreat_m), yaw, o);
   // The arm then leaves for its home pose before the next look: whatever only the
   // hand held up falls now.
-  for (int i = 0; i < 3; ++i) d_->qpos[model_.hand_qpos_ + i] = kHandAway(i);
-  for (int i = 0; i < 4; ++i) d_->qvel[model_.hand_dof_ + i] = 0;
-  hold_hand(kHandAway, yaw);
+  place_hand(kHandAway, yaw);
   // Settle until the box is still, at most `settle_s`.
   const int dof = m->jnt_dofadr[m->body_jntadr[model_.box_body_]];
   const int steps = static_cast<int>(std::ceil(o.settle_s / m->opt.timestep));
@@ -181,8 +182,6 @@ Eigen::Isometry3d InternalModel::Data::box_pose() const {
   }
   return T;
 }
-
-double InternalModel::Data::sim_time() const { return d_->time; }
 
 void InternalModel::Data::save() {
   const mjModel* m = model_.m_;

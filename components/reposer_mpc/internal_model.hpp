@@ -69,30 +69,30 @@ class InternalModel {
     // Runs `actions` in turn from the last start (or the state `restore` saved).
     void push(const PushAction& action, const RolloutOptions& options);
     Eigen::Isometry3d box_pose() const;
-    double sim_time() const;
     // Saves / restores the whole physical state, so many rollouts share one start.
     void save();
     void restore();
 
    private:
+    // The servos' target for the TCP (and the hand's turn about z).
     void hold_hand(const Eigen::Vector3d& tcp, double yaw);
+    // Puts the hand at `tcp`, at rest, and holds it there.
+    void place_hand(const Eigen::Vector3d& tcp, double yaw);
+    // Moves the target in a straight line to `tcp` at the push speed, stepping physics.
     void run_to(const Eigen::Vector3d& tcp, double yaw, const RolloutOptions& o);
     void step(const RolloutOptions& o);
     const InternalModel& model_;
     mjData* d_;
+    Eigen::Vector3d target_ = Eigen::Vector3d::Zero();  // where the servos hold the TCP
     std::vector<mjtNum> saved_;
     long steps_ = 0;
   };
 
-  const mjModel* model() const { return m_; }
-  std::string xml() const { return xml_; }  // what was compiled, for debugging
-
  private:
   friend class Data;
-  std::string xml_;
   mjModel* m_ = nullptr;
   int box_body_ = -1, hand_qpos_ = -1, hand_dof_ = -1;
-  double hand_mass_ = 1.0, stiffness_ = 3000;
+  double stiffness_ = 0;
 };
 
 }  // namespace exg::reposer_mpc

@@ -1,15 +1,15 @@
 #include "components/reposer_mpc/mpc.hpp"
 
-#include "planners/primitives.hpp"
-
 #include <algorithm>
 #include <atomic>
-#include <cmath>
 #include <chrono>
+#include <cmath>
 #include <limits>
 #include <memory>
 #include <random>
 #include <thread>
+
+#include "planners/primitives.hpp"
 
 namespace exg::reposer_mpc {
 
@@ -144,11 +144,7 @@ Decision decide(const InternalModel& model, const ObjectView& object, const Eige
   Decision out;
   const reposing::ObjectPoints points = reposing::object_points(object.surface, object.pose);
   auto goal_at = [&](const Eigen::Isometry3d& predicted) {
-    if (!p.goal_anywhere) return goal;
-    Eigen::Isometry3d g = goal;
-    g.translation().x() = predicted.translation().x();
-    g.translation().y() = predicted.translation().y();
-    return g;
+    return p.goal_anywhere ? reposing::goal_at(goal, predicted) : goal;
   };
   out.goal_flow_now = reposing::goal_flow(points, object.pose, goal_at(object.pose));
   // Its lowest corner is still on the floor it started on.
@@ -157,7 +153,7 @@ Decision decide(const InternalModel& model, const ObjectView& object, const Eige
     for (int i = 0; i < 3; ++i) low -= std::abs(T.linear()(2, i)) * object.size(i) / 2;
     return std::abs(low - object.floor_z) < 0.015;
   };
-  const Surface surface = make_surface(object, static_cast<int>(p.surface_points));
+  const Surface surface = make_surface(object, p.surface_points);
   auto finish = [&](Decision& d) -> Decision {
     d.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
     return d;

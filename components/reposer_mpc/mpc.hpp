@@ -27,7 +27,7 @@ struct MpcParams {
   double max_push_m = 0.25;
   double reach_share = 0.1;     // of the budget kept for the reachability checks
   int max_reach_checks = 12;
-  double surface_points = 300;  // contact candidates drawn from the completed surface
+  int surface_points = 300;     // contact candidates drawn from the completed surface
   // Score the goal's resting pose wherever on the floor the box ends up: a box standing
   // on the goal face is as graspable a few centimetres to the side, and pushing it
   // there first (to a wall, say) should not count against an action.

@@ -33,6 +33,12 @@ double goal_flow(const ObjectPoints& points, const Eigen::Isometry3d& pose, cons
   return best;
 }
 
+Eigen::Isometry3d goal_at(const Eigen::Isometry3d& goal, const Eigen::Isometry3d& pose) {
+  Eigen::Isometry3d g = goal;
+  g.translation().head<2>() = pose.translation().head<2>();
+  return g;
+}
+
 }  // namespace exg::reposing
 
 namespace exg::reposing {

@@ -94,8 +94,8 @@ TEST(Mpc, TheChosenActionLowersGoalFlowInTheModel) {
   InternalModel::Data replay(model);
   replay.start(s.view.pose, 0.2);
   replay.push(d.action, p.rollout);
-  Eigen::Isometry3d goal_there = s.goal;  // the goal's resting pose where the box ends up (goal_anywhere)
-  goal_there.translation().head<2>() = replay.box_pose().translation().head<2>();
+  // The goal's resting pose where the box ends up, as the decision scores it (goal_anywhere).
+  const Eigen::Isometry3d goal_there = reposing::goal_at(s.goal, replay.box_pose());
   EXPECT_NEAR(reposing::goal_flow(reposing::object_points(s.view.surface, s.view.pose), replay.box_pose(), goal_there),
               d.predicted_goal_flow, 0.01);
 }
