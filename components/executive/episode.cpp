@@ -79,12 +79,19 @@ EpisodeResult EpisodeRunner::run(uint64_t seed, const std::string& reposer, cons
     }
     return "";
   };
-  // The arm's state: the reply of an (idle) gripper opening says where it is.
+  // Opens the gripper (letting go of anything); the reply says where the arm is.
   auto open_gripper = [&] {
     ExecuteRequest open{};
     open.kind = ExecuteKind::EXECUTE_GRIPPER;
     open.gripper = {0.08, 0};
     return checked(execute_.call(open, timeout), "execute_failed").final_state;
+  };
+  // Straight up by `distance`, off whatever the hand presses on.
+  auto back_up = [&](double distance) {
+    ExecuteRequest up{};
+    up.kind = ExecuteKind::EXECUTE_PUSH;
+    up.push = CartesianPush{{0, 0, 1}, distance, o.push_speed_mps, kRetreatForceN};
+    return execute_.call(up, timeout).final_state;
   };
   // Capture and perceive; with a `reference_size` (the first fit's), the box's axes are
   // put in the first fit's order, which the goal pose refers to.
@@ -136,10 +143,7 @@ EpisodeResult EpisodeRunner::run(uint64_t seed, const std::string& reposer, cons
       auto path = plan_.call(back, o.plan_timeout);
       if (!path.status.ok && path.result == PlanStatusId::PLAN_START_IN_COLLISION) {
         // Still touching a wall or the box: straight up first, then plan again.
-        ExecuteRequest up{};
-        up.kind = ExecuteKind::EXECUTE_PUSH;
-        up.push = CartesianPush{{0, 0, 1}, 0.08, o.push_speed_mps, kRetreatForceN};
-        back.start = execute_.call(up, timeout).final_state.positions;
+        back.start = back_up(0.08).positions;
         path = plan_.call(back, o.plan_timeout);
       }
       if (!path.status.ok) throw StageFailure("return_failed", path.status.message);
@@ -188,10 +192,7 @@ EpisodeResult EpisodeRunner::run(uint64_t seed, const std::string& reposer, cons
           if (step >= steps) throw StageFailure("dropped", "the object is not between the fingers after the hold");
           // It slipped: let go, look again and carry on while steps remain.
           ++result.drops;
-          ExecuteRequest release{};
-          release.kind = ExecuteKind::EXECUTE_GRIPPER;
-          release.gripper = {0.08, 0};
-          arm = go_home(checked(execute_.call(release, timeout), "execute_failed").final_state);
+          arm = go_home(open_gripper());
           object = observe(&first_size);
           continue;
         }
@@ -246,14 +247,8 @@ EpisodeResult EpisodeRunner::run(uint64_t seed, const std::string& reposer, cons
         const std::string why = execute_segments(plan.segments, done);
         record.outcome = why.empty() ? "executed" : "blocked";
         record.detail = why;
-        if (!why.empty()) {
-          // Stopped early, perhaps pressing on the box: back straight up before anything else.
-          ExecuteRequest up{};
-          up.kind = ExecuteKind::EXECUTE_PUSH;
-          up.push = CartesianPush{{0, 0, 1}, 0.06, o.push_speed_mps, kRetreatForceN};
-          done = execute_.call(up, timeout);
-        }
-        arm = go_home(done.final_state);
+        // Stopped early, perhaps pressing on the box: back straight up before anything else.
+        arm = go_home(why.empty() ? done.final_state : back_up(0.06));
         object = observe(&first_size);
       }
       record.goal_flow = flow_of(object);
