@@ -1,9 +1,9 @@
-# Thin wrappers over scripts/ and CMake. `make demo` and `make test` each do all
+# Thin wrappers over scripts/ and CMake. `make demo`, `make test` and `make bench` each do all
 # the set-up themselves: missing Debian packages, configure, build.
 BUILD ?= build
 JOBS ?= $(shell nproc)
 
-.PHONY: all deps build test demo clean
+.PHONY: all deps build test demo bench clean
 
 all: build
 
@@ -19,6 +19,10 @@ test: build
 
 demo: build
 	BUILD=$(BUILD) bash scripts/demo.sh
+
+# Every benchmark, one table (out/bench/table.txt, out/bench/bench.json).
+bench: build
+	BUILD=$(BUILD) bash bench/run.sh
 
 clean:
 	rm -rf $(BUILD)

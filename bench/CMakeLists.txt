@@ -1,15 +1,24 @@
-add_executable(exg_bench_dds dds_roundtrip.cpp)
-target_link_libraries(exg_bench_dds PRIVATE exg_dds CLI11::CLI11 exg_warnings)
+# Benchmarks: `make bench` runs them all (bench/run.sh) and prints one table.
+find_package(benchmark REQUIRED)
+
+add_library(exg_bench_support INTERFACE)
+target_link_libraries(exg_bench_support INTERFACE benchmark::benchmark nlohmann_json::nlohmann_json exg_warnings)
+
+add_executable(exg_bench_dds dds_bench.cpp)
+target_link_libraries(exg_bench_dds PRIVATE exg_dds CLI11::CLI11 exg_bench_support)
 
 add_executable(exg_bench_sim sim_bench.cpp)
-target_link_libraries(exg_bench_sim PRIVATE exg_sim_lib exg_container_lib exg_warnings)
+target_link_libraries(exg_bench_sim PRIVATE exg_sim_lib exg_container_lib exg_bench_support)
 add_dependencies(exg_bench_sim exg_sim)
 
 add_executable(exg_bench_planners planner_bench.cpp)
-target_link_libraries(exg_bench_planners PRIVATE exg_planners exg_sim_lib exg_warnings)
+target_link_libraries(exg_bench_planners PRIVATE exg_planners exg_sim_lib exg_bench_support)
 
 add_executable(exg_bench_perception perception_bench.cpp)
-target_link_libraries(exg_bench_perception PRIVATE exg_pose_reasoner_lib exg_sim_lib exg_warnings)
+target_link_libraries(exg_bench_perception PRIVATE exg_pose_reasoner_lib exg_sim_lib exg_bench_support)
 
 add_executable(exg_bench_reposer reposer_bench.cpp)
 target_link_libraries(exg_bench_reposer PRIVATE exg_reposer_mpc_lib exg_pose_reasoner_lib exg_sim_lib exg_perception_lib exg_warnings)
+
+add_executable(exg_bench_table table.cpp)
+target_link_libraries(exg_bench_table PRIVATE nlohmann_json::nlohmann_json CLI11::CLI11 exg_warnings)

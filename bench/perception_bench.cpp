@@ -1,69 +1,156 @@
-// Perception, planar grasp detection, 6-DoF grasp sampling and pose reasoning on
-// the sim's default clouds over seeded episodes: latency (median, p95) and the
-// share of episodes the planar baseline certifies ungraspable at the start.
-//   exg_bench_perception [EPISODES=200]
-#include <algorithm>
-#include <chrono>
-#include <cstdio>
+// Latency of perception, planar grasp detection (the certification), 6-DoF grasp
+// sampling and pose reasoning against the size of the scene cloud: the cameras' fused
+// cloud on voxel grids that give 5k, 20k and 80k points, and the sim's default cloud
+// (5 mm voxels). Each iteration takes the next of a few seeded episodes.
+//   exg_bench_perception [--json PATH] [Google Benchmark flags]
+#include <cmath>
 
+#include "bench/gbench.hpp"
+#include "bench/rows.hpp"
 #include "components/grasping/planar.hpp"
-#include "components/pose_reasoner/pose_reasoner.hpp"
 #include "components/perception/perception.hpp"
+#include "components/pose_reasoner/pose_reasoner.hpp"
 #include "components/sim/cloud.hpp"
 #include "components/sim/world.hpp"
 
 using namespace exg;
-using Clock = std::chrono::steady_clock;
 
-static double pct(std::vector<double> v, double p) {
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(p * (v.size() - 1))];
-}
+namespace {
 
-int main(int argc, char** argv) {
-  const int episodes = argc > 1 ? std::atoi(argv[1]) : 200;
-  sim::World world(EXG_SOURCE_DIR "/models/scene.xml", {});
-  sim::DepthCameras cams(world.model(), 640, 480);
-  planners::RobotModel robot(EXG_SOURCE_DIR "/models/panda.xml");
-  planners::CollisionWorld world_model(EXG_SOURCE_DIR "/models/scene.xml");
-  grasping::HandModel hand(robot);
-  std::vector<double> t_perceive, t_planar, t_6dof, t_reason, points;
-  int certified = 0, failed = 0, goals = 0;
-  for (int s = 0; s < episodes; ++s) {
-    world.reset(sim::sample_episode(static_cast<uint64_t>(s)));
-    const auto cloud = sim::fuse_cloud(cams.render(world.data()), {});
-    points.push_back(static_cast<double>(cloud.size()));
-    try {
-      auto t0 = Clock::now();
-      const auto obj = perception::estimate_object(cloud.xyz);
-      auto t1 = Clock::now();
-      const auto grasps = grasping::detect_planar_grasps(obj.visible, obj.visible_normals, obj.floor_z);
-      auto t2 = Clock::now();
-      world_model.set_object({obj.box_pose, obj.box_size});
-      const auto six = grasping::sample_antipodal_grasps(obj.completed, obj.completed_normals, hand, world_model);
-      auto t3 = Clock::now();
-      const auto goal = pose_reasoner::reason_goal(obj.box_pose, obj.box_size, robot, world_model, hand);
-      auto t4 = Clock::now();
-      t_perceive.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
-      t_planar.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
-      t_6dof.push_back(std::chrono::duration<double, std::milli>(t3 - t2).count());
-      t_reason.push_back(std::chrono::duration<double, std::milli>(t4 - t3).count());
-      certified += grasps.empty();
-      goals += goal.found;
-    } catch (const std::exception& e) {
-      ++failed;
-      std::fprintf(stderr, "episode %d: %s\n", s, e.what());
+constexpr int kEpisodes = 5;
+constexpr int kDefaultSize = 0;  // the benchmark argument meaning "the sim's default cloud"
+
+// Per episode: the cameras' images, and the default cloud.
+struct Scenes {
+  std::vector<std::vector<sim::CameraImage>> images;
+  Scenes() {
+    sim::World world(EXG_SOURCE_DIR "/models/scene.xml", {});
+    sim::DepthCameras cams(world.model(), 640, 480);
+    for (int s = 0; s < kEpisodes; ++s) {
+      world.reset(sim::sample_episode(static_cast<uint64_t>(s)));
+      images.push_back(cams.render(world.data()));
     }
   }
-  std::printf("%d episodes, fused cloud median %.0f points (5 mm voxels, 3 cameras at 640x480)\n\n", episodes,
-              pct(points, 0.5));
-  std::printf("%-28s %10s %10s\n", "stage", "median ms", "p95 ms");
-  std::printf("%-28s %10.1f %10.1f\n", "perception", pct(t_perceive, 0.5), pct(t_perceive, 0.95));
-  std::printf("%-28s %10.1f %10.1f\n", "planar grasp detection", pct(t_planar, 0.5), pct(t_planar, 0.95));
-  std::printf("%-28s %10.1f %10.1f\n", "6-DoF antipodal sampling", pct(t_6dof, 0.5), pct(t_6dof, 0.95));
-  std::printf("%-28s %10.1f %10.1f\n", "pose reasoning", pct(t_reason, 0.5), pct(t_reason, 0.95));
-  std::printf("\ncertified ungraspable by the planar baseline: %d of %d (%.1f%%); perception failed on %d\n", certified,
-              episodes, 100.0 * certified / episodes, failed);
-  std::printf("pose reasoning found a graspable goal pose in %d of %d\n", goals, episodes);
+};
+
+const Scenes& scenes() {
+  static const Scenes s;
+  return s;
+}
+
+// Episode k's cloud with about n points (0: the sim's default cloud): the fused cloud
+// with the voxel size that gives n points (bisection, within 3 %), as the sim would
+// make it with a coarser or finer grid.
+std::vector<float> cloud(int k, int n) {
+  const auto& images = scenes().images[k];
+  if (n == kDefaultSize) return sim::fuse_cloud(images, {}).xyz;
+  sim::CloudOptions o;
+  double lo = 0.0005, hi = 0.05;
+  std::vector<float> best;
+  for (int i = 0; i < 30; ++i) {
+    o.voxel_m = std::sqrt(lo * hi);
+    auto c = sim::fuse_cloud(images, o);
+    const double size = static_cast<double>(c.size());
+    best = std::move(c.xyz);
+    if (std::abs(size - n) < 0.03 * n) break;
+    (size > n ? lo : hi) = o.voxel_m;
+  }
+  return best;
+}
+
+struct Models {
+  planners::RobotModel robot{EXG_SOURCE_DIR "/models/panda.xml"};
+  planners::CollisionWorld world{EXG_SOURCE_DIR "/models/scene.xml"};
+  grasping::HandModel hand{robot};
+};
+
+enum class Stage { perceive, planar, six_dof, reason };
+
+void run_stage(benchmark::State& state, Stage stage) {
+  const int n = static_cast<int>(state.range(0));
+  std::vector<std::vector<float>> clouds;
+  std::vector<perception::ObjectEstimate> objects;
+  try {
+    for (int k = 0; k < kEpisodes; ++k) {
+      clouds.push_back(cloud(k, n));
+      objects.push_back(perception::estimate_object(clouds.back()));
+    }
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+    for (auto _ : state) {
+    }
+    return;
+  }
+  Models m;
+  double points = 0;
+  int k = 0;
+  for (auto _ : state) {
+    const auto& obj = objects[k];
+    switch (stage) {
+      case Stage::perceive: benchmark::DoNotOptimize(perception::estimate_object(clouds[k])); break;
+      case Stage::planar:
+        benchmark::DoNotOptimize(grasping::detect_planar_grasps(obj.visible, obj.visible_normals, obj.floor_z));
+        break;
+      case Stage::six_dof:
+        state.PauseTiming();
+        m.world.set_object({obj.box_pose, obj.box_size});
+        state.ResumeTiming();
+        benchmark::DoNotOptimize(
+            grasping::sample_antipodal_grasps(obj.completed, obj.completed_normals, m.hand, m.world));
+        break;
+      case Stage::reason:
+        state.PauseTiming();
+        m.world.set_object({obj.box_pose, obj.box_size});
+        state.ResumeTiming();
+        benchmark::DoNotOptimize(pose_reasoner::reason_goal(obj.box_pose, obj.box_size, m.robot, m.world, m.hand));
+        break;
+    }
+    points += static_cast<double>(clouds[k].size() / 3);
+    k = (k + 1) % kEpisodes;
+  }
+  state.counters["points"] = benchmark::Counter(points, benchmark::Counter::kAvgIterations);
+}
+
+void BM_perceive(benchmark::State& s) { run_stage(s, Stage::perceive); }
+void BM_planar(benchmark::State& s) { run_stage(s, Stage::planar); }
+void BM_six_dof(benchmark::State& s) { run_stage(s, Stage::six_dof); }
+void BM_reason(benchmark::State& s) { run_stage(s, Stage::reason); }
+
+const std::vector<int64_t> kSizes{5000, 20000, 80000, kDefaultSize};
+
+}  // namespace
+
+BENCHMARK(BM_perceive)->ArgsProduct({kSizes})->Unit(benchmark::kMillisecond)->Iterations(kEpisodes)->UseRealTime();
+BENCHMARK(BM_planar)->ArgsProduct({kSizes})->Unit(benchmark::kMillisecond)->Iterations(kEpisodes)->UseRealTime();
+BENCHMARK(BM_six_dof)->ArgsProduct({kSizes})->Unit(benchmark::kMillisecond)->Iterations(kEpisodes)->UseRealTime();
+BENCHMARK(BM_reason)->ArgsProduct({kSizes})->Unit(benchmark::kMillisecond)->Iterations(kEpisodes)->UseRealTime();
+
+int main(int argc, char** argv) {
+  std::string json;
+  const auto m = bench::run_benchmarks(argc, argv, 3, json);
+  std::vector<bench::Row> rows;
+  const std::vector<std::pair<std::string, std::string>> stages{{"BM_perceive", "perception"},
+                                                                 {"BM_planar", "planar grasp detection"},
+                                                                 {"BM_six_dof", "6-DoF grasp sampling"},
+                                                                 {"BM_reason", "pose reasoning"}};
+  for (const auto& [name, label] : stages) {
+    for (const int64_t n : kSizes) {
+      const std::string figure =
+          label + ", " + (n == kDefaultSize ? "default cloud" : std::to_string(n / 1000) + "k points");
+      const auto it = m.find(name + "/" + std::to_string(n));
+      if (it == m.end()) {  // perception failed on that cloud (the error is in the log above)
+        rows.push_back({figure, NAN, "ms", "", NAN, {}, {}, {}, {}, "failed"});
+        continue;
+      }
+      const auto& r = it->second;
+      bench::Row row{figure, r.real_ms, "ms"};
+      if (n == kDefaultSize) {
+        row.note = std::to_string(static_cast<int>(r.counters.at("points"))) + " points";
+        if (name == "BM_perceive" || name == "BM_reason") row.max = 30;
+      }
+      rows.push_back(row);
+    }
+  }
+  bench::append_rows(json, "perception", rows);
   return 0;
 }

@@ -1,6 +1,8 @@
 // Plan time and success of push and grasp queries in the bin scene, for several
-// OMPL planners side by side on the same queries.
-//   exg_bench_planners [N=200] [PLANNER...]   (default planners: RRTConnect KPIECE1)
+// OMPL planners side by side on the same queries (1 s limit per free-space motion).
+// One benchmark run plans every query once; the figures are the median over runs of
+// each run's median plan time and success rate.
+//   exg_bench_planners [--json PATH] [Google Benchmark flags]
 // Push queries: the benchmark's own episodes (sample_episode), pushing the side face
 // with the most room in front of it, 6 cm. Grasp queries: boxes of the same sizes
 // standing on a long side, grasped top-down across their thickness. Every query
@@ -8,8 +10,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <map>
 #include <random>
+
+#include "bench/gbench.hpp"
+#include "bench/rows.hpp"
 
 #include "components/sim/episode.hpp"
 #include "planners/primitives.hpp"
@@ -42,14 +46,19 @@ Eigen::Isometry3d yawed(double x, double y, double z, double yaw) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  const int n = argc > 1 ? std::atoi(argv[1]) : 200;
-  std::vector<std::string> planners;
-  for (int i = 2; i < argc; ++i) planners.push_back(argv[i]);
-  if (planners.empty()) planners = {"RRTConnect", "KPIECE1"};
+namespace {
 
-  RobotModel robot(EXG_SOURCE_DIR "/models/panda.xml");
-  CollisionWorld world(EXG_SOURCE_DIR "/models/scene.xml");
+constexpr int kQueries = 40;  // half push, half grasp
+
+std::vector<Query> make_queries(int n, RobotModel& robot, CollisionWorld& world);
+
+struct Setup {
+  RobotModel robot{EXG_SOURCE_DIR "/models/panda.xml"};
+  CollisionWorld world{EXG_SOURCE_DIR "/models/scene.xml"};
+  std::vector<Query> queries = make_queries(kQueries, robot, world);
+};
+
+std::vector<Query> make_queries(int n, RobotModel& robot, CollisionWorld& world) {
   std::mt19937_64 rng(2026);
   std::vector<Query> queries;
   for (int k = 0; k < n; ++k) {
@@ -103,34 +112,64 @@ int main(int argc, char** argv) {
     }
     queries.push_back(q);
   }
+  return queries;
 
-  std::printf("%d queries (%d push, %d grasp), 1 s planning limit per free-space motion\n\n", n, (n + 1) / 2, n / 2);
-  std::printf("%-12s %-6s %9s %12s %12s   %s\n", "planner", "query", "success", "median ms", "p95 ms", "failures");
-  for (const auto& name : planners) {
-    for (const bool push : {true, false}) {
-      std::vector<double> times;
-      int ok = 0, total = 0;
-      std::map<std::string, int> failures;
-      for (std::size_t k = 0; k < queries.size(); ++k) {
-        const Query& q = queries[k];
-        if (q.push != push) continue;
-        ++total;
-        world.set_object(q.box);
-        PlannerOptions o;
-        o.planner = name;
-        o.timeout_s = 1.0;
-        o.seed = k + 1;
-        const Plan p = push ? plan_push(robot, world, q.start, q.push_request, o)
-                            : plan_grasp(robot, world, q.start, q.grasp_request, o);
-        times.push_back(1000 * p.planning_time_s);
-        if (p.ok()) ++ok;
-        else ++failures[to_string(p.status)];
-      }
-      std::string why;
-      for (const auto& [s, c] : failures) why += s + " " + std::to_string(c) + "  ";
-      std::printf("%-12s %-6s %8.1f%% %12.1f %12.1f   %s\n", name.c_str(), push ? "push" : "grasp", 100.0 * ok / total,
-                  pct(times, 0.5), pct(times, 0.95), why.c_str());
+}
+
+Setup& setup() {
+  static Setup s;
+  return s;
+}
+
+void BM_plan(benchmark::State& state, const std::string& planner, bool push) {
+  Setup& s = setup();
+  std::vector<double> times;
+  int ok = 0, total = 0, run = 0;
+  for (auto _ : state) {
+    for (std::size_t k = 0; k < s.queries.size(); ++k) {
+      const Query& q = s.queries[k];
+      if (q.push != push) continue;
+      ++total;
+      s.world.set_object(q.box);
+      PlannerOptions o;
+      o.planner = planner;
+      o.timeout_s = 1.0;
+      o.seed = 1000 * run + k + 1;
+      const Plan p = push ? plan_push(s.robot, s.world, q.start, q.push_request, o)
+                          : plan_grasp(s.robot, s.world, q.start, q.grasp_request, o);
+      times.push_back(1000 * p.planning_time_s);
+      ok += p.ok();
     }
+    ++run;
   }
+  state.counters["median_ms"] = pct(times, 0.5);
+  state.counters["p95_ms"] = pct(times, 0.95);
+  state.counters["success_pct"] = 100.0 * ok / total;
+}
+
+const std::vector<std::string> kPlanners{"RRTConnect", "BiTRRT", "KPIECE1", "BKPIECE1", "LBKPIECE1"};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  for (const auto& planner : kPlanners)
+    for (const bool push : {true, false})
+      benchmark::RegisterBenchmark((planner + (push ? "/push" : "/grasp")).c_str(),
+                                   [planner, push](benchmark::State& st) { BM_plan(st, planner, push); })
+          ->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+  std::string json;
+  const auto m = bench::run_benchmarks(argc, argv, 3, json);
+  std::vector<bench::Row> rows;
+  for (const auto& planner : kPlanners)
+    for (const std::string kind : {"push", "grasp"}) {
+      const auto it = m.find(planner + "/" + kind);
+      if (it == m.end()) continue;  // filtered out
+      const auto& c = it->second.counters;
+      char note[96];
+      std::snprintf(note, sizeof note, "p95 %.0f ms, %.0f%% planned", c.at("p95_ms"), c.at("success_pct"));
+      rows.push_back({planner + ", " + kind + " query (" + std::to_string(kQueries / 2) + ")", c.at("median_ms"),
+                      "ms", "", NAN, {}, {}, {}, {}, note});
+    }
+  bench::append_rows(json, "planners", rows);
   return 0;
 }

@@ -10,6 +10,7 @@ PACKAGES=(
   libgtest-dev
   libmujoco-dev libosmesa6-dev libeigen3-dev libpcl-dev libpng-dev
   libompl-dev libfcl-dev liboctomap-dev
+  libbenchmark-dev iceoryx
 )
 
 missing=()

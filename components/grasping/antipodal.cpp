@@ -7,6 +7,58 @@
 
 namespace exg::grasping {
 
+namespace {
+
+// Points grouped by normal: each group holds the points within kGroupAngle of its
+// first member's normal. The second contact's normal must lie in the friction cone
+// around the first's reversed normal, so only groups whose direction comes within
+// cone + kGroupAngle of it can hold one: on a box, a sixth of the points are looked at.
+// A cloud with too many directions (a noisy or round object) is one group: a full scan.
+class NormalGroups {
+ public:
+  explicit NormalGroups(const std::vector<Eigen::Vector3d>& unit_normals) {
+    const double cos_group = std::cos(kGroupAngle);
+    for (std::size_t j = 0; j < unit_normals.size(); ++j) {
+      const Eigen::Vector3d& nj = unit_normals[j];
+      if (!nj.allFinite()) continue;
+      std::size_t g = 0;
+      while (g < dirs_.size() && dirs_[g].dot(nj) < cos_group) ++g;
+      if (g == dirs_.size()) {
+        if (dirs_.size() == kMaxGroups) {
+          all_count_ = unit_normals.size();
+          all_ = true;
+          return;
+        }
+        dirs_.push_back(nj);
+        members_.emplace_back();
+      }
+      members_[g].push_back(j);
+    }
+  }
+  // Calls f(j) for every point whose normal may be within `cone` of `dir`.
+  template <class F>
+  void visit(const Eigen::Vector3d& dir, double cone, F&& f) const {
+    if (all_) {
+      for (std::size_t j = 0; j < all_count_; ++j) f(j);
+      return;
+    }
+    const double cos_reach = std::cos(std::min(M_PI, cone + kGroupAngle));
+    for (std::size_t g = 0; g < dirs_.size(); ++g)
+      if (dirs_[g].dot(dir) >= cos_reach)
+        for (std::size_t j : members_[g]) f(j);
+  }
+
+ private:
+  static constexpr double kGroupAngle = 5 * M_PI / 180;
+  static constexpr std::size_t kMaxGroups = 64;
+  std::vector<Eigen::Vector3d> dirs_;
+  std::vector<std::vector<std::size_t>> members_;
+  bool all_ = false;
+  std::size_t all_count_ = 0;
+};
+
+}  // namespace
+
 HandModel::HandModel(planners::RobotModel& robot) : robot_(robot) {}
 
 GraspModels::GraspModels()
@@ -38,74 +90,99 @@ std::vector<planners::PlacedShape> HandModel::at(const Eigen::Isometry3d& tcp, d
   return out;
 }
 
-std::vector<Grasp6D> sample_antipodal_grasps(const std::vector<float>& xyz, const std::vector<float>& normals,
-                                             const HandModel& hand, const planners::CollisionWorld& world,
-                                             const AntipodalParams& p) {
+AntipodalContacts antipodal_contacts(const std::vector<float>& xyz, const std::vector<float>& normals,
+                                     const AntipodalParams& p) {
   if (xyz.size() != normals.size() || xyz.size() % 3 != 0)
     throw std::invalid_argument("points and normals must have the same number of x y z triples");
   const std::size_t n = xyz.size() / 3;
-  std::vector<Grasp6D> out;
+  AntipodalContacts out;
   if (n < 2) return out;
   auto P = [&](std::size_t i) { return Eigen::Vector3d(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]); };
-  auto N = [&](std::size_t i) { return Eigen::Vector3d(normals[3 * i], normals[3 * i + 1], normals[3 * i + 2]); };
+  std::vector<Eigen::Vector3d> unit_normals(n);
+  for (std::size_t j = 0; j < n; ++j)
+    unit_normals[j] = Eigen::Vector3d(normals[3 * j], normals[3 * j + 1], normals[3 * j + 2]).normalized();
+  const NormalGroups groups(unit_normals);
   const double cos_cone = std::cos(std::atan(p.friction));
-  std::mt19937_64 rng(p.seed);
-  const Eigen::Vector3d down(0, 0, -1);
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  for (std::size_t i = 0; i < n; ++i) centroid += P(i);
-  centroid /= static_cast<double>(n);
+  const double ray_radius_sq = p.ray_radius_m * p.ray_radius_m;
+  for (std::size_t i = 0; i < n; ++i) out.centroid += P(i);
+  out.centroid /= static_cast<double>(n);
 
+  std::mt19937_64 rng(p.seed);
   for (int k = 0; k < p.samples; ++k) {
     const std::size_t i = rng() % n;
-    const Eigen::Vector3d pi = P(i), ni = N(i).normalized();
+    const Eigen::Vector3d pi = P(i), ni = unit_normals[i];
     if (!ni.allFinite()) continue;
-    // The second contact: on the line into the object along -n, facing back.
+    // The second contact: on the line into the object along -n, facing back, the one
+    // facing back most squarely (the first in the cloud among equals).
     std::size_t best = n;
     double best_cos = cos_cone;
-    for (std::size_t j = 0; j < n; ++j) {
+    groups.visit(-ni, std::acos(cos_cone), [&](std::size_t j) {
+      const double c = unit_normals[j].dot(-ni);
+      if (!(c > best_cos || (c == best_cos && best != n && j < best))) return;
       const Eigen::Vector3d d = P(j) - pi;
       const double t = d.dot(-ni);
-      if (t < 0.005 || t > p.stroke_m) continue;
-      if ((d + t * ni).norm() > p.ray_radius_m) continue;
-      const double c = N(j).normalized().dot(-ni);
-      if (c > best_cos) best = j, best_cos = c;
-    }
+      if (t < 0.005 || t > p.stroke_m) return;
+      if ((d + t * ni).squaredNorm() > ray_radius_sq) return;
+      best = j, best_cos = c;
+    });
     if (best == n) continue;
     const Eigen::Vector3d pj = P(best);
     const Eigen::Vector3d axis = (pj - pi).normalized();  // closing line, from i to j
-    const double c1 = ni.dot(-axis), c2 = N(best).normalized().dot(axis);
+    const double c1 = ni.dot(-axis), c2 = unit_normals[best].dot(axis);
     if (c1 < cos_cone || c2 < cos_cone) continue;  // friction cones at both contacts
-    const double width = (pj - pi).norm();
-    if (width > p.stroke_m - 0.004) continue;
+    if ((pj - pi).norm() > p.stroke_m - 0.004) continue;
+    out.pairs.push_back({pi, pj, axis.unitOrthogonal(), std::min(c1, c2)});
+  }
+  return out;
+}
+
+std::vector<Grasp6D> grasps_at(const AntipodalContacts& contacts, const Eigen::Isometry3d& object_pose,
+                               const HandModel& hand, const planners::CollisionWorld& world,
+                               const AntipodalParams& p) {
+  const Eigen::Vector3d down(0, 0, -1);
+  const Eigen::Vector3d centroid = object_pose * contacts.centroid;
+  // Every grasp first, scored; the hand's collision check (the expensive part) then
+  // runs best first, and stops once max_grasps are found.
+  std::vector<Grasp6D> scored;
+  for (const ContactPair& c : contacts.pairs) {
+    const Eigen::Vector3d pi = object_pose * c.first, pj = object_pose * c.second;
+    const Eigen::Vector3d axis = (pj - pi).normalized();
     const Eigen::Vector3d mid = (pi + pj) / 2;
     // Gravity's lever about the closing line once lifted: the centroid's offset across it.
     const double off_centre = std::abs((centroid - mid).dot(Eigen::Vector3d::UnitZ().cross(axis)));
     // Approach directions around the closing axis; prefer from above.
-    const Eigen::Vector3d u = axis.unitOrthogonal(), v = axis.cross(u);
+    const Eigen::Vector3d u = object_pose.linear() * c.ortho, v = axis.cross(u);
     for (int a = 0; a < p.approaches; ++a) {
       const double th = 2 * M_PI * a / p.approaches;
       const Eigen::Vector3d z = (std::cos(th) * u + std::sin(th) * v).normalized();
       const double up = z.dot(down);
       if (up < p.min_up_approach) continue;
-      Eigen::Isometry3d tcp = Eigen::Isometry3d::Identity();
-      tcp.linear().col(1) = axis;
-      tcp.linear().col(2) = z;
-      tcp.linear().col(0) = axis.cross(z);
-      tcp.translation() = mid + p.pad_centre_above_tcp_m * z;
-      const double opening = std::min(p.stroke_m, width + 0.02);
-      if (world.check_shapes(hand.at(tcp, opening), true).collides) continue;
       Grasp6D g;
-      g.tcp = tcp;
-      g.width = width;
-      g.antipodality = std::min(c1, c2);
+      g.tcp.linear().col(1) = axis;
+      g.tcp.linear().col(2) = z;
+      g.tcp.linear().col(0) = axis.cross(z);
+      g.tcp.translation() = mid + p.pad_centre_above_tcp_m * z;
+      g.width = (pj - pi).norm();
+      g.antipodality = c.antipodality;
       g.approach = up;
       g.off_centre = off_centre;
       g.score = g.antipodality + 0.5 * up - p.off_centre_per_m * off_centre;
-      out.push_back(g);
+      scored.push_back(g);
     }
   }
-  std::sort(out.begin(), out.end(), [](const Grasp6D& x, const Grasp6D& y) { return x.score > y.score; });
+  std::stable_sort(scored.begin(), scored.end(), [](const Grasp6D& x, const Grasp6D& y) { return x.score > y.score; });
+  std::vector<Grasp6D> out;
+  for (const Grasp6D& g : scored) {
+    if (p.max_grasps > 0 && static_cast<int>(out.size()) >= p.max_grasps) break;
+    if (!world.check_shapes(hand.at(g.tcp, std::min(p.stroke_m, g.width + 0.02)), true).collides) out.push_back(g);
+  }
   return out;
+}
+
+std::vector<Grasp6D> sample_antipodal_grasps(const std::vector<float>& xyz, const std::vector<float>& normals,
+                                             const HandModel& hand, const planners::CollisionWorld& world,
+                                             const AntipodalParams& p) {
+  return grasps_at(antipodal_contacts(xyz, normals, p), Eigen::Isometry3d::Identity(), hand, world, p);
 }
 
 }  // namespace exg::grasping

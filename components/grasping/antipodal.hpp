@@ -51,6 +51,7 @@ struct AntipodalParams {
   // beside it): a grasp far from the centre of mass lets the lifted object swing about
   // the fingers and slip out.
   double off_centre_per_m = 3.0;
+  int max_grasps = 0;  // stop after this many collision-free grasps, best first (0: all)
   uint64_t seed = 1;
 };
 
@@ -63,8 +64,29 @@ struct Grasp6D {
   double score = 0;
 };
 
-// Grasps on the object points `xyz` with outward `normals`; the hand is checked
-// against `world` (static scene, and its object if it has one). Best first.
+// Antipodal contact pairs on an object's points, in the points' frame: what depends on
+// the object's shape alone. Grasps at a pose of the object come from grasps_at, so a
+// caller weighing many poses of one object (pose_reasoner) finds the pairs once.
+struct ContactPair {
+  Eigen::Vector3d first, second;  // the fingers' contacts
+  Eigen::Vector3d ortho;          // a unit vector across the closing line: approaches turn about it
+  double antipodality = 0;        // min cosine of the contact normals to the closing line
+};
+struct AntipodalContacts {
+  std::vector<ContactPair> pairs;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  // of the points
+};
+AntipodalContacts antipodal_contacts(const std::vector<float>& xyz, const std::vector<float>& normals,
+                                     const AntipodalParams& params = {});
+
+// Grasps on the contact pairs with the object at `object_pose` (world from the pairs'
+// frame); the hand is checked against `world` (static scene, and its object if it has
+// one), best first, until params.max_grasps are found.
+std::vector<Grasp6D> grasps_at(const AntipodalContacts& contacts, const Eigen::Isometry3d& object_pose,
+                               const HandModel& hand, const planners::CollisionWorld& world,
+                               const AntipodalParams& params = {});
+
+// Both at once, for points in the world frame. Best first.
 std::vector<Grasp6D> sample_antipodal_grasps(const std::vector<float>& xyz, const std::vector<float>& normals,
                                              const HandModel& hand, const planners::CollisionWorld& world,
                                              const AntipodalParams& params = {});

@@ -13,6 +13,18 @@ double rotation_between(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
   return Eigen::AngleAxisd(a * b.transpose()).angle();
 }
 
+// Whether a box of the same size at poses a and b occupies the same space: the same
+// centre and a rotation between them that is one of the box's symmetries (within half
+// a degree). Resting on a face or on the opposite one, at some yaws, is such a pair.
+bool same_placement(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+  if ((a.translation() - b.translation()).norm() > 1e-6) return false;
+  const Eigen::Matrix3d d = a.linear().transpose() * b.linear();
+  const double cos_tol = std::cos(0.5 * M_PI / 180);
+  for (int i = 0; i < 3; ++i)
+    if (std::abs(d(i, i)) < cos_tol) return false;
+  return true;
+}
+
 const char* face_name(int axis, int sign) {
   static const char* names[3][2] = {{"-x", "+x"}, {"-y", "+y"}, {"-z", "+z"}};
   return names[axis][sign > 0];
@@ -24,6 +36,14 @@ GoalDecision reason_goal(const Eigen::Isometry3d& box_pose, const Eigen::Vector3
                          planners::CollisionWorld& world, const grasping::HandModel& hand, const ReasonerParams& p) {
   GoalDecision out;
   const Eigen::Matrix3d R0 = box_pose.linear();
+  // Contact pairs depend on the box alone: found once in its own frame, then turned
+  // into grasps at each candidate pose.
+  std::vector<float> normals;
+  const auto xyz = perception::sample_box_surface(Eigen::Isometry3d::Identity(), size, 0.006, &normals);
+  grasping::AntipodalParams sampler = p.sampler;
+  sampler.max_grasps = p.grasps_checked;  // only those are tried for reachability
+  const auto contacts = grasping::antipodal_contacts(xyz, normals, sampler);
+  std::vector<std::size_t> evaluated;  // candidates whose grasps were looked for
   for (int axis = 0; axis < 3; ++axis) {
     for (const int sign : {-1, 1}) {
       // Rotate the box so its face (axis, sign) points down, the least rotation that does.
@@ -53,11 +73,20 @@ GoalDecision reason_goal(const Eigen::Isometry3d& box_pose, const Eigen::Vector3
         c.pose.translation() = centre;
         c.wall_distance_m = std::min({room_x - std::abs(centre.x() - p.bin.center_x),
                                       room_y - std::abs(centre.y() - p.bin.center_y)});
+        // The same placement as one already weighed (the opposite face down): its verdict.
+        const auto twin = std::find_if(evaluated.begin(), evaluated.end(), [&](std::size_t k) {
+          return same_placement(out.candidates[k].pose, c.pose);
+        });
+        if (twin != evaluated.end()) {
+          const CandidatePose& t = out.candidates[*twin];
+          c.grasps = t.grasps, c.top_grasps = t.top_grasps, c.score = t.score, c.rejected = t.rejected;
+          out.candidates.push_back(c);
+          continue;
+        }
+        evaluated.push_back(out.candidates.size());
         // Grasps on the box in this pose.
-        std::vector<float> normals;
-        const auto xyz = perception::sample_box_surface(c.pose, size, 0.006, &normals);
         world.set_object({c.pose, size});
-        auto grasps = grasping::sample_antipodal_grasps(xyz, normals, hand, world, p.sampler);
+        const auto grasps = grasping::grasps_at(contacts, c.pose, hand, world, sampler);
         if (grasps.empty()) {
           c.rejected = "no antipodal grasp fits the stroke without the hand hitting the table, bin or box";
           out.candidates.push_back(c);

@@ -1,0 +1,130 @@
+#!/usr/bin/env bash
+# DDS figures for `make bench`: round-trip latency and throughput of runtime/dds
+# against ddsperf, the same sizes in the same run, alternating the two so both see
+# the same background load; then the fixed-size types over Cyclone's iceoryx shared
+# memory (iox-roudi started here) against the same types over loopback. Each figure
+# is the median over ROUNDS rounds of each round's median.
+#   bash bench/dds.sh [ROWS.jsonl]     (sizes: SIZES="12 65536 409600 4194304")
+# ddsperf runs ping/pong and sub in waitset mode, as runtime/dds delivers through a
+# waitset on the component's executor thread.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BUILD=${BUILD:-build}
+ROUNDS=${ROUNDS:-3}
+SECS=${SECS:-2}
+ROWS=${1:-/dev/null}
+read -r -a sizes <<<"${SIZES:-12 65536 409600 4194304}"
+export EXG_DOMAIN=${EXG_DOMAIN:-77}
+LOOPBACK=file://$PWD/bringup/cyclonedds.xml
+SHM=file://$PWD/bench/cyclonedds-shm.xml
+export CYCLONEDDS_URI=$LOOPBACK
+exg=$BUILD/bin/exg_bench_dds
+
+median() { sort -g | awk '{a[NR]=$1} END {if (NR == 0) print "NaN"; else print (NR%2) ? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2}'; }
+stop() { kill "$1" 2>/dev/null || true; wait "$1" 2>/dev/null || true; }
+
+ddsperf_rtt() {  # median of ddsperf's per-second 50% round trips, us
+  # (ddsperf prints half the round trip, (now - ping's timestamp) / 2: doubled here)
+  ddsperf -i "$EXG_DOMAIN" -D $((SECS + 3)) pong waitset >/dev/null 2>&1 &
+  local pong=$!
+  sleep 0.3
+  ddsperf -i "$EXG_DOMAIN" -D $((SECS + 1)) ping size "$1" waitset 2>/dev/null |
+    grep -o ' 50% [0-9.]*us' | tail -n +2 | grep -o '[0-9.]*' | awk '{print 2 * $1}' | median
+  stop $pong
+}
+
+ddsperf_rate() {  # ddsperf sub's mean rate between its first and last report, samples/s
+  local log
+  log=$(mktemp)
+  ddsperf -i "$EXG_DOMAIN" -D $((SECS + 3)) sub waitset >"$log" 2>/dev/null &
+  local sub=$!
+  sleep 0.3
+  ddsperf -i "$EXG_DOMAIN" -D $((SECS + 2)) pub size "$1" >/dev/null 2>&1 || true
+  stop $sub
+  awk '/ size [0-9]+ total / { for (i = 1; i <= NF; ++i) if ($i == "total") n[++k] = $(i + 1); t[k] = $2 }
+       END { if (k >= 2 && t[k] > t[1]) print (n[k] - n[1]) / (t[k] - t[1]); else print "NaN" }' "$log"
+  rm -f "$log"
+}
+
+exg_rtt() {  # SIZE [--fixed]: median round trip through runtime/dds, us
+  "$exg" pong --size "$1" ${2:-} --duration $((SECS + 4)) &
+  local pong=$!
+  "$exg" ping --size "$1" ${2:-} --duration "$SECS" | grep -o 'median [0-9.]*' | grep -o '[0-9.]*' || echo NaN
+  stop $pong
+}
+
+exg_rate() {  # SIZE [--fixed]: mean rate through runtime/dds, samples/s; NaN when delivery stalled
+  # (what arrived came within less than half the publisher's run)
+  local log
+  log=$(mktemp)
+  "$exg" sub --size "$1" ${2:-} --duration $((SECS + 3)) >"$log" &
+  local sub=$!
+  "$exg" pub --size "$1" ${2:-} --duration $((SECS + 2)) || true
+  wait $sub || true
+  awk -v secs="$SECS" '/ window / { for (i = 1; i <= NF; ++i) { if ($i == "window") w = $(i + 1); if ($i == "rate") r = $(i + 1) } }
+       END { print (w != "" && w >= secs / 2) ? r : "NaN" }' "$log"
+  rm -f "$log"
+}
+
+row() {  # FIGURE VALUE UNIT BASELINE BASELINE_VALUE TARGET_KEY TARGET [NOTE]
+  local target=""
+  [ -n "$6" ] && target=",\"$6\":$7"
+  local note=""
+  [ -n "${8:-}" ] && note=",\"note\":\"$8\""
+  printf '{"group":"dds","figure":"%s","value":%s,"unit":"%s","baseline":"%s","baseline_value":%s%s%s}\n' \
+    "$1" "$(nan_to_null "$2")" "$3" "$4" "$(nan_to_null "$5")" "$target" "$note" >>"$ROWS"
+}
+nan_to_null() { case "$1" in NaN|nan|"") echo null ;; *) echo "$1" ;; esac; }
+label() { awk -v s="$1" 'BEGIN { if (s >= 1048576) printf "%g MiB", s / 1048576; else if (s >= 1024) printf "%g KiB", s / 1024; else printf "%d B", s }'; }
+
+rounds() {  # FUNCTION ARGS...: the median over ROUNDS runs
+  local v=()
+  for _ in $(seq "$ROUNDS"); do v+=("$("$@")"); done
+  printf '%s\n' "${v[@]}" | grep -v NaN | median
+}
+
+echo "dds: latency and throughput against ddsperf ($ROUNDS rounds of ${SECS} s per figure)" >&2
+for size in "${sizes[@]}"; do
+  base=() ours=()
+  for _ in $(seq "$ROUNDS"); do base+=("$(ddsperf_rtt "$size")"); ours+=("$(exg_rtt "$size")"); done
+  b=$(printf '%s\n' "${base[@]}" | median); o=$(printf '%s\n' "${ours[@]}" | median)
+  row "round trip $(label "$size")" "$o" us ddsperf "$b" ratio_max 1.2
+  echo "  round trip $(label "$size"): exgrasp $o us, ddsperf $b us" >&2
+done
+for size in "${sizes[@]}"; do
+  base=() ours=()
+  for _ in $(seq "$ROUNDS"); do base+=("$(ddsperf_rate "$size")"); ours+=("$(exg_rate "$size")"); done
+  b=$(printf '%s\n' "${base[@]}" | median); o=$(printf '%s\n' "${ours[@]}" | median)
+  mbs=$(awk -v r="$o" -v s="$size" 'BEGIN { printf "%.0f MB/s", r * s / 1e6 }')
+  row "throughput $(label "$size")" "$o" samples/s ddsperf "$b" ratio_min 0.833 "$mbs"
+  echo "  throughput $(label "$size"): exgrasp $o/s ($mbs), ddsperf $b/s" >&2
+done
+
+# Shared memory: the fixed-size types, keep last 16, with and without iceoryx.
+if ! command -v iox-roudi >/dev/null; then
+  row "shared memory (iceoryx)" NaN "" "" NaN "" "" "not run: iox-roudi missing (Debian package iceoryx)"
+  exit 0
+fi
+roudi_log=$(mktemp)
+iox-roudi -c bench/roudi.toml >"$roudi_log" 2>&1 &
+roudi=$!
+trap 'stop $roudi; rm -f "$roudi_log"' EXIT
+sleep 1
+if ! kill -0 $roudi 2>/dev/null; then
+  row "shared memory (iceoryx)" NaN "" "" NaN "" "" "not run: iox-roudi did not start ($(head -c 120 "$roudi_log" | tr -d '"\n'))"
+  exit 0
+fi
+echo "dds: fixed-size types over iceoryx shared memory against loopback" >&2
+for size in "${sizes[@]}"; do
+  lo=$(CYCLONEDDS_URI=$LOOPBACK rounds exg_rtt "$size" --fixed)
+  shm=$(CYCLONEDDS_URI=$SHM rounds exg_rtt "$size" --fixed)
+  row "round trip $(label "$size"), fixed type, shared memory" "$shm" us "same over loopback" "$lo" "" ""
+  echo "  round trip $(label "$size") fixed: shared memory $shm us, loopback $lo us" >&2
+done
+for size in "${sizes[@]}"; do
+  lo=$(CYCLONEDDS_URI=$LOOPBACK rounds exg_rate "$size" --fixed)
+  shm=$(CYCLONEDDS_URI=$SHM rounds exg_rate "$size" --fixed)
+  mbs=$(awk -v r="$shm" -v s="$size" 'BEGIN { if (r == "NaN") print "stalled: samples came in one burst"; else printf "%.0f MB/s", r * s / 1e6 }')
+  row "throughput $(label "$size"), fixed type, shared memory" "$shm" samples/s "same over loopback" "$lo" "" "" "$mbs"
+  echo "  throughput $(label "$size") fixed: shared memory $shm/s, loopback $lo/s" >&2
+done

@@ -1,0 +1,197 @@
+// Round-trip latency and throughput through runtime/dds between two processes, the
+// way ddsperf measures them, so bench/dds.sh can run both in the same command:
+//   exg_bench_dds pong                    echo every ping (on a component-style Executor)
+//   exg_bench_dds ping --size N           send one ping, wait for its echo, repeat; median
+//   exg_bench_dds sub                     count what arrives; mean rate from first to last
+//   exg_bench_dds pub --size N            publish as fast as flow control allows (batched, as ddsperf)
+// --size is the serialized payload as ddsperf counts it (sequence number and length
+// included, at least 12). --fixed uses the fixed-size type of that size instead of a
+// sequence (12, 65536, 409600 or 4194304), which Cyclone can carry over iceoryx
+// shared memory when the configuration enables it.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+
+#include "runtime/dds/reader.hpp"
+#include "runtime/dds/writer.hpp"
+
+using namespace std::chrono;
+namespace dds = exg::dds;
+namespace msg = exg::msg;
+
+namespace {
+
+struct Options {
+  std::size_t size = 12;
+  bool fixed = false;
+  double duration_s = 3, warmup_s = 0.5;
+  double rate_hz = 0;  // pub: 0 is as fast as flow control allows
+};
+
+// ddsperf's ping/pong QoS: reliable, keep last 1. Throughput: reliable, keep all
+// (flow control paces the writer), or keep last 16 for the fixed types, as Cyclone's
+// shared-memory path takes only keep-last readers.
+constexpr int kPingDepth = 1;
+int data_depth(const Options& o) { return o.fixed ? 16 : 0; }
+
+template <class T>
+std::unique_ptr<T> make_message(std::size_t size) {
+  auto m = std::make_unique<T>();
+  if constexpr (std::is_same_v<T, msg::Blob>) m->data.assign(size > 12 ? size - 12 : 0, 0x5a);
+  else m->data.fill(0x5a);
+  return m;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+template <class T>
+int pong(const Options& o) {
+  dds::Participant pp("exg/bench/pong");
+  dds::Executor ex(pp);
+  dds::Writer<T> out(pp, "exg/bench/pong", dds::QosProfile::command, kPingDepth);
+  dds::Reader<T> in(pp, ex, "exg/bench/ping", dds::QosProfile::command, [&](const T& m) { out.write(m); }, kPingDepth);
+  ex.start();
+  std::this_thread::sleep_for(duration<double>(o.duration_s));
+  return 0;
+}
+
+template <class T>
+int ping(const Options& o) {
+  dds::Participant pp("exg/bench/ping");
+  dds::Writer<T> out(pp, "exg/bench/ping", dds::QosProfile::command, kPingDepth);
+  dds::Reader<T> in(pp, "exg/bench/pong", dds::QosProfile::command, kPingDepth);
+  const dds_entity_t ws = dds_create_waitset(pp.handle());
+  dds_waitset_attach(ws, dds_create_readcondition(in.handle(), DDS_ANY_STATE), 0);
+  if (!out.wait_for_readers(1, seconds(10))) {
+    std::fprintf(stderr, "ping: no pong found\n");
+    return 1;
+  }
+  while (in.matched() == 0) std::this_thread::sleep_for(milliseconds(5));
+  auto m = make_message<T>(o.size);
+  std::vector<double> rtt_us;
+  const auto start = steady_clock::now();
+  while (true) {
+    const auto t0 = steady_clock::now();
+    if (t0 - start > duration<double>(o.warmup_s + o.duration_s)) break;
+    ++m->seq;
+    out.write(*m);
+    bool got = false;
+    while (!got) {
+      if (dds_waitset_wait(ws, nullptr, 0, DDS_SECS(2)) <= 0) {
+        std::fprintf(stderr, "ping: pong lost (seq %llu)\n", static_cast<unsigned long long>(m->seq));
+        return 1;
+      }
+      for (const T& r : in.take()) got = got || r.seq == m->seq;
+    }
+    if (t0 - start > duration<double>(o.warmup_s))
+      rtt_us.push_back(duration<double, std::micro>(steady_clock::now() - t0).count());
+  }
+  std::printf("size %zu median %.3fus count %zu\n", o.size, median(rtt_us), rtt_us.size());
+  return 0;
+}
+
+template <class T>
+int pub(const Options& o) {
+  dds::Participant pp("exg/bench/pub");
+  // As ddsperf: small samples batched into packets (flushed when pacing waits); set
+  // once the domain exists, before the writer, which takes it up when it is made.
+  dds_write_set_batch(true);
+  dds::Writer<T> out(pp, "exg/bench/data", dds::QosProfile::command, data_depth(o));
+  if (!out.wait_for_readers(1, seconds(10))) {
+    std::fprintf(stderr, "pub: no sub found\n");
+    return 1;
+  }
+  auto m = make_message<T>(o.size);
+  const auto period = duration_cast<steady_clock::duration>(duration<double>(o.rate_hz > 0 ? 1 / o.rate_hz : 0));
+  auto next = steady_clock::now();
+  for (const auto end = next + duration<double>(o.duration_s); steady_clock::now() < end;) {
+    ++m->seq;
+    out.write(*m);
+    if (o.rate_hz > 0) {
+      dds_write_flush(out.handle());
+      std::this_thread::sleep_until(next += period);
+    }
+  }
+  dds_write_flush(out.handle());
+  return 0;
+}
+
+// Counts what arrives; prints the mean rate from the first sample to the last, and
+// that window's length (shorter than the publisher's run when delivery stalled).
+template <class T>
+int sub(const Options& o) {
+  dds::Participant pp("exg/bench/sub");
+  dds::Executor ex(pp);
+  steady_clock::time_point first{}, last{};
+  double count = 0;
+  dds::Reader<T> in(pp, ex, "exg/bench/data", dds::QosProfile::command, [&](const T&) {
+    last = steady_clock::now();
+    if (count++ == 0) first = last;
+  }, data_depth(o));
+  ex.start();
+  std::this_thread::sleep_for(duration<double>(o.duration_s));
+  ex.stop();
+  const double window = duration<double>(last - first).count();
+  const double rate = count > 1 && window > 0 ? (count - 1) / window : NAN;
+  std::printf("size %zu samples %.0f window %.3f s rate %.1f samples/s %.2f MB/s\n", o.size, count, window, rate,
+              rate * o.size / 1e6);
+  return count > 1 ? 0 : 1;
+}
+
+template <template <class> class Run>
+int with_type(const Options& o) {
+  if (!o.fixed) return Run<msg::Blob>{}(o);
+  switch (o.size) {
+    case 12: return Run<msg::Fixed12>{}(o);
+    case 65536: return Run<msg::Fixed64k>{}(o);
+    case 409600: return Run<msg::Fixed400k>{}(o);
+    case 4194304: return Run<msg::Fixed4m>{}(o);
+  }
+  std::fprintf(stderr, "--fixed: no fixed-size type of %zu bytes (12, 65536, 409600, 4194304)\n", o.size);
+  return 2;
+}
+
+template <class T> struct Pong { int operator()(const Options& o) { return pong<T>(o); } };
+template <class T> struct Ping { int operator()(const Options& o) { return ping<T>(o); } };
+template <class T> struct Pub { int operator()(const Options& o) { return pub<T>(o); } };
+template <class T> struct Sub { int operator()(const Options& o) { return sub<T>(o); } };
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"exg_bench_dds: latency and throughput through runtime/dds between two processes (as ddsperf)"};
+  app.require_subcommand(1);
+  Options o;
+  const auto common = [&](CLI::App* c) {
+    c->add_option("--duration", o.duration_s, "seconds to run")->capture_default_str();
+    c->add_flag("--fixed", o.fixed, "use the fixed-size type of --size (shared-memory capable)");
+    c->add_option("--size", o.size, "payload bytes, as ddsperf counts them (>= 12)")
+        ->capture_default_str()->check(CLI::Range(12, 1 << 26));
+    return c;
+  };
+  auto* po = common(app.add_subcommand("pong", "echo pings"));
+  auto* pi = common(app.add_subcommand("ping", "send pings and report the median round trip"));
+  pi->add_option("--warmup", o.warmup_s, "seconds before measuring")->capture_default_str();
+  auto* pb = common(app.add_subcommand("pub", "publish as fast as flow control allows"));
+  pb->add_option("--rate", o.rate_hz, "samples per second (0: as fast as possible)")->capture_default_str();
+  auto* sb = common(app.add_subcommand("sub", "receive and report the mean rate"));
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (po->parsed()) return with_type<Pong>(o);
+    if (pi->parsed()) return with_type<Ping>(o);
+    if (pb->parsed()) return with_type<Pub>(o);
+    if (sb->parsed()) return with_type<Sub>(o);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "exg_bench_dds: %s\n", e.what());
+    return 1;
+  }
+  return 2;
+}
