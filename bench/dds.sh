@@ -3,7 +3,9 @@
 # against ddsperf, the same sizes in the same run, alternating the two so both see
 # the same background load; then the fixed-size types over Cyclone's iceoryx shared
 # memory (iox-roudi started here) against the same types over loopback. Each figure
-# is the median over ROUNDS rounds of each round's median.
+# is the median over its rounds of each round's figure: latency LAT_ROUNDS rounds of
+# LAT_SECS s (short and many: two cores make a round's scheduling luck matter),
+# throughput ROUNDS rounds of SECS s.
 #   bash bench/dds.sh [ROWS.jsonl]     (sizes: SIZES="12 65536 409600 4194304")
 # ddsperf runs ping/pong and sub in waitset mode, as runtime/dds delivers through a
 # waitset on the component's executor thread.
@@ -12,6 +14,8 @@ cd "$(dirname "$0")/.."
 BUILD=${BUILD:-build}
 ROUNDS=${ROUNDS:-3}
 SECS=${SECS:-2}
+LAT_ROUNDS=${LAT_ROUNDS:-5}
+LAT_SECS=${LAT_SECS:-1}
 ROWS=${1:-/dev/null}
 read -r -a sizes <<<"${SIZES:-12 65536 409600 4194304}"
 export EXG_DOMAIN=${EXG_DOMAIN:-77}
@@ -24,11 +28,12 @@ median() { sort -g | awk '{a[NR]=$1} END {if (NR == 0) print "NaN"; else print (
 stop() { kill "$1" 2>/dev/null || true; wait "$1" 2>/dev/null || true; }
 
 ddsperf_rtt() {  # median of ddsperf's per-second 50% round trips, us
-  # (ddsperf prints half the round trip, (now - ping's timestamp) / 2: doubled here)
-  ddsperf -i "$EXG_DOMAIN" -D $((SECS + 3)) pong waitset >/dev/null 2>&1 &
+  # (ddsperf prints half the round trip, (now - ping's timestamp) / 2: doubled here;
+  # its first second, the warm-up, is left out)
+  ddsperf -i "$EXG_DOMAIN" -D $((LAT_SECS + 4)) pong waitset >/dev/null 2>&1 &
   local pong=$!
   sleep 0.3
-  ddsperf -i "$EXG_DOMAIN" -D $((SECS + 1)) ping size "$1" waitset 2>/dev/null |
+  ddsperf -i "$EXG_DOMAIN" -D $((LAT_SECS + 2)) ping size "$1" waitset 2>/dev/null |
     grep -o ' 50% [0-9.]*us' | tail -n +2 | grep -o '[0-9.]*' | awk '{print 2 * $1}' | median
   stop $pong
 }
@@ -39,7 +44,7 @@ ddsperf_rate() {  # ddsperf sub's mean rate between its first and last report, s
   ddsperf -i "$EXG_DOMAIN" -D $((SECS + 3)) sub waitset >"$log" 2>/dev/null &
   local sub=$!
   sleep 0.3
-  ddsperf -i "$EXG_DOMAIN" -D $((SECS + 2)) pub size "$1" >/dev/null 2>&1 || true
+  ddsperf -i "$EXG_DOMAIN" -D $((SECS + 1)) pub size "$1" >/dev/null 2>&1 || true
   stop $sub
   awk '/ size [0-9]+ total / { for (i = 1; i <= NF; ++i) if ($i == "total") n[++k] = $(i + 1); t[k] = $2 }
        END { if (k >= 2 && t[k] > t[1]) print (n[k] - n[1]) / (t[k] - t[1]); else print "NaN" }' "$log"
@@ -47,9 +52,9 @@ ddsperf_rate() {  # ddsperf sub's mean rate between its first and last report, s
 }
 
 exg_rtt() {  # SIZE [--fixed]: median round trip through runtime/dds, us
-  "$exg" pong --size "$1" ${2:-} --duration $((SECS + 4)) &
+  "$exg" pong --size "$1" ${2:-} --duration $((LAT_SECS + 4)) &
   local pong=$!
-  "$exg" ping --size "$1" ${2:-} --duration "$SECS" | grep -o 'median [0-9.]*' | grep -o '[0-9.]*' || echo NaN
+  "$exg" ping --size "$1" ${2:-} --duration "$LAT_SECS" | grep -o 'median [0-9.]*' | grep -o '[0-9.]*' || echo NaN
   stop $pong
 }
 
@@ -59,7 +64,7 @@ exg_rate() {  # SIZE [--fixed]: mean rate through runtime/dds, samples/s; NaN wh
   log=$(mktemp)
   "$exg" sub --size "$1" ${2:-} --duration $((SECS + 3)) >"$log" &
   local sub=$!
-  "$exg" pub --size "$1" ${2:-} --duration $((SECS + 2)) || true
+  "$exg" pub --size "$1" ${2:-} --duration "$SECS" || true
   wait $sub || true
   awk -v secs="$SECS" '/ window / { for (i = 1; i <= NF; ++i) { if ($i == "window") w = $(i + 1); if ($i == "rate") r = $(i + 1) } }
        END { print (w != "" && w >= secs / 2) ? r : "NaN" }' "$log"
@@ -77,16 +82,21 @@ row() {  # FIGURE VALUE UNIT BASELINE BASELINE_VALUE TARGET_KEY TARGET [NOTE]
 nan_to_null() { case "$1" in NaN|nan|"") echo null ;; *) echo "$1" ;; esac; }
 label() { awk -v s="$1" 'BEGIN { if (s >= 1048576) printf "%g MiB", s / 1048576; else if (s >= 1024) printf "%g KiB", s / 1024; else printf "%d B", s }'; }
 
-rounds() {  # FUNCTION ARGS...: the median over ROUNDS runs
-  local v=()
-  for _ in $(seq "$ROUNDS"); do v+=("$("$@")"); done
-  printf '%s\n' "${v[@]}" | grep -v NaN | median
+alternate() {  # N FUNCTION SIZE: the fixed type over loopback and over shared memory, N rounds
+  # taking turns; sets lo and shm to the medians
+  local a=() b=()
+  for _ in $(seq "$1"); do
+    a+=("$(CYCLONEDDS_URI=$LOOPBACK "$2" "$3" --fixed)")
+    b+=("$(CYCLONEDDS_URI=$SHM "$2" "$3" --fixed)")
+  done
+  lo=$(printf '%s\n' "${a[@]}" | grep -v NaN | median)
+  shm=$(printf '%s\n' "${b[@]}" | grep -v NaN | median)
 }
 
-echo "dds: latency and throughput against ddsperf ($ROUNDS rounds of ${SECS} s per figure)" >&2
+echo "dds: latency ($LAT_ROUNDS rounds of ${LAT_SECS} s) and throughput ($ROUNDS rounds of ${SECS} s) against ddsperf" >&2
 for size in "${sizes[@]}"; do
   base=() ours=()
-  for _ in $(seq "$ROUNDS"); do base+=("$(ddsperf_rtt "$size")"); ours+=("$(exg_rtt "$size")"); done
+  for _ in $(seq "$LAT_ROUNDS"); do base+=("$(ddsperf_rtt "$size")"); ours+=("$(exg_rtt "$size")"); done
   b=$(printf '%s\n' "${base[@]}" | median); o=$(printf '%s\n' "${ours[@]}" | median)
   row "round trip $(label "$size")" "$o" us ddsperf "$b" ratio_max 1.2
   echo "  round trip $(label "$size"): exgrasp $o us, ddsperf $b us" >&2
@@ -116,14 +126,12 @@ if ! kill -0 $roudi 2>/dev/null; then
 fi
 echo "dds: fixed-size types over iceoryx shared memory against loopback" >&2
 for size in "${sizes[@]}"; do
-  lo=$(CYCLONEDDS_URI=$LOOPBACK rounds exg_rtt "$size" --fixed)
-  shm=$(CYCLONEDDS_URI=$SHM rounds exg_rtt "$size" --fixed)
+  alternate "$LAT_ROUNDS" exg_rtt "$size"
   row "round trip $(label "$size"), fixed type, shared memory" "$shm" us "same over loopback" "$lo" "" ""
   echo "  round trip $(label "$size") fixed: shared memory $shm us, loopback $lo us" >&2
 done
 for size in "${sizes[@]}"; do
-  lo=$(CYCLONEDDS_URI=$LOOPBACK rounds exg_rate "$size" --fixed)
-  shm=$(CYCLONEDDS_URI=$SHM rounds exg_rate "$size" --fixed)
+  alternate "$ROUNDS" exg_rate "$size"
   mbs=$(awk -v r="$shm" -v s="$size" 'BEGIN { if (r == "NaN") print "stalled: samples came in one burst"; else printf "%.0f MB/s", r * s / 1e6 }')
   row "throughput $(label "$size"), fixed type, shared memory" "$shm" samples/s "same over loopback" "$lo" "" "" "$mbs"
   echo "  throughput $(label "$size") fixed: shared memory $shm/s, loopback $lo/s" >&2

@@ -9,6 +9,7 @@
 // sequence (12, 65536, 409600 or 4194304), which Cyclone can carry over iceoryx
 // shared memory when the configuration enables it.
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -125,24 +126,28 @@ int pub(const Options& o) {
 }
 
 // Counts what arrives; prints the mean rate from the first sample to the last, and
-// that window's length (shorter than the publisher's run when delivery stalled).
+// that window's length (shorter than the publisher's run when delivery stalled). It
+// stops half a second after the last sample, or after --duration.
 template <class T>
 int sub(const Options& o) {
   dds::Participant pp("exg/bench/sub");
   dds::Executor ex(pp);
-  steady_clock::time_point first{}, last{};
-  double count = 0;
+  std::atomic<int64_t> first_ns{0}, last_ns{0}, count{0};
+  const auto now_ns = [] { return duration_cast<nanoseconds>(steady_clock::now().time_since_epoch()).count(); };
   dds::Reader<T> in(pp, ex, "exg/bench/data", dds::QosProfile::command, [&](const T&) {
-    last = steady_clock::now();
-    if (count++ == 0) first = last;
+    last_ns = now_ns();
+    if (count++ == 0) first_ns = last_ns.load();
   }, data_depth(o));
   ex.start();
-  std::this_thread::sleep_for(duration<double>(o.duration_s));
+  for (const auto end = steady_clock::now() + duration<double>(o.duration_s); steady_clock::now() < end;) {
+    std::this_thread::sleep_for(milliseconds(50));
+    if (count > 0 && now_ns() - last_ns > 500'000'000) break;
+  }
   ex.stop();
-  const double window = duration<double>(last - first).count();
+  const double window = (last_ns - first_ns) / 1e9;
   const double rate = count > 1 && window > 0 ? (count - 1) / window : NAN;
-  std::printf("size %zu samples %.0f window %.3f s rate %.1f samples/s %.2f MB/s\n", o.size, count, window, rate,
-              rate * o.size / 1e6);
+  std::printf("size %zu samples %lld window %.3f s rate %.1f samples/s %.2f MB/s\n", o.size,
+              static_cast<long long>(count.load()), window, rate, rate * o.size / 1e6);
   return count > 1 ? 0 : 1;
 }
 

@@ -4,6 +4,7 @@
 // (5 mm voxels). Each iteration takes the next of a few seeded episodes.
 //   exg_bench_perception [--json PATH] [Google Benchmark flags]
 #include <cmath>
+#include <map>
 
 #include "bench/gbench.hpp"
 #include "bench/rows.hpp"
@@ -66,6 +67,12 @@ struct Models {
 
 enum class Stage { perceive, planar, six_dof, reason };
 
+// Why a cloud size could not be benchmarked (perception failed on it), by size.
+std::map<int, std::string>& failures() {
+  static std::map<int, std::string> f;
+  return f;
+}
+
 void run_stage(benchmark::State& state, Stage stage) {
   const int n = static_cast<int>(state.range(0));
   std::vector<std::vector<float>> clouds;
@@ -76,6 +83,7 @@ void run_stage(benchmark::State& state, Stage stage) {
       objects.push_back(perception::estimate_object(clouds.back()));
     }
   } catch (const std::exception& e) {
+    failures()[n] = e.what();
     state.SkipWithError(e.what());
     for (auto _ : state) {
     }
@@ -138,8 +146,8 @@ int main(int argc, char** argv) {
       const std::string figure =
           label + ", " + (n == kDefaultSize ? "default cloud" : std::to_string(n / 1000) + "k points");
       const auto it = m.find(name + "/" + std::to_string(n));
-      if (it == m.end()) {  // perception failed on that cloud (the error is in the log above)
-        rows.push_back({figure, NAN, "ms", "", NAN, {}, {}, {}, {}, "failed"});
+      if (it == m.end()) {  // perception failed on that cloud
+        rows.push_back({figure, NAN, "ms", "", NAN, {}, {}, {}, {}, "failed: " + failures()[static_cast<int>(n)]});
         continue;
       }
       const auto& r = it->second;

@@ -42,6 +42,7 @@ exg_add_test(perception_component_test SOURCES components/perception/perception_
 add_dependencies(perception_component_test exg_perception exg_sim exg_grasping exg_pose_reasoner)
 exg_add_test(planar_test SOURCES components/grasping/planar_test.cpp LIBS exg_grasping_lib exg_perception_lib exg_sim_lib TIMEOUT 300)
 exg_add_test(antipodal_test SOURCES components/grasping/antipodal_test.cpp LIBS exg_grasping_lib exg_perception_lib TIMEOUT 300)
+exg_add_test(bench_table_test SOURCES bench/table_test.cpp LIBS exg_bench_table_lib)
 exg_add_test(pose_reasoner_test SOURCES components/pose_reasoner/pose_reasoner_test.cpp LIBS exg_pose_reasoner_lib TIMEOUT 300)
 exg_add_test(episode_test SOURCES components/executive/episode_test.cpp LIBS exg_container_lib TIMEOUT 300)
 add_dependencies(episode_test exg_sim exg_perception exg_grasping exg_pose_reasoner exg_motion exg_executive)

@@ -3,6 +3,7 @@
 #pragma once
 #include <array>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -34,9 +35,7 @@ class Reader {
       : Reader(participant, topic, profile, depth) {
     executor_ = &executor;
     condition_ = check(dds_create_readcondition(handle_, DDS_ANY_STATE), "creating read condition");
-    callback_id_ = executor.add_condition(condition_, [this, cb = std::move(on_message)] {
-      for (const T& msg : take()) cb(msg);
-    });
+    callback_id_ = executor.add_condition(condition_, [this, cb = std::move(on_message)] { take_each(cb); });
   }
 
   ~Reader() {
@@ -49,20 +48,8 @@ class Reader {
   // Takes every available valid sample.
   std::vector<T> take() {
     std::vector<T> out;
-    constexpr int kBatch = 16;
-    while (true) {
-      std::array<void*, kBatch> samples{};
-      std::array<dds_sample_info_t, kBatch> infos;
-      const dds_return_t n = dds_take(handle_, samples.data(), infos.data(), kBatch, kBatch);
-      if (n < 0) throw DdsError("taking from '" + topic_name_ + "'", n);
-      for (dds_return_t i = 0; i < n; ++i) {
-        if (!infos[i].valid_data) continue;
-        T& msg = out.emplace_back();
-        Tr::from_c(*static_cast<const typename Tr::C*>(samples[i]), msg);
-      }
-      if (n > 0) dds_return_loan(handle_, samples.data(), n);
-      if (n < kBatch) return out;
-    }
+    take_samples([&](const typename Tr::C& c) { Tr::from_c(c, out.emplace_back()); });
+    return out;
   }
 
   // Number of writers currently matched.
@@ -77,7 +64,40 @@ class Reader {
 
  private:
   std::string topic_name_;
+  // Calls f(C sample) for every available valid sample, in order.
+  template <class F>
+  void take_samples(F&& f) {
+    constexpr int kBatch = 16;
+    while (true) {
+      std::array<void*, kBatch> samples{};
+      std::array<dds_sample_info_t, kBatch> infos;
+      const dds_return_t n = dds_take(handle_, samples.data(), infos.data(), kBatch, kBatch);
+      if (n < 0) throw DdsError("taking from '" + topic_name_ + "'", n);
+      try {
+        for (dds_return_t i = 0; i < n; ++i)
+          if (infos[i].valid_data) f(*static_cast<const typename Tr::C*>(samples[i]));
+      } catch (...) {
+        dds_return_loan(handle_, samples.data(), n);
+        throw;
+      }
+      if (n > 0) dds_return_loan(handle_, samples.data(), n);
+      if (n < kBatch) return;
+    }
+  }
+
+  // The callback path: every sample converted into one message kept between calls, so
+  // a large message's buffers are allocated once rather than for every sample (the
+  // conversion overwrites every field).
+  void take_each(const Callback& cb) {
+    if (!scratch_) scratch_ = std::make_unique<T>();  // on the heap: fixed-size types can be megabytes
+    take_samples([&](const typename Tr::C& c) {
+      Tr::from_c(c, *scratch_);
+      cb(*scratch_);
+    });
+  }
+
   dds_entity_t handle_;
+  std::unique_ptr<T> scratch_;
   dds_entity_t condition_ = 0;
   Executor* executor_ = nullptr;
   uint64_t callback_id_ = 0;

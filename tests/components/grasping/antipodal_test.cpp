@@ -51,5 +51,54 @@ TEST(Antipodal, NeverGraspsThroughTheTable) {
   }
 }
 
+// Contact pairs found once in the box's own frame are the pairs found on the points
+// at any pose, moved there; the grasps made from them at that pose are as good as those
+// sampled there (the pose reasoner relies on both).
+TEST(Antipodal, PairsInTheBoxFrameGiveTheGraspsAtAnyPose) {
+  Scene s;
+  const Eigen::Vector3d size(0.12, 0.04, 0.10);
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  pose.translation() = Eigen::Vector3d(0.5, -0.05, 0.06);
+  std::vector<float> body_normals, world_normals;
+  const auto body = perception::sample_box_surface(Eigen::Isometry3d::Identity(), size, 0.005, &body_normals);
+  const auto world = perception::sample_box_surface(pose, size, 0.005, &world_normals);
+  const auto in_body = antipodal_contacts(body, body_normals);
+  const auto in_world = antipodal_contacts(world, world_normals);
+  ASSERT_FALSE(in_body.pairs.empty());
+  ASSERT_EQ(in_body.pairs.size(), in_world.pairs.size());
+  for (std::size_t i = 0; i < in_body.pairs.size(); ++i) {
+    EXPECT_LT((pose * in_body.pairs[i].first - in_world.pairs[i].first).norm(), 1e-5) << i;
+    EXPECT_LT((pose * in_body.pairs[i].second - in_world.pairs[i].second).norm(), 1e-5) << i;
+  }
+  s.world.set_object({pose, size});
+  const auto at_pose = grasps_at(in_body, pose, s.hand, s.world);
+  const auto sampled = sample_antipodal_grasps(world, world_normals, s.hand, s.world);
+  ASSERT_FALSE(at_pose.empty());
+  EXPECT_NEAR(at_pose.front().score, sampled.front().score, 0.02);
+  EXPECT_NEAR(static_cast<double>(at_pose.size()), static_cast<double>(sampled.size()), 0.1 * sampled.size());
+  for (const auto& g : at_pose)
+    EXPECT_FALSE(s.world.check_shapes(s.hand.at(g.tcp, std::min(0.08, g.width + 0.02)), true).collides);
+}
+
+// Asking for the best few checks collisions only until they are found: the same
+// grasps as the head of the full list.
+TEST(Antipodal, MaxGraspsKeepsTheBestOnes) {
+  Scene s;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() = Eigen::Vector3d(0.5, 0.0, 0.06);
+  const Eigen::Vector3d size(0.12, 0.04, 0.10);
+  std::vector<float> normals;
+  const auto xyz = perception::sample_box_surface(pose, size, 0.005, &normals);
+  s.world.set_object({pose, size});
+  const auto all = sample_antipodal_grasps(xyz, normals, s.hand, s.world);
+  AntipodalParams p;
+  p.max_grasps = 5;
+  const auto few = sample_antipodal_grasps(xyz, normals, s.hand, s.world, p);
+  ASSERT_GT(all.size(), 5u);
+  ASSERT_EQ(few.size(), 5u);
+  for (std::size_t i = 0; i < few.size(); ++i) EXPECT_EQ(few[i].score, all[i].score) << i;
+}
+
 }  // namespace
 }  // namespace exg::grasping
