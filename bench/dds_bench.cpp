@@ -90,7 +90,7 @@ int ping(const Options& o) {
         std::fprintf(stderr, "ping: pong lost (seq %llu)\n", static_cast<unsigned long long>(m->seq));
         return 1;
       }
-      for (const T& r : in.take()) got = got || r.seq == m->seq;
+      in.take_each([&](const T& r) { got = got || r.seq == m->seq; });
     }
     if (t0 - start > duration<double>(o.warmup_s))
       rtt_us.push_back(duration<double, std::micro>(steady_clock::now() - t0).count());

@@ -52,6 +52,19 @@ class Reader {
     return out;
   }
 
+  // Calls cb for every available valid sample, each converted into one message kept
+  // between calls, so a large message's buffers are allocated once rather than for
+  // every sample (the conversion overwrites every field). The callback path uses it
+  // (so do not call it yourself on a Reader with a callback); cb must not keep the
+  // reference.
+  void take_each(const Callback& cb) {
+    if (!scratch_) scratch_ = std::make_unique<T>();  // on the heap: fixed-size types can be megabytes
+    take_samples([&](const typename Tr::C& c) {
+      Tr::from_c(c, *scratch_);
+      cb(*scratch_);
+    });
+  }
+
   // Number of writers currently matched.
   uint32_t matched() const {
     dds_subscription_matched_status_t st;
@@ -63,7 +76,6 @@ class Reader {
   const std::string& topic() const { return topic_name_; }
 
  private:
-  std::string topic_name_;
   // Calls f(C sample) for every available valid sample, in order.
   template <class F>
   void take_samples(F&& f) {
@@ -85,17 +97,7 @@ class Reader {
     }
   }
 
-  // The callback path: every sample converted into one message kept between calls, so
-  // a large message's buffers are allocated once rather than for every sample (the
-  // conversion overwrites every field).
-  void take_each(const Callback& cb) {
-    if (!scratch_) scratch_ = std::make_unique<T>();  // on the heap: fixed-size types can be megabytes
-    take_samples([&](const typename Tr::C& c) {
-      Tr::from_c(c, *scratch_);
-      cb(*scratch_);
-    });
-  }
-
+  std::string topic_name_;
   dds_entity_t handle_;
   std::unique_ptr<T> scratch_;
   dds_entity_t condition_ = 0;

@@ -42,6 +42,29 @@ TEST(Dds, ReaderCallbackRunsOnTheExecutorThread) {
   EXPECT_TRUE(on_executor);
 }
 
+// The reused message of take_each carries each sample whole, nothing of the one
+// before: a short text after a long one, a sequence after a longer one.
+TEST(Dds, TakeEachReusesOneMessageWithoutLeftovers) {
+  Participant pp("dds_test");
+  Reader<exg::msg::Blob> r(pp, "exg/test/blobs", QosProfile::command);
+  Writer<exg::msg::Blob> w(pp, "exg/test/blobs", QosProfile::command);
+  ASSERT_TRUE(w.wait_for_readers(1, 5s));
+  exg::msg::Blob a, b;
+  a.seq = 1, a.data.assign(5000, 7);
+  b.seq = 2, b.data.assign(3, 9);
+  w.write(a);
+  w.write(b);
+  std::vector<std::pair<uint64_t, std::vector<uint8_t>>> got;
+  ASSERT_TRUE(eventually([&] {
+    r.take_each([&](const exg::msg::Blob& m) { got.emplace_back(m.seq, m.data); });
+    return got.size() == 2;
+  }));
+  EXPECT_EQ(got[0].first, 1u);
+  EXPECT_EQ(got[0].second, a.data);
+  EXPECT_EQ(got[1].first, 2u);
+  EXPECT_EQ(got[1].second, b.data);
+}
+
 TEST(Dds, StateQosGivesLateJoinersTheLastValue) {
   Participant pp("dds_test");
   Writer<Chatter> w(pp, "exg/test/state", QosProfile::state);
