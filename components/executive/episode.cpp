@@ -215,6 +215,13 @@ EpisodeResult EpisodeRunner::run(uint64_t seed, const std::string& reposer, cons
       ask.push_speed = o.push_speed_mps;
       ask.push_standoff = o.push_standoff_m;
       const auto proposal = checked(propose_.call(ask, o.propose_timeout), "reposer_failed");
+      // Whichever reposer is active answers: one of another kind than asked for (a typo,
+      // or a swap not made) ends the episode rather than quietly standing in.
+      if (proposal.reposer != reposer)
+        throw StageFailure("wrong_reposer", "asked for reposer '" + reposer + "', but the active one is '" +
+                                                proposal.reposer + "' (" + proposal.component +
+                                                "); activate the other with `exg lifecycle swap " +
+                                                proposal.component + " <its name>`");
       result.reposer = proposal.reposer;
       record.component = proposal.component;
       record.decision_time = proposal.decision_time;

@@ -38,6 +38,10 @@ TEST_F(ReposerSwap, TheSwappedInReposerProposesTheNextStep) {
                                     : rep.result.steps.front().component;
   };
   EXPECT_EQ(first_step_by(0), "reposer_mpc");
+  // Asking for a kind that is not the active one ends the episode and says which is.
+  const auto wrong = run.call(RunEpisodeRequest{{}, 0, "learned", 1}, 120s);
+  EXPECT_EQ(wrong.result.failure_reason, "wrong_reposer") << wrong.result.failure_detail;
+  EXPECT_NE(wrong.result.failure_detail.find("'mpc' (reposer_mpc)"), std::string::npos) << wrong.result.failure_detail;
   // The whole system ran an episode and no decision-maker reads the truth (DESIGN's rule).
   const auto truth = exg::testing::run_exg("topic info exg/sim/ground_truth").second;
   EXPECT_NE(truth.find("subscribers: 0\n"), std::string::npos) << truth;

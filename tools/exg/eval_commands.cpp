@@ -175,6 +175,11 @@ void run_job(int job, const std::vector<uint64_t>& seeds, const EvalOptions& o, 
     if (seen.empty()) throw CliError("no ground truth for episode " + std::to_string(seed));
     const msg::GroundTruth before = seen.front(), after = seen.back();
     const bool lifted = after.box_pose.position.z - before.box_pose.position.z >= 0.10;
+    if (rep.result.failure_reason == "wrong_reposer") {  // every episode would say the same
+      kill(launcher, SIGINT);
+      waitpid(launcher, nullptr, 0);
+      throw CliError("--reposer " + o.reposer + ": " + rep.result.failure_detail);
+    }
     const bool success = rep.status.ok && rep.result.certified && rep.result.grasped && lifted;
     const json line = to_json(rep.result, before, after, success);
     {
