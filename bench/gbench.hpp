@@ -5,6 +5,7 @@
 // Google Benchmark's own flags still work and override the defaults; `--json PATH`
 // (ours) appends the rows there.
 #pragma once
+#include <cstdlib>
 #include <map>
 #include <stdexcept>
 #include <string>
