@@ -82,32 +82,33 @@ row() {  # FIGURE VALUE UNIT BASELINE BASELINE_VALUE TARGET_KEY TARGET [NOTE]
 nan_to_null() { case "$1" in NaN|nan|"") echo null ;; *) echo "$1" ;; esac; }
 label() { awk -v s="$1" 'BEGIN { if (s >= 1048576) printf "%g MiB", s / 1048576; else if (s >= 1024) printf "%g KiB", s / 1024; else printf "%d B", s }'; }
 
-alternate() {  # N FUNCTION SIZE: the fixed type over loopback and over shared memory, N rounds
-  # taking turns; sets lo and shm to the medians
+take_turns() {  # N BASELINE OURS SIZE: N rounds, the two taking turns (so both see the same
+  # background load); sets base and ours to their medians
   local a=() b=()
   for _ in $(seq "$1"); do
-    a+=("$(CYCLONEDDS_URI=$LOOPBACK "$2" "$3" --fixed)")
-    b+=("$(CYCLONEDDS_URI=$SHM "$2" "$3" --fixed)")
+    a+=("$("$2" "$4")")
+    b+=("$("$3" "$4")")
   done
-  lo=$(printf '%s\n' "${a[@]}" | grep -v NaN | median)
-  shm=$(printf '%s\n' "${b[@]}" | grep -v NaN | median)
+  base=$(printf '%s\n' "${a[@]}" | grep -v NaN | median)
+  ours=$(printf '%s\n' "${b[@]}" | grep -v NaN | median)
 }
+# The fixed-size types over loopback and over shared memory.
+loopback_rtt() { CYCLONEDDS_URI=$LOOPBACK exg_rtt "$1" --fixed; }
+shm_rtt() { CYCLONEDDS_URI=$SHM exg_rtt "$1" --fixed; }
+loopback_rate() { CYCLONEDDS_URI=$LOOPBACK exg_rate "$1" --fixed; }
+shm_rate() { CYCLONEDDS_URI=$SHM exg_rate "$1" --fixed; }
 
 echo "dds: latency ($LAT_ROUNDS rounds of ${LAT_SECS} s) and throughput ($ROUNDS rounds of ${SECS} s) against ddsperf" >&2
 for size in "${sizes[@]}"; do
-  base=() ours=()
-  for _ in $(seq "$LAT_ROUNDS"); do base+=("$(ddsperf_rtt "$size")"); ours+=("$(exg_rtt "$size")"); done
-  b=$(printf '%s\n' "${base[@]}" | median); o=$(printf '%s\n' "${ours[@]}" | median)
-  row "round trip $(label "$size")" "$o" us ddsperf "$b" ratio_max 1.2
-  echo "  round trip $(label "$size"): exgrasp $o us, ddsperf $b us" >&2
+  take_turns "$LAT_ROUNDS" ddsperf_rtt exg_rtt "$size"
+  row "round trip $(label "$size")" "$ours" us ddsperf "$base" ratio_max 1.2
+  echo "  round trip $(label "$size"): exgrasp $ours us, ddsperf $base us" >&2
 done
 for size in "${sizes[@]}"; do
-  base=() ours=()
-  for _ in $(seq "$ROUNDS"); do base+=("$(ddsperf_rate "$size")"); ours+=("$(exg_rate "$size")"); done
-  b=$(printf '%s\n' "${base[@]}" | median); o=$(printf '%s\n' "${ours[@]}" | median)
-  mbs=$(awk -v r="$o" -v s="$size" 'BEGIN { printf "%.0f MB/s", r * s / 1e6 }')
-  row "throughput $(label "$size")" "$o" samples/s ddsperf "$b" ratio_min 0.833 "$mbs"
-  echo "  throughput $(label "$size"): exgrasp $o/s ($mbs), ddsperf $b/s" >&2
+  take_turns "$ROUNDS" ddsperf_rate exg_rate "$size"
+  mbs=$(awk -v r="$ours" -v s="$size" 'BEGIN { printf "%.0f MB/s", r * s / 1e6 }')
+  row "throughput $(label "$size")" "$ours" samples/s ddsperf "$base" ratio_min 0.833 "$mbs"
+  echo "  throughput $(label "$size"): exgrasp $ours/s ($mbs), ddsperf $base/s" >&2
 done
 
 # Shared memory: the fixed-size types, keep last 16, with and without iceoryx.
@@ -126,13 +127,13 @@ if ! kill -0 $roudi 2>/dev/null; then
 fi
 echo "dds: fixed-size types over iceoryx shared memory against loopback" >&2
 for size in "${sizes[@]}"; do
-  alternate "$LAT_ROUNDS" exg_rtt "$size"
-  row "round trip $(label "$size"), fixed type, shared memory" "$shm" us "same over loopback" "$lo" "" ""
-  echo "  round trip $(label "$size") fixed: shared memory $shm us, loopback $lo us" >&2
+  take_turns "$LAT_ROUNDS" loopback_rtt shm_rtt "$size"
+  row "round trip $(label "$size"), fixed type, shared memory" "$ours" us "same over loopback" "$base" "" ""
+  echo "  round trip $(label "$size") fixed: shared memory $ours us, loopback $base us" >&2
 done
 for size in "${sizes[@]}"; do
-  alternate "$ROUNDS" exg_rate "$size"
-  mbs=$(awk -v r="$shm" -v s="$size" 'BEGIN { if (r == "NaN") print "stalled: samples came in one burst"; else printf "%.0f MB/s", r * s / 1e6 }')
-  row "throughput $(label "$size"), fixed type, shared memory" "$shm" samples/s "same over loopback" "$lo" "" "" "$mbs"
-  echo "  throughput $(label "$size") fixed: shared memory $shm/s, loopback $lo/s" >&2
+  take_turns "$ROUNDS" loopback_rate shm_rate "$size"
+  mbs=$(awk -v r="$ours" -v s="$size" 'BEGIN { if (r == "NaN") print "stalled: samples came in one burst"; else printf "%.0f MB/s", r * s / 1e6 }')
+  row "throughput $(label "$size"), fixed type, shared memory" "$ours" samples/s "same over loopback" "$base" "" "" "$mbs"
+  echo "  throughput $(label "$size") fixed: shared memory $ours/s, loopback $base/s" >&2
 done

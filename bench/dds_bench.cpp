@@ -30,7 +30,6 @@ struct Options {
   std::size_t size = 12;
   bool fixed = false;
   double duration_s = 3, warmup_s = 0.5;
-  double rate_hz = 0;  // pub: 0 is as fast as flow control allows
 };
 
 // ddsperf's ping/pong QoS: reliable, keep last 1. Throughput: reliable, keep all
@@ -102,8 +101,8 @@ int ping(const Options& o) {
 template <class T>
 int pub(const Options& o) {
   dds::Participant pp("exg/bench/pub");
-  // As ddsperf: small samples batched into packets (flushed when pacing waits); set
-  // once the domain exists, before the writer, which takes it up when it is made.
+  // As ddsperf: small samples batched into packets (flushed at the end); set once the
+  // domain exists, before the writer, which takes it up when it is made.
   dds_write_set_batch(true);
   dds::Writer<T> out(pp, "exg/bench/data", dds::QosProfile::command, data_depth(o));
   if (!out.wait_for_readers(1, seconds(10))) {
@@ -111,15 +110,9 @@ int pub(const Options& o) {
     return 1;
   }
   auto m = make_message<T>(o.size);
-  const auto period = duration_cast<steady_clock::duration>(duration<double>(o.rate_hz > 0 ? 1 / o.rate_hz : 0));
-  auto next = steady_clock::now();
-  for (const auto end = next + duration<double>(o.duration_s); steady_clock::now() < end;) {
+  for (const auto end = steady_clock::now() + duration<double>(o.duration_s); steady_clock::now() < end;) {
     ++m->seq;
     out.write(*m);
-    if (o.rate_hz > 0) {
-      dds_write_flush(out.handle());
-      std::this_thread::sleep_until(next += period);
-    }
   }
   dds_write_flush(out.handle());
   return 0;
@@ -186,7 +179,6 @@ int main(int argc, char** argv) {
   auto* pi = common(app.add_subcommand("ping", "send pings and report the median round trip"));
   pi->add_option("--warmup", o.warmup_s, "seconds before measuring")->capture_default_str();
   auto* pb = common(app.add_subcommand("pub", "publish as fast as flow control allows"));
-  pb->add_option("--rate", o.rate_hz, "samples per second (0: as fast as possible)")->capture_default_str();
   auto* sb = common(app.add_subcommand("sub", "receive and report the mean rate"));
   CLI11_PARSE(app, argc, argv);
   try {

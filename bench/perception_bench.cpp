@@ -65,37 +65,51 @@ struct Models {
   grasping::HandModel hand{robot};
 };
 
-enum class Stage { perceive, planar, six_dof, reason };
-
-// Why a cloud size could not be benchmarked (perception failed on it), by size.
-std::map<int, std::string>& failures() {
-  static std::map<int, std::string> f;
-  return f;
+Models& models() {
+  static Models m;
+  return m;
 }
 
-void run_stage(benchmark::State& state, Stage stage) {
-  const int n = static_cast<int>(state.range(0));
+// The episodes' clouds of one size and what perception makes of them, or why it could
+// not: made once per size, for every stage and repetition.
+struct Prepared {
   std::vector<std::vector<float>> clouds;
   std::vector<perception::ObjectEstimate> objects;
+  std::string error;
+};
+
+const Prepared& prepared(int n) {
+  static std::map<int, Prepared> cache;
+  if (auto it = cache.find(n); it != cache.end()) return it->second;
+  Prepared& p = cache[n];
   try {
     for (int k = 0; k < kEpisodes; ++k) {
-      clouds.push_back(cloud(k, n));
-      objects.push_back(perception::estimate_object(clouds.back()));
+      p.clouds.push_back(cloud(k, n));
+      p.objects.push_back(perception::estimate_object(p.clouds.back()));
     }
   } catch (const std::exception& e) {
-    failures()[n] = e.what();
-    state.SkipWithError(e.what());
+    p.error = e.what();
+  }
+  return p;
+}
+
+enum class Stage { perceive, planar, six_dof, reason };
+
+void run_stage(benchmark::State& state, Stage stage) {
+  const Prepared& in = prepared(static_cast<int>(state.range(0)));
+  if (!in.error.empty()) {
+    state.SkipWithError(in.error.c_str());
     for (auto _ : state) {
     }
     return;
   }
-  Models m;
+  Models& m = models();
   double points = 0;
   int k = 0;
   for (auto _ : state) {
-    const auto& obj = objects[k];
+    const auto& obj = in.objects[k];
     switch (stage) {
-      case Stage::perceive: benchmark::DoNotOptimize(perception::estimate_object(clouds[k])); break;
+      case Stage::perceive: benchmark::DoNotOptimize(perception::estimate_object(in.clouds[k])); break;
       case Stage::planar:
         benchmark::DoNotOptimize(grasping::detect_planar_grasps(obj.visible, obj.visible_normals, obj.floor_z));
         break;
@@ -113,7 +127,7 @@ void run_stage(benchmark::State& state, Stage stage) {
         benchmark::DoNotOptimize(pose_reasoner::reason_goal(obj.box_pose, obj.box_size, m.robot, m.world, m.hand));
         break;
     }
-    points += static_cast<double>(clouds[k].size() / 3);
+    points += static_cast<double>(in.clouds[k].size() / 3);
     k = (k + 1) % kEpisodes;
   }
   state.counters["points"] = benchmark::Counter(points, benchmark::Counter::kAvgIterations);
@@ -147,7 +161,7 @@ int main(int argc, char** argv) {
           label + ", " + (n == kDefaultSize ? "default cloud" : std::to_string(n / 1000) + "k points");
       const auto it = m.find(name + "/" + std::to_string(n));
       if (it == m.end()) {  // perception failed on that cloud
-        rows.push_back({figure, NAN, "ms", "", NAN, {}, {}, {}, {}, "failed: " + failures()[static_cast<int>(n)]});
+        rows.push_back({figure, NAN, "ms", "", NAN, {}, {}, {}, {}, "failed: " + prepared(static_cast<int>(n)).error});
         continue;
       }
       const auto& r = it->second;

@@ -27,12 +27,9 @@ for g in "${groups[@]}"; do
     planners) "$BUILD/bin/exg_bench_planners" --json "$rows" >"$OUT/planners.log" 2>&1 ;;
     episode) BUILD=$BUILD bash bench/episodes.sh "$rows" ;;
     *) echo "bench: unknown group '$g' (dds sim perception planners episode)" >&2; exit 2 ;;
-  esac || echo "bench: $g failed (see $OUT/$g.log)" >&2
+  esac || echo "bench: $g failed (its output is above, or in $OUT/$g.log)" >&2
   echo "   $g: $(($(date +%s) - t0)) s" >&2
 done
-# The episode run's memory rows are their own group in the table.
-[ -f "$OUT/episode.jsonl" ] && grep '"group": *"memory"' "$OUT/episode.jsonl" >"$OUT/memory.jsonl" &&
-  sed -i '/"group": *"memory"/d' "$OUT/episode.jsonl" && files+=("$OUT/memory.jsonl")
 echo >&2
 "$BUILD/bin/exg_bench_table" --out "$OUT/bench.json" "${files[@]}" | tee "$OUT/table.txt"
 echo "bench: $(($(date +%s) - start)) s; the table is in $OUT/table.txt, every figure in $OUT/bench.json" >&2
