@@ -141,6 +141,14 @@ void run_job(int job, const std::vector<uint64_t>& seeds, const EvalOptions& o, 
     throw CliError("cannot start " + exe + " launch " + file);
   posix_spawn_file_actions_destroy(&fa);
   posix_spawnattr_destroy(&attr);
+  // The system stops with the job, however the job ends (done, or an error thrown).
+  struct StopOnExit {
+    pid_t pid;
+    ~StopOnExit() {
+      kill(pid, SIGINT);
+      waitpid(pid, nullptr, 0);
+    }
+  } stop_system{launcher};
 
   dds::Participant pp("exg/eval", std::stoi(domain));
   dds::Client<msg::RunEpisodeRequest, msg::RunEpisodeReply> run(pp, "exg/executive/run_episode");
@@ -157,15 +165,14 @@ void run_job(int job, const std::vector<uint64_t>& seeds, const EvalOptions& o, 
     }
     if (!up) std::this_thread::sleep_for(milliseconds(100));
   }
-  if (!up) {
-    kill(launcher, SIGINT);
-    waitpid(launcher, nullptr, 0);
+  if (!up)
     throw CliError("job " + std::to_string(job) + ": the system did not come up within 60 s (see " + log + ")");
-  }
   for (uint64_t seed : seeds) {
     if (interrupted()) break;
     truth.take();  // what came before this episode
     const auto rep = run.call(msg::RunEpisodeRequest{{}, seed, o.reposer, 0}, seconds(600));
+    if (rep.result.failure_reason == "wrong_reposer")  // every episode would say the same
+      throw CliError("--reposer " + o.reposer + ": " + rep.result.failure_detail);
     std::vector<msg::GroundTruth> seen;
     for (int i = 0; i < 40; ++i) {  // reliable, so they arrive; allow for the last in flight
       for (auto& g : truth.take())
@@ -175,11 +182,6 @@ void run_job(int job, const std::vector<uint64_t>& seeds, const EvalOptions& o, 
     if (seen.empty()) throw CliError("no ground truth for episode " + std::to_string(seed));
     const msg::GroundTruth before = seen.front(), after = seen.back();
     const bool lifted = after.box_pose.position.z - before.box_pose.position.z >= 0.10;
-    if (rep.result.failure_reason == "wrong_reposer") {  // every episode would say the same
-      kill(launcher, SIGINT);
-      waitpid(launcher, nullptr, 0);
-      throw CliError("--reposer " + o.reposer + ": " + rep.result.failure_detail);
-    }
     const bool success = rep.status.ok && rep.result.certified && rep.result.grasped && lifted;
     const json line = to_json(rep.result, before, after, success);
     {
@@ -194,8 +196,6 @@ void run_job(int job, const std::vector<uint64_t>& seeds, const EvalOptions& o, 
     ++tally.reasons[success ? "success" : rep.result.failure_reason.empty() ? "not_lifted" : rep.result.failure_reason];
     progress(tally, total, start);
   }
-  kill(launcher, SIGINT);
-  waitpid(launcher, nullptr, 0);
 }
 
 void eval(const EvalOptions& o) {
