@@ -16,7 +16,7 @@ namespace {
 // A cloud with too many directions (a noisy or round object) is one group: a full scan.
 class NormalGroups {
  public:
-  explicit NormalGroups(const std::vector<Eigen::Vector3d>& unit_normals) {
+  explicit NormalGroups(const std::vector<Eigen::Vector3d>& unit_normals) : n_(unit_normals.size()) {
     const double cos_group = std::cos(kGroupAngle);
     for (std::size_t j = 0; j < unit_normals.size(); ++j) {
       const Eigen::Vector3d& nj = unit_normals[j];
@@ -25,7 +25,6 @@ class NormalGroups {
       while (g < dirs_.size() && dirs_[g].dot(nj) < cos_group) ++g;
       if (g == dirs_.size()) {
         if (dirs_.size() == kMaxGroups) {
-          all_count_ = unit_normals.size();
           all_ = true;
           return;
         }
@@ -39,7 +38,7 @@ class NormalGroups {
   template <class F>
   void visit(const Eigen::Vector3d& dir, double cone, F&& f) const {
     if (all_) {
-      for (std::size_t j = 0; j < all_count_; ++j) f(j);
+      for (std::size_t j = 0; j < n_; ++j) f(j);
       return;
     }
     const double cos_reach = std::cos(std::min(M_PI, cone + kGroupAngle));
@@ -51,10 +50,10 @@ class NormalGroups {
  private:
   static constexpr double kGroupAngle = 5 * M_PI / 180;
   static constexpr std::size_t kMaxGroups = 64;
+  std::size_t n_;
   std::vector<Eigen::Vector3d> dirs_;
   std::vector<std::vector<std::size_t>> members_;
   bool all_ = false;
-  std::size_t all_count_ = 0;
 };
 
 }  // namespace
@@ -102,7 +101,7 @@ AntipodalContacts antipodal_contacts(const std::vector<float>& xyz, const std::v
   for (std::size_t j = 0; j < n; ++j)
     unit_normals[j] = Eigen::Vector3d(normals[3 * j], normals[3 * j + 1], normals[3 * j + 2]).normalized();
   const NormalGroups groups(unit_normals);
-  const double cos_cone = std::cos(std::atan(p.friction));
+  const double cone = std::atan(p.friction), cos_cone = std::cos(cone);
   const double ray_radius_sq = p.ray_radius_m * p.ray_radius_m;
   for (std::size_t i = 0; i < n; ++i) out.centroid += P(i);
   out.centroid /= static_cast<double>(n);
@@ -116,7 +115,7 @@ AntipodalContacts antipodal_contacts(const std::vector<float>& xyz, const std::v
     // facing back most squarely (the first in the cloud among equals).
     std::size_t best = n;
     double best_cos = cos_cone;
-    groups.visit(-ni, std::acos(cos_cone), [&](std::size_t j) {
+    groups.visit(-ni, cone, [&](std::size_t j) {
       const double c = unit_normals[j].dot(-ni);
       if (!(c > best_cos || (c == best_cos && best != n && j < best))) return;
       const Eigen::Vector3d d = P(j) - pi;
@@ -148,6 +147,7 @@ std::vector<Grasp6D> grasps_at(const AntipodalContacts& contacts, const Eigen::I
     const Eigen::Vector3d pi = object_pose * c.first, pj = object_pose * c.second;
     const Eigen::Vector3d axis = (pj - pi).normalized();
     const Eigen::Vector3d mid = (pi + pj) / 2;
+    const double width = (pj - pi).norm();
     // Gravity's lever about the closing line once lifted: the centroid's offset across it.
     const double off_centre = std::abs((centroid - mid).dot(Eigen::Vector3d::UnitZ().cross(axis)));
     // Approach directions around the closing axis; prefer from above.
@@ -162,7 +162,7 @@ std::vector<Grasp6D> grasps_at(const AntipodalContacts& contacts, const Eigen::I
       g.tcp.linear().col(2) = z;
       g.tcp.linear().col(0) = axis.cross(z);
       g.tcp.translation() = mid + p.pad_centre_above_tcp_m * z;
-      g.width = (pj - pi).norm();
+      g.width = width;
       g.antipodality = c.antipodality;
       g.approach = up;
       g.off_centre = off_centre;
