@@ -15,6 +15,11 @@
     <Discovery>
       <ParticipantIndex>auto</ParticipantIndex>
       <MaxAutoParticipantIndex>60</MaxAutoParticipantIndex>
+      <!-- A process that dies without leaving (SIGKILL, a crash) stays matched
+           until its lease runs out, and reliable writers to its readers block until
+           then: 3 s rather than the default 10 s, shorter than a component takes to
+           be respawned and restored. Every component's heartbeat (10 Hz) renews it. -->
+      <LeaseDuration>3 s</LeaseDuration>
       <Peers>
         <Peer address="127.0.0.1"/>
       </Peers>

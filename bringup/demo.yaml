@@ -4,6 +4,10 @@
 # `make demo` runs seeded episodes on it with exg eval and writes the report.
 launch:
   - arg: {name: respawn, default: "true", description: restart a process that dies}
+  - arg: {name: heartbeat_timeout, default: "2.0", description: seconds without a heartbeat before a component is lost}
+  - arg: {name: respawn_timeout, default: "30.0", description: seconds the manager waits for a lost component to come back}
+  - arg: {name: reposer_budget, default: "1.0", description: seconds reposer_mpc may take per decision}
+  - arg: {name: service_timeout, default: "30.0", description: seconds the executive waits for any other component's answer}
   - container:
       name: sim_container
       respawn: $(var respawn)
@@ -33,18 +37,20 @@ launch:
       name: reposer_mpc_container
       respawn: $(var respawn)
       components:
-        - {type: reposer_mpc::ReposerMpc, name: reposer_mpc}
+        - {type: reposer_mpc::ReposerMpc, name: reposer_mpc, params: {time_budget_s: $(var reposer_budget)}}
   - container:
       name: executive_container
       respawn: $(var respawn)
       components:
-        - {type: executive::Executive, name: executive}
+        - {type: executive::Executive, name: executive, params: {service_timeout_s: $(var service_timeout)}}
   - container:
       name: manager_container
+      respawn: $(var respawn)
       components:
         - type: lifecycle_manager::LifecycleManager
           name: lifecycle_manager
           state: active
           params:
             components: [sim, perception, grasping, pose_reasoner, motion, reposer_mpc, executive]
-            heartbeat_timeout_s: 2.0
+            heartbeat_timeout_s: $(var heartbeat_timeout)
+            respawn_timeout_s: $(var respawn_timeout)

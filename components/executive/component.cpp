@@ -20,11 +20,15 @@ class Executive : public component::Component {
     params().declare("propose_timeout_s", 60.0, "timeout of a reposer's decision", 0.1, 600.0);
     params().declare("push_speed_mps", 0.08, "hand speed along a push", 0.005, 0.5);
     params().declare("push_standoff_m", 0.05, "pre-contact distance of a push's approach", 0.0, 0.3);
+    params().declare("manager", std::string("lifecycle_manager"),
+                     "lifecycle manager whose events say a component is lost (empty: none)");
+    params().declare("restore_timeout_s", 60.0, "how long an episode waits for a lost component to be restored", 0.0,
+                     3600.0);
   }
 
  protected:
   CallbackReturn on_configure() override {
-    runner_ = std::make_unique<EpisodeRunner>(participant());
+    runner_ = std::make_unique<EpisodeRunner>(participant(), param<std::string>("manager"), full_name());
     service_ = make_service<RunEpisodeRequest, RunEpisodeReply>("run_episode", [this](const RunEpisodeRequest& r) {
       if (state() != component::State::ACTIVE) throw std::runtime_error("executive is not active");
       EpisodeOptions o;
@@ -36,6 +40,7 @@ class Executive : public component::Component {
       o.propose_timeout = std::chrono::milliseconds(static_cast<int64_t>(1000 * param<double>("propose_timeout_s")));
       o.push_speed_mps = param<double>("push_speed_mps");
       o.push_standoff_m = param<double>("push_standoff_m");
+      o.restore_timeout = std::chrono::milliseconds(static_cast<int64_t>(1000 * param<double>("restore_timeout_s")));
       RunEpisodeReply rep;
       rep.result = runner_->run(r.seed, r.reposer.empty() ? "none" : r.reposer, o);
       rep.status.ok = true;

@@ -39,8 +39,9 @@ WorldDescription world_of(const ObjectEstimate& object) {
 
 }  // namespace
 
-EpisodeRunner::EpisodeRunner(dds::Participant& pp)
-    : reset_(pp, "exg/sim/reset"),
+EpisodeRunner::EpisodeRunner(dds::Participant& pp, const std::string& manager, const std::string& self)
+    : watch_(manager.empty() ? nullptr : std::make_unique<lifecycle_manager::LossWatch>(pp, manager, self)),
+      reset_(pp, "exg/sim/reset"),
       capture_(pp, "exg/sim/capture"),
       perceive_(pp, "exg/perception/perceive"),
       planar_(pp, "exg/grasping/detect_planar"),
@@ -51,6 +52,37 @@ EpisodeRunner::EpisodeRunner(dds::Participant& pp)
       propose_(pp, "exg/reposer/propose") {}
 
 EpisodeResult EpisodeRunner::run(uint64_t seed, const std::string& reposer, const EpisodeOptions& o) {
+  const auto seconds = [](std::chrono::milliseconds d) { return std::to_string(d.count() / 1000) + " s"; };
+  auto lost_result = [&](const std::string& detail) {
+    EpisodeResult r;
+    r.seed = seed;
+    r.reposer = reposer;
+    r.failure_reason = "component_lost";
+    r.failure_detail = detail;
+    return r;
+  };
+  // Lost before it begins (the loss came after the last episode's last call).
+  if (watch_ && !watch_->lost().empty()) {
+    const std::string who = watch_->describe_lost();
+    if (!watch_->wait_restored(o.restore_timeout))
+      return lost_result("lost before the episode and not restored within " + seconds(o.restore_timeout) + ": " + who);
+  }
+  EpisodeResult result = attempt(seed, reposer, o);
+  if (result.failure_reason != "component_lost") return result;
+  const Interruption interrupted{result.stages.empty() ? "" : result.stages.back().stage, result.failure_detail};
+  if (!watch_->wait_restored(o.restore_timeout)) {
+    result.failure_detail += "; not restored within " + seconds(o.restore_timeout);
+    result.interruptions.push_back(interrupted);
+    return result;
+  }
+  result = attempt(seed, reposer, o);
+  result.interruptions.insert(result.interruptions.begin(), interrupted);
+  return result;
+}
+
+EpisodeResult EpisodeRunner::attempt(uint64_t seed, const std::string& reposer, const EpisodeOptions& o) {
+  const uint64_t losses_before = watch_ ? watch_->losses() : 0;
+  abandon_ = [this, losses_before] { return watch_ && watch_->losses() != losses_before; };
   EpisodeResult result;
   result.seed = seed;
   result.reposer = reposer;
@@ -74,7 +106,7 @@ EpisodeResult EpisodeRunner::run(uint64_t seed, const std::string& reposer, cons
         ex.kind = ExecuteKind::EXECUTE_TRAJECTORY;
         ex.trajectory = seg.trajectory;
       }
-      last = execute_.call(ex, timeout);
+      last = call(execute_, ex, timeout);
       if (!last.status.ok) return seg.label + ": " + last.status.message;
     }
     return "";
@@ -84,24 +116,24 @@ EpisodeResult EpisodeRunner::run(uint64_t seed, const std::string& reposer, cons
     ExecuteRequest open{};
     open.kind = ExecuteKind::EXECUTE_GRIPPER;
     open.gripper = {0.08, 0};
-    return checked(execute_.call(open, timeout), "execute_failed").final_state;
+    return checked(call(execute_, open, timeout), "execute_failed").final_state;
   };
   // Straight up by `distance`, off whatever the hand presses on.
   auto back_up = [&](double distance) {
     ExecuteRequest up{};
     up.kind = ExecuteKind::EXECUTE_PUSH;
     up.push = CartesianPush{{0, 0, 1}, distance, o.push_speed_mps, kRetreatForceN};
-    return execute_.call(up, timeout).final_state;
+    return call(execute_, up, timeout).final_state;
   };
   // Capture and perceive; with a `reference_size` (the first fit's), the box's axes are
   // put in the first fit's order, which the goal pose refers to.
   auto observe = [&](const Vector3* reference_size) {
     next("capture");
-    const auto cloud = checked(capture_.call({}, timeout), "capture_failed").cloud;
+    const auto cloud = checked(call(capture_, {}, timeout), "capture_failed").cloud;
     next("perceive");
     PerceiveRequest pr;
     pr.cloud = cloud;
-    ObjectEstimate object = checked(perceive_.call(pr, timeout), "perception_failed").object;
+    ObjectEstimate object = checked(call(perceive_, pr, timeout), "perception_failed").object;
     if (!reference_size) return object;
     Eigen::Vector3d size;
     object.box_pose = to_msg(reposing::align_axes(from_msg(object.box_pose), from_msg(object.box_size),
@@ -111,15 +143,15 @@ EpisodeResult EpisodeRunner::run(uint64_t seed, const std::string& reposer, cons
   };
 
   try {
-    checked(reset_.call(ResetRequest{{}, seed}, timeout), "reset_failed");
+    checked(call(reset_, ResetRequest{{}, seed}, timeout), "reset_failed");
     ObjectEstimate object = observe(nullptr);
     const Vector3 first_size = object.box_size;
     next("certify");
-    const auto planar = checked(planar_.call(DetectPlanarRequest{{}, object}, timeout), "certify_failed");
+    const auto planar = checked(call(planar_, DetectPlanarRequest{{}, object}, timeout), "certify_failed");
     result.certified = planar.grasps.empty();
     if (!result.certified) throw StageFailure("not_certified", "the planar baseline grasps it at the start");
     next("reason");
-    const auto goal = reason_.call(ReasonRequest{{}, object}, timeout);
+    const auto goal = call(reason_, ReasonRequest{{}, object}, timeout);
     result.goal_found = goal.goal.found;
     result.goal_face = goal.goal.face;
     result.goal_pose = goal.goal.pose;
@@ -140,11 +172,11 @@ EpisodeResult EpisodeRunner::run(uint64_t seed, const std::string& reposer, cons
       back.start = from.positions;
       back.kind = PrimitiveKind::PRIMITIVE_JOINT_GOAL;
       back.joint_goal = home.positions;  // the box has moved: no object to avoid but what the pads may brush
-      auto path = plan_.call(back, o.plan_timeout);
+      auto path = call(plan_, back, o.plan_timeout);
       if (!path.status.ok && path.result == PlanStatusId::PLAN_START_IN_COLLISION) {
         // Still touching a wall or the box: straight up first, then plan again.
         back.start = back_up(0.08).positions;
-        path = plan_.call(back, o.plan_timeout);
+        path = call(plan_, back, o.plan_timeout);
       }
       if (!path.status.ok) throw StageFailure("return_failed", path.status.message);
       ExecuteReply done;
@@ -155,7 +187,7 @@ EpisodeResult EpisodeRunner::run(uint64_t seed, const std::string& reposer, cons
 
     for (int step = 0;; ++step) {
       next("detect_grasps");
-      const auto grasps = checked(grasps_.call(Detect6DofRequest{{}, object}, timeout), "grasp_detection_failed").grasps;
+      const auto grasps = checked(call(grasps_, Detect6DofRequest{{}, object}, timeout), "grasp_detection_failed").grasps;
       result.grasp_candidates = static_cast<uint32_t>(grasps.size());
       if (!result.steps.empty()) result.steps.back().grasp_candidates = result.grasp_candidates;
       if (!grasps.empty()) {
@@ -170,7 +202,7 @@ EpisodeResult EpisodeRunner::run(uint64_t seed, const std::string& reposer, cons
           req.grasp.tcp = grasps[g].tcp;
           req.grasp.opening = std::min(0.08, grasps[g].width + 0.02);
           req.world = world_of(object);
-          plan = plan_.call(req, o.plan_timeout);
+          plan = call(plan_, req, o.plan_timeout);
           if (plan.status.ok) break;
           last_error = plan.status.message;
         }
@@ -186,7 +218,7 @@ EpisodeResult EpisodeRunner::run(uint64_t seed, const std::string& reposer, cons
           still.positions = done.final_state.positions;
           hold.trajectory.points = {still};
           hold.trajectory.goal_tolerance = 0.1;
-          done = execute_.call(hold, timeout);
+          done = call(execute_, hold, timeout);
           result.grasped = done.object_between_fingers;
           if (result.grasped) break;
           if (step >= steps) throw StageFailure("dropped", "the object is not between the fingers after the hold");
@@ -214,7 +246,7 @@ EpisodeResult EpisodeRunner::run(uint64_t seed, const std::string& reposer, cons
       ask.step = step;
       ask.push_speed = o.push_speed_mps;
       ask.push_standoff = o.push_standoff_m;
-      const auto proposal = checked(propose_.call(ask, o.propose_timeout), "reposer_failed");
+      const auto proposal = checked(call(propose_, ask, o.propose_timeout), "reposer_failed");
       // Whichever reposer is active answers: one of another kind than asked for (a typo,
       // or a swap not made) ends the episode rather than quietly standing in.
       if (proposal.reposer != reposer)
@@ -244,7 +276,7 @@ EpisodeResult EpisodeRunner::run(uint64_t seed, const std::string& reposer, cons
       req.push = PushPrimitive{proposal.action.contact, proposal.action.normal, proposal.action.motion,
                                o.push_standoff_m, o.push_speed_mps};
       req.world = world_of(object);
-      const auto plan = plan_.call(req, o.plan_timeout);
+      const auto plan = call(plan_, req, o.plan_timeout);
       if (!plan.status.ok) {
         record.outcome = "plan_failed";
         record.detail = plan.status.message;
@@ -265,8 +297,13 @@ EpisodeResult EpisodeRunner::run(uint64_t seed, const std::string& reposer, cons
     result.failure_reason = f.reason;
     result.failure_detail = f.what();
   } catch (const dds::ServiceError& e) {
-    result.failure_reason = stage + (e.kind() == dds::ServiceError::Kind::timeout ? "_timeout" : "_unavailable");
-    result.failure_detail = e.what();
+    if (e.kind() == dds::ServiceError::Kind::abandoned) {
+      result.failure_reason = "component_lost";
+      result.failure_detail = "lost during " + stage + ": " + watch_->last_loss();
+    } else {
+      result.failure_reason = stage + (e.kind() == dds::ServiceError::Kind::timeout ? "_timeout" : "_unavailable");
+      result.failure_detail = e.what();
+    }
   }
   next("done");  // records the last (or failing) stage's time
   return result;

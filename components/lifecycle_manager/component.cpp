@@ -17,6 +17,7 @@ using component::CallbackReturn;
 using component::State;
 using component::Transition;
 using ChangeStateClient = dds::Client<ChangeStateRequest, ChangeStateReply>;
+using GetStateClient = dds::Client<GetStateRequest, GetStateReply>;
 
 class LifecycleManager : public component::Component {
  public:
@@ -65,6 +66,7 @@ class LifecycleManager : public component::Component {
     events_.reset();
     heartbeats_.reset();
     clients_.clear();
+    state_clients_.clear();
     return CallbackReturn::SUCCESS;
   }
 
@@ -85,8 +87,10 @@ class LifecycleManager : public component::Component {
 
   void watch(const std::string& c) {
     tracker_->watch(c);
-    if (!clients_.count(c))
+    if (!clients_.count(c)) {
       clients_[c] = std::make_unique<ChangeStateClient>(participant(), "exg/" + c + "/change_state");
+      state_clients_[c] = std::make_unique<GetStateClient>(participant(), "exg/" + c + "/get_state");
+    }
   }
 
   void event(const std::string& c, ManagerEventKind kind, const std::string& detail) {
@@ -113,6 +117,15 @@ class LifecycleManager : public component::Component {
       return false;
     }
     State now = current_.count(c) ? current_[c] : tracker_->state(c);
+    if (now == State::UNKNOWN) {
+      // Not heard from yet (this manager was just started, perhaps respawned while
+      // the components ran on): ask rather than assume it is unconfigured.
+      try {
+        now = state_clients_.at(c)->call({}, ms("service_timeout_s")).state;
+      } catch (const dds::ServiceError&) {
+        now = State::UNCONFIGURED;
+      }
+    }
     if (now == State::UNKNOWN) now = State::UNCONFIGURED;
     for (int attempt = 0; attempt < 2 && now != goal; ++attempt) {
       for (Transition t : component::path(now, goal)) {
@@ -243,6 +256,7 @@ class LifecycleManager : public component::Component {
   std::vector<std::string> managed_;
   std::unique_ptr<LivelinessTracker> tracker_;
   std::map<std::string, std::unique_ptr<ChangeStateClient>> clients_;
+  std::map<std::string, std::unique_ptr<GetStateClient>> state_clients_;
   std::map<std::string, State> desired_;
   std::map<std::string, State> current_;  // only touched by the worker (and on_shutdown after it stopped)
   std::unique_ptr<dds::Reader<Heartbeat>> heartbeats_;

@@ -16,7 +16,7 @@ namespace exg::dds {
 // Why a call produced no reply.
 class ServiceError : public std::runtime_error {
  public:
-  enum class Kind { no_server, timeout };
+  enum class Kind { no_server, timeout, abandoned };
   ServiceError(Kind kind, const std::string& what) : std::runtime_error(what), kind_(kind) {}
   Kind kind() const { return kind_; }
 
@@ -80,36 +80,65 @@ class Client {
   }
   ~Client() { dds_delete(waitset_); }
 
-  // Waits until a server is discovered; false on timeout.
-  bool wait_for_server(std::chrono::milliseconds timeout) {
+  // Waits until a server is discovered; false on timeout (or when `give_up` says so).
+  bool wait_for_server(std::chrono::milliseconds timeout, const std::function<bool()>& give_up = {}) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     while (requests_.matched() == 0 || replies_.matched() == 0) {
-      if (std::chrono::steady_clock::now() >= deadline) return false;
+      if (std::chrono::steady_clock::now() >= deadline || (give_up && give_up())) return false;
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
     return true;
   }
 
+  // Says, while a call waits, that its answer is no longer wanted (e.g. the server's
+  // process was lost: the answer will never come).
+  using Abandon = std::function<bool()>;
+
   // Sends `req` (its id is filled in) and returns the server's reply. The reply's
   // status says whether the server handled it.
   // @throws ServiceError(no_server) when no server appears within `timeout`,
-  //         ServiceError(timeout) when the server does not answer within `timeout`.
-  Rep call(Req req, std::chrono::milliseconds timeout = std::chrono::seconds(5)) {
+  //         ServiceError(timeout) when the server does not answer within `timeout`,
+  //         ServiceError(abandoned) when `abandon` says so first (asked every 50 ms).
+  Rep call(Req req, std::chrono::milliseconds timeout = std::chrono::seconds(5), const Abandon& abandon = {}) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
-    if (!wait_for_server(timeout))
+    auto give_up = [&] {
+      if (abandon && abandon())
+        throw ServiceError(ServiceError::Kind::abandoned, "call to service '" + name_ + "' abandoned");
+    };
+    give_up();
+    if (!wait_for_server(timeout, abandon)) {
+      give_up();
       throw ServiceError(ServiceError::Kind::no_server,
                          "no server for service '" + name_ + "' (waited " + seconds(timeout) + ")");
+    }
     req.id.client = client_id_;
     req.id.seq = ++seq_;
-    requests_.write(req);
+    // A reliable write blocks while a matched reader does not acknowledge; a server
+    // whose process died stays matched until its DDS lease runs out (a few seconds),
+    // so a write that times out is tried again until the call's own deadline.
+    while (true) {
+      try {
+        requests_.write(req);
+        break;
+      } catch (const DdsError& e) {
+        if (e.code() != DDS_RETCODE_TIMEOUT) throw;
+        give_up();
+        if (std::chrono::steady_clock::now() >= deadline)
+          throw ServiceError(ServiceError::Kind::timeout,
+                             "service '" + name_ + "' took no request within " + seconds(timeout));
+      }
+    }
+    constexpr auto kAskEvery = std::chrono::milliseconds(50);
     while (true) {
       for (Rep& rep : replies_.take())
         if (rep.id.client == client_id_ && rep.id.seq == seq_) return rep;
+      give_up();
       const auto left = deadline - std::chrono::steady_clock::now();
       if (left <= std::chrono::nanoseconds(0))
         throw ServiceError(ServiceError::Kind::timeout,
                            "service '" + name_ + "' did not answer within " + seconds(timeout));
-      dds_waitset_wait(waitset_, nullptr, 0, std::chrono::duration_cast<std::chrono::nanoseconds>(left).count());
+      const auto wait = abandon ? std::min<std::chrono::nanoseconds>(left, kAskEvery) : left;
+      dds_waitset_wait(waitset_, nullptr, 0, std::chrono::duration_cast<std::chrono::nanoseconds>(wait).count());
     }
   }
 

@@ -3,6 +3,9 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <fcntl.h>
+#include <filesystem>
+#include <fstream>
 #include <spawn.h>
 #include <string>
 #include <thread>
@@ -36,28 +39,41 @@ bool eventually(Pred p, std::chrono::milliseconds limit) {
   return true;
 }
 
-// `exg launch FILE ARGS...` in the background, stopped with SIGINT (the launcher's
-// orderly shutdown) when destroyed unless stop() came first.
-class Launch {
+// `exg ARGS...` in the background (output to `log` when given), stopped with SIGINT
+// (an orderly shutdown) when destroyed unless stop() or wait() came first.
+class Background {
  public:
-  explicit Launch(const std::string& file, std::vector<std::string> args = {}) {
+  explicit Background(std::vector<std::string> args, const std::string& log = "") {
     const std::string exe = std::string(EXG_BIN_DIR) + "/exg";
-    args.insert(args.begin(), {exe, "launch", file});
+    args.insert(args.begin(), exe);
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
-    if (posix_spawn(&pid_, exe.c_str(), nullptr, nullptr, argv.data(), environ) != 0) pid_ = -1;
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    if (!log.empty()) {
+      posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      posix_spawn_file_actions_adddup2(&fa, 1, 2);
+    }
+    if (posix_spawn(&pid_, exe.c_str(), &fa, nullptr, argv.data(), environ) != 0) pid_ = -1;
+    posix_spawn_file_actions_destroy(&fa);
   }
-  ~Launch() { stop(); }
-  Launch(const Launch&) = delete;
-  Launch& operator=(const Launch&) = delete;
+  ~Background() { stop(); }
+  Background(const Background&) = delete;
+  Background& operator=(const Background&) = delete;
 
   bool started() const { return pid_ > 0; }
-  // SIGINT and wait; the launcher's exit status (-1 if it was not running).
-  int stop() {
+  pid_t pid() const { return pid_; }
+  // SIGINT and wait; the wait status (-1 if it was not running).
+  int stop() { return signal_and_wait(SIGINT); }
+  int signal_and_wait(int sig) {
+    if (pid_ > 0) kill(pid_, sig);
+    return wait();
+  }
+  // Waits for it to end by itself; the wait status (-1 if it was not running).
+  int wait() {
     if (pid_ <= 0) return -1;
     int status = 0;
-    kill(pid_, SIGINT);
     waitpid(pid_, &status, 0);
     pid_ = -1;
     return status;
@@ -66,5 +82,47 @@ class Launch {
  private:
   pid_t pid_ = -1;
 };
+
+// `exg launch FILE ARGS...` in the background.
+class Launch : public Background {
+ public:
+  explicit Launch(const std::string& file, std::vector<std::string> args = {})
+      : Background(with_launch(file, std::move(args))) {}
+
+ private:
+  static std::vector<std::string> with_launch(const std::string& file, std::vector<std::string> args) {
+    args.insert(args.begin(), {"launch", file});
+    return args;
+  }
+};
+
+// The parent of process `pid` (0 if it is gone).
+inline pid_t parent_of(pid_t pid) {
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string all((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
+  const auto close = all.rfind(')');  // the command name may hold spaces
+  if (close == std::string::npos) return 0;
+  char state = 0;
+  int ppid = 0;
+  std::sscanf(all.c_str() + close + 1, " %c %d", &state, &ppid);
+  return ppid;
+}
+
+// A process under `root` (any depth) whose command line contains `part`; 0 if none.
+inline pid_t find_descendant(pid_t root, const std::string& part) {
+  for (const auto& e : std::filesystem::directory_iterator("/proc")) {
+    const std::string name = e.path().filename();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    const pid_t pid = std::stoi(name);
+    std::ifstream cmd(e.path() / "cmdline");
+    std::string line((std::istreambuf_iterator<char>(cmd)), std::istreambuf_iterator<char>());
+    for (auto& c : line)
+      if (c == '\0') c = ' ';
+    if (line.find(part) == std::string::npos) continue;
+    for (pid_t p = parent_of(pid); p > 1; p = parent_of(p))
+      if (p == root) return pid;
+  }
+  return 0;
+}
 
 }  // namespace exg::testing

@@ -175,6 +175,28 @@ TEST(Dds, SlowServerTimesOut) {
   }
 }
 
+TEST(Dds, AbandonedCallReturnsBeforeItsTimeout) {
+  Participant pp("dds_test");
+  Executor ex(pp);
+  Service<GetStateRequest, GetStateReply> srv(pp, ex, "exg/test/stuck", [](const GetStateRequest&) {
+    std::this_thread::sleep_for(3s);
+    return GetStateReply{};
+  });
+  ex.start();
+  Client<GetStateRequest, GetStateReply> c(pp, "exg/test/stuck");
+  ASSERT_TRUE(c.wait_for_server(5s));
+  const auto start = std::chrono::steady_clock::now();
+  const auto give_up_at = start + 300ms;  // e.g. the server's process was reported lost
+  try {
+    c.call({}, 10s, [&] { return std::chrono::steady_clock::now() >= give_up_at; });
+    FAIL() << "expected ServiceError";
+  } catch (const ServiceError& e) {
+    EXPECT_EQ(e.kind(), ServiceError::Kind::abandoned);
+    EXPECT_STREQ(e.what(), "call to service 'exg/test/stuck' abandoned");
+  }
+  EXPECT_LT(std::chrono::steady_clock::now() - start, 2s);
+}
+
 TEST(Dds, ErrorsCarryDdsMessage) {
   try {
     check(DDS_RETCODE_BAD_PARAMETER, "doing something");

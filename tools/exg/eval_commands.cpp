@@ -4,11 +4,19 @@
 // the file; a progress bar with ETA and the running success rate; a summary with a
 // 95% Wilson interval and failure counts. The evaluator is the one reader of
 // exg/sim/ground_truth: it confirms the lift against the true box.
-#include <spawn.h>
+//
+// Faults: a job's system dies with it (even with exg eval SIGKILLed), and a job
+// does not start on a domain where another system still runs. The executive retries
+// an episode a lost component interrupted; exg eval does the same when the lost one
+// is the executive itself. Either way the seed has one line, which lists the
+// interruptions.
+#include <sys/prctl.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <csignal>
+#include <cstring>
 #include <fcntl.h>
 
 #include <filesystem>
@@ -21,11 +29,47 @@
 
 #include <nlohmann/json.hpp>
 
+#include "components/lifecycle_manager/loss_watch.hpp"
 #include "runtime/dds/service.hpp"
 #include "tools/exg/cli_common.hpp"
 #include "tools/exg/stats.hpp"
 
 extern char** environ;
+
+namespace exg::cli {
+namespace {
+
+// Starts `argv` with `env` in its own process group (a Ctrl-C at the terminal reaches
+// exg eval only, which finishes the episode in flight, writes its line and then stops
+// the system), output to `log`. The child gets SIGTERM if the thread that started it
+// ends, so a SIGKILLed exg eval leaves no system behind.
+pid_t start_system(std::vector<std::string> args, std::vector<std::string> env, const std::string& log) {
+  std::vector<char*> argv, envp;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  for (auto& e : env) envp.push_back(e.data());
+  envp.push_back(nullptr);
+  const pid_t parent = getpid();
+  const pid_t pid = fork();
+  if (pid < 0) throw CliError("cannot start " + args[0] + ": " + std::strerror(errno));
+  if (pid == 0) {  // only async-signal-safe calls until exec
+    setpgid(0, 0);
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (getppid() != parent) _exit(127);
+    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) {
+      dup2(fd, 1);
+      dup2(fd, 2);
+      close(fd);
+    }
+    execve(argv[0], argv.data(), envp.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+}  // namespace
+}  // namespace exg::cli
 
 namespace exg::cli {
 
@@ -96,6 +140,8 @@ json to_json(const msg::EpisodeResult& r, const msg::GroundTruth& before, const 
   // Stages repeat with each re-posing step: their times add up.
   for (const auto& s : r.stages) stages[s.stage] = stages.value(s.stage, 0.0) + s.seconds;
   j["stage_seconds"] = stages;
+  j["interruptions"] = json::array();
+  for (const auto& i : r.interruptions) j["interruptions"].push_back({{"stage", i.stage}, {"detail", i.detail}});
   return j;
 }
 
@@ -108,39 +154,40 @@ void progress(Tally& t, int total, steady_clock::time_point start) {
   std::fflush(stderr);
 }
 
+// Another system on this domain (an earlier run still shutting down, or a second exg
+// eval) would answer this job's calls too: wait for it to go, or say which it is.
+void wait_for_quiet_domain(dds::Participant& pp, const std::string& domain) {
+  dds::Reader<msg::Heartbeat> heartbeats(pp, "exg/heartbeat", dds::QosProfile::sensor, 64);
+  std::set<std::string> seen;
+  auto quiet_for = [&](milliseconds window) {
+    bool any = false;
+    for (const auto end = steady_clock::now() + window; steady_clock::now() < end;) {
+      for (const auto& hb : heartbeats.take()) any = true, seen.insert(hb.component);
+      std::this_thread::sleep_for(milliseconds(20));
+    }
+    return !any;
+  };
+  if (quiet_for(milliseconds(1000))) return;
+  for (const auto deadline = steady_clock::now() + seconds(30); steady_clock::now() < deadline;)
+    if (quiet_for(milliseconds(1000))) return;
+  std::string who;
+  for (const auto& c : seen) who += (who.empty() ? "" : ", ") + c;
+  throw CliError("DDS domain " + domain + " is in use by another system (heartbeats from " + who +
+                 "); stop it or pick other domains with --domain-base");
+}
+
 void run_job(int job, const std::vector<uint64_t>& seeds, const EvalOptions& o, std::ofstream& out,
              std::mutex& out_mutex, Tally& tally, int total, steady_clock::time_point start) {
   if (seeds.empty()) return;
   const std::string domain = std::to_string(o.domain_base + job);
-  const std::string exe = std::string(EXG_BIN_DIR) + "/exg", file = o.launch;
-  std::vector<std::string> args{exe, "launch", file};
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  // The child gets this job's domain; its output goes to a log beside the results.
-  std::vector<std::string> env_store;
+  dds::Participant pp("exg/eval", std::stoi(domain));
+  wait_for_quiet_domain(pp, domain);
+  std::vector<std::string> env;
   for (char** e = environ; *e; ++e)
-    if (std::string(*e).rfind("EXG_DOMAIN=", 0) != 0) env_store.push_back(*e);
-  env_store.push_back("EXG_DOMAIN=" + domain);
-  std::vector<char*> envp;
-  for (auto& e : env_store) envp.push_back(e.data());
-  envp.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
+    if (std::string(*e).rfind("EXG_DOMAIN=", 0) != 0) env.push_back(*e);
+  env.push_back("EXG_DOMAIN=" + domain);
   const std::string log = o.out + ".job" + std::to_string(job) + ".log";
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  // Its own process group: a Ctrl-C at the terminal reaches exg eval only, which
-  // finishes the episode in flight, writes its line, and then stops the system.
-  posix_spawnattr_t attr;
-  posix_spawnattr_init(&attr);
-  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
-  posix_spawnattr_setpgroup(&attr, 0);
-  pid_t launcher = -1;
-  if (posix_spawn(&launcher, exe.c_str(), &fa, &attr, argv.data(), envp.data()) != 0)
-    throw CliError("cannot start " + exe + " launch " + file);
-  posix_spawn_file_actions_destroy(&fa);
-  posix_spawnattr_destroy(&attr);
+  const pid_t launcher = start_system({std::string(EXG_BIN_DIR) + "/exg", "launch", o.launch}, env, log);
   // The system stops with the job, however the job ends (done, or an error thrown).
   struct StopOnExit {
     pid_t pid;
@@ -150,27 +197,61 @@ void run_job(int job, const std::vector<uint64_t>& seeds, const EvalOptions& o, 
     }
   } stop_system{launcher};
 
-  dds::Participant pp("exg/eval", std::stoi(domain));
   dds::Client<msg::RunEpisodeRequest, msg::RunEpisodeReply> run(pp, "exg/executive/run_episode");
   // Deep enough to hold every truth the sim publishes during an episode (one per
   // reset and per command): the first of a seed is the start, the last the end.
   dds::Reader<msg::GroundTruth> truth(pp, "exg/sim/ground_truth", dds::QosProfile::state, 256);
+  // The executive retries what other lost components interrupt; its own loss is ours
+  // to see: a loss of it since `executive_losses` means the system is not whole.
+  lifecycle_manager::LossWatch watch(pp);
+  uint64_t executive_losses = 0;
   // Up means the executive is active (a lifecycle manager may still be bringing it up).
   dds::Client<msg::GetStateRequest, msg::GetStateReply> state(pp, "exg/executive/get_state");
-  bool up = false;
-  for (const auto deadline = steady_clock::now() + seconds(60); !up && steady_clock::now() < deadline;) {
-    try {
-      up = state.call({}, seconds(2)).state == msg::LifecycleStateId::ACTIVE;
-    } catch (const dds::ServiceError&) {
+  auto wait_up = [&](const std::string& why) {
+    for (const auto deadline = steady_clock::now() + seconds(60); steady_clock::now() < deadline;) {
+      try {
+        if (state.call({}, seconds(2)).state == msg::LifecycleStateId::ACTIVE && watch.lost().count("executive") == 0) {
+          executive_losses = watch.losses("executive");
+          return;
+        }
+      } catch (const dds::ServiceError&) {
+      }
+      std::this_thread::sleep_for(milliseconds(100));
     }
-    if (!up) std::this_thread::sleep_for(milliseconds(100));
-  }
-  if (!up)
-    throw CliError("job " + std::to_string(job) + ": the system did not come up within 60 s (see " + log + ")");
+    throw CliError("job " + std::to_string(job) + ": " + why + " within 60 s (see " + log + ")");
+  };
+  const auto executive_lost = [&] { return watch.losses("executive") != executive_losses; };
+  wait_up("the system did not come up");
   for (uint64_t seed : seeds) {
     if (interrupted()) break;
-    truth.take();  // what came before this episode
-    const auto rep = run.call(msg::RunEpisodeRequest{{}, seed, o.reposer, 0}, seconds(600));
+    msg::RunEpisodeReply rep;
+    json lost_executive = json::array();  // attempts cut short by the executive's own loss
+    for (int attempt = 0;; ++attempt) {
+      if (executive_lost()) wait_up("the executive was lost and not restored");  // between episodes
+      truth.take();  // what came before this attempt
+      try {
+        rep = run.call(msg::RunEpisodeRequest{{}, seed, o.reposer, 0}, seconds(600), executive_lost);
+        break;
+      } catch (const dds::ServiceError& e) {
+        if (e.kind() != dds::ServiceError::Kind::abandoned) throw;
+        lost_executive.push_back({{"stage", "run_episode"}, {"detail", watch.last_loss("executive")}});
+        if (attempt == 1) {  // lost twice: the seed's line says so
+          rep.result.seed = seed;
+          rep.result.reposer = o.reposer;
+          rep.result.failure_reason = "component_lost";
+          rep.result.failure_detail = "the executive was lost twice";
+          break;
+        }
+        wait_up("the executive was lost and not restored");
+      }
+    }
+    if (!rep.status.ok) {  // the executive's own error, not the episode's: the line says what it was
+      rep.result = msg::EpisodeResult{};
+      rep.result.seed = seed;
+      rep.result.reposer = o.reposer;
+      rep.result.failure_reason = "executive_failed";
+      rep.result.failure_detail = rep.status.message;
+    }
     if (rep.result.failure_reason == "wrong_reposer")  // every episode would say the same
       throw CliError("--reposer " + o.reposer + ": " + rep.result.failure_detail);
     std::vector<msg::GroundTruth> seen;
@@ -179,11 +260,14 @@ void run_job(int job, const std::vector<uint64_t>& seeds, const EvalOptions& o, 
         if (g.seed == seed) seen.push_back(g);
       std::this_thread::sleep_for(milliseconds(5));
     }
-    if (seen.empty()) throw CliError("no ground truth for episode " + std::to_string(seed));
-    const msg::GroundTruth before = seen.front(), after = seen.back();
+    if (seen.empty() && rep.result.failure_reason != "component_lost")
+      throw CliError("no ground truth for episode " + std::to_string(seed));
+    const msg::GroundTruth before = seen.empty() ? msg::GroundTruth{} : seen.front();
+    const msg::GroundTruth after = seen.empty() ? before : seen.back();
     const bool lifted = after.box_pose.position.z - before.box_pose.position.z >= 0.10;
     const bool success = rep.status.ok && rep.result.certified && rep.result.grasped && lifted;
-    const json line = to_json(rep.result, before, after, success);
+    json line = to_json(rep.result, before, after, success);
+    for (auto& i : lost_executive) line["interruptions"].push_back(i);
     {
       std::lock_guard lock(out_mutex);
       out << line.dump() << "\n";

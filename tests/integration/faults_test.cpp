@@ -1,0 +1,169 @@
+// Faults in the middle of `exg eval` on the demo system (a process per component,
+// under the lifecycle manager): every process SIGKILLed in turn, exg eval itself
+// SIGKILLed and resumed, a component stalled (SIGSTOP). The kills use reposer_mpc
+// (quick decisions), so that every component is at work in every episode; the
+// others the baseline reposer: quick, and deterministic, so a resumed episode must
+// come out as it would have without the fault.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+
+#include <nlohmann/json.hpp>
+
+#include "tests/integration/exg_cli.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+using exg::testing::Background;
+using exg::testing::eventually;
+using exg::testing::find_descendant;
+using json = nlohmann::json;
+
+std::vector<json> lines(const std::string& path) {
+  std::vector<json> out;
+  std::ifstream in(path);
+  for (std::string l; std::getline(in, l);) {
+    const json j = json::parse(l, nullptr, false);
+    if (!j.is_discarded()) out.push_back(j);
+  }
+  return out;
+}
+
+std::string temp(const std::string& name) {
+  return std::filesystem::temp_directory_path() / ("exg_faults_" + std::to_string(getpid()) + "_" + name);
+}
+
+std::string domain_base() { return std::to_string(std::atoi(std::getenv("EXG_DOMAIN")) + 60); }
+
+// What a line says about its episode, without timings (which differ run to run).
+json outcome(json j) {
+  for (const char* k : {"stage_seconds", "interruptions"}) j.erase(k);
+  return j;
+}
+
+// Background `exg eval` of `episodes` episodes into a fresh results file.
+struct EvalRun {
+  EvalRun(const std::string& name, int episodes, const std::string& launch = "", bool resume = false,
+          const std::string& reposer = "none")
+      : out(temp(name + ".jsonl")), log(temp(name + ".log")) {
+    if (!resume) std::filesystem::remove(out);
+    std::vector<std::string> args{"eval", "--episodes", std::to_string(episodes), "--seed", "0", "--reposer", reposer,
+                                  "--out", out, "--domain-base", domain_base()};
+    if (!launch.empty()) args.insert(args.end(), {"--launch", launch});
+    if (resume) args.push_back("--resume");
+    proc = std::make_unique<Background>(args, log);
+  }
+  std::size_t count() const { return lines(out).size(); }
+  std::string output() const {
+    std::ifstream in(log);
+    return {(std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()};
+  }
+  // The process of the system's container `name`, or 0.
+  pid_t container(const std::string& name) const { return find_descendant(proc->pid(), "--name " + name + " "); }
+
+  std::string out, log;
+  std::unique_ptr<Background> proc;
+};
+
+// Every line once, seeds 0..n-1 in some order.
+void expect_each_seed_once(const std::vector<json>& got, int n) {
+  std::multiset<uint64_t> seeds;
+  for (const auto& j : got) seeds.insert(j["seed"].get<uint64_t>());
+  std::multiset<uint64_t> want;
+  for (int s = 0; s < n; ++s) want.insert(s);
+  EXPECT_EQ(seeds, want);
+}
+
+TEST(Faults, EveryProcessKilledMidEpisodeIsRestoredAndTheEpisodeRetried) {
+  constexpr int kEpisodes = 20;
+  EvalRun eval("kill", kEpisodes, EXG_SOURCE_DIR "/tests/integration/faults.yaml", false, "mpc");
+  ASSERT_TRUE(eval.proc->started());
+  // The manager second to last: the executive's loss after it is noticed and
+  // restored by the respawned manager.
+  const std::vector<std::pair<std::string, std::string>> victims{
+      {"sim_container", "sim"},           {"perception_container", "perception"},
+      {"grasping_container", "grasping"}, {"pose_reasoner_container", "pose_reasoner"},
+      {"motion_container", "motion"},     {"reposer_mpc_container", "reposer_mpc"},
+      {"manager_container", ""},          {"executive_container", "executive"}};
+  for (const auto& [container, component] : victims) {
+    // Mid-episode: a moment after a line lands, the next episode is under way.
+    const std::size_t before = eval.count();
+    ASSERT_TRUE(eventually([&] { return eval.count() > before; }, 60s)) << eval.output();
+    std::this_thread::sleep_for(150ms);
+    const pid_t pid = eval.container(container);
+    ASSERT_GT(pid, 0) << container;
+    ASSERT_EQ(kill(pid, SIGKILL), 0);
+    if (component.empty()) {  // the manager: respawned, and the run goes on
+      ASSERT_TRUE(eventually([&] { return eval.container(container) > 0 && eval.container(container) != pid; }, 10s));
+      continue;
+    }
+    // The lost component's episode is recorded as interrupted and retried.
+    EXPECT_TRUE(eventually([&] {
+      for (const auto& j : lines(eval.out))
+        for (const auto& i : j["interruptions"])
+          if (i["detail"].get<std::string>().find(component + " (") != std::string::npos) return true;
+      return false;
+    }, 60s)) << container << " killed; no line records its loss\n" << eval.output();
+  }
+  ASSERT_EQ(eval.proc->wait(), 0) << eval.output();
+  const auto got = lines(eval.out);
+  expect_each_seed_once(got, kEpisodes);
+  for (const auto& j : got) {  // whatever the episode's outcome, not one of the faults'
+    const std::string why = j["failure_reason"];
+    EXPECT_TRUE(why != "component_lost" && why.find("_timeout") == std::string::npos &&
+                why.find("_unavailable") == std::string::npos && why != "executive_failed")
+        << "seed " << j["seed"] << ": " << why << " " << j["failure_detail"];
+    for (const auto& i : j["interruptions"]) EXPECT_NE(i["stage"].get<std::string>(), "") << j.dump();
+  }
+}
+
+TEST(Faults, ResumedAfterSigkillGivesTheUninterruptedResults) {
+  constexpr int kEpisodes = 8;
+  EvalRun whole("whole", kEpisodes);
+  ASSERT_EQ(whole.proc->wait(), 0) << whole.output();
+
+  {
+    EvalRun cut("cut", kEpisodes);
+    ASSERT_TRUE(eventually([&] { return cut.count() >= 3; }, 60s)) << cut.output();
+    std::this_thread::sleep_for(150ms);  // mid-episode
+    cut.proc->signal_and_wait(SIGKILL);
+  }
+  EXPECT_LT(lines(temp("cut.jsonl")).size(), std::size_t{kEpisodes});
+  // Its system dies with it; the resumed run waits for the domain to be quiet.
+  EvalRun resumed("cut", kEpisodes, "", /*resume=*/true);
+  ASSERT_EQ(resumed.proc->wait(), 0) << resumed.output();
+  const auto a = lines(whole.out), b = lines(resumed.out);
+  expect_each_seed_once(b, kEpisodes);
+  std::map<uint64_t, json> by_seed;
+  for (const auto& j : a) by_seed[j["seed"]] = outcome(j);
+  for (const auto& j : b) EXPECT_EQ(outcome(j), by_seed[j["seed"]]) << "seed " << j["seed"];
+}
+
+TEST(Faults, StalledComponentFailsEpisodesByNameAndNothingHangs) {
+  // The executive waits 2 s for any answer; the manager takes 60 s to call anyone lost.
+  constexpr int kEpisodes = 10;
+  EvalRun eval("stall", kEpisodes, EXG_SOURCE_DIR "/tests/integration/stall.yaml");
+  ASSERT_TRUE(eventually([&] { return eval.count() >= 2; }, 60s)) << eval.output();
+  const pid_t perception = eval.container("perception_container");
+  ASSERT_GT(perception, 0);
+  ASSERT_EQ(kill(perception, SIGSTOP), 0);
+  const std::size_t stalled_from = eval.count();
+  // Episodes go on failing, each within its timeout, while perception is stopped.
+  EXPECT_TRUE(eventually([&] { return eval.count() >= stalled_from + 2; }, 30s)) << eval.output();
+  kill(perception, SIGCONT);
+  ASSERT_EQ(eval.proc->wait(), 0) << eval.output();
+  const auto got = lines(eval.out);
+  expect_each_seed_once(got, kEpisodes);
+  int timed_out = 0;
+  for (const auto& j : got) timed_out += j["failure_reason"] == "perceive_timeout";
+  EXPECT_GE(timed_out, 2);
+  // Once it runs again, so do the episodes.
+  const std::string last = got.back()["failure_reason"];
+  EXPECT_TRUE(last == "no_grasp" || last == "not_certified") << got.back().dump();
+}
+
+}  // namespace
