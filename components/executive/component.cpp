@@ -31,6 +31,9 @@ class Executive : public component::Component {
     runner_ = std::make_unique<EpisodeRunner>(participant(), param<std::string>("manager"), full_name());
     service_ = make_service<RunEpisodeRequest, RunEpisodeReply>("run_episode", [this](const RunEpisodeRequest& r) {
       if (state() != component::State::ACTIVE) throw std::runtime_error("executive is not active");
+      if (r.reposer.size() > 64 || r.reposer.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") != std::string::npos)
+        throw std::invalid_argument("reposer must be a kind name such as mpc, learned or none (got '" + r.reposer + "')");
+      if (r.max_steps < 0 || r.max_steps > 100) throw std::invalid_argument("max_steps must be in [0, 100]");
       EpisodeOptions o;
       o.service_timeout = std::chrono::milliseconds(static_cast<int64_t>(1000 * param<double>("service_timeout_s")));
       o.plan_timeout = std::chrono::milliseconds(static_cast<int64_t>(1000 * param<double>("plan_timeout_s")));
@@ -43,7 +46,10 @@ class Executive : public component::Component {
       o.restore_timeout = std::chrono::milliseconds(static_cast<int64_t>(1000 * param<double>("restore_timeout_s")));
       RunEpisodeReply rep;
       rep.result = runner_->run(r.seed, r.reposer.empty() ? "none" : r.reposer, o);
-      rep.status.ok = true;
+      // Asked for a reposer that is not the active one: every episode would say the
+      // same, so the reply is an error (the result says which one is active).
+      rep.status.ok = rep.result.failure_reason != "wrong_reposer";
+      rep.status.message = rep.status.ok ? "" : rep.result.failure_detail;
       log().info("episode {}: {}", r.seed, rep.result.failure_reason.empty() ? "grasped" : rep.result.failure_reason);
       return rep;
     });

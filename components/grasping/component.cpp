@@ -7,6 +7,7 @@
 #include "exg/msg/eigen.hpp"
 #include "components/grasping/planar.hpp"
 #include "runtime/component/registry.hpp"
+#include "exg/msg/validate.hpp"
 
 namespace exg::grasping {
 
@@ -39,6 +40,7 @@ class Grasping : public component::Component {
     planar_.angles = param<int>("angles");
     service_ = make_service<DetectPlanarRequest, DetectPlanarReply>("detect_planar", [this](const DetectPlanarRequest& r) {
       if (state() != component::State::ACTIVE) throw std::runtime_error("grasping is not active");
+      msg::require_object(r.object);
       if (r.object.visible.empty()) throw std::invalid_argument("the object has no visible points");
       DetectPlanarReply rep;
       for (const auto& g : detect_planar_grasps(r.object.visible, r.object.visible_normals, r.object.floor_z, planar_))
@@ -53,6 +55,7 @@ class Grasping : public component::Component {
     antipodal_.samples = param<int>("samples");
     six_dof_ = make_service<Detect6DofRequest, Detect6DofReply>("detect_6dof", [this](const Detect6DofRequest& r) {
       if (state() != component::State::ACTIVE) throw std::runtime_error("grasping is not active");
+      msg::require_object(r.object);
       if (r.object.completed.empty()) throw std::invalid_argument("the object has no completed points");
       auto& m = *models_;
       m.world.set_object({from_msg(r.object.box_pose), from_msg(r.object.box_size)});

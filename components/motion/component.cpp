@@ -4,6 +4,7 @@
 #include "exg/msg/eigen.hpp"
 #include "planners/primitives.hpp"
 #include "runtime/component/registry.hpp"
+#include "exg/msg/validate.hpp"
 
 namespace exg::motion {
 
@@ -59,6 +60,7 @@ class Motion : public component::Component {
   PlanReply plan(const PlanRequest& r) {
     if (state() != component::State::ACTIVE)
       throw std::runtime_error("motion is not active (it is " + std::string(component::to_string(state())) + ")");
+    check_request(r);
     Joints start;
     std::copy(r.start.begin(), r.start.end(), start.begin());
     planners::PlannerOptions o;
@@ -116,6 +118,33 @@ class Motion : public component::Component {
                                          to_msg(s.points, s.goal_tolerance_rad)});
     if (!result.ok()) log().warn("{}", rep.status.message);
     return rep;
+  }
+
+  // What each primitive needs to be finite; the planners judge reachability and limits.
+  static void check_request(const PlanRequest& r) {
+    msg::require_joints(r.start, "start");
+    if (!(r.timeout >= 0 && r.timeout <= 600)) throw std::invalid_argument("timeout must be in [0, 600] s");
+    if (r.world.has_box) {
+      msg::require_pose(r.world.box_pose, "world.box_pose");
+      msg::require_size(r.world.box_size, "world.box_size");
+    } else {
+      msg::require_points(r.world.cloud, "world.cloud");
+    }
+    switch (r.kind) {
+      case PrimitiveKind::PRIMITIVE_JOINT_GOAL: msg::require_joints(r.joint_goal, "joint_goal"); break;
+      case PrimitiveKind::PRIMITIVE_PUSH:
+        msg::require_vector(r.push.contact, "push.contact");
+        msg::require_vector(r.push.normal, "push.normal");
+        msg::require_vector(r.push.motion, "push.motion");
+        msg::require_finite(r.push.standoff, "push.standoff");
+        msg::require_finite(r.push.speed, "push.speed");
+        break;
+      case PrimitiveKind::PRIMITIVE_GRASP:
+        msg::require_pose(r.grasp.tcp, "grasp.tcp");
+        for (double v : {r.grasp.opening, r.grasp.approach, r.grasp.lift, r.grasp.speed}) msg::require_finite(v, "grasp");
+        break;
+      default: break;
+    }
   }
 
   std::unique_ptr<planners::RobotModel> robot_;

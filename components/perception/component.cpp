@@ -5,6 +5,7 @@
 #include "components/perception/perception.hpp"
 #include "exg/msg/eigen.hpp"
 #include "runtime/component/registry.hpp"
+#include "exg/msg/validate.hpp"
 
 namespace exg::perception {
 
@@ -46,6 +47,7 @@ class Perception : public component::Component {
     service_ = make_service<PerceiveRequest, PerceiveReply>("perceive", [this](const PerceiveRequest& r) {
       if (state() != component::State::ACTIVE) throw std::runtime_error("perception is not active");
       const PointCloud& cloud = r.cloud.points.empty() ? last_ : r.cloud;
+      msg::require_cloud(cloud, "cloud");
       if (r.cloud.points.empty() && last_.points.empty())
         throw PerceptionError("no cloud given and none received on " + resolve("points"));
       PerceiveReply rep;

@@ -4,6 +4,7 @@
 #include "exg/msg/eigen.hpp"
 #include "components/pose_reasoner/pose_reasoner.hpp"
 #include "runtime/component/registry.hpp"
+#include "exg/msg/validate.hpp"
 
 namespace exg::pose_reasoner {
 
@@ -28,6 +29,7 @@ class PoseReasoner : public component::Component {
     goal_ = make_writer<GoalPose>("goal", dds::QosProfile::state);
     service_ = make_service<ReasonRequest, ReasonReply>("reason", [this](const ReasonRequest& r) {
       if (state() != component::State::ACTIVE) throw std::runtime_error("pose_reasoner is not active");
+      msg::require_object(r.object);
       const Eigen::Vector3d size = from_msg(r.object.box_size);
       if (!size.allFinite() || size.minCoeff() <= 0) throw std::invalid_argument("the object's box size must be positive");
       const GoalDecision d = reason_goal(from_msg(r.object.box_pose), size, models_->robot, models_->world,

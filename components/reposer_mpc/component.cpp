@@ -8,6 +8,7 @@
 #include "components/reposer_mpc/reachability.hpp"
 #include "exg/msg/eigen.hpp"
 #include "runtime/component/registry.hpp"
+#include "exg/msg/validate.hpp"
 
 namespace exg::reposer_mpc {
 
@@ -68,6 +69,9 @@ class ReposerMpc : public component::Component {
 
  private:
   ProposeReply propose(const ProposeRequest& r) {
+    msg::require_object(r.object);
+    msg::require_pose(r.goal_pose, "goal_pose");
+    msg::require_joints(r.joints, "joints");
     ObjectView view;
     view.pose = from_msg(r.object.box_pose);
     view.size = from_msg(r.object.box_size);

@@ -245,15 +245,8 @@ void run_job(int job, const std::vector<uint64_t>& seeds, const EvalOptions& o, 
         wait_up("the executive was lost and not restored");
       }
     }
-    if (!rep.status.ok) {  // the executive's own error, not the episode's: the line says what it was
-      rep.result = msg::EpisodeResult{};
-      rep.result.seed = seed;
-      rep.result.reposer = o.reposer;
-      rep.result.failure_reason = "executive_failed";
-      rep.result.failure_detail = rep.status.message;
-    }
-    if (rep.result.failure_reason == "wrong_reposer")  // every episode would say the same
-      throw CliError("--reposer " + o.reposer + ": " + rep.result.failure_detail);
+    if (!rep.status.ok && rep.result.failure_reason != "component_lost")  // the request itself is wrong
+      throw CliError("episode " + std::to_string(seed) + ": the executive refused it: " + rep.status.message);
     std::vector<msg::GroundTruth> seen;
     for (int i = 0; i < 40; ++i) {  // reliable, so they arrive; allow for the last in flight
       for (auto& g : truth.take())
