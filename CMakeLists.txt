@@ -54,3 +54,9 @@ add_subdirectory(bench)
 
 enable_testing()
 add_subdirectory(tests)
+
+# libFuzzer targets: a clang build of their own (scripts/fuzz.sh, `make fuzz`).
+option(EXG_FUZZ "build the libFuzzer targets in tests/fuzz (needs clang)" OFF)
+if(EXG_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()

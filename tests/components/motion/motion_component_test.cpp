@@ -65,7 +65,7 @@ TEST_F(MotionComponent, TypedFailuresAndBadInputKeepItServing) {
   r.world.box_pose.orientation = {0, 0, 0, 0};
   rep = plan_.call(r, 30s);
   EXPECT_FALSE(rep.status.ok);
-  EXPECT_EQ(rep.status.message, "pose has an invalid quaternion");
+  EXPECT_EQ(rep.status.message, "world.box_pose.orientation must be a finite, non-zero quaternion");
   r.world.box_pose.orientation = {0, 0, 0, 1};
   EXPECT_TRUE(plan_.call(r, 30s).status.ok);
 }

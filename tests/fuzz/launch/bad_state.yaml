@@ -1,0 +1,2 @@
+launch:
+  - container: {name: c, components: [{type: a::B, name: b, state: sideways}]}

@@ -1,0 +1,3 @@
+launch:
+  - include: {file: $(dirname)/nope.yaml}
+  - arg: {name: 3}
