@@ -3,7 +3,7 @@
 BUILD ?= build
 JOBS ?= $(shell nproc)
 
-.PHONY: all deps build test demo bench clean
+.PHONY: all deps build test demo bench soak fuzz sanitize clean
 
 all: build
 
@@ -23,6 +23,18 @@ demo: build
 # Every benchmark, one table (out/bench/table.txt, out/bench/bench.json).
 bench: build
 	BUILD=$(BUILD) bash bench/run.sh
+
+# The long run: 500 episodes, every process's memory after each (out/soak/summary.txt).
+soak: build
+	BUILD=$(BUILD) bash bench/soak.sh
+
+# libFuzzer on the launch parser and perception, FUZZ_SECONDS (60) each (clang build in build-fuzz/).
+fuzz: deps
+	bash scripts/fuzz.sh
+
+# The tests under ASan+UBSan (build-asan/, all of them) and TSan (build-tsan/, the runtime's).
+sanitize: deps
+	JOBS=$(JOBS) bash scripts/sanitize.sh
 
 clean:
 	rm -rf $(BUILD)

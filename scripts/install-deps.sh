@@ -11,6 +11,7 @@ PACKAGES=(
   libmujoco-dev libosmesa6-dev libeigen3-dev libpcl-dev libpng-dev
   libompl-dev libfcl-dev liboctomap-dev
   libbenchmark-dev iceoryx
+  clang libclang-rt-14-dev
 )
 
 missing=()

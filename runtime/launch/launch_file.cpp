@@ -53,7 +53,13 @@ class Parser {
     if (!root.IsMap() || !root["launch"])
       fail(scope, root, "expected a map with the key 'launch' holding a list of entities");
     check_keys(scope, root, {"launch"});
-    parse_entities(scope, root["launch"]);
+    try {
+      parse_entities(scope, root["launch"]);
+    } catch (const YAML::Exception& e) {
+      // A conversion the checks above did not foresee: still say where.
+      const int line = e.mark.is_null() ? 1 : e.mark.line + 1, column = e.mark.is_null() ? 1 : e.mark.column + 1;
+      throw LaunchError(abs.string() + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " + e.msg);
+    }
     for (const auto& [name, value] : overrides)
       if (!scope.used_overrides.count(name)) {
         std::string declared;
@@ -75,8 +81,10 @@ class Parser {
   }
 
   static void check_keys(const Scope& s, const YAML::Node& map, std::initializer_list<const char*> allowed) {
+    if (!map.IsMap()) fail(s, map, "expected a map");
     for (const auto& kv : map) {
-      const auto key = kv.first.as<std::string>();
+      if (!kv.first.IsScalar()) fail(s, kv.first, "expected a key name");
+      const auto key = kv.first.Scalar();
       bool ok = false;
       std::string list;
       for (const char* a : allowed) {

@@ -32,6 +32,7 @@
 #include "components/lifecycle_manager/loss_watch.hpp"
 #include "runtime/dds/service.hpp"
 #include "tools/exg/cli_common.hpp"
+#include "tools/exg/process_memory.hpp"
 #include "tools/exg/stats.hpp"
 
 extern char** environ;
@@ -87,6 +88,7 @@ struct EvalOptions {
   bool resume = false;
   int domain_base = 120;
   std::string launch = EXG_SOURCE_DIR "/bringup/demo.yaml";  // lifecycle-managed, a process per component
+  std::string memory;  // JSON lines: every process's RSS after each episode
 };
 
 struct Tally {
@@ -177,7 +179,7 @@ void wait_for_quiet_domain(dds::Participant& pp, const std::string& domain) {
 }
 
 void run_job(int job, const std::vector<uint64_t>& seeds, const EvalOptions& o, std::ofstream& out,
-             std::mutex& out_mutex, Tally& tally, int total, steady_clock::time_point start) {
+             std::ofstream* memory, std::mutex& out_mutex, Tally& tally, int total, steady_clock::time_point start) {
   if (seeds.empty()) return;
   const std::string domain = std::to_string(o.domain_base + job);
   dds::Participant pp("exg/eval", std::stoi(domain));
@@ -267,6 +269,16 @@ void run_job(int job, const std::vector<uint64_t>& seeds, const EvalOptions& o, 
       out.flush();
     }
     std::lock_guard lock(tally.mutex);
+    if (memory) {  // under the tally's lock: `episodes` counts this job's and the others'
+      json m{{"episodes", tally.done + 1}, {"job", job}, {"seed", seed}, {"rss_kib", json::object()}};
+      for (const auto& p : tree_memory(launcher)) m["rss_kib"][p.name] = p.rss_kib;
+      for (const auto& p : tree_memory(getpid())) {
+        m["rss_kib"]["exg eval"] = p.rss_kib;
+        break;  // the first is exg eval itself; its children are the systems
+      }
+      *memory << m.dump() << "\n";
+      memory->flush();
+    }
     ++tally.done;
     tally.certified += rep.result.certified;
     tally.successes += success;
@@ -308,6 +320,8 @@ void eval(const EvalOptions& o) {
   std::filesystem::create_directories(std::filesystem::path(o.out).parent_path().empty()
                                           ? "." : std::filesystem::path(o.out).parent_path());
   std::ofstream out(o.out, std::ios::app);
+  std::unique_ptr<std::ofstream> memory;
+  if (!o.memory.empty()) memory = std::make_unique<std::ofstream>(o.memory, o.resume ? std::ios::app : std::ios::trunc);
   std::mutex out_mutex;
   Tally tally;
   const auto start = steady_clock::now();
@@ -316,7 +330,7 @@ void eval(const EvalOptions& o) {
   for (int j = 0; j < o.jobs; ++j)
     jobs.emplace_back([&, j] {
       try {
-        run_job(j, per_job[j], o, out, out_mutex, tally, total, start);
+        run_job(j, per_job[j], o, out, memory.get(), out_mutex, tally, total, start);
       } catch (const std::exception& e) {
         errors[j] = e.what();
       }
@@ -374,6 +388,8 @@ void add_eval_commands(CLI::App& app) {
   e->add_option("--out", o->out, "results file (JSON lines)")->capture_default_str();
   e->add_flag("--resume", o->resume, "skip seeds already in the results file");
   e->add_option("--domain-base", o->domain_base, "DDS domain of job 0; job j uses base + j")->capture_default_str();
+  e->add_option("--memory", o->memory,
+                "also write every process's resident memory after each episode here (JSON lines)");
   e->add_option("--launch", o->launch, "launch file of the system each job starts")->capture_default_str()
       ->check(CLI::ExistingFile);
   e->callback([o] { eval(*o); });

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# The test suite under sanitizers, each in a build of its own:
+#   bash scripts/sanitize.sh asan   # ASan + UBSan, every test (build-asan/)
+#   bash scripts/sanitize.sh tsan   # TSan, the runtime's tests (build-tsan/)
+# With no argument, both. Any report fails the test that triggered it.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+JOBS=${JOBS:-$(nproc)}
+MODES=("$@")
+[ ${#MODES[@]} -gt 0 ] || MODES=(asan tsan)
+
+# The runtime (DDS, components, containers, launch) and its tests.
+RUNTIME_TESTS="lifecycle_test|parameters_test|types_test|dds_test|component_test|container_test|launch_test|graph_test|liveliness_test"
+
+for mode in "${MODES[@]}"; do
+  case $mode in
+    asan)
+      build=build-asan
+      flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
+      targets=(all)
+      tests=""
+      # Third-party libraries (OSMesa, Cyclone's threads) keep allocations until
+      # exit that LSan reports; leaks are watched by the long-run RSS check instead.
+      export ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:strict_string_checks=1
+      export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+      ;;
+    tsan)
+      build=build-tsan
+      flags="-fsanitize=thread -fno-omit-frame-pointer"
+      targets=(exg_demo lifecycle_test parameters_test types_test dds_test component_test container_test launch_test
+               graph_test liveliness_test)
+      tests=$RUNTIME_TESTS
+      export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/scripts/tsan.supp"
+      ;;
+    *) echo "unknown mode '$mode' (asan or tsan)" >&2; exit 2 ;;
+  esac
+  echo "== $mode: building $build"
+  cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_FLAGS="$flags" -DCMAKE_CXX_FLAGS="$flags" \
+    -DCMAKE_EXE_LINKER_FLAGS="$flags" -DCMAKE_SHARED_LINKER_FLAGS="$flags" >/dev/null
+  cmake --build "$build" -j"$JOBS" --target "${targets[@]}"
+  echo "== $mode: testing"
+  (cd "$build" && ctest -j"$JOBS" --output-on-failure ${tests:+-R "$tests"})
+done
