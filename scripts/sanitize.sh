@@ -16,7 +16,10 @@ for mode in "${MODES[@]}"; do
   case $mode in
     asan)
       build=build-asan
-      flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
+      # Eigen assumes malloc does not align under ASan and frees with its own aligned
+      # free, while PCL (not instrumented) allocated with plain malloc: tell it the
+      # truth, as the system's libraries were built.
+      flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -DEIGEN_MALLOC_ALREADY_ALIGNED=1"
       targets=(all)
       tests=""
       # Third-party libraries (OSMesa, Cyclone's threads) keep allocations until

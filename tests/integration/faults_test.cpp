@@ -158,9 +158,14 @@ TEST(Faults, StalledComponentFailsEpisodesByNameAndNothingHangs) {
   ASSERT_EQ(eval.proc->wait(), 0) << eval.output();
   const auto got = lines(eval.out);
   expect_each_seed_once(got, kEpisodes);
-  int timed_out = 0;
-  for (const auto& j : got) timed_out += j["failure_reason"] == "perceive_timeout";
-  EXPECT_GE(timed_out, 2);
+  // Each fails at perception, by name: the call times out, or, once the stopped
+  // process's DDS lease has run out (3 s), no server is there to call.
+  int stalled = 0;
+  for (const auto& j : got) {
+    const std::string why = j["failure_reason"];
+    stalled += why == "perceive_timeout" || why == "perceive_unavailable";
+  }
+  EXPECT_GE(stalled, 2);
   // Once it runs again, so do the episodes.
   const std::string last = got.back()["failure_reason"];
   EXPECT_TRUE(last == "no_grasp" || last == "not_certified") << got.back().dump();

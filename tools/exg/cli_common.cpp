@@ -58,7 +58,8 @@ const msg::TypeInfo& topic_type(graph::Graph& g, const std::string& topic, std::
 
 dds_qos_t* matching_reader_qos(graph::Graph& g, const std::string& topic, int depth) {
   bool all_reliable = true, all_durable = true, any_writer = false;
-  for (const auto& w : g.topics()[topic].writers) {
+  auto topics = g.topics();  // a copy: the loop below must not outlive it
+  for (const auto& w : topics[topic].writers) {
     any_writer = true;
     all_reliable = all_reliable && w.qos.reliable();
     all_durable = all_durable && w.qos.transient_local();
