@@ -140,6 +140,13 @@ TransitionResult Component::transition(Transition t) {
   return result.get();
 }
 
+void Component::check_overrides() const {
+  const YAML::Node& given = options_.params;
+  if (!given || given.IsNull()) return;
+  if (!given.IsMap()) throw ParamError("parameters must be a map of name: value");
+  for (const auto& kv : given) parse_param(params_.decl(kv.first.as<std::string>()), kv.second);
+}
+
 CallbackReturn Component::dispatch(std::optional<Transition> t) {
   if (!t) return on_error();
   switch (*t) {

@@ -68,6 +68,10 @@ class Component {
   const std::string& type() const { return options_.type; }
   State state() const { return state_.load(); }
   Parameters& params() { return params_; }
+  // Checks the parameter overrides it was given against its declarations without
+  // applying them (configure does), so that a host can refuse it at load.
+  // @throws ParamError naming the first bad one.
+  void check_overrides() const;
 
   // Where a topic name points: a remap if one matches; names starting with "exg/"
   // or "/" are absolute; anything else is private: exg/<full name>/<topic>.

@@ -23,7 +23,7 @@ std::string describe(const YAML::Node& n) {
 }
 
 [[noreturn]] void bad_value(const ParamDecl& d, const YAML::Node& n, const std::string& expected) {
-  throw ParamError("parameter '" + d.name + "': " + describe(n) + " is not " + expected);
+  throw ParamError("parameter '" + d.name + "': " + describe(n) + " is not " + expected, d.name);
 }
 
 template <class T>
@@ -38,7 +38,7 @@ T scalar_as(const ParamDecl& d, const YAML::Node& n, const std::string& expected
 
 void check_range(const ParamDecl& d, double x, const std::string& shown) {
   if (std::isnan(x) || (d.min && x < *d.min) || (d.max && x > *d.max))
-    throw ParamError("parameter '" + d.name + "' = " + shown + " is out of range " + d.range());
+    throw ParamError("parameter '" + d.name + "' = " + shown + " is out of range " + d.range(), d.name);
 }
 
 }  // namespace
@@ -89,7 +89,7 @@ ParamValue parse_param(const ParamDecl& d, const YAML::Node& n) {
     case ParamType::STRING: {
       const auto s = scalar_as<std::string>(d, n, "a string");
       if (!d.choices.empty() && std::find(d.choices.begin(), d.choices.end(), s) == d.choices.end())
-        throw ParamError("parameter '" + d.name + "' = '" + s + "' is not allowed; " + d.range());
+        throw ParamError("parameter '" + d.name + "' = '" + s + "' is not allowed; " + d.range(), d.name);
       return s;
     }
     case ParamType::DOUBLE_ARRAY: {
@@ -137,7 +137,7 @@ const ParamDecl& Parameters::decl(const std::string& name) const {
   if (it == decls_.end()) {
     std::string known;
     for (const auto& n : order_) known += (known.empty() ? "" : ", ") + n;
-    throw ParamError("unknown parameter '" + name + "' (declared: " + (known.empty() ? "none" : known) + ")");
+    throw ParamError("unknown parameter '" + name + "' (declared: " + (known.empty() ? "none" : known) + ")", name);
   }
   return it->second;
 }

@@ -31,9 +31,15 @@ struct ParamDecl {
   std::string range() const;  // "[0.1, 1000]", "one of: a, b", or ""
 };
 
+// A bad parameter value; `parameter()` names it (empty when it is no one parameter).
 class ParamError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit ParamError(const std::string& what, std::string parameter = "")
+      : std::runtime_error(what), parameter_(std::move(parameter)) {}
+  const std::string& parameter() const { return parameter_; }
+
+ private:
+  std::string parameter_;
 };
 
 std::string to_string(ParamType t);

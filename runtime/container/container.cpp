@@ -46,6 +46,11 @@ std::vector<ComponentSpec> parse_specs(const YAML::Node& list) {
       else if (key == "remaps") {
         if (!kv.second.IsMap()) spec_error(kv.second, "remaps must be a map of from: to");
         for (const auto& r : kv.second) s.remaps[r.first.as<std::string>()] = r.second.as<std::string>();
+      } else if (key == "origin") {
+        s.origin = kv.second.as<std::string>();
+      } else if (key == "param_origins") {
+        if (!kv.second.IsMap()) spec_error(kv.second, "param_origins must be a map of parameter: file:line:column");
+        for (const auto& r : kv.second) s.param_origins[r.first.as<std::string>()] = r.second.as<std::string>();
       } else if (key == "state") {
         const auto st = component::state_from_string(kv.second.as<std::string>());
         if (!st || (*st != State::UNCONFIGURED && *st != State::INACTIVE && *st != State::ACTIVE))
@@ -71,6 +76,8 @@ YAML::Node specs_to_yaml(const std::vector<ComponentSpec>& specs) {
     if (s.params && !s.params.IsNull()) n["params"] = s.params;
     for (const auto& [from, to] : s.remaps) n["remaps"][from] = to;
     if (s.initial_state != State::UNCONFIGURED) n["state"] = std::string(component::to_string(s.initial_state));
+    if (!s.origin.empty()) n["origin"] = s.origin;
+    for (const auto& [param, at] : s.param_origins) n["param_origins"][param] = at;
     list.push_back(n);
   }
   return list;
@@ -115,6 +122,19 @@ Container::~Container() {
 }
 
 std::string Container::load(const ComponentSpec& spec) {
+  if (spec.origin.empty()) return load_here(spec);
+  // From a launch file: the error says where in it.
+  try {
+    return load_here(spec);
+  } catch (const component::ParamError& e) {
+    const auto at = spec.param_origins.find(e.parameter());
+    throw std::runtime_error((at == spec.param_origins.end() ? spec.origin : at->second) + ": " + e.what());
+  } catch (const std::exception& e) {
+    throw std::runtime_error(spec.origin + ": " + e.what());
+  }
+}
+
+std::string Container::load_here(const ComponentSpec& spec) {
   load_plugin_for(spec.type);
   component::ComponentOptions options;
   options.type = spec.type;
@@ -131,6 +151,7 @@ std::string Container::load(const ComponentSpec& spec) {
         throw std::runtime_error("container '" + name_ + "' already has a component named '" + full + "'");
   }
   std::unique_ptr<component::Component> c = (*component::ComponentRegistry::instance().find(spec.type))(options);
+  c->check_overrides();  // now rather than at configure, while we know where they came from
   c->start();
   for (auto t : component::path(State::UNCONFIGURED, spec.initial_state)) {
     const auto r = c->transition(t);

@@ -19,6 +19,10 @@ struct ComponentSpec {
   std::map<std::string, std::string> remaps;
   // Brought to this state right after loading (unconfigured: left to a manager).
   component::State initial_state = component::State::UNCONFIGURED;
+  // Where the launch file declared it ("file:line:column") and each of its
+  // parameters: a load that fails says where to look.
+  std::string origin;
+  std::map<std::string, std::string> param_origins;
 };
 
 // Parses a YAML list of component specs (what `exg launch` passes to exg_container).
@@ -33,7 +37,8 @@ class Container {
 
   // Loads, constructs and starts a component. Returns its full name.
   // @throws std::runtime_error on an unknown type, a duplicate name, or a failing
-  //         initial transition.
+  //         initial transition; from a launch file (`spec.origin`), prefixed with
+  //         where it or the parameter at fault is declared.
   std::string load(const ComponentSpec& spec);
   // @throws std::runtime_error when no component has that full name.
   void unload(const std::string& full_name);
@@ -45,6 +50,8 @@ class Container {
   dds::Participant& participant() { return *participant_; }
 
  private:
+  std::string load_here(const ComponentSpec& spec);
+
   std::string name_;
   std::shared_ptr<dds::Participant> participant_;
   mutable std::mutex mutex_;

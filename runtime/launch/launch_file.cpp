@@ -75,6 +75,11 @@ class Parser {
     const auto m = n.Mark();
     throw LaunchError(s.file + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1) + ": " + what);
   }
+  // "file:line:column" of `n`.
+  static std::string located(const Scope& s, const YAML::Node& n) {
+    const auto m = n.Mark();
+    return s.file + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
+  }
   static std::string where(const Scope& s, const YAML::Node& n) {
     const auto m = n.Mark();
     return s.file + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1) + ": ";
@@ -270,13 +275,23 @@ class Parser {
                               ": invalid YAML: " + e.msg);
           }
           if (!loaded.IsMap()) fail(s, c["params_file"], "parameter file '" + file + "' must hold a map of name: value");
-          for (const auto& kv : loaded) params[kv.first.as<std::string>()] = kv.second;
+          const Scope in_file{file, fs::path(file).parent_path().string(), {}, {}, {}, s.ns};
+          for (const auto& kv : loaded) {
+            if (!kv.first.IsScalar()) fail(in_file, kv.first, "expected a parameter name");
+            params[kv.first.Scalar()] = kv.second;
+            spec["param_origins"][kv.first.Scalar()] = located(in_file, kv.second);
+          }
         }
         if (c["params"]) {
           expect_map(s, c["params"], "params");
-          for (const auto& kv : c["params"]) params[kv.first.as<std::string>()] = subst_tree(s, kv.second);
+          for (const auto& kv : c["params"]) {
+            if (!kv.first.IsScalar()) fail(s, kv.first, "expected a parameter name");
+            params[kv.first.Scalar()] = subst_tree(s, kv.second);
+            spec["param_origins"][kv.first.Scalar()] = located(s, kv.second);
+          }
         }
         if (params.size()) spec["params"] = params;
+        spec["origin"] = located(s, c);
         if (c["remaps"]) {
           expect_map(s, c["remaps"], "remaps");
           for (const auto& kv : c["remaps"]) spec["remaps"][kv.first.as<std::string>()] = subst(s, kv.second);

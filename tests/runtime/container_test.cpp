@@ -70,6 +70,28 @@ TEST(Container, InitialStateAndOrderedShutdown) {
   EXPECT_TRUE(c.list().empty());
 }
 
+// What exg launch passes: each component with where its launch file declares it and
+// its parameters; a load that fails points there.
+TEST(Container, LoadErrorsFromALaunchFileSayWhere) {
+  Container c("test_container4");
+  auto error = [&](const std::string& yaml) {
+    try {
+      c.load(parse_specs(YAML::Load(yaml)).front());
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string unknown = error("[{type: nope::Nope, origin: 'demo.yaml:5:11'}]");
+  EXPECT_EQ(unknown.rfind("demo.yaml:5:11: unknown component type 'nope::Nope'", 0), 0u) << unknown;
+  EXPECT_EQ(error("[{type: demo::Talker, params: {rate_hz: -5}, origin: 'demo.yaml:9:11', "
+                  "param_origins: {rate_hz: 'demo.yaml:11:20'}}]"),
+            "demo.yaml:11:20: parameter 'rate_hz' = -5 is out of range [0.1, 1000]");
+  EXPECT_EQ(error("[{type: demo::Talker, params: {rate: 5}, origin: 'demo.yaml:9:11', "
+                  "param_origins: {rate: 'demo.yaml:11:20'}}]"),
+            "demo.yaml:11:20: unknown parameter 'rate' (declared: rate_hz, text)");
+}
+
 TEST(Container, SpecErrors) {
   auto error = [](const std::string& yaml) {
     try {

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "runtime/container/container.hpp"
 #include "runtime/launch/launch_file.hpp"
 #include "runtime/launch/supervisor.hpp"
 
@@ -81,7 +82,8 @@ TEST_F(LaunchFiles, ValidFileWithArgsIncludeGroupAndParams) {
   ASSERT_EQ(talkers.argv.size(), 5u);
   EXPECT_EQ(talkers.argv[4],
             "[{type: demo::Talker, name: talker, namespace: robot, params: {rate_hz: 20, text: from file}, remaps: "
-            "{chatter: exg/chatter}, state: active}]");
+            "{chatter: exg/chatter}, state: active, origin: " + main + ":12:17, param_origins: {rate_hz: " + main +
+                ":15:35, text: " + (dir_ / "talker.yaml").string() + ":2:7}}]");
   EXPECT_EQ(d.processes[1].name, "robot/inner");
   EXPECT_NE(d.processes[1].argv[4].find("name: ear, namespace: robot"), std::string::npos) << d.processes[1].argv[4];
   EXPECT_EQ(d.processes[2].argv, (std::vector<std::string>{"ddsperf", "-D", "1", "pub"}));
@@ -121,6 +123,19 @@ TEST_F(LaunchFiles, EveryKindOfInvalidFile) {
   EXPECT_EQ(error_of(write("ok.yaml", "launch: []\n"), {{"nope", "1"}}),
             "ok.yaml: no arg 'nope' is declared (declared: none)");
   EXPECT_EQ(error_of((dir_ / "absent.yaml").string()), "launch file 'absent.yaml' does not exist");
+}
+
+// Plugins and parameter ranges are known only where the component loads: the spec
+// handed to exg_container carries where each component and parameter is declared.
+TEST_F(LaunchFiles, ComponentsCarryWhereTheyAreDeclared) {
+  const auto file = write("where.yaml", "launch:\n  - container:\n      name: c\n      components:\n"
+                                        "        - type: nope::Nope\n          params: {rate_hz: -5}\n");
+  const auto d = parse_launch_file(file);
+  ASSERT_EQ(d.processes.size(), 1u);
+  const auto& argv = d.processes[0].argv;
+  const auto spec = container::parse_specs(YAML::Load(argv.back())).front();
+  EXPECT_EQ(spec.origin, file + ":5:11");
+  EXPECT_EQ(spec.param_origins.at("rate_hz"), file + ":6:29");
 }
 
 TEST(LaunchArgs, Overrides) {
