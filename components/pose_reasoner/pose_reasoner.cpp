@@ -74,8 +74,8 @@ GoalDecision reason_goal(const Eigen::Isometry3d& box_pose, const Eigen::Vector3
         c.wall_distance_m = std::min({room_x - std::abs(centre.x() - p.bin.center_x),
                                       room_y - std::abs(centre.y() - p.bin.center_y)});
         // The same placement as one already weighed (the opposite face down): its verdict.
-        const auto twin = std::find_if(evaluated.begin(), evaluated.end(), [&](std::size_t k) {
-          return same_placement(out.candidates[k].pose, c.pose);
+        const auto twin = std::find_if(evaluated.begin(), evaluated.end(), [&](std::size_t weighed) {
+          return same_placement(out.candidates[weighed].pose, c.pose);
         });
         if (twin != evaluated.end()) {
           const CandidatePose& t = out.candidates[*twin];

@@ -117,7 +117,10 @@ TEST(Faults, EveryProcessKilledMidEpisodeIsRestoredAndTheEpisodeRetried) {
     EXPECT_TRUE(why != "component_lost" && why.find("_timeout") == std::string::npos &&
                 why.find("_unavailable") == std::string::npos && why != "executive_failed")
         << "seed " << j["seed"] << ": " << why << " " << j["failure_detail"];
-    for (const auto& i : j["interruptions"]) EXPECT_NE(i["stage"].get<std::string>(), "") << j.dump();
+    for (const auto& i : j["interruptions"]) {
+      EXPECT_EQ(i["reason"], "component_lost") << j.dump();
+      EXPECT_NE(i["stage"].get<std::string>(), "") << j.dump();
+    }
   }
 }
 

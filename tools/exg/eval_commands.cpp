@@ -143,7 +143,8 @@ json to_json(const msg::EpisodeResult& r, const msg::GroundTruth& before, const 
   for (const auto& s : r.stages) stages[s.stage] = stages.value(s.stage, 0.0) + s.seconds;
   j["stage_seconds"] = stages;
   j["interruptions"] = json::array();
-  for (const auto& i : r.interruptions) j["interruptions"].push_back({{"stage", i.stage}, {"detail", i.detail}});
+  for (const auto& i : r.interruptions)
+    j["interruptions"].push_back({{"reason", "component_lost"}, {"stage", i.stage}, {"detail", i.detail}});
   return j;
 }
 
@@ -236,7 +237,8 @@ void run_job(int job, const std::vector<uint64_t>& seeds, const EvalOptions& o, 
         break;
       } catch (const dds::ServiceError& e) {
         if (e.kind() != dds::ServiceError::Kind::abandoned) throw;
-        lost_executive.push_back({{"stage", "run_episode"}, {"detail", watch.last_loss("executive")}});
+        lost_executive.push_back(
+            {{"reason", "component_lost"}, {"stage", "run_episode"}, {"detail", watch.last_loss("executive")}});
         if (attempt == 1) {  // lost twice: the seed's line says so
           rep.result.seed = seed;
           rep.result.reposer = o.reposer;
