@@ -10,7 +10,7 @@ MODES=("$@")
 [ ${#MODES[@]} -gt 0 ] || MODES=(asan tsan)
 
 # The runtime (DDS, components, containers, launch) and its tests.
-RUNTIME_TESTS="lifecycle_test|parameters_test|types_test|dds_test|component_test|container_test|launch_test|graph_test|liveliness_test"
+RUNTIME_TESTS="^(lifecycle_test|parameters_test|types_test|dds_test|component_test|container_test|launch_test|graph_test|liveliness_test)$"
 
 for mode in "${MODES[@]}"; do
   case $mode in

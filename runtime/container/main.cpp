@@ -2,6 +2,7 @@
 // the command line, then serves load/unload/list until SIGINT or SIGTERM, when it
 // shuts its components down in reverse order.
 #include <csignal>
+#include <malloc.h>
 #include <fstream>
 #include <iostream>
 
@@ -42,8 +43,16 @@ int main(int argc, char** argv) {
     for (const auto& s : specs) container.load(s);
     spdlog::info("[{}] ready with {} component(s)", name, container.list().size());
 
-    int sig = 0;
-    sigwait(&signals, &sig);
+    // Until SIGINT/SIGTERM; every few seconds the heap's free pages go back to the
+    // system. glibc keeps what a large request once needed (a big cloud, many grasp
+    // candidates) in its arenas, and the RSS of a long-running container would show
+    // that high-water mark rather than what it holds.
+    int sig = -1;
+    const timespec every{5, 0};
+    while (sig < 0) {
+      sig = sigtimedwait(&signals, nullptr, &every);
+      if (sig < 0) malloc_trim(0);
+    }
     spdlog::info("[{}] {} received, shutting down", name, sig == SIGINT ? "SIGINT" : "SIGTERM");
     container.shutdown_all();
   } catch (const std::exception& e) {
