@@ -96,6 +96,7 @@ void Executor::invoke(uint64_t id, const Callback& fn) {
 }
 
 void Executor::run() {
+  thread_id_ = std::this_thread::get_id();
   std::vector<dds_attach_t> triggered(64);
   while (true) {
     dds_duration_t timeout = DDS_INFINITY;

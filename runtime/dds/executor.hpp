@@ -2,6 +2,7 @@
 // condition for wake-ups (posted work, shutdown), and timers. Callbacks of one
 // executor never run concurrently, so a component needs no locks of its own.
 #pragma once
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -39,7 +40,7 @@ class Executor {
 
   void start();  // spawns the thread; callbacks only run after this
   void stop();   // idempotent
-  bool in_executor_thread() const { return std::this_thread::get_id() == thread_.get_id(); }
+  bool in_executor_thread() const { return std::this_thread::get_id() == thread_id_.load(); }
 
   // An exception escaping a callback is passed here (default: logged) instead of
   // killing the thread.
@@ -58,6 +59,8 @@ class Executor {
   dds_entity_t waitset_;
   dds_entity_t guard_;
   std::thread thread_;
+  // Set by the thread itself: thread_ is still being assigned while it starts (TSan).
+  std::atomic<std::thread::id> thread_id_{};
   std::mutex mutex_;  // guards everything below; never held while a callback runs
   std::recursive_mutex running_;  // held while a callback runs, so remove() can wait for it
   bool stopping_ = false;

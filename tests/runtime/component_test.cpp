@@ -1,6 +1,8 @@
 // A Component over DDS: lifecycle and parameter services, state topic, heartbeat.
 #include <gtest/gtest.h>
 
+#include <atomic>
+
 #include "runtime/component/component.hpp"
 
 namespace exg::component {
@@ -15,7 +17,7 @@ class Probe : public Component {
     params().declare("gain", 1.0, "a gain", 0.0, 2.0);
     params().declare("configure_result", std::string("SUCCESS"), "what on_configure returns");
   }
-  int activations = 0;
+  std::atomic<int> activations{0};  // written on the executor thread
 
  protected:
   CallbackReturn on_configure() override {
