@@ -2,6 +2,7 @@
 // kind of invalid one, each failing with file:line:column and what was expected.
 #include <gtest/gtest.h>
 
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 
@@ -156,6 +157,12 @@ TEST(Supervisor, RespawnsAndStopsInReverseOrder) {
   ps[1].name = "second";
   ps[1].argv = {"sh", "-c", "trap 'echo term >> " + log.string() + "; exit 0' TERM; while true; do sleep 0.05; done"};
   std::thread stopper([] {
+    // The signal is for the supervisor's thread: this one must not take it (the
+    // kernel hands a process's signal to any thread that does not block it).
+    sigset_t mine;
+    sigemptyset(&mine);
+    sigaddset(&mine, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &mine, nullptr);
     std::this_thread::sleep_for(std::chrono::milliseconds(1500));
     kill(getpid(), SIGTERM);
   });
