@@ -1,6 +1,8 @@
 // exg_container: hosts components in one process. Loads the components given on
 // the command line, then serves load/unload/list until SIGINT or SIGTERM, when it
-// shuts its components down in reverse order.
+// shuts its components down in reverse order. SIGUSR1 logs the heap's figures
+// (`kill -USR1 <pid>`): what is in use against what the process holds, which tells a
+// leak from memory that is free but not yet given back.
 #include <csignal>
 #include <malloc.h>
 #include <fstream>
@@ -10,6 +12,17 @@
 #include <spdlog/spdlog.h>
 
 #include "runtime/container/container.hpp"
+
+namespace {
+
+void log_heap(const std::string& name) {
+  const struct mallinfo2 m = mallinfo2();
+  const auto kib = [](size_t bytes) { return bytes / 1024; };
+  spdlog::info("[{}] heap: {} KiB in use, {} KiB free in the arenas, {} KiB in {} mmapped blocks", name,
+               kib(m.uordblks + m.hblkhd), kib(m.fordblks), kib(m.hblkhd), m.hblks);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"exg_container: hosts exgrasp components (plugins) in one process"};
@@ -28,7 +41,14 @@ int main(int argc, char** argv) {
   sigemptyset(&signals);
   sigaddset(&signals, SIGINT);
   sigaddset(&signals, SIGTERM);
+  sigaddset(&signals, SIGUSR1);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  // Large blocks (clouds, a rollout's MjData) are mapped and unmapped with each
+  // allocation, at glibc's default threshold. glibc would otherwise raise the threshold
+  // to the largest block freed so far, and serve the next clouds from the heap, where
+  // the long-lived small allocations between them keep the pages from going back.
+  mallopt(M_MMAP_THRESHOLD, 128 * 1024);
 
   try {
     std::vector<exg::container::ComponentSpec> specs;
@@ -49,7 +69,8 @@ int main(int argc, char** argv) {
     // that high-water mark rather than what it holds.
     int sig = -1;
     const timespec every{5, 0};
-    while (sig < 0) {
+    while (sig < 0 || sig == SIGUSR1) {
+      if (sig == SIGUSR1) log_heap(name);
       sig = sigtimedwait(&signals, nullptr, &every);
       if (sig < 0) malloc_trim(0);
     }
