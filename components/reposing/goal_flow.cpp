@@ -17,20 +17,37 @@ ObjectPoints object_points(const std::vector<float>& xyz, const Eigen::Isometry3
   return out;
 }
 
-double goal_flow(const ObjectPoints& points, const Eigen::Isometry3d& pose, const Eigen::Isometry3d& goal) {
-  if (points.local.empty()) return 0;
+namespace {
+
+double mean_distance(const ObjectPoints& points, const Eigen::Isometry3d& pose, const Eigen::Isometry3d& goal) {
+  double sum = 0;
+  for (const auto& p : points.local) sum += (goal * p - pose * p).norm();
+  return sum / static_cast<double>(points.local.size());
+}
+
+}  // namespace
+
+Eigen::Isometry3d nearest_goal(const ObjectPoints& points, const Eigen::Isometry3d& pose, const Eigen::Isometry3d& goal) {
   // The proper symmetries of a box: identity and the half turns about its three axes.
   static const Eigen::Matrix3d kSymmetries[4] = {
       Eigen::Vector3d(1, 1, 1).asDiagonal(), Eigen::Vector3d(1, -1, -1).asDiagonal(),
       Eigen::Vector3d(-1, 1, -1).asDiagonal(), Eigen::Vector3d(-1, -1, 1).asDiagonal()};
+  if (points.local.empty()) return goal;
+  Eigen::Isometry3d nearest = goal;
   double best = std::numeric_limits<double>::infinity();
   for (const auto& s : kSymmetries) {
     const Eigen::Isometry3d g = goal * Eigen::Isometry3d(s);
-    double sum = 0;
-    for (const auto& p : points.local) sum += (g * p - pose * p).norm();
-    best = std::min(best, sum / static_cast<double>(points.local.size()));
+    if (const double d = mean_distance(points, pose, g); d < best) {
+      best = d;
+      nearest = g;
+    }
   }
-  return best;
+  return nearest;
+}
+
+double goal_flow(const ObjectPoints& points, const Eigen::Isometry3d& pose, const Eigen::Isometry3d& goal) {
+  if (points.local.empty()) return 0;
+  return mean_distance(points, pose, nearest_goal(points, pose, goal));
 }
 
 Eigen::Isometry3d goal_at(const Eigen::Isometry3d& goal, const Eigen::Isometry3d& pose) {

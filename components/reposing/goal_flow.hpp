@@ -22,6 +22,10 @@ ObjectPoints object_points(const std::vector<float>& xyz, const Eigen::Isometry3
 // smallest over the box's symmetries. 0 for no points.
 double goal_flow(const ObjectPoints& points, const Eigen::Isometry3d& pose, const Eigen::Isometry3d& goal);
 
+// The goal among `goal`'s symmetric equivalents (`goal` turned half about one of the
+// box's axes) that is nearest `pose` in goal flow: the one goal_flow measures against.
+Eigen::Isometry3d nearest_goal(const ObjectPoints& points, const Eigen::Isometry3d& pose, const Eigen::Isometry3d& goal);
+
 // `goal`'s resting pose moved over the floor to where `pose` is (same height and
 // orientation, `pose`'s x and y): the goal wherever the box has ended up.
 Eigen::Isometry3d goal_at(const Eigen::Isometry3d& goal, const Eigen::Isometry3d& pose);
