@@ -12,7 +12,7 @@ PACKAGES=(
   libompl-dev libfcl-dev liboctomap-dev
   libbenchmark-dev iceoryx
   clang libclang-rt-14-dev
-  libtorch-dev libopenblas0-pthread
+  libtorch-dev libopenblas0-pthread gnuplot-nox
 )
 
 missing=()

@@ -1,0 +1,89 @@
+#include "components/reposer_learned/train_env.hpp"
+
+#include "components/reposer_mpc/reachability.hpp"
+
+namespace exg::reposer_learned {
+
+reposer_mpc::PushAction push_of(const Observation& obs, int point, const std::array<float, 3>& motion,
+                                const ActionScale& scale) {
+  if (point < 0 || point >= obs.object_points) throw std::out_of_range("an action must be at an object point");
+  reposer_mpc::PushAction a;
+  a.contact = obs.contacts[static_cast<std::size_t>(point)];
+  a.normal = obs.normals[static_cast<std::size_t>(point)];
+  for (int i = 0; i < 3; ++i) a.motion[i] = scale.motion_m * std::clamp<double>(motion[static_cast<std::size_t>(i)], -1, 1);
+  return a;
+}
+
+TrainEnv::TrainEnv(const EnvParams& params)
+    : params_(params),
+      statics_(planners::load_scene_statics(params.scene)),
+      scene_(sample_scene_points(statics_)),
+      hand_(models_.hand.at(Eigen::Isometry3d::Identity(), 0.0)) {}
+
+TrainEnv::~TrainEnv() = default;
+
+bool TrainEnv::reset(uint64_t seed) {
+  spec_ = sim::sample_episode(seed, params_.ranges);
+  rng_.seed(seed);
+  size_ = Eigen::Vector3d(spec_.size[0], spec_.size[1], spec_.size[2]);
+  Eigen::Isometry3d start = Eigen::Isometry3d::Identity();
+  start.translation() = Eigen::Vector3d(spec_.position[0], spec_.position[1], spec_.position[2]);
+  start.linear() = Eigen::AngleAxisd(spec_.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  models_.world.set_object({start, size_});
+  const auto decision = pose_reasoner::reason_goal(start, size_, models_.robot, models_.world, models_.hand);
+  if (!decision.found) return false;
+  goal_ = decision.goal.pose;
+
+  reposer_mpc::NominalPhysics physics;  // the episode's own: the training sim is randomised like the benchmark
+  physics.density = spec_.density;
+  physics.friction = spec_.friction;
+  physics.pad_friction = params_.pad_friction;
+  data_.reset();
+  model_ = std::make_unique<reposer_mpc::InternalModel>(statics_, hand_, size_, physics, params_.timestep_s);
+  data_ = std::make_unique<reposer_mpc::InternalModel::Data>(*model_);
+  data_->start(start, 0.2);
+  pose_ = data_->box_pose();
+  steps_ = 0;
+  observe();
+  return true;
+}
+
+void TrainEnv::observe() {
+  std::vector<Eigen::Vector3d> points, normals;
+  box_surface(pose_, size_, params_.surface_points, rng_, points, normals);
+  obs_ = make_observation(points, normals, pose_, goal_, scene_, params_.observation, rng_);
+}
+
+bool TrainEnv::on_floor(const Eigen::Isometry3d& pose) const {
+  double low = pose.translation().z();
+  for (int i = 0; i < 3; ++i) low -= std::abs(pose.linear()(2, i)) * size_(i) / 2;
+  const sim::BinGeometry bin;
+  const Eigen::Vector2d from_center = pose.translation().head<2>() - Eigen::Vector2d(bin.center_x, bin.center_y);
+  return std::abs(low - bin.floor_z) < 0.015 && std::abs(from_center.x()) < bin.inner_half_x &&
+         std::abs(from_center.y()) < bin.inner_half_y;
+}
+
+StepResult TrainEnv::step(int point, const std::array<float, 3>& motion) {
+  if (!data_) throw std::logic_error("TrainEnv::step before a successful reset");
+  const reposer_mpc::PushAction push = push_of(obs_, point, motion, params_.scale);
+  ++steps_;
+  StepResult r;
+  models_.world.set_object({pose_, size_});
+  const auto clear = reposer_mpc::hand_clear_check(models_.hand, models_.world, params_.rollout.standoff_m);
+  if (!clear(push)) {
+    r.outcome = "blocked";
+  } else {
+    data_->push(push, params_.rollout);
+    pose_ = data_->box_pose();
+    r.outcome = on_floor(pose_) ? "pushed" : "off_floor";
+  }
+  observe();
+  r.goal_flow = obs_.goal_flow;
+  r.reward = -r.goal_flow - (r.outcome == "off_floor" ? params_.off_floor_penalty : 0.0) -
+             (r.outcome == "blocked" ? params_.blocked_penalty : 0.0);
+  r.success = r.outcome != "off_floor" && r.goal_flow < params_.success_flow_m;
+  r.done = r.success || r.outcome == "off_floor" || steps_ >= params_.max_steps;
+  return r;
+}
+
+}  // namespace exg::reposer_learned

@@ -1,0 +1,95 @@
+// The headless environment reposer_learned trains in: a benchmark box (the sim's own
+// episode sampler, its density and friction as sampled) in the reposer's physics
+// model of the bin, pushed by the free-floating closed hand; the pose reasoner's goal;
+// HACMan's observation from points drawn on the box's faces, a cheap stand-in for the
+// rendered and completed cloud. An action is an object point of the observation and a
+// motion in [-1, 1]^3, the same as at runtime. Reward: minus the goal flow after the
+// step; an episode ends on success (goal flow under 3 cm), after 10 steps, or when the
+// box leaves the floor. No DDS, no torch.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <random>
+#include <string>
+
+#include "components/grasping/antipodal.hpp"
+#include "components/pose_reasoner/pose_reasoner.hpp"
+#include "components/reposer_learned/observation.hpp"
+#include "components/reposer_mpc/internal_model.hpp"
+#include "components/sim/episode.hpp"
+
+namespace exg::reposer_learned {
+
+struct ActionScale {
+  double motion_m = 0.15;  // metres per unit of each motion component
+};
+
+// The push an action stands for: the chosen object point, its normal, the scaled motion.
+reposer_mpc::PushAction push_of(const Observation& obs, int point, const std::array<float, 3>& motion,
+                                const ActionScale& scale);
+
+struct EnvParams {
+  std::string scene = EXG_SOURCE_DIR "/models/scene.xml";
+  double pad_friction = 1.5;          // bringup/params/gripper.yaml
+  sim::EpisodeRanges ranges;          // the benchmark's boxes and physics
+  ObservationParams observation;
+  ActionScale scale;
+  int surface_points = 1000;          // drawn on the box's faces per observation
+  double success_flow_m = 0.03;
+  int max_steps = 10;
+  double off_floor_penalty = 1.0;     // taken from the reward when the box leaves the floor
+  double blocked_penalty = 0.02;      // when the hand cannot start the push (it would hit the scene)
+  reposer_mpc::RolloutOptions rollout;
+  double timestep_s = 0.002;
+};
+
+struct StepResult {
+  double reward = 0;
+  double goal_flow = 0;  // m, after the step
+  bool done = false;
+  bool success = false;
+  std::string outcome;   // "pushed", "blocked" (the hand would hit the scene) or "off_floor"
+};
+
+class TrainEnv {
+ public:
+  explicit TrainEnv(const EnvParams& params = {});
+  ~TrainEnv();
+
+  // Starts the episode of `seed` (the benchmark's sampler); false when the pose
+  // reasoner finds no graspable goal for that box (the seed is then of no use).
+  bool reset(uint64_t seed);
+  const Observation& observation() const { return obs_; }
+  StepResult step(int point, const std::array<float, 3>& motion);
+
+  int steps() const { return steps_; }
+  const sim::EpisodeSpec& episode() const { return spec_; }
+  const Eigen::Isometry3d& goal() const { return goal_; }
+  const Eigen::Isometry3d& pose() const { return pose_; }
+  const EnvParams& params() const { return params_; }
+  // The physics model of this episode's box, for demonstrations (reposer_mpc's decide).
+  const reposer_mpc::InternalModel& model() const { return *model_; }
+  grasping::GraspModels& grasp_models() { return models_; }
+  const std::vector<planners::StaticGeom>& statics() const { return statics_; }
+
+ private:
+  void observe();
+  bool on_floor(const Eigen::Isometry3d& pose) const;
+
+  EnvParams params_;
+  std::vector<planners::StaticGeom> statics_;
+  ScenePoints scene_;
+  grasping::GraspModels models_;
+  std::vector<planners::PlacedShape> hand_;
+  std::unique_ptr<reposer_mpc::InternalModel> model_;
+  std::unique_ptr<reposer_mpc::InternalModel::Data> data_;
+  sim::EpisodeSpec spec_;
+  Eigen::Vector3d size_ = Eigen::Vector3d::Zero();
+  Eigen::Isometry3d pose_ = Eigen::Isometry3d::Identity(), goal_ = Eigen::Isometry3d::Identity();
+  Observation obs_;
+  std::mt19937_64 rng_;
+  int steps_ = 0;
+};
+
+}  // namespace exg::reposer_learned
