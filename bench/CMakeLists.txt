@@ -27,3 +27,7 @@ target_link_libraries(exg_bench_table_lib INTERFACE nlohmann_json::nlohmann_json
 
 add_executable(exg_bench_table table.cpp)
 target_link_libraries(exg_bench_table PRIVATE exg_bench_table_lib CLI11::CLI11 exg_warnings)
+
+add_executable(exg_bench_learned learned_bench.cpp)
+target_link_libraries(exg_bench_learned PRIVATE exg_reposer_learned_lib exg_bench_support)
+target_include_directories(exg_bench_learned PRIVATE ${PROJECT_SOURCE_DIR})

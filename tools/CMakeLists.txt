@@ -1,2 +1,7 @@
 add_executable(exg exg/main.cpp exg/cli_common.cpp exg/topic_commands.cpp exg/system_commands.cpp exg/sim_commands.cpp exg/eval_commands.cpp exg/process_memory.cpp exg/report_commands.cpp)
+add_dependencies(exg exg_train)
 target_link_libraries(exg PRIVATE exg_launch exg_graph exg_container_lib exg_sim_lib exg_lifecycle_manager_lib CLI11::CLI11 nlohmann_json::nlohmann_json exg_warnings)
+# `exg train` runs this (libtorch stays out of the exg command line itself).
+add_executable(exg_train train/main.cpp)
+target_link_libraries(exg_train PRIVATE exg_reposer_learned_lib CLI11::CLI11 exg_warnings)
+target_include_directories(exg_train PRIVATE ${PROJECT_SOURCE_DIR})

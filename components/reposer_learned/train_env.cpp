@@ -1,6 +1,7 @@
 #include "components/reposer_learned/train_env.hpp"
 
 #include "components/reposer_mpc/reachability.hpp"
+#include "planners/primitives.hpp"
 
 namespace exg::reposer_learned {
 
@@ -11,6 +12,10 @@ reposer_mpc::PushAction push_of(const Observation& obs, int point, const std::ar
   a.contact = obs.contacts[static_cast<std::size_t>(point)];
   a.normal = obs.normals[static_cast<std::size_t>(point)];
   for (int i = 0; i < 3; ++i) a.motion[i] = scale.motion_m * std::clamp<double>(motion[static_cast<std::size_t>(i)], -1, 1);
+  // The fingertips cannot go through the floor: the push ends no lower than the lowest
+  // TCP a push may have (as reposer_mpc keeps its pushes).
+  const double start_z = planners::push_contact_tcp(a.contact, a.motion).translation().z();
+  a.motion.z() = std::max(a.motion.z(), planners::kLowestPushTcpZ - start_z);
   return a;
 }
 
@@ -69,7 +74,7 @@ StepResult TrainEnv::step(int point, const std::array<float, 3>& motion) {
   ++steps_;
   StepResult r;
   models_.world.set_object({pose_, size_});
-  const auto clear = reposer_mpc::hand_clear_check(models_.hand, models_.world, params_.rollout.standoff_m);
+  const auto clear = reposer_mpc::hand_clear_check(models_.hand, models_.world, params_.approach_standoff_m);
   if (!clear(push)) {
     r.outcome = "blocked";
   } else {

@@ -25,7 +25,8 @@ struct ActionScale {
   double motion_m = 0.15;  // metres per unit of each motion component
 };
 
-// The push an action stands for: the chosen object point, its normal, the scaled motion.
+// The push an action stands for: the chosen object point, its normal, the scaled motion
+// (its end raised where it would take the fingertips below the lowest push height).
 reposer_mpc::PushAction push_of(const Observation& obs, int point, const std::array<float, 3>& motion,
                                 const ActionScale& scale);
 
@@ -40,6 +41,7 @@ struct EnvParams {
   int max_steps = 10;
   double off_floor_penalty = 1.0;     // taken from the reward when the box leaves the floor
   double blocked_penalty = 0.02;      // when the hand cannot start the push (it would hit the scene)
+  double approach_standoff_m = 0.05;  // the executive's pre-contact distance, where the hand must be clear
   reposer_mpc::RolloutOptions rollout;
   double timestep_s = 0.002;
 };

@@ -1,5 +1,10 @@
 // exg — the exgrasp command line: topics, components, lifecycle, parameters, launch.
+#include <unistd.h>
+
+#include <cstring>
+#include <filesystem>
 #include <iostream>
+#include <vector>
 
 #include <spdlog/spdlog.h>
 
@@ -7,7 +12,24 @@
 #include "runtime/dds/service.hpp"
 #include "tools/exg/cli_common.hpp"
 
+namespace {
+
+// `exg train ...` runs exg_train, the binary beside this one: only training needs
+// libtorch, which every other exg command would otherwise load.
+int exec_beside(const char* binary, int argc, char** argv) {
+  const auto path = std::filesystem::read_symlink("/proc/self/exe").parent_path() / binary;
+  std::vector<char*> args{const_cast<char*>(binary)};
+  for (int i = 1; i < argc; ++i) args.push_back(argv[i]);
+  args.push_back(nullptr);
+  execv(path.c_str(), args.data());
+  std::cerr << "error: cannot run " << path.string() << ": " << std::strerror(errno) << "\n";
+  return 1;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  if (argc > 1 && std::strcmp(argv[1], "train") == 0) return exec_beside("exg_train", argc - 1, argv + 1);
   CLI::App app{"exg: inspect and drive a running exgrasp system over DDS.\n"
                "The DDS domain is EXG_DOMAIN (default 0); CYCLONEDDS_URI defaults to bringup/cyclonedds.xml."};
   app.require_subcommand(1);
@@ -16,6 +38,7 @@ int main(int argc, char** argv) {
   exg::cli::add_sim_commands(app);
   exg::cli::add_eval_commands(app);
   exg::cli::add_report_commands(app);
+  app.add_subcommand("train", "train reposer_learned's TD3 policy (exg_train; see exg train --help)");
   spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
   try {
     app.parse(argc, argv);

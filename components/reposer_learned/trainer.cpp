@@ -1,0 +1,260 @@
+#include "components/reposer_learned/trainer.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+namespace exg::reposer_learned {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+struct Transition {
+  std::vector<float> obs, next;
+  int64_t point = 0;
+  std::array<float, 3> action{};
+  float reward = 0, done = 0, demo = 0;
+};
+
+// A ring of the last `capacity` transitions.
+class Replay {
+ public:
+  explicit Replay(int64_t capacity) : capacity_(static_cast<std::size_t>(std::max<int64_t>(1, capacity))) {}
+  void push(Transition t) {
+    if (items_.size() < capacity_) items_.push_back(std::move(t));
+    else items_[next_] = std::move(t);
+    next_ = (next_ + 1) % capacity_;
+  }
+  std::size_t size() const { return items_.size(); }
+  Batch sample(int size, int points, int object_points, std::mt19937_64& rng) const {
+    Batch b;
+    b.size = size;
+    b.points = points;
+    b.object_points = object_points;
+    b.features = kFeatures;
+    std::uniform_int_distribution<std::size_t> pick(0, items_.size() - 1);
+    for (int i = 0; i < size; ++i) {
+      const Transition& t = items_[pick(rng)];
+      b.obs.insert(b.obs.end(), t.obs.begin(), t.obs.end());
+      b.next_obs.insert(b.next_obs.end(), t.next.begin(), t.next.end());
+      b.point.push_back(t.point);
+      b.action.insert(b.action.end(), t.action.begin(), t.action.end());
+      b.reward.push_back(t.reward);
+      b.done.push_back(t.done);
+      b.demo.push_back(t.demo);
+    }
+    return b;
+  }
+
+ private:
+  std::size_t capacity_, next_ = 0;
+  std::vector<Transition> items_;
+};
+
+// One environment and the episode it is in.
+struct Slot {
+  std::unique_ptr<TrainEnv> env;
+  bool live = false;
+  EpisodeLog log;
+};
+
+nlohmann::json to_json(const TrainState& s) {
+  return {{"steps", s.steps}, {"episodes", s.episodes}, {"updates", s.updates},
+          {"next_episode_seed", s.next_episode_seed}, {"seconds", s.seconds}};
+}
+
+}  // namespace
+
+struct Trainer::Impl {
+  TrainParams p;
+  fs::path dir;
+  std::unique_ptr<Td3> td3;
+  TrainState st;
+  Replay replay;
+  std::vector<Slot> slots;
+  std::mt19937_64 rng;
+  std::ofstream csv;
+  std::deque<EpisodeLog> recent;
+  UpdateStats last_update;
+  double owed_updates = 0;
+
+  Impl(const TrainParams& params, const std::string& d) : p(params), dir(d), replay(params.replay), rng(params.seed) {}
+
+  void write_checkpoint() {
+    const fs::path tmp = dir / "checkpoint.pt.tmp";
+    td3->save(tmp.string());
+    fs::rename(tmp, dir / "checkpoint.pt");
+    std::ofstream(dir / "state.json") << to_json(st).dump(1) << "\n";
+  }
+
+  void finish_episode(Slot& s) {
+    s.live = false;
+    s.log.episode = st.episodes++;
+    csv << s.log.episode << ',' << s.log.seed << ',' << st.steps << ',' << st.updates << ',' << s.log.steps << ','
+        << (s.log.success ? 1 : 0) << ',' << s.log.episode_return << ',' << s.log.initial_flow << ','
+        << s.log.final_flow << ',' << s.log.blocked << ',' << (s.log.off_floor ? 1 : 0) << ','
+        << last_update.critic_loss << ',' << last_update.q_mean << ',' << st.seconds << '\n';
+    csv.flush();
+    recent.push_back(s.log);
+    if (recent.size() > 100) recent.pop_front();
+  }
+};
+
+Trainer::Trainer(const TrainParams& params, const std::string& dir, bool resume)
+    : impl_(std::make_unique<Impl>(params, dir)) {
+  Impl& m = *impl_;
+  fs::create_directories(m.dir);
+  const fs::path checkpoint = m.dir / "checkpoint.pt", state = m.dir / "state.json", csv = m.dir / "train.csv";
+  if (resume) {
+    if (!fs::exists(checkpoint) || !fs::exists(state))
+      throw std::runtime_error("nothing to resume in " + m.dir.string() + " (no checkpoint.pt and state.json)");
+    m.td3 = Td3::load(checkpoint.string(), &m.p.td3);
+    const auto j = nlohmann::json::parse(std::ifstream(state));
+    m.st.steps = j.at("steps");
+    m.st.episodes = j.at("episodes");
+    m.st.updates = j.at("updates");
+    m.st.next_episode_seed = j.at("next_episode_seed");
+    m.st.seconds = j.at("seconds");
+    m.rng.seed(m.p.seed + static_cast<uint64_t>(m.st.steps));
+    m.csv.open(csv, std::ios::app);
+  } else {
+    if (fs::exists(checkpoint))
+      throw std::runtime_error(m.dir.string() + " already holds a training run: resume it or choose another directory");
+    m.td3 = std::make_unique<Td3>(m.p.network, m.p.td3, m.p.seed);
+    m.st.next_episode_seed = m.p.episode_seed;
+    m.csv.open(csv, std::ios::trunc);
+    m.csv << "episode,seed,env_steps,updates,steps,success,return,initial_flow,final_flow,blocked,off_floor,"
+             "critic_loss,q_mean,seconds\n";
+  }
+  if (!m.csv) throw std::runtime_error("cannot write " + csv.string());
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  Td3::set_threads(cores);
+  const int envs = m.p.envs > 0 ? m.p.envs : cores;
+  for (int i = 0; i < envs; ++i) m.slots.push_back(Slot{std::make_unique<TrainEnv>(m.p.env), false, {}});
+}
+
+Trainer::~Trainer() = default;
+const TrainState& Trainer::state() const { return impl_->st; }
+std::string Trainer::checkpoint_path() const { return (impl_->dir / "checkpoint.pt").string(); }
+
+std::pair<int, std::array<float, 3>> Trainer::choose(const Td3& td3, const Observation& obs, bool explore,
+                                                     const TrainParams& p, std::mt19937_64& rng) {
+  const PointScores s = td3.evaluate(obs.features, obs.object_points);
+  int point = static_cast<int>(std::max_element(s.q.begin(), s.q.end()) - s.q.begin());
+  std::array<float, 3> motion = s.motion[static_cast<std::size_t>(point)];
+  if (!explore) return {point, motion};
+  std::uniform_real_distribution<double> unit(0, 1);
+  if (unit(rng) < p.epsilon) {
+    point = std::uniform_int_distribution<int>(0, obs.object_points - 1)(rng);
+  } else {
+    const float top = s.q[static_cast<std::size_t>(point)];
+    std::vector<double> w;
+    for (const float q : s.q) w.push_back(std::exp((q - top) / std::max(1e-6, p.temperature)));
+    point = std::discrete_distribution<int>(w.begin(), w.end())(rng);
+  }
+  motion = s.motion[static_cast<std::size_t>(point)];
+  std::normal_distribution<float> noise(0, static_cast<float>(p.motion_noise));
+  for (auto& v : motion) v = std::clamp(v + noise(rng), -1.0f, 1.0f);
+  return {point, motion};
+}
+
+void Trainer::run(const std::function<void(const TrainProgress&)>& on_progress, const std::function<bool()>& stop) {
+  Impl& m = *impl_;
+  auto last = Clock::now();
+  int64_t next_checkpoint = (m.st.steps / m.p.checkpoint_every + 1) * m.p.checkpoint_every;
+  std::uniform_real_distribution<float> uniform(-1, 1);
+  const int O = m.p.env.observation.object_points;
+  const int N = O + m.p.env.observation.background_points;
+  while (m.st.steps < m.p.steps && !(stop && stop())) {
+    for (Slot& s : m.slots) {
+      if (s.live) continue;
+      while (!s.env->reset(m.st.next_episode_seed)) ++m.st.next_episode_seed;
+      s.log = EpisodeLog{};
+      s.log.seed = m.st.next_episode_seed++;
+      s.log.initial_flow = s.env->observation().goal_flow;
+      s.live = true;
+    }
+    // Actions from the policy (torch, here), then the physics of all slots at once.
+    std::vector<std::pair<int, std::array<float, 3>>> actions;
+    std::vector<std::vector<float>> before;
+    for (Slot& s : m.slots) {
+      const Observation& obs = s.env->observation();
+      before.push_back(obs.features);
+      if (m.st.steps < m.p.random_steps)
+        actions.push_back({std::uniform_int_distribution<int>(0, obs.object_points - 1)(m.rng),
+                           {uniform(m.rng), uniform(m.rng), uniform(m.rng)}});
+      else
+        actions.push_back(choose(*m.td3, obs, true, m.p, m.rng));
+    }
+    std::vector<StepResult> results(m.slots.size());
+    {
+      std::vector<std::thread> workers;
+      for (std::size_t i = 1; i < m.slots.size(); ++i)
+        workers.emplace_back([&, i] { results[i] = m.slots[i].env->step(actions[i].first, actions[i].second); });
+      results[0] = m.slots[0].env->step(actions[0].first, actions[0].second);
+      for (auto& w : workers) w.join();
+    }
+    for (std::size_t i = 0; i < m.slots.size(); ++i) {
+      Slot& s = m.slots[i];
+      const StepResult& r = results[i];
+      Transition t;
+      t.obs = std::move(before[i]);
+      t.next = s.env->observation().features;
+      t.point = actions[i].first;
+      t.action = actions[i].second;
+      t.reward = static_cast<float>(r.reward);
+      // Running out of steps is not an end of the task: only success and leaving the
+      // floor stop the value from counting what would come next.
+      t.done = (r.success || r.outcome == "off_floor") ? 1.0f : 0.0f;
+      m.replay.push(std::move(t));
+      ++m.st.steps;
+      ++s.log.steps;
+      s.log.episode_return += r.reward;
+      s.log.final_flow = r.goal_flow;
+      s.log.success = r.success;
+      s.log.blocked += r.outcome == "blocked";
+      s.log.off_floor = r.outcome == "off_floor";
+      if (r.done) m.finish_episode(s);
+    }
+    m.owed_updates += m.p.updates_per_step * static_cast<double>(m.slots.size());
+    while (m.owed_updates >= 1 && m.replay.size() >= static_cast<std::size_t>(m.p.batch)) {
+      m.last_update = m.td3->update(m.replay.sample(m.p.batch, N, O, m.rng));
+      ++m.st.updates;
+      m.owed_updates -= 1;
+    }
+    const auto now = Clock::now();
+    m.st.seconds += std::chrono::duration<double>(now - last).count();
+    last = now;
+    if (m.st.steps >= next_checkpoint) {
+      m.write_checkpoint();
+      next_checkpoint += m.p.checkpoint_every;
+    }
+    if (on_progress) {
+      TrainProgress pr;
+      pr.state = m.st;
+      for (const auto& e : m.recent) {
+        pr.recent_success += e.success;
+        pr.recent_return += e.episode_return;
+      }
+      if (!m.recent.empty()) {
+        pr.recent_success /= static_cast<double>(m.recent.size());
+        pr.recent_return /= static_cast<double>(m.recent.size());
+      }
+      pr.critic_loss = m.last_update.critic_loss;
+      pr.q_mean = m.last_update.q_mean;
+      on_progress(pr);
+    }
+  }
+  m.write_checkpoint();
+}
+
+}  // namespace exg::reposer_learned

@@ -1,0 +1,84 @@
+// Trains the TD3 point policy in TrainEnv: one environment per core stepping in
+// parallel (physics), the learner on the main thread (torch) in between. Exploration
+// as HACMan: the contact point drawn from softmax(Q / T), or uniformly with
+// probability epsilon, and Gaussian noise on the actor's motion; uniform random
+// actions for the first steps. Writes a CSV line per episode and a checkpoint every so
+// often into its directory; a run resumes from its last checkpoint. No DDS.
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "components/reposer_learned/td3.hpp"
+#include "components/reposer_learned/train_env.hpp"
+
+namespace exg::reposer_learned {
+
+struct TrainParams {
+  int64_t steps = 30000;            // environment steps in all
+  int envs = 0;                     // 0: one per core
+  int batch = 32;
+  double updates_per_step = 0.5;    // learner updates per environment step
+  int64_t random_steps = 1000;      // uniform random actions before the policy acts
+  int64_t replay = 20000;           // transitions kept
+  double epsilon = 0.1;             // a uniformly drawn contact point
+  double temperature = 0.05;        // of the softmax over Q when drawing the contact point
+  double motion_noise = 0.2;        // standard deviation on the actor's motion
+  int64_t checkpoint_every = 2000;  // environment steps
+  uint64_t seed = 1;
+  uint64_t episode_seed = 1000000;  // the benchmark's sampler from here (evaluation uses 0...)
+  NetworkConfig network;
+  Td3Params td3;
+  EnvParams env;
+};
+
+// What the trainer has done so far, as written to its state file.
+struct TrainState {
+  int64_t steps = 0, episodes = 0, updates = 0;
+  uint64_t next_episode_seed = 0;
+  double seconds = 0;  // of training, over all runs
+};
+
+struct EpisodeLog {
+  int64_t episode = 0;
+  uint64_t seed = 0;
+  int steps = 0;
+  bool success = false;
+  double episode_return = 0, initial_flow = 0, final_flow = 0;
+  int blocked = 0;
+  bool off_floor = false;
+};
+
+struct TrainProgress {
+  TrainState state;
+  double recent_success = 0;  // share of the last 100 episodes
+  double recent_return = 0;
+  double critic_loss = 0, q_mean = 0;
+};
+
+class Trainer {
+ public:
+  // `dir` receives train.csv, checkpoint.pt and state.json; with `resume`, training
+  // goes on from what is there. @throws std::runtime_error when resuming finds no
+  // checkpoint, or a fresh run finds one (it would be overwritten).
+  Trainer(const TrainParams& params, const std::string& dir, bool resume);
+  ~Trainer();
+
+  // Trains until params.steps, calling `on_progress` after each round of steps and
+  // checkpointing as it goes (and at the end). `stop` is asked every round; when it
+  // says so, the trainer checkpoints and returns early.
+  void run(const std::function<void(const TrainProgress&)>& on_progress, const std::function<bool()>& stop = {});
+  const TrainState& state() const;
+  std::string checkpoint_path() const;
+
+  // The object point and motion the policy picks for an observation: argmax Q, or
+  // drawn as in training with `rng` when `explore`.
+  static std::pair<int, std::array<float, 3>> choose(const Td3& td3, const Observation& obs, bool explore,
+                                                      const TrainParams& params, std::mt19937_64& rng);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace exg::reposer_learned

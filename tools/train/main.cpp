@@ -1,0 +1,126 @@
+// exg_train (also `exg train`): trains reposer_learned's TD3 policy in the headless
+// environment, one per core, with a progress bar, a CSV log, a learning-curve PNG
+// (gnuplot), checkpoints and --resume. The trained policy is the checkpoint in the
+// output directory; copy it to models/policies/ with the command that made it.
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <deque>
+#include <iostream>
+#include <sstream>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "components/reposer_learned/trainer.hpp"
+
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+
+// The learning curve: success over the last 100 episodes and the mean return, against
+// environment steps, from train.csv (to curve.csv, then gnuplot draws curve.png).
+void plot(const std::string& dir) {
+  std::ifstream in(dir + "/train.csv");
+  std::ofstream curve(dir + "/curve.csv");
+  curve << "env_steps,success_last_100,return_last_100\n";
+  std::string line;
+  std::getline(in, line);  // the header
+  std::deque<std::pair<double, double>> window;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string v; std::getline(ss, v, ',');) f.push_back(v);
+    if (f.size() < 7) continue;
+    window.emplace_back(std::stod(f[5]), std::stod(f[6]));
+    if (window.size() > 100) window.pop_front();
+    double success = 0, ret = 0;
+    for (const auto& [s, r] : window) {
+      success += s;
+      ret += r;
+    }
+    const auto n = static_cast<double>(window.size());
+    curve << f[2] << ',' << success / n << ',' << ret / n << '\n';
+  }
+  curve.close();
+  std::ofstream gp(dir + "/curve.gp");
+  gp << "set terminal pngcairo size 900,500 noenhanced\n"
+     << "set output '" << dir << "/curve.png'\n"
+     << "set datafile separator ','\n"
+     << "set key bottom right\nset grid\n"
+     << "set xlabel 'environment steps'\nset ylabel 'success, last 100 episodes'\nset yrange [0:1]\n"
+     << "set y2label 'return, last 100 episodes'\nset ytics nomirror\nset y2tics\n"
+     << "set title 'reposer_learned: TD3 training in " << dir << "'\n"
+     << "plot '" << dir << "/curve.csv' every ::1 using 1:2 with lines lw 2 title 'success', "
+     << "'' every ::1 using 1:3 axes x1y2 with lines title 'return'\n";
+  gp.close();
+  const std::string cmd = "gnuplot '" + dir + "/curve.gp' 2>'" + dir + "/gnuplot.log'";
+  if (std::system(cmd.c_str()) != 0)
+    std::cerr << "exg train: no learning curve (gnuplot failed; see " << dir << "/gnuplot.log)\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using exg::reposer_learned::TrainParams;
+  TrainParams p;
+  std::string out = "out/train";
+  bool resume = false;
+  CLI::App app{"exg train: trains reposer_learned's TD3 point policy (HACMan) in the headless environment.\n"
+               "Writes OUT/train.csv (a line per episode), OUT/checkpoint.pt and OUT/state.json (every\n"
+               "--checkpoint-every steps and at the end; Ctrl-C checkpoints and stops), OUT/curve.png."};
+  app.add_option("--out", out, "output directory")->capture_default_str();
+  app.add_flag("--resume", resume, "go on from OUT's checkpoint (the replay buffer starts empty)");
+  app.add_option("--steps", p.steps, "environment steps in all")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--envs", p.envs, "environments stepping at once (0: one per core)")->capture_default_str();
+  app.add_option("--batch", p.batch, "TD3 batch size")->capture_default_str()->check(CLI::Range(1, 4096));
+  app.add_option("--updates-per-step", p.updates_per_step, "learner updates per environment step")
+      ->capture_default_str()->check(CLI::Range(0.0, 64.0));
+  app.add_option("--random-steps", p.random_steps, "uniformly random actions first")->capture_default_str();
+  app.add_option("--replay", p.replay, "transitions kept")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--checkpoint-every", p.checkpoint_every, "environment steps between checkpoints")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--seed", p.seed, "the learner's seed")->capture_default_str();
+  app.add_option("--episode-seed", p.episode_seed, "first benchmark seed trained on (evaluation uses 0 and up)")
+      ->capture_default_str();
+  app.add_option("--hidden", p.network.hidden, "per-point feature width")->capture_default_str();
+  app.add_option("--global", p.network.global, "global feature width")->capture_default_str();
+  app.add_option("--actor-lr", p.td3.actor_lr, "the actor's Adam learning rate")->capture_default_str();
+  app.add_option("--critic-lr", p.td3.critic_lr, "the critics' Adam learning rate")->capture_default_str();
+  app.add_option("--actor-start", p.td3.actor_start, "critic updates before the actor's first")->capture_default_str();
+  app.add_option("--object-points", p.env.observation.object_points, "object points per observation")->capture_default_str();
+  app.add_option("--background-points", p.env.observation.background_points, "background points per observation")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+
+  std::signal(SIGINT, [](int) { g_stop = 1; });
+  try {
+    exg::reposer_learned::Trainer trainer(p, out, resume);
+    trainer.run(
+        [&, shown = std::chrono::steady_clock::time_point{}](const exg::reposer_learned::TrainProgress& pr) mutable {
+          const auto now = std::chrono::steady_clock::now();
+          if (pr.state.steps < p.steps && now - shown < std::chrono::milliseconds(500)) return;
+          shown = now;
+          const double done = static_cast<double>(pr.state.steps) / static_cast<double>(p.steps);
+          const int width = 30, filled = static_cast<int>(width * std::min(1.0, done));
+          std::fprintf(stderr, "\r[%s%s] %lld/%lld steps  %lld episodes  success %.0f%% (last 100)  return %.2f  Q %.2f  %.0f s   ",
+                       std::string(static_cast<std::size_t>(filled), '#').c_str(),
+                       std::string(static_cast<std::size_t>(width - filled), '.').c_str(),
+                       static_cast<long long>(pr.state.steps), static_cast<long long>(p.steps),
+                       static_cast<long long>(pr.state.episodes), 100 * pr.recent_success, pr.recent_return, pr.q_mean,
+                       pr.state.seconds);
+        },
+        [] { return g_stop != 0; });
+    std::fprintf(stderr, "\n");
+    plot(out);
+    std::printf("%lld steps, %lld episodes, %lld updates in %.0f s; checkpoint %s\n",
+                static_cast<long long>(trainer.state().steps), static_cast<long long>(trainer.state().episodes),
+                static_cast<long long>(trainer.state().updates), trainer.state().seconds,
+                trainer.checkpoint_path().c_str());
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
