@@ -108,6 +108,7 @@ struct Td3::Impl {
   std::unique_ptr<torch::optim::Adam> actor_opt, critic_opt;
   int64_t updates = 0;
   double last_actor_loss = 0;
+  std::string metadata;
 
   Impl(const NetworkConfig& n, const Td3Params& params, uint64_t seed) : net(n), p(params) {
     if (n.features < 1 || n.hidden < 1 || n.global < 1) throw std::invalid_argument("network widths must be positive");
@@ -234,9 +235,13 @@ UpdateStats Td3::update(const Batch& b) {
   return stats;
 }
 
-void Td3::save(const std::string& path) const {
+const std::string& Td3::metadata() const { return impl_->metadata; }
+
+void Td3::save(const std::string& path, const std::string& metadata) const {
+  impl_->metadata = metadata;
   torch::serialize::OutputArchive root;
   root.write("config", c10::IValue(to_json(impl_->net, impl_->p).dump()));
+  root.write("metadata", c10::IValue(metadata));
   root.write("updates", torch::tensor(impl_->updates, torch::kLong));
   for (auto& [key, module] : impl_->modules()) {
     torch::serialize::OutputArchive a;
@@ -278,6 +283,9 @@ std::unique_ptr<Td3> Td3::load(const std::string& path, const Td3Params* params)
     p.actor_start = t.at("actor_start");
     p.bc_weight = t.at("bc_weight");
     auto td3 = std::make_unique<Td3>(n, params ? *params : p, 0);
+    c10::IValue metadata;
+    root.read("metadata", metadata);
+    td3->impl_->metadata = metadata.toStringRef();
     Tensor updates;
     root.read("updates", updates);
     td3->impl_->updates = updates.item<int64_t>();

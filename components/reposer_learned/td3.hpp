@@ -73,9 +73,13 @@ class Td3 {
   // The networks, targets, optimisers and configuration in one file; loading restores
   // them exactly, so training can resume. @throws std::runtime_error on a bad file or a
   // checkpoint of another network shape.
-  void save(const std::string& path) const;
+  // `metadata` (any text, e.g. the observation's and the action's settings as JSON) is
+  // kept with it.
+  void save(const std::string& path, const std::string& metadata = "") const;
   static std::unique_ptr<Td3> load(const std::string& path, const Td3Params* params = nullptr);
   const NetworkConfig& network() const;
+  // What the last save or load kept with the networks.
+  const std::string& metadata() const;
 
   // Torch's intra-op threads for this process.
   static void set_threads(int threads);

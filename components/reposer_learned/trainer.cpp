@@ -67,12 +67,35 @@ struct Slot {
   EpisodeLog log;
 };
 
+// What the runtime needs to act as the policy was trained: the observation's and the
+// action's settings.
+nlohmann::json policy_metadata(const EnvParams& e) {
+  return {{"object_points", e.observation.object_points},
+          {"background_points", e.observation.background_points},
+          {"background_radius_m", e.observation.background_radius_m},
+          {"motion_m", e.scale.motion_m}};
+}
+
 nlohmann::json to_json(const TrainState& s) {
   return {{"steps", s.steps}, {"episodes", s.episodes}, {"updates", s.updates},
           {"next_episode_seed", s.next_episode_seed}, {"seconds", s.seconds}};
 }
 
 }  // namespace
+
+PolicySettings policy_settings(const std::string& metadata) {
+  try {
+    const auto j = nlohmann::json::parse(metadata);
+    PolicySettings s;
+    s.observation.object_points = j.at("object_points");
+    s.observation.background_points = j.at("background_points");
+    s.observation.background_radius_m = j.at("background_radius_m");
+    s.scale.motion_m = j.at("motion_m");
+    return s;
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error("the checkpoint does not say how its policy observes and acts: " + std::string(e.what()));
+  }
+}
 
 struct Trainer::Impl {
   TrainParams p;
@@ -91,7 +114,7 @@ struct Trainer::Impl {
 
   void write_checkpoint() {
     const fs::path tmp = dir / "checkpoint.pt.tmp";
-    td3->save(tmp.string());
+    td3->save(tmp.string(), policy_metadata(p.env).dump());
     fs::rename(tmp, dir / "checkpoint.pt");
     std::ofstream(dir / "state.json") << to_json(st).dump(1) << "\n";
   }

@@ -56,6 +56,14 @@ struct TrainProgress {
   double critic_loss = 0, q_mean = 0;
 };
 
+// The settings a checkpoint's policy was trained with (stored in it as JSON metadata).
+struct PolicySettings {
+  ObservationParams observation;
+  ActionScale scale;
+};
+// @throws std::runtime_error when `metadata` is not a trainer's.
+PolicySettings policy_settings(const std::string& metadata);
+
 class Trainer {
  public:
   // `dir` receives train.csv, checkpoint.pt and state.json; with `resume`, training
