@@ -236,9 +236,9 @@ def from_c_expr(t, src, dst):
         return f"for (size_t {i} = 0; {i} < {t.size}; ++{i}) {{ " + from_c_expr(t.elem, f"{src}[{i}]", f"{dst}[{i}]") + " }"
     if t.kind == "sequence":
         if t.elem.kind == "primitive" and t.elem.name in ALIASABLE:
-            return f"{dst}.assign({src}._buffer, {src}._buffer + {src}._length);"
+            return f"{dst}.assign({src}._buffer, {src}._buffer + {src}._length); release_outgrown({dst});"
         i = f"i{len(dst)}"
-        return (f"{dst}.resize({src}._length); for (size_t {i} = 0; {i} < {src}._length; ++{i}) {{ "
+        return (f"{dst}.resize({src}._length); release_outgrown({dst}); for (size_t {i} = 0; {i} < {src}._length; ++{i}) {{ "
                 + from_c_expr(t.elem, f"{src}._buffer[{i}]", f"{dst}[{i}]") + " }")
     raise AssertionError(t.kind)
 

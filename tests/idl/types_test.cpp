@@ -32,6 +32,29 @@ TEST(Types, CRoundTrip) {
   EXPECT_EQ(back, m);
 }
 
+// A message converted into one kept between samples reuses its buffers, but gives
+// back what a far larger message once needed.
+TEST(Types, ConversionKeepsLikeSizedBuffersAndReleasesOutgrownOnes) {
+  auto convert = [](const PointCloud& m, PointCloud& into) {
+    Arena arena;
+    Traits<PointCloud>::C c;
+    Traits<PointCloud>::to_c(m, c, arena);
+    Traits<PointCloud>::from_c(c, into);
+  };
+  PointCloud big, usual, kept;
+  big.points.assign(3 * 200000, 1.0f);
+  usual.points.assign(3 * 50000, 2.0f);
+  convert(big, kept);
+  EXPECT_GE(kept.points.capacity(), big.points.size());
+  convert(usual, kept);
+  EXPECT_EQ(kept.points, usual.points);
+  EXPECT_LT(kept.points.capacity(), 2 * usual.points.size()) << "the outlier's buffer went back";
+  const float* buffer = kept.points.data();
+  usual.points.pop_back();
+  convert(usual, kept);
+  EXPECT_EQ(kept.points.data(), buffer) << "a like-sized message reuses the buffer";
+}
+
 TEST(Types, ThroughDds) {
   exg::dds::Participant pp("types_test");
   exg::dds::Writer<ListComponentsReply> w(pp, "exg/test/types", exg::dds::QosProfile::state);

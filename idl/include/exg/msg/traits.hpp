@@ -25,6 +25,17 @@ class Arena {
   std::vector<std::shared_ptr<void>> blocks_;
 };
 
+// A sequence converted into a message kept between samples (runtime/dds Reader's
+// callback path) reuses its buffer; but one that once held a far larger message gives
+// the excess back, so that a single outlier (the cloud of a very large box) does not
+// stay the process's memory from then on.
+template <class V>
+void release_outgrown(V& v) {
+  constexpr std::size_t kSlackBytes = 64 * 1024;
+  if ((v.capacity() - v.size()) * sizeof(typename V::value_type) > kSlackBytes && v.capacity() > 2 * v.size())
+    v.shrink_to_fit();
+}
+
 // Specialised by the generated exg/msg/types.hpp for every IDL struct T:
 //   using C = <idlc C struct>;  static constexpr const char* type_name;
 //   static const dds_topic_descriptor_t* descriptor();
