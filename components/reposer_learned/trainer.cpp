@@ -159,8 +159,10 @@ Trainer::Trainer(const TrainParams& params, const std::string& dir, bool resume)
              "critic_loss,q_mean,seconds\n";
   }
   if (!m.csv) throw std::runtime_error("cannot write " + csv.string());
+  // One torch thread: with two, an update takes longer here (exg_bench_learned: 544 ms
+  // against 366 ms for the default network), torch's and OpenBLAS's threads contending.
+  Td3::set_threads(1);
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  Td3::set_threads(cores);
   const int envs = m.p.envs > 0 ? m.p.envs : cores;
   for (int i = 0; i < envs; ++i) m.slots.push_back(Slot{std::make_unique<TrainEnv>(m.p.env), false, {}});
 }
