@@ -69,12 +69,7 @@ class ReposerLearned : public component::Component {
  private:
   ProposeReply propose(const ProposeRequest& r) {
     const auto t0 = Clock::now();
-    msg::require_object(r.object);
-    msg::require_pose(r.goal_pose, "goal_pose");
-    msg::require_joints(r.joints, "joints");
-    if (r.object.completed.empty()) throw std::invalid_argument("the object has no completed surface points");
-    if (!(r.push_speed > 0) || !(r.push_standoff >= 0))
-      throw std::invalid_argument("push_speed must be positive and push_standoff non-negative");
+    msg::require_propose(r);
     const Eigen::Isometry3d pose = from_msg(r.object.box_pose), goal = from_msg(r.goal_pose);
     const Eigen::Vector3d size = from_msg(r.object.box_size);
     std::vector<Eigen::Vector3d> surface, normals;

@@ -69,22 +69,17 @@ class ReposerMpc : public component::Component {
 
  private:
   ProposeReply propose(const ProposeRequest& r) {
-    msg::require_object(r.object);
-    msg::require_pose(r.goal_pose, "goal_pose");
-    msg::require_joints(r.joints, "joints");
+    msg::require_propose(r);
     ObjectView view;
     view.pose = from_msg(r.object.box_pose);
     view.size = from_msg(r.object.box_size);
     if (!view.pose.matrix().allFinite() || !view.size.allFinite() || view.size.minCoeff() <= 0)
       throw std::invalid_argument("the object's box must have a finite pose and a positive size");
-    if (r.object.completed.empty()) throw std::invalid_argument("the object has no completed surface points");
     view.surface = r.object.completed;
     view.surface_normals = r.object.completed_normals;
     view.floor_z = r.object.floor_z;
     const Eigen::Isometry3d goal = from_msg(r.goal_pose);
     if (!goal.matrix().allFinite()) throw std::invalid_argument("the goal pose is not finite");
-    if (!(r.push_speed > 0) || !(r.push_standoff >= 0))
-      throw std::invalid_argument("push_speed must be positive and push_standoff non-negative");
 
     MpcParams p;
     p.time_budget_s = param<double>("time_budget_s");

@@ -90,4 +90,14 @@ inline void require_joints(const std::array<double, N>& q, const std::string& wh
     if (!std::isfinite(q[i])) detail::invalid(what, "must be finite (joint " + std::to_string(i + 1) + ")");
 }
 
+// What every reposer needs of exg/reposer/propose's request.
+inline void require_propose(const ProposeRequest& r) {
+  require_object(r.object);
+  require_pose(r.goal_pose, "goal_pose");
+  require_joints(r.joints, "joints");
+  if (r.object.completed.empty()) throw std::invalid_argument("the object has no completed surface points");
+  if (!(r.push_speed > 0) || !(r.push_standoff >= 0))
+    throw std::invalid_argument("push_speed must be positive and push_standoff non-negative");
+}
+
 }  // namespace exg::msg
