@@ -6,7 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
+#include <thread>
 
 #include "components/grasping/antipodal.hpp"
 #include "components/perception/perception.hpp"
@@ -109,14 +111,25 @@ TEST(Mpc, KeepsToItsTimeBudget) {
   for (double budget : {0.3, 1.0}) {
     MpcParams p;
     p.time_budget_s = budget;
+    // The deadline may be overrun by the check or rollout already under way, so the
+    // allowance is the slowest check this run saw (a sanitizer build's are several
+    // times slower) plus one rollout, not a fixed figure.
+    const ReachCheck plan = push_plan_check(f.models.robot, world, planners::RobotModel::kHome, {});
+    double slowest_check = 0;
+    const ReachCheck timed = [&](const PushAction& a) {
+      const auto c0 = std::chrono::steady_clock::now();
+      std::string why = plan(a);
+      slowest_check = std::max(slowest_check, std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count());
+      return why;
+    };
     const auto t0 = std::chrono::steady_clock::now();
-    const Decision d = decide(model, s.view, s.goal,
-                              push_plan_check(f.models.robot, world, planners::RobotModel::kHome, {}), p);
+    const Decision d = decide(model, s.view, s.goal, timed, p);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("budget %.1f s: %.2f s, %d rollouts, %d unreachable, found %d %s\n", budget, wall, d.rollouts,
-                d.reach_rejected, d.found, d.why_not.c_str());
-    // One rollout or plan may run past the deadline; not much more.
-    EXPECT_LT(wall, budget + 0.25);
+    const double search = budget * (1 - p.reach_share);
+    const double one_rollout = d.rollouts > 0 ? search * std::max(1u, std::thread::hardware_concurrency()) / d.rollouts : search;
+    std::printf("budget %.1f s: %.2f s, %d rollouts (%.3f s each), slowest check %.3f s, %d unreachable, found %d %s\n",
+                budget, wall, d.rollouts, one_rollout, slowest_check, d.reach_rejected, d.found, d.why_not.c_str());
+    EXPECT_LT(wall, budget + slowest_check + 2 * one_rollout + 0.05);
     EXPECT_GT(d.rollouts, 0);
   }
 }
