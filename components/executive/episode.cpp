@@ -184,6 +184,10 @@ EpisodeResult EpisodeRunner::attempt(uint64_t seed, const std::string& reposer, 
       return done.final_state;
     };
     const int steps = reposing ? std::max(0, o.max_steps) : 0;
+    std::vector<Eigen::Vector3d> slipped;  // where grasps that slipped had the TCP
+    auto slipped_near = [&](const Eigen::Vector3d& tcp) {
+      return std::any_of(slipped.begin(), slipped.end(), [&](const Eigen::Vector3d& s) { return (s - tcp).norm() < 0.02; });
+    };
 
     for (int step = 0;; ++step) {
       next("detect_grasps");
@@ -193,8 +197,12 @@ EpisodeResult EpisodeRunner::attempt(uint64_t seed, const std::string& reposer, 
       if (!grasps.empty()) {
         next("plan_grasp");
         PlanReply plan;
-        std::string last_error;
-        for (std::size_t g = 0; g < grasps.size() && static_cast<int>(g) < o.max_grasp_attempts; ++g) {
+        std::string last_error = "every grasp there is lies where one slipped before";
+        Eigen::Vector3d planned_at = Eigen::Vector3d::Zero();
+        for (std::size_t g = 0, tried = 0; g < grasps.size() && static_cast<int>(tried) < o.max_grasp_attempts; ++g) {
+          const Eigen::Vector3d at = from_msg(grasps[g].tcp).translation();
+          if (slipped_near(at)) continue;
+          ++tried;
           ++result.grasp_attempts;
           PlanRequest req{};
           req.start = arm.positions;
@@ -203,7 +211,10 @@ EpisodeResult EpisodeRunner::attempt(uint64_t seed, const std::string& reposer, 
           req.grasp.opening = std::min(0.08, grasps[g].width + 0.02);
           req.world = world_of(object);
           plan = call(plan_, req, o.plan_timeout);
-          if (plan.status.ok) break;
+          if (plan.status.ok) {
+            planned_at = at;
+            break;
+          }
           last_error = plan.status.message;
         }
         if (plan.status.ok) {
@@ -222,8 +233,10 @@ EpisodeResult EpisodeRunner::attempt(uint64_t seed, const std::string& reposer, 
           result.grasped = done.object_between_fingers;
           if (result.grasped) break;
           if (step >= steps) throw StageFailure("dropped", "the object is not between the fingers after the hold");
-          // It slipped: let go, look again and carry on while steps remain.
+          // It slipped: let go, look again and carry on while steps remain, with
+          // another grasp (the same one on a box that has not moved slips again).
           ++result.drops;
+          slipped.push_back(planned_at);
           arm = go_home(open_gripper());
           object = observe(&first_size);
           continue;

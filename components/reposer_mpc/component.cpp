@@ -31,6 +31,8 @@ class ReposerMpc : public component::Component {
     p.declare("density", 110.0, "nominal box density of the model (kg/m^3)", 1.0, 10000.0);
     p.declare("friction", 0.55, "nominal table and bin friction of the model", 0.0, 3.0);
     p.declare("timestep_s", 0.002, "physics step of the model", 0.0005, 0.01);
+    p.declare("graspable_bonus_m", 0.25,
+              "goal flow a push earns by leaving the box where a grasp fits (0: goal flow alone)", 0.0, 10.0);
     p.declare("seed", int64_t{1}, "random seed of the sampler (each decision adds its step)", 0.0, 1e15);
   }
 
@@ -45,6 +47,7 @@ class ReposerMpc : public component::Component {
     if (param<double>("min_push_m") > param<double>("max_push_m")) return fail("min_push_m must not exceed max_push_m");
     statics_ = planners::load_scene_statics(param<std::string>("scene"));
     models_ = std::make_unique<grasping::GraspModels>();
+    grasp_world_ = std::make_unique<planners::CollisionWorld>(param<std::string>("scene"));
     hand_ = models_->hand.at(Eigen::Isometry3d::Identity(), 0.0);
     physics_.density = param<double>("density");
     physics_.friction = param<double>("friction");
@@ -63,6 +66,7 @@ class ReposerMpc : public component::Component {
   CallbackReturn on_cleanup() override {
     service_.reset();
     models_.reset();
+    grasp_world_.reset();
     return CallbackReturn::SUCCESS;
   }
   CallbackReturn on_shutdown() override { return on_cleanup(); }
@@ -89,6 +93,7 @@ class ReposerMpc : public component::Component {
     p.horizon = param<int>("horizon");
     p.min_push_m = param<double>("min_push_m");
     p.max_push_m = param<double>("max_push_m");
+    p.graspable_bonus_m = param<double>("graspable_bonus_m");
     p.seed = static_cast<uint64_t>(param<int64_t>("seed")) + static_cast<uint64_t>(std::max(0, r.step));
     p.rollout.speed_mps = r.push_speed;  // the push as the executive will carry it out
     const InternalModel model(statics_, hand_, view.size, physics_, param<double>("timestep_s"));
@@ -100,7 +105,8 @@ class ReposerMpc : public component::Component {
     reach.standoff_m = r.push_standoff;
     reach.speed_mps = p.rollout.speed_mps;
     const Decision d = decide(model, view, goal, push_plan_check(models_->robot, models_->world, start, reach), p,
-                              hand_clear_check(models_->hand, models_->world, reach.standoff_m));
+                              hand_clear_check(models_->hand, models_->world, reach.standoff_m),
+                              p.graspable_bonus_m > 0 ? grasp_check(models_->hand, *grasp_world_, view.size) : nullptr);
 
     ProposeReply rep;
     rep.status.ok = true;
@@ -113,8 +119,9 @@ class ReposerMpc : public component::Component {
     rep.predicted_goal_flow = d.predicted_goal_flow;
     rep.rollouts = static_cast<uint32_t>(d.rollouts);
     rep.decision_time = d.seconds;
-    log().info("step {}: goal flow {:.3f} m -> {:.3f} m predicted ({} rollouts, {} iterations, {:.2f} s){}", r.step,
-               d.goal_flow_now, d.predicted_goal_flow, d.rollouts, d.iterations, d.seconds,
+    log().info("step {}: goal flow {:.3f} m -> {:.3f} m predicted{} ({} rollouts, {} graspable, {} iterations, {:.2f} s){}",
+               r.step, d.goal_flow_now, d.predicted_goal_flow, d.predicted_graspable ? ", graspable" : "", d.rollouts,
+               d.graspable_ends, d.iterations, d.seconds,
                d.found ? "" : ", none: " + d.why_not);
     return rep;
   }
@@ -122,6 +129,7 @@ class ReposerMpc : public component::Component {
   NominalPhysics physics_;
   std::vector<StaticGeom> statics_;
   std::unique_ptr<grasping::GraspModels> models_;
+  std::unique_ptr<planners::CollisionWorld> grasp_world_;  // the grasp check moves its object
   std::vector<planners::PlacedShape> hand_;
   std::unique_ptr<dds::Service<ProposeRequest, ProposeReply>> service_;
 };

@@ -32,6 +32,10 @@ struct LocalAction {
 struct Candidate {
   std::vector<LocalAction> actions;
   double cost = kInf;
+  double flow = kInf;  // goal flow at the predicted rest
+  bool on_floor = false;
+  bool graspable = false;
+  Eigen::Isometry3d rest = Eigen::Isometry3d::Identity();
 };
 
 Surface make_surface(const ObjectView& o, int max_points) {
@@ -136,7 +140,8 @@ class Sampler {
 }  // namespace
 
 Decision decide(const InternalModel& model, const ObjectView& object, const Eigen::Isometry3d& goal,
-                const ReachCheck& reachable, const MpcParams& p, const ClearCheck& clear) {
+                const ReachCheck& reachable, const MpcParams& p, const ClearCheck& clear,
+                const GraspCheck& graspable) {
   const auto t0 = Clock::now();
   const auto budget = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(p.time_budget_s));
   const auto search_end = t0 + std::chrono::duration_cast<Clock::duration>(budget * (1 - p.reach_share));
@@ -185,8 +190,11 @@ Decision decide(const InternalModel& model, const ObjectView& object, const Eige
         d.restore();
         for (std::size_t k = 0; k < batch[i].actions.size(); ++k)
           d.push(to_world(surface, batch[i].actions[k], k == 0 ? object.pose : d.box_pose()), p.rollout);
-        const Eigen::Isometry3d rest = d.box_pose();
-        batch[i].cost = reposing::goal_flow(points, rest, goal_at(rest)) + (on_floor(rest) ? 0.0 : kOffTheFloor);
+        Candidate& c = batch[i];
+        c.rest = d.box_pose();
+        c.flow = reposing::goal_flow(points, c.rest, goal_at(c.rest));
+        c.on_floor = on_floor(c.rest);
+        c.cost = c.flow + (c.on_floor ? 0.0 : kOffTheFloor);
         ++rollouts;
       }
     };
@@ -222,27 +230,46 @@ Decision decide(const InternalModel& model, const ObjectView& object, const Eige
       }
     }
     evaluate(batch);
-    for (auto& c : batch)
-      if (c.cost < kInf) evaluated.push_back(std::move(c));
+    for (auto& c : batch) {
+      if (c.cost == kInf) continue;
+      if (graspable && c.on_floor && graspable(c.rest)) {
+        c.graspable = true;
+        c.cost -= p.graspable_bonus_m;
+        ++out.graspable_ends;
+      }
+      evaluated.push_back(std::move(c));
+    }
     std::sort(evaluated.begin(), evaluated.end(), [](const Candidate& a, const Candidate& b) { return a.cost < b.cost; });
     elites.assign(evaluated.begin(), evaluated.begin() + std::min<std::size_t>(evaluated.size(), std::max(1, p.elites)));
     out.iterations = iter + 1;
   }
   out.rollouts = rollouts.load();
 
-  // The best candidates in turn, until one the arm can carry out.
+  // The best candidates in turn, until one the arm can carry out. The search leaves
+  // many near-copies of its best at the top: one like a push found unreachable (contact
+  // within 2 cm, motion within 3 cm) is not checked again, so the checks go further down.
   std::string last_why;
-  for (std::size_t i = 0; i < evaluated.size() && static_cast<int>(i) < p.max_reach_checks; ++i) {
-    if (i > 0 && Clock::now() > end) break;
+  std::vector<PushAction> unreachable;
+  auto like_unreachable = [&](const PushAction& a) {
+    return std::any_of(unreachable.begin(), unreachable.end(), [&](const PushAction& u) {
+      return (u.contact - a.contact).norm() < 0.02 && (u.motion - a.motion).norm() < 0.03;
+    });
+  };
+  for (std::size_t i = 0, checks = 0; i < evaluated.size() && static_cast<int>(checks) < p.max_reach_checks; ++i) {
+    if (checks > 0 && Clock::now() > end) break;
     const PushAction a = to_world(surface, evaluated[i].actions.front(), object.pose);
+    if (like_unreachable(a)) continue;
+    ++checks;
     const std::string why = reachable ? reachable(a) : std::string();
     if (why.empty()) {
       out.found = true;
       out.action = a;
-      out.predicted_goal_flow = evaluated[i].cost;
+      out.predicted_goal_flow = evaluated[i].flow;
+      out.predicted_graspable = evaluated[i].graspable;
       return finish(out);
     }
     ++out.reach_rejected;
+    unreachable.push_back(a);
     last_why = why;
   }
   out.why_not = evaluated.empty() ? "no rollout finished in the time budget"

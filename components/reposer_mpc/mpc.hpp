@@ -32,6 +32,11 @@ struct MpcParams {
   // on the goal face is as graspable a few centimetres to the side, and pushing it
   // there first (to a wall, say) should not count against an action.
   bool goal_anywhere = true;
+  // A push that leaves the box where a grasp fits ends the re-posing (the executive
+  // grasps as soon as it can), so such an end is worth this much goal flow: with the
+  // goal flow alone a box stood up pressed against a wall scores as the goal reached,
+  // though neither finger fits between box and wall.
+  double graspable_bonus_m = 0.25;
   uint64_t seed = 1;
   RolloutOptions rollout;
 };
@@ -51,6 +56,9 @@ using ReachCheck = std::function<std::string(const PushAction& action)>;
 // True when the hand alone is clear of the scene at the action's approach and contact.
 // Cheap: asked of every sample, so no rollout is spent on a push the hand cannot start.
 using ClearCheck = std::function<bool(const PushAction& action)>;
+// True when the box resting at `rest` could be grasped there. Asked of every rollout's
+// end, on the deciding thread.
+using GraspCheck = std::function<bool(const Eigen::Isometry3d& rest)>;
 
 struct Decision {
   bool found = false;
@@ -58,17 +66,21 @@ struct Decision {
   std::string why_not;            // when not found
   double goal_flow_now = 0;       // m
   double predicted_goal_flow = 0; // m, after the whole candidate sequence in the model
+  bool predicted_graspable = false;  // the box ends where a grasp fits, in the model
   int rollouts = 0;
   int iterations = 0;
   int reach_rejected = 0;
   int clear_rejected = 0;         // samples drawn again because the hand would hit the scene
+  int graspable_ends = 0;         // rollouts that left the box where a grasp fits
   double seconds = 0;
 };
 
 // The cost of a candidate's predicted final pose: its goal flow (with the goal moved
-// over the floor to the predicted position when `goal_anywhere`), plus a metre when
-// the box no longer rests on the floor (pushed over a wall or perched on its rim).
+// over the floor to the predicted position when `goal_anywhere`), less
+// `graspable_bonus_m` where `graspable` finds a grasp there, plus a metre when the box
+// no longer rests on the floor (pushed over a wall or perched on its rim).
 Decision decide(const InternalModel& model, const ObjectView& object, const Eigen::Isometry3d& goal,
-                const ReachCheck& reachable, const MpcParams& params, const ClearCheck& clear = nullptr);
+                const ReachCheck& reachable, const MpcParams& params, const ClearCheck& clear = nullptr,
+                const GraspCheck& graspable = nullptr);
 
 }  // namespace exg::reposer_mpc

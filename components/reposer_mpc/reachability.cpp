@@ -1,5 +1,9 @@
 #include "components/reposer_mpc/reachability.hpp"
 
+#include <memory>
+
+#include "components/perception/perception.hpp"
+
 namespace exg::reposer_mpc {
 
 ReachCheck push_plan_check(planners::RobotModel& robot, const planners::CollisionWorld& world,
@@ -31,6 +35,20 @@ ClearCheck hand_clear_check(const grasping::HandModel& hand, const planners::Col
     Eigen::Isometry3d end = at;
     end.translation() += a.motion;
     return !world.check_shapes(hand.at(end, 0.0), false).collides;
+  };
+}
+
+GraspCheck grasp_check(const grasping::HandModel& hand, planners::CollisionWorld& world, const Eigen::Vector3d& size,
+                       const grasping::AntipodalParams& sampler) {
+  // The contact pairs depend on the box alone: found once in its own frame.
+  std::vector<float> normals;
+  const auto xyz = perception::sample_box_surface(Eigen::Isometry3d::Identity(), size, 0.006, &normals);
+  grasping::AntipodalParams one = sampler;
+  one.max_grasps = 1;  // whether, not which
+  auto contacts = std::make_shared<const grasping::AntipodalContacts>(grasping::antipodal_contacts(xyz, normals, one));
+  return [&hand, &world, size, one, contacts](const Eigen::Isometry3d& rest) {
+    world.set_object({rest, size});
+    return !grasping::grasps_at(*contacts, rest, hand, world, one).empty();
   };
 }
 

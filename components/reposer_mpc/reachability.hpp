@@ -24,4 +24,11 @@ ReachCheck push_plan_check(planners::RobotModel& robot, const planners::Collisio
 ClearCheck hand_clear_check(const grasping::HandModel& hand, const planners::CollisionWorld& world,
                             double standoff_m);
 
+// Whether a grasp fits the box (of `size`) resting at a pose: the pose reasoner's test
+// of a candidate pose, the antipodal sampler on the box's own surface with the hand
+// checked against `world`'s scene and the box there. `world` is the check's own: its
+// object is moved to each pose asked about.
+GraspCheck grasp_check(const grasping::HandModel& hand, planners::CollisionWorld& world, const Eigen::Vector3d& size,
+                       const grasping::AntipodalParams& sampler = {});
+
 }  // namespace exg::reposer_mpc

@@ -1,5 +1,5 @@
-// exg eval from the launch file to result lines, resumed without duplicates, and
-// exg report from them.
+// exg eval from the launch file to result lines, resumed without duplicates, run on
+// listed seeds, and exg report from them.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -43,6 +43,10 @@ TEST(Eval, ResultLinesAndResume) {
   std::ofstream(out, std::ios::app) << "{\"seed\": 12, \"cert";
   std::tie(rc, text) = exg("eval --episodes 3 --seed 10 --resume --out " + out + base);
   ASSERT_EQ(rc, 0) << text;
+  // Listed seeds instead of a range (an earlier run's failures, say): only the new one runs.
+  std::tie(rc, text) = exg("eval --seeds 12,14 --resume --out " + out + base);
+  ASSERT_EQ(rc, 0) << text;
+  EXPECT_NE(exg("eval --seeds 1 --seed 3 --out " + out + base).second.find("excludes"), std::string::npos);
   std::set<uint64_t> seeds;
   int valid = 0;
   std::ifstream in(out);
@@ -52,8 +56,8 @@ TEST(Eval, ResultLinesAndResume) {
     ++valid;
     seeds.insert(j["seed"].get<uint64_t>());
   }
-  EXPECT_EQ(valid, 3);
-  EXPECT_EQ(seeds, (std::set<uint64_t>{10, 11, 12}));
+  EXPECT_EQ(valid, 4);
+  EXPECT_EQ(seeds, (std::set<uint64_t>{10, 11, 12, 14}));
 
   // The report: one HTML page with the summary, plots and frames inline.
   const std::string dir = out + ".report";
@@ -61,7 +65,7 @@ TEST(Eval, ResultLinesAndResume) {
   ASSERT_EQ(rc, 0) << text;
   std::ifstream page(dir + "/index.html");
   const std::string html((std::istreambuf_iterator<char>(page)), std::istreambuf_iterator<char>());
-  EXPECT_NE(html.find("grasp success</th><td>0/3"), std::string::npos);
+  EXPECT_NE(html.find("grasp success</th><td>0/4"), std::string::npos);
   EXPECT_NE(html.find("<svg"), std::string::npos);
   EXPECT_NE(html.find("data:image/png;base64,"), std::string::npos);
   std::filesystem::remove_all(dir);

@@ -82,6 +82,7 @@ using json = nlohmann::json;
 struct EvalOptions {
   int episodes = 10;
   uint64_t seed = 0;
+  std::vector<uint64_t> seeds;  // instead of --episodes/--seed, e.g. an earlier run's failures
   std::string reposer = "none";
   int jobs = 1;
   std::string out = "out/eval.jsonl";
@@ -314,8 +315,10 @@ void eval(const EvalOptions& o) {
   }
   std::vector<std::vector<uint64_t>> per_job(o.jobs);
   int total = 0;
-  for (int k = 0; k < o.episodes; ++k) {
-    const uint64_t s = o.seed + k;
+  std::vector<uint64_t> seeds = o.seeds;
+  if (seeds.empty())
+    for (int k = 0; k < o.episodes; ++k) seeds.push_back(o.seed + k);
+  for (uint64_t s : seeds) {
     if (done.count(s)) continue;
     per_job[total++ % o.jobs].push_back(s);
   }
@@ -382,8 +385,11 @@ void eval(const EvalOptions& o) {
 void add_eval_commands(CLI::App& app) {
   auto o = std::make_shared<EvalOptions>();
   auto* e = app.add_subcommand("eval", "run seeded episodes and write one JSON line each");
-  e->add_option("--episodes", o->episodes, "how many episodes")->capture_default_str()->check(CLI::PositiveNumber);
-  e->add_option("--seed", o->seed, "first seed")->capture_default_str();
+  auto* first = e->add_option("--seed", o->seed, "first seed")->capture_default_str();
+  auto* count = e->add_option("--episodes", o->episodes, "how many episodes")->capture_default_str()
+                    ->check(CLI::PositiveNumber);
+  e->add_option("--seeds", o->seeds, "these seeds instead, e.g. 12,40,41 (an earlier run's failures)")
+      ->delimiter(',')->excludes(first)->excludes(count);
   e->add_option("--reposer", o->reposer, "reposer to use (none: grasp at once)")->capture_default_str();
   e->add_option("--jobs", o->jobs, "episodes at a time, each with its own system and DDS domain")
       ->capture_default_str()->check(CLI::Range(1, 16));

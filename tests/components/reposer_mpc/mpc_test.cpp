@@ -81,6 +81,25 @@ TEST(InternalModel, APushSlidesTheBoxAlong) {
   EXPECT_NEAR(after.z(), before.z(), 0.003) << "still flat";
 }
 
+// The check that makes a graspable end worth more than goal flow alone: a thin box
+// lying flat has no grasp, stood up in the open it has, and stood up pressed against
+// a wall across its thin side it has none again (no finger fits between).
+TEST(Mpc, GraspCheckTellsAStandingBoxFromOnePressedAgainstAWall) {
+  auto& f = fixture();
+  planners::CollisionWorld world(kScene);
+  const Eigen::Vector3d size(0.16, 0.12, 0.035);
+  const GraspCheck graspable = grasp_check(f.models.hand, world, size);
+  Eigen::Isometry3d flat = Eigen::Isometry3d::Identity();
+  flat.translation() = Eigen::Vector3d(0.5, 0.0, 0.01 + size.z() / 2);
+  EXPECT_FALSE(graspable(flat));
+  Eigen::Isometry3d standing(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()));  // the thin side along y
+  standing.translation() = Eigen::Vector3d(0.5, 0.0, 0.01 + size.y() / 2);
+  EXPECT_TRUE(graspable(standing));
+  Eigen::Isometry3d at_wall = standing;
+  at_wall.translation().y() = 0.26 - size.z() / 2;  // the +y wall's inner face
+  EXPECT_FALSE(graspable(at_wall));
+}
+
 TEST(Mpc, TheChosenActionLowersGoalFlowInTheModel) {
   auto& f = fixture();
   const Seen s = observe(3);
