@@ -1,5 +1,8 @@
 #include "components/reposer_learned/train_env.hpp"
 
+#include <algorithm>
+#include <limits>
+
 #include "components/reposer_mpc/reachability.hpp"
 #include "planners/primitives.hpp"
 
@@ -66,6 +69,38 @@ bool TrainEnv::on_floor(const Eigen::Isometry3d& pose) const {
   const Eigen::Vector2d from_center = pose.translation().head<2>() - Eigen::Vector2d(bin.center_x, bin.center_y);
   return std::abs(low - bin.floor_z) < 0.015 && std::abs(from_center.x()) < bin.inner_half_x &&
          std::abs(from_center.y()) < bin.inner_half_y;
+}
+
+std::optional<std::pair<int, std::array<float, 3>>> TrainEnv::demonstration(reposer_mpc::MpcParams mpc) {
+  if (!data_) throw std::logic_error("TrainEnv::demonstration before a successful reset");
+  reposer_mpc::ObjectView view;
+  view.pose = pose_;
+  view.size = size_;
+  view.floor_z = sim::BinGeometry{}.floor_z;
+  for (int i = 0; i < obs_.object_points; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    for (int j = 0; j < 3; ++j) {
+      view.surface.push_back(static_cast<float>(obs_.contacts[k][j]));
+      view.surface_normals.push_back(static_cast<float>(obs_.normals[k][j]));
+    }
+  }
+  mpc.max_push_m = std::min(mpc.max_push_m, params_.scale.motion_m);
+  mpc.surface_points = std::max(mpc.surface_points, obs_.object_points);  // every point a candidate
+  mpc.rollout = params_.rollout;
+  models_.world.set_object({pose_, size_});
+  const auto clear = reposer_mpc::hand_clear_check(models_.hand, models_.world, params_.approach_standoff_m);
+  const reposer_mpc::Decision d = reposer_mpc::decide(*model_, view, goal_, nullptr, mpc, clear);
+  if (!d.found) return std::nullopt;
+  int point = 0;
+  double nearest = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < obs_.object_points; ++i) {
+    const double dist = (obs_.contacts[static_cast<std::size_t>(i)] - d.action.contact).squaredNorm();
+    if (dist < nearest) nearest = dist, point = i;
+  }
+  std::array<float, 3> motion{};
+  for (int j = 0; j < 3; ++j)
+    motion[static_cast<std::size_t>(j)] = static_cast<float>(std::clamp(d.action.motion[j] / params_.scale.motion_m, -1.0, 1.0));
+  return std::make_pair(point, motion);
 }
 
 StepResult TrainEnv::step(int point, const std::array<float, 3>& motion) {

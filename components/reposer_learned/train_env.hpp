@@ -10,6 +10,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <random>
 #include <string>
 
@@ -17,6 +18,7 @@
 #include "components/pose_reasoner/pose_reasoner.hpp"
 #include "components/reposer_learned/observation.hpp"
 #include "components/reposer_mpc/internal_model.hpp"
+#include "components/reposer_mpc/mpc.hpp"
 #include "components/sim/episode.hpp"
 
 namespace exg::reposer_learned {
@@ -70,6 +72,12 @@ class TrainEnv {
   const Eigen::Isometry3d& goal() const { return goal_; }
   const Eigen::Isometry3d& pose() const { return pose_; }
   const EnvParams& params() const { return params_; }
+  // reposer_mpc's decision for the box as it lies, as this environment's action: its
+  // contact is one of the observation's object points (they are its surface), its
+  // motion scaled into [-1, 1]^3 (`mpc`'s longest push is capped at the scale, so no
+  // component is clipped). With the episode's true physics and no reach check: a
+  // demonstration, not a baseline. Empty when the decision finds nothing.
+  std::optional<std::pair<int, std::array<float, 3>>> demonstration(reposer_mpc::MpcParams mpc);
   // The physics model of this episode's box, for demonstrations (reposer_mpc's decide).
   const reposer_mpc::InternalModel& model() const { return *model_; }
   grasping::GraspModels& grasp_models() { return models_; }

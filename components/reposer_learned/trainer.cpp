@@ -208,24 +208,38 @@ void Trainer::run(const std::function<void(const TrainProgress&)>& on_progress, 
       s.log.initial_flow = s.env->observation().goal_flow;
       s.live = true;
     }
-    // Actions from the policy (torch, here), then the physics of all slots at once.
+    // Actions from the policy (torch, here), then the physics of all slots at once;
+    // demonstrations are decided beside the physics, each slot on its own core (a
+    // random action stands in where the decision finds nothing).
+    const bool demo = m.st.steps < m.p.demo_steps;
     std::vector<std::pair<int, std::array<float, 3>>> actions;
     std::vector<std::vector<float>> before;
     for (Slot& s : m.slots) {
       const Observation& obs = s.env->observation();
       before.push_back(obs.features);
-      if (m.st.steps < m.p.random_steps)
+      if (demo || m.st.steps < m.p.demo_steps + m.p.random_steps)
         actions.push_back({std::uniform_int_distribution<int>(0, obs.object_points - 1)(m.rng),
                            {uniform(m.rng), uniform(m.rng), uniform(m.rng)}});
       else
         actions.push_back(choose(*m.td3, obs, true, m.p, m.rng));
     }
     std::vector<StepResult> results(m.slots.size());
+    std::vector<char> demonstrated(m.slots.size(), 0);
     {
+      auto act = [&](std::size_t i) {
+        Slot& s = m.slots[i];
+        if (demo) {
+          reposer_mpc::MpcParams mpc;
+          mpc.time_budget_s = m.p.demo_budget_s;
+          mpc.threads = 1;
+          mpc.seed = m.p.seed + static_cast<uint64_t>(m.st.steps) * m.slots.size() + i;
+          if (const auto a = s.env->demonstration(mpc)) actions[i] = *a, demonstrated[i] = 1;
+        }
+        results[i] = s.env->step(actions[i].first, actions[i].second);
+      };
       std::vector<std::thread> workers;
-      for (std::size_t i = 1; i < m.slots.size(); ++i)
-        workers.emplace_back([&, i] { results[i] = m.slots[i].env->step(actions[i].first, actions[i].second); });
-      results[0] = m.slots[0].env->step(actions[0].first, actions[0].second);
+      for (std::size_t i = 1; i < m.slots.size(); ++i) workers.emplace_back(act, i);
+      act(0);
       for (auto& w : workers) w.join();
     }
     for (std::size_t i = 0; i < m.slots.size(); ++i) {
@@ -240,6 +254,7 @@ void Trainer::run(const std::function<void(const TrainProgress&)>& on_progress, 
       // Running out of steps is not an end of the task: only success and leaving the
       // floor stop the value from counting what would come next.
       t.done = (r.success || r.outcome == "off_floor") ? 1.0f : 0.0f;
+      t.demo = demonstrated[i];
       m.replay.push(std::move(t));
       ++m.st.steps;
       ++s.log.steps;

@@ -1,8 +1,8 @@
 // Trains the TD3 point policy in TrainEnv: one environment per core stepping in
 // parallel (physics), the learner on the main thread (torch) in between. Exploration
 // as HACMan: the contact point drawn from softmax(Q / T), or uniformly with
-// probability epsilon, and Gaussian noise on the actor's motion; uniform random
-// actions for the first steps. Writes a CSV line per episode and a checkpoint every so
+// probability epsilon, and Gaussian noise on the actor's motion; reposer_mpc's
+// decisions (demonstrations) and then uniform random actions for the first steps. Writes a CSV line per episode and a checkpoint every so
 // often into its directory; a run resumes from its last checkpoint. No DDS.
 #pragma once
 #include <cstdint>
@@ -20,6 +20,11 @@ struct TrainParams {
   int batch = 32;
   double updates_per_step = 0.5;    // learner updates per environment step
   int64_t random_steps = 1000;      // uniform random actions before the policy acts
+  // The first environment steps acted by reposer_mpc's decision instead (TrainEnv::
+  // demonstration, `demo_budget_s` each on one core), kept as demonstrations for the
+  // actor's TD3+BC term (td3.bc_weight); random steps, if any, come after them.
+  int64_t demo_steps = 0;
+  double demo_budget_s = 0.3;
   int64_t replay = 20000;           // transitions kept
   double epsilon = 0.1;             // a uniformly drawn contact point
   double temperature = 0.05;        // of the softmax over Q when drawing the contact point

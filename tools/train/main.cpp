@@ -78,7 +78,14 @@ int main(int argc, char** argv) {
   app.add_option("--batch", p.batch, "TD3 batch size")->capture_default_str()->check(CLI::Range(1, 4096));
   app.add_option("--updates-per-step", p.updates_per_step, "learner updates per environment step")
       ->capture_default_str()->check(CLI::Range(0.0, 64.0));
-  app.add_option("--random-steps", p.random_steps, "uniformly random actions first")->capture_default_str();
+  app.add_option("--demo-steps", p.demo_steps,
+                 "steps acted by reposer_mpc first, kept as demonstrations (see --bc-weight)")->capture_default_str();
+  app.add_option("--demo-budget", p.demo_budget_s, "seconds of reposer_mpc search per demonstrated step")
+      ->capture_default_str()->check(CLI::Range(0.01, 60.0));
+  app.add_option("--bc-weight", p.td3.bc_weight, "pull of the actor towards demonstrated motions (TD3+BC)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  app.add_option("--random-steps", p.random_steps, "uniformly random actions after any demonstrations")
+      ->capture_default_str();
   app.add_option("--replay", p.replay, "transitions kept")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--checkpoint-every", p.checkpoint_every, "environment steps between checkpoints")
       ->capture_default_str()->check(CLI::PositiveNumber);

@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
+
 namespace exg::reposer_learned {
 namespace {
 
@@ -56,6 +59,33 @@ TEST(TrainEnv, APushMovesTheBoxAndTheRewardIsMinusItsGoalFlow) {
   while (!last.done) last = env.step(0, {0, 0, 0});
   EXPECT_LE(env.steps(), env.params().max_steps);
   EXPECT_TRUE(last.success || last.outcome == "off_floor" || env.steps() == env.params().max_steps);
+}
+
+// reposer_mpc's decision as an action of this environment: at an object point, the
+// motion in range, and (the decision searched this very model) no worse than the goal
+// flow it started from, over a few episodes' first steps.
+TEST(TrainEnv, DemonstrationsAreActionsThatDoNotLoseGoalFlow) {
+  TrainEnv env;
+  int demonstrated = 0;
+  double before = 0, after = 0;
+  for (uint64_t seed = 1000000; seed < 1000004; ++seed) {
+    if (!env.reset(seed)) continue;
+    reposer_mpc::MpcParams mpc;
+    mpc.threads = 1;
+    mpc.max_rollouts = 48;  // the same decision however fast the machine
+    const auto a = env.demonstration(mpc);
+    if (!a) continue;
+    ++demonstrated;
+    EXPECT_GE(a->first, 0);
+    EXPECT_LT(a->first, env.observation().object_points);
+    for (const float v : a->second) EXPECT_LE(std::abs(v), 1.0f);
+    before += env.observation().goal_flow;
+    after += env.step(a->first, a->second).goal_flow;
+  }
+  ASSERT_GE(demonstrated, 3);
+  std::printf("mean goal flow %.3f -> %.3f m over %d demonstrated steps\n", before / demonstrated,
+              after / demonstrated, demonstrated);
+  EXPECT_LE(after, before + 0.005 * demonstrated);
 }
 
 TEST(TrainEnv, ActionsAreAtObjectPoints) {
