@@ -1,5 +1,5 @@
-# The whole system, one component per process, brought up in order by the lifecycle
-# manager (which also watches them and restores any that is respawned).
+# The whole system, one component per process, with reposer_mpc re-posing; brought up
+# in order by the lifecycle manager (bringup/system.yaml holds all but the reposer).
 #   exg launch bringup/demo.yaml        then, e.g.:  exg lifecycle list
 # `make demo` runs seeded episodes on it with exg eval and writes the report.
 launch:
@@ -9,48 +9,11 @@ launch:
   - arg: {name: reposer_budget, default: "1.0", description: seconds reposer_mpc may take per decision}
   - arg: {name: service_timeout, default: "30.0", description: seconds the executive waits for any other component's answer}
   - container:
-      name: sim_container
-      respawn: $(var respawn)
-      components:
-        - {type: sim::Sim, name: sim, params: {publish_rate_hz: 0}}
-  - container:
-      name: perception_container
-      respawn: $(var respawn)
-      components:
-        - {type: perception::Perception, name: perception, params: {estimate_on_topic: false}}
-  - container:
-      name: grasping_container
-      respawn: $(var respawn)
-      components:
-        - {type: grasping::Grasping, name: grasping}
-  - container:
-      name: pose_reasoner_container
-      respawn: $(var respawn)
-      components:
-        - {type: pose_reasoner::PoseReasoner, name: pose_reasoner}
-  - container:
-      name: motion_container
-      respawn: $(var respawn)
-      components:
-        - {type: motion::Motion, name: motion}
-  - container:
       name: reposer_mpc_container
       respawn: $(var respawn)
       components:
         - {type: reposer_mpc::ReposerMpc, name: reposer_mpc, params: {time_budget_s: $(var reposer_budget)}}
-  - container:
-      name: executive_container
-      respawn: $(var respawn)
-      components:
-        - {type: executive::Executive, name: executive, params: {service_timeout_s: $(var service_timeout)}}
-  - container:
-      name: manager_container
-      respawn: $(var respawn)
-      components:
-        - type: lifecycle_manager::LifecycleManager
-          name: lifecycle_manager
-          state: active
-          params:
-            components: [sim, perception, grasping, pose_reasoner, motion, reposer_mpc, executive]
-            heartbeat_timeout_s: $(var heartbeat_timeout)
-            respawn_timeout_s: $(var respawn_timeout)
+  - include:
+      file: $(dirname)/system.yaml
+      args: {reposer: reposer_mpc, respawn: $(var respawn), heartbeat_timeout: $(var heartbeat_timeout),
+             respawn_timeout: $(var respawn_timeout), service_timeout: $(var service_timeout)}

@@ -47,6 +47,8 @@ TEST(Eval, ResultLinesAndResume) {
   std::tie(rc, text) = exg("eval --seeds 12,14 --resume --out " + out + base);
   ASSERT_EQ(rc, 0) << text;
   EXPECT_NE(exg("eval --seeds 1 --seed 3 --out " + out + base).second.find("excludes"), std::string::npos);
+  EXPECT_NE(exg("eval --launch-arg checkpoint --out " + out + base).second.find("expected name:=value"),
+            std::string::npos);
   std::set<uint64_t> seeds;
   int valid = 0;
   std::ifstream in(out);

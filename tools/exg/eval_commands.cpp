@@ -89,6 +89,7 @@ struct EvalOptions {
   bool resume = false;
   int domain_base = 120;
   std::string launch = EXG_SOURCE_DIR "/bringup/demo.yaml";  // lifecycle-managed, a process per component
+  std::vector<std::string> launch_args;                      // name:=value, as exg launch takes them
   std::string memory;  // JSON lines: every process's RSS after each episode
 };
 
@@ -191,7 +192,9 @@ void run_job(int job, const std::vector<uint64_t>& seeds, const EvalOptions& o, 
     if (std::string(*e).rfind("EXG_DOMAIN=", 0) != 0) env.push_back(*e);
   env.push_back("EXG_DOMAIN=" + domain);
   const std::string log = o.out + ".job" + std::to_string(job) + ".log";
-  const pid_t launcher = start_system({std::string(EXG_BIN_DIR) + "/exg", "launch", o.launch}, env, log);
+  std::vector<std::string> command{std::string(EXG_BIN_DIR) + "/exg", "launch", o.launch};
+  command.insert(command.end(), o.launch_args.begin(), o.launch_args.end());
+  const pid_t launcher = start_system(command, env, log);
   // The system stops with the job, however the job ends (done, or an error thrown).
   struct StopOnExit {
     pid_t pid;
@@ -398,6 +401,11 @@ void add_eval_commands(CLI::App& app) {
   e->add_option("--domain-base", o->domain_base, "DDS domain of job 0; job j uses base + j")->capture_default_str();
   e->add_option("--memory", o->memory,
                 "also write every process's resident memory after each episode here (JSON lines)");
+  e->add_option("--launch-arg", o->launch_args,
+                "an arg of the launch file, name:=value (repeatable), e.g. checkpoint:=out/train/checkpoint.pt")
+      ->check([](const std::string& a) {
+        return a.find(":=") == std::string::npos ? std::string("expected name:=value") : std::string();
+      });
   e->add_option("--launch", o->launch, "launch file of the system each job starts")->capture_default_str()
       ->check(CLI::ExistingFile);
   e->callback([o] { eval(*o); });

@@ -1,0 +1,19 @@
+# bringup/demo.yaml with reposer_learned re-posing in place of reposer_mpc: the trained
+# policy in $(var checkpoint) (models/policies/README.md says how one is made).
+#   exg eval --launch bringup/learned.yaml --reposer learned --episodes 200
+#   exg eval --launch bringup/learned.yaml --launch-arg checkpoint:=out/train/checkpoint.pt --reposer learned
+launch:
+  - arg: {name: checkpoint, default: "$(dirname)/../models/policies/learned.pt", description: the policy reposer_learned loads}
+  - arg: {name: respawn, default: "true", description: restart a process that dies}
+  - arg: {name: heartbeat_timeout, default: "2.0", description: seconds without a heartbeat before a component is lost}
+  - arg: {name: respawn_timeout, default: "30.0", description: seconds the manager waits for a lost component to come back}
+  - arg: {name: service_timeout, default: "30.0", description: seconds the executive waits for any other component's answer}
+  - container:
+      name: reposer_learned_container
+      respawn: $(var respawn)
+      components:
+        - {type: reposer_learned::ReposerLearned, name: reposer_learned, params: {checkpoint: $(var checkpoint)}}
+  - include:
+      file: $(dirname)/system.yaml
+      args: {reposer: reposer_learned, respawn: $(var respawn), heartbeat_timeout: $(var heartbeat_timeout),
+             respawn_timeout: $(var respawn_timeout), service_timeout: $(var service_timeout)}

@@ -1,0 +1,52 @@
+# The whole system but the reposer, one component per process: sim, perception,
+# grasping, pose reasoner, motion, executive, and the lifecycle manager that brings
+# them up in order with the reposer named by $(var reposer) (and watches them, and
+# restores any that is respawned). bringup/demo.yaml and bringup/learned.yaml include
+# it beside their reposer's container.
+launch:
+  - arg: {name: reposer, description: the reposer component the lifecycle manager brings up with the rest}
+  - arg: {name: respawn, default: "true", description: restart a process that dies}
+  - arg: {name: heartbeat_timeout, default: "2.0", description: seconds without a heartbeat before a component is lost}
+  - arg: {name: respawn_timeout, default: "30.0", description: seconds the manager waits for a lost component to come back}
+  - arg: {name: service_timeout, default: "30.0", description: seconds the executive waits for any other component's answer}
+  - container:
+      name: sim_container
+      respawn: $(var respawn)
+      components:
+        - {type: sim::Sim, name: sim, params: {publish_rate_hz: 0}}
+  - container:
+      name: perception_container
+      respawn: $(var respawn)
+      components:
+        - {type: perception::Perception, name: perception, params: {estimate_on_topic: false}}
+  - container:
+      name: grasping_container
+      respawn: $(var respawn)
+      components:
+        - {type: grasping::Grasping, name: grasping}
+  - container:
+      name: pose_reasoner_container
+      respawn: $(var respawn)
+      components:
+        - {type: pose_reasoner::PoseReasoner, name: pose_reasoner}
+  - container:
+      name: motion_container
+      respawn: $(var respawn)
+      components:
+        - {type: motion::Motion, name: motion}
+  - container:
+      name: executive_container
+      respawn: $(var respawn)
+      components:
+        - {type: executive::Executive, name: executive, params: {service_timeout_s: $(var service_timeout)}}
+  - container:
+      name: manager_container
+      respawn: $(var respawn)
+      components:
+        - type: lifecycle_manager::LifecycleManager
+          name: lifecycle_manager
+          state: active
+          params:
+            components: [sim, perception, grasping, pose_reasoner, motion, $(var reposer), executive]
+            heartbeat_timeout_s: $(var heartbeat_timeout)
+            respawn_timeout_s: $(var respawn_timeout)
