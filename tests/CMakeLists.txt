@@ -65,6 +65,8 @@ exg_add_test(observation_test SOURCES components/reposer_learned/observation_tes
   TIMEOUT 120)
 exg_add_test(train_env_test SOURCES components/reposer_learned/train_env_test.cpp LIBS exg_reposer_learned_lib
   TIMEOUT 300)
+exg_add_test(trainer_test SOURCES components/reposer_learned/trainer_test.cpp LIBS exg_reposer_learned_lib
+  TIMEOUT 300)
 exg_add_test(learned_swap_test SOURCES integration/learned_swap_test.cpp LIBS exg_dds TIMEOUT 420)
 add_dependencies(learned_swap_test exg exg_train exg_container exg_sim exg_perception exg_grasping exg_pose_reasoner
   exg_motion exg_reposer_mpc exg_reposer_learned exg_executive exg_lifecycle_manager)

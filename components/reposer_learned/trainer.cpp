@@ -199,6 +199,22 @@ void Trainer::run(const std::function<void(const TrainProgress&)>& on_progress, 
   std::uniform_real_distribution<float> uniform(-1, 1);
   const int O = m.p.env.observation.object_points;
   const int N = O + m.p.env.observation.background_points;
+  auto report = [&] {
+    if (!on_progress) return;
+    TrainProgress pr;
+    pr.state = m.st;
+    for (const auto& e : m.recent) {
+      pr.recent_success += e.success;
+      pr.recent_return += e.episode_return;
+    }
+    if (!m.recent.empty()) {
+      pr.recent_success /= static_cast<double>(m.recent.size());
+      pr.recent_return /= static_cast<double>(m.recent.size());
+    }
+    pr.critic_loss = m.last_update.critic_loss;
+    pr.q_mean = m.last_update.q_mean;
+    on_progress(pr);
+  };
   while (m.st.steps < m.p.steps && !(stop && stop())) {
     for (Slot& s : m.slots) {
       if (s.live) continue;
@@ -265,6 +281,13 @@ void Trainer::run(const std::function<void(const TrainProgress&)>& on_progress, 
       s.log.off_floor = r.outcome == "off_floor";
       if (r.done) m.finish_episode(s);
     }
+    if (demo && m.st.steps >= m.p.demo_steps && m.replay.size() >= static_cast<std::size_t>(m.p.batch)) {
+      for (int64_t k = 0; k < m.p.pretrain_updates && !(stop && stop()); ++k) {
+        m.last_update = m.td3->update(m.replay.sample(m.p.batch, N, O, m.rng));
+        ++m.st.updates;
+        if (k % 20 == 0) report();
+      }
+    }
     m.owed_updates += m.p.updates_per_step * static_cast<double>(m.slots.size());
     while (m.owed_updates >= 1 && m.replay.size() >= static_cast<std::size_t>(m.p.batch)) {
       m.last_update = m.td3->update(m.replay.sample(m.p.batch, N, O, m.rng));
@@ -278,21 +301,7 @@ void Trainer::run(const std::function<void(const TrainProgress&)>& on_progress, 
       m.write_checkpoint();
       next_checkpoint += m.p.checkpoint_every;
     }
-    if (on_progress) {
-      TrainProgress pr;
-      pr.state = m.st;
-      for (const auto& e : m.recent) {
-        pr.recent_success += e.success;
-        pr.recent_return += e.episode_return;
-      }
-      if (!m.recent.empty()) {
-        pr.recent_success /= static_cast<double>(m.recent.size());
-        pr.recent_return /= static_cast<double>(m.recent.size());
-      }
-      pr.critic_loss = m.last_update.critic_loss;
-      pr.q_mean = m.last_update.q_mean;
-      on_progress(pr);
-    }
+    report();
   }
   m.write_checkpoint();
 }

@@ -25,6 +25,10 @@ struct TrainParams {
   // actor's TD3+BC term (td3.bc_weight); random steps, if any, come after them.
   int64_t demo_steps = 0;
   double demo_budget_s = 0.3;
+  // Learner updates on what the demonstrations filled the replay with, once they are
+  // done and before the policy acts (the demonstrations come slowly; updates on them
+  // are cheap by comparison).
+  int64_t pretrain_updates = 0;
   int64_t replay = 20000;           // transitions kept
   double epsilon = 0.1;             // a uniformly drawn contact point
   double temperature = 0.05;        // of the softmax over Q when drawing the contact point

@@ -82,6 +82,9 @@ int main(int argc, char** argv) {
                  "steps acted by reposer_mpc first, kept as demonstrations (see --bc-weight)")->capture_default_str();
   app.add_option("--demo-budget", p.demo_budget_s, "seconds of reposer_mpc search per demonstrated step")
       ->capture_default_str()->check(CLI::Range(0.01, 60.0));
+  app.add_option("--pretrain-updates", p.pretrain_updates,
+                 "learner updates on the demonstrations once they are done, before the policy acts")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
   app.add_option("--bc-weight", p.td3.bc_weight, "pull of the actor towards demonstrated motions (TD3+BC)")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
   app.add_option("--random-steps", p.random_steps, "uniformly random actions after any demonstrations")
@@ -111,11 +114,12 @@ int main(int argc, char** argv) {
           shown = now;
           const double done = static_cast<double>(pr.state.steps) / static_cast<double>(p.steps);
           const int width = 30, filled = static_cast<int>(width * std::min(1.0, done));
-          std::fprintf(stderr, "\r[%s%s] %lld/%lld steps  %lld episodes  success %.0f%% (last 100)  return %.2f  Q %.2f  %.0f s   ",
+          std::fprintf(stderr, "\r[%s%s] %lld/%lld steps  %lld episodes  %lld updates  success %.0f%% (last 100)  return %.2f  Q %.2f  %.0f s   ",
                        std::string(static_cast<std::size_t>(filled), '#').c_str(),
                        std::string(static_cast<std::size_t>(width - filled), '.').c_str(),
                        static_cast<long long>(pr.state.steps), static_cast<long long>(p.steps),
-                       static_cast<long long>(pr.state.episodes), 100 * pr.recent_success, pr.recent_return, pr.q_mean,
+                       static_cast<long long>(pr.state.episodes), static_cast<long long>(pr.state.updates),
+                       100 * pr.recent_success, pr.recent_return, pr.q_mean,
                        pr.state.seconds);
         },
         [] { return g_stop != 0; });

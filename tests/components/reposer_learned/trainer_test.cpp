@@ -1,0 +1,63 @@
+// The trainer's schedule: reposer_mpc's demonstrations first, the learner's updates
+// on them once they are done, then the policy; a run resumes where its checkpoint is
+// and does not pretrain again.
+#include "components/reposer_learned/trainer.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+namespace exg::reposer_learned {
+namespace {
+
+TrainParams tiny() {
+  TrainParams p;
+  p.envs = 2;
+  p.batch = 2;
+  p.updates_per_step = 0.5;  // one update a round of two steps
+  p.random_steps = 0;
+  p.demo_steps = 4;
+  p.demo_budget_s = 0.05;
+  p.pretrain_updates = 3;
+  p.checkpoint_every = 4;
+  p.network = NetworkConfig{kFeatures, 16, 16};
+  p.env.observation.object_points = 40;
+  p.env.observation.background_points = 40;
+  return p;
+}
+
+std::size_t lines(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  std::size_t n = 0;
+  for (std::string l; std::getline(in, l);) ++n;
+  return n;
+}
+
+TEST(Trainer, DemonstrationsThenPretrainingThenThePolicyAndResume) {
+  const auto dir = std::filesystem::temp_directory_path() / ("exg_trainer_" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  TrainParams p = tiny();
+  p.steps = 8;
+  {
+    Trainer t(p, dir.string(), false);
+    t.run({});
+    EXPECT_EQ(t.state().steps, 8);
+    // A round of two steps each way (4 rounds), and the 3 on the demonstrations.
+    EXPECT_EQ(t.state().updates, 4 + 3);
+  }
+  EXPECT_TRUE(std::filesystem::exists(dir / "checkpoint.pt"));
+  EXPECT_GE(lines(dir / "train.csv"), 1u);  // the header, and a line per finished episode
+  EXPECT_THROW(Trainer(p, dir.string(), false), std::runtime_error) << "a fresh run would overwrite it";
+  p.steps = 10;
+  Trainer again(p, dir.string(), true);
+  again.run({});
+  EXPECT_EQ(again.state().steps, 10);
+  EXPECT_EQ(again.state().updates, 7 + 1) << "no second pretraining after a resume";
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace exg::reposer_learned
