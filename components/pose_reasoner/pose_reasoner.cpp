@@ -32,17 +32,19 @@ const char* face_name(int axis, int sign) {
 
 }  // namespace
 
+grasping::AntipodalContacts box_contacts(const Eigen::Vector3d& size, const grasping::AntipodalParams& sampler) {
+  std::vector<float> normals;
+  const auto xyz = perception::sample_box_surface(Eigen::Isometry3d::Identity(), size, 0.006, &normals);
+  return grasping::antipodal_contacts(xyz, normals, sampler);
+}
+
 GoalDecision reason_goal(const Eigen::Isometry3d& box_pose, const Eigen::Vector3d& size, planners::RobotModel& robot,
                          planners::CollisionWorld& world, const grasping::HandModel& hand, const ReasonerParams& p) {
   GoalDecision out;
   const Eigen::Matrix3d R0 = box_pose.linear();
-  // Contact pairs depend on the box alone: found once in its own frame, then turned
-  // into grasps at each candidate pose.
-  std::vector<float> normals;
-  const auto xyz = perception::sample_box_surface(Eigen::Isometry3d::Identity(), size, 0.006, &normals);
   grasping::AntipodalParams sampler = p.sampler;
   sampler.max_grasps = p.grasps_checked;  // only those are tried for reachability
-  const auto contacts = grasping::antipodal_contacts(xyz, normals, sampler);
+  const auto contacts = box_contacts(size, sampler);
   std::vector<std::size_t> evaluated;  // candidates whose grasps were looked for
   for (int axis = 0; axis < 3; ++axis) {
     for (const int sign : {-1, 1}) {

@@ -46,6 +46,11 @@ struct GoalDecision {
   std::vector<CandidatePose> candidates;  // every pose considered, the goal among them
 };
 
+// Antipodal contact pairs on a box of edge lengths `size`, in its own frame: they
+// depend on the box alone, so they are found once and turned into grasps at each pose
+// weighed (grasping::grasps_at).
+grasping::AntipodalContacts box_contacts(const Eigen::Vector3d& size, const grasping::AntipodalParams& sampler);
+
 // `box_pose` and `box_size` are perception's fitted box (the completed object).
 GoalDecision reason_goal(const Eigen::Isometry3d& box_pose, const Eigen::Vector3d& box_size,
                          planners::RobotModel& robot, planners::CollisionWorld& world,

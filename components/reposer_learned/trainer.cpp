@@ -215,6 +215,10 @@ void Trainer::run(const std::function<void(const TrainProgress&)>& on_progress, 
     pr.q_mean = m.last_update.q_mean;
     on_progress(pr);
   };
+  auto learn = [&] {
+    m.last_update = m.td3->update(m.replay.sample(m.p.batch, N, O, m.rng));
+    ++m.st.updates;
+  };
   while (m.st.steps < m.p.steps && !(stop && stop())) {
     for (Slot& s : m.slots) {
       if (s.live) continue;
@@ -233,7 +237,7 @@ void Trainer::run(const std::function<void(const TrainProgress&)>& on_progress, 
     for (Slot& s : m.slots) {
       const Observation& obs = s.env->observation();
       before.push_back(obs.features);
-      if (demo || m.st.steps < m.p.demo_steps + m.p.random_steps)
+      if (m.st.steps < m.p.demo_steps + m.p.random_steps)
         actions.push_back({std::uniform_int_distribution<int>(0, obs.object_points - 1)(m.rng),
                            {uniform(m.rng), uniform(m.rng), uniform(m.rng)}});
       else
@@ -283,15 +287,13 @@ void Trainer::run(const std::function<void(const TrainProgress&)>& on_progress, 
     }
     if (demo && m.st.steps >= m.p.demo_steps && m.replay.size() >= static_cast<std::size_t>(m.p.batch)) {
       for (int64_t k = 0; k < m.p.pretrain_updates && !(stop && stop()); ++k) {
-        m.last_update = m.td3->update(m.replay.sample(m.p.batch, N, O, m.rng));
-        ++m.st.updates;
+        learn();
         if (k % 20 == 0) report();
       }
     }
     m.owed_updates += m.p.updates_per_step * static_cast<double>(m.slots.size());
     while (m.owed_updates >= 1 && m.replay.size() >= static_cast<std::size_t>(m.p.batch)) {
-      m.last_update = m.td3->update(m.replay.sample(m.p.batch, N, O, m.rng));
-      ++m.st.updates;
+      learn();
       m.owed_updates -= 1;
     }
     const auto now = Clock::now();

@@ -2,8 +2,9 @@
 // parallel (physics), the learner on the main thread (torch) in between. Exploration
 // as HACMan: the contact point drawn from softmax(Q / T), or uniformly with
 // probability epsilon, and Gaussian noise on the actor's motion; reposer_mpc's
-// decisions (demonstrations) and then uniform random actions for the first steps. Writes a CSV line per episode and a checkpoint every so
-// often into its directory; a run resumes from its last checkpoint. No DDS.
+// decisions (demonstrations) and then uniform random actions for the first steps.
+// Writes a CSV line per episode and a checkpoint every so often into its directory; a
+// run resumes from its last checkpoint. No DDS.
 #pragma once
 #include <cstdint>
 #include <functional>

@@ -2,7 +2,7 @@
 # component.cpp the thin adapter serving exg/reposer/propose.
 add_library(exg_reposer_mpc_lib STATIC internal_model.cpp mpc.cpp reachability.cpp)
 target_include_directories(exg_reposer_mpc_lib PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(exg_reposer_mpc_lib PUBLIC exg_reposing_lib exg_planners exg_grasping_lib exg_perception_lib mujoco::mujoco Threads::Threads
+target_link_libraries(exg_reposer_mpc_lib PUBLIC exg_reposing_lib exg_planners exg_grasping_lib exg_pose_reasoner_lib mujoco::mujoco Threads::Threads
   PRIVATE exg_warnings)
 
 exg_add_component(reposer_mpc SOURCES component.cpp LIBS exg_reposer_mpc_lib)

@@ -2,7 +2,7 @@
 
 #include <memory>
 
-#include "components/perception/perception.hpp"
+#include "components/pose_reasoner/pose_reasoner.hpp"
 
 namespace exg::reposer_mpc {
 
@@ -40,12 +40,9 @@ ClearCheck hand_clear_check(const grasping::HandModel& hand, const planners::Col
 
 GraspCheck grasp_check(const grasping::HandModel& hand, planners::CollisionWorld& world, const Eigen::Vector3d& size,
                        const grasping::AntipodalParams& sampler) {
-  // The contact pairs depend on the box alone: found once in its own frame.
-  std::vector<float> normals;
-  const auto xyz = perception::sample_box_surface(Eigen::Isometry3d::Identity(), size, 0.006, &normals);
   grasping::AntipodalParams one = sampler;
   one.max_grasps = 1;  // whether, not which
-  auto contacts = std::make_shared<const grasping::AntipodalContacts>(grasping::antipodal_contacts(xyz, normals, one));
+  auto contacts = std::make_shared<const grasping::AntipodalContacts>(pose_reasoner::box_contacts(size, one));
   return [&hand, &world, size, one, contacts](const Eigen::Isometry3d& rest) {
     world.set_object({rest, size});
     return !grasping::grasps_at(*contacts, rest, hand, world, one).empty();
