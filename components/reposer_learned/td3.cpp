@@ -85,7 +85,8 @@ nlohmann::json to_json(const NetworkConfig& n, const Td3Params& p) {
           {"td3",
            {{"gamma", p.gamma}, {"tau", p.tau}, {"actor_lr", p.actor_lr}, {"critic_lr", p.critic_lr},
             {"policy_noise", p.policy_noise}, {"noise_clip", p.noise_clip}, {"policy_delay", p.policy_delay}, {"actor_start", p.actor_start},
-            {"bc_weight", p.bc_weight}}}};
+            {"bc_weight", p.bc_weight}, {"margin_weight", p.margin_weight}, {"margin", p.margin},
+            {"margin_radius_m", p.margin_radius_m}}}};
 }
 
 void check_batch(const Batch& b, const NetworkConfig& n) {
@@ -199,10 +200,30 @@ UpdateStats Td3::update(const Batch& b) {
     const Tensor v = std::get<0>(q2.slice(1, 0, O).max(1));
     y = r + m.p.gamma * (1 - done) * v;
   }
-  const Tensor a_all = a.unsqueeze(1).expand({B, N, 3});
-  const Tensor q1 = m.critic1->forward(s, a_all).gather(1, idx).squeeze(1);
-  const Tensor q2 = m.critic2->forward(s, a_all).gather(1, idx).squeeze(1);
-  const Tensor critic_loss = torch::mse_loss(q1, y) + torch::mse_loss(q2, y);
+  // A point's Q depends on its own motion only: one pass scores the batch's action at
+  // its point and, for the margin term, the actor's motion at every other point.
+  const bool margin = m.p.margin_weight > 0 && demo.sum().item<float>() > 0;
+  Tensor a_all;
+  if (margin) {
+    torch::NoGradGuard no_grad;
+    a_all = m.actor->forward(s).scatter(1, idx.unsqueeze(2).expand({B, 1, 3}), a.unsqueeze(1));
+  } else {
+    a_all = a.unsqueeze(1).expand({B, N, 3});
+  }
+  const Tensor q1_all = m.critic1->forward(s, a_all), q2_all = m.critic2->forward(s, a_all);
+  const Tensor q1 = q1_all.gather(1, idx).squeeze(1);
+  const Tensor q2 = q2_all.gather(1, idx).squeeze(1);
+  Tensor critic_loss = torch::mse_loss(q1, y) + torch::mse_loss(q2, y);
+  if (margin) {
+    const Tensor pos = s.slice(1, 0, O).slice(2, 0, 3);                              // [B, O, 3]
+    const Tensor at = pos.gather(1, idx.unsqueeze(2).expand({B, 1, 3}));             // [B, 1, 3]
+    const Tensor l = ((pos - at).norm(2, 2) / m.p.margin_radius_m).clamp_max(1) * m.p.margin;  // [B, O]
+    auto large_margin = [&](const Tensor& q_all, const Tensor& q_demo) {
+      const Tensor best = std::get<0>((q_all.slice(1, 0, O) + l).max(1));
+      return ((best - q_demo) * demo).sum() / demo.sum();
+    };
+    critic_loss = critic_loss + m.p.margin_weight * (large_margin(q1_all, q1) + large_margin(q2_all, q2));
+  }
   m.critic_opt->zero_grad();
   critic_loss.backward();
   m.critic_opt->step();
@@ -282,6 +303,10 @@ std::unique_ptr<Td3> Td3::load(const std::string& path, const Td3Params* params)
     p.policy_delay = t.at("policy_delay");
     p.actor_start = t.at("actor_start");
     p.bc_weight = t.at("bc_weight");
+    // Checkpoints from before the margin term have none.
+    p.margin_weight = t.value("margin_weight", 0.0);
+    p.margin = t.value("margin", p.margin);
+    p.margin_radius_m = t.value("margin_radius_m", p.margin_radius_m);
     auto td3 = std::make_unique<Td3>(n, params ? *params : p, 0);
     c10::IValue metadata;
     root.read("metadata", metadata);

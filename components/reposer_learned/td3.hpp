@@ -30,10 +30,19 @@ struct Td3Params {
   int actor_start = 0;           // critic updates before the actor's first: a raw critic's
                                  // slopes drive a tanh actor into its corners, where it sticks
   double bc_weight = 0;          // pull of the actor towards demonstrated motions (TD3+BC); 0: none
+  // DQfD's large-margin term on the critics, for demonstrated transitions: every other
+  // object point (with the actor's motion there) should score at least `margin` below
+  // the demonstrated point and motion, the margin growing from 0 at the demonstrated
+  // point to `margin` at `margin_radius_m` from it (neighbours are as good a contact).
+  // It is what teaches the point choice, which the BC term on motions does not. 0: none.
+  double margin_weight = 0;
+  double margin = 0.1;
+  double margin_radius_m = 0.03;
 };
 
 // A batch of transitions, as plain numbers; every observation has `points` points,
-// the first `object_points` of them the object's.
+// the first `object_points` of them the object's, the first three features of each
+// its position (observation.hpp's kPositionFeature; the margin term measures with them).
 struct Batch {
   int size = 0, points = 0, object_points = 0, features = 10;
   std::vector<float> obs, next_obs;  // size × points × features

@@ -103,14 +103,18 @@ std::optional<std::pair<int, std::array<float, 3>>> TrainEnv::demonstration(repo
   return std::make_pair(point, motion);
 }
 
+bool TrainEnv::clear(int point, const std::array<float, 3>& motion) {
+  models_.world.set_object({pose_, size_});
+  return reposer_mpc::hand_clear_check(models_.hand, models_.world, params_.approach_standoff_m)(
+      push_of(obs_, point, motion, params_.scale));
+}
+
 StepResult TrainEnv::step(int point, const std::array<float, 3>& motion) {
   if (!data_) throw std::logic_error("TrainEnv::step before a successful reset");
   const reposer_mpc::PushAction push = push_of(obs_, point, motion, params_.scale);
   ++steps_;
   StepResult r;
-  models_.world.set_object({pose_, size_});
-  const auto clear = reposer_mpc::hand_clear_check(models_.hand, models_.world, params_.approach_standoff_m);
-  if (!clear(push)) {
+  if (!clear(point, motion)) {
     r.outcome = "blocked";
   } else {
     data_->push(push, params_.rollout);

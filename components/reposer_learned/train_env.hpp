@@ -66,6 +66,9 @@ class TrainEnv {
   bool reset(uint64_t seed);
   const Observation& observation() const { return obs_; }
   StepResult step(int point, const std::array<float, 3>& motion);
+  // Whether the hand can start the push of this action (step calls it "blocked" when
+  // not): the check reposer_learned makes before it proposes a push.
+  bool clear(int point, const std::array<float, 3>& motion);
 
   int steps() const { return steps_; }
   const sim::EpisodeSpec& episode() const { return spec_; }

@@ -6,6 +6,7 @@
 #include <deque>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <stdexcept>
 #include <thread>
 
@@ -116,6 +117,9 @@ struct Trainer::Impl {
     const fs::path tmp = dir / "checkpoint.pt.tmp";
     td3->save(tmp.string(), policy_metadata(p.env).dump());
     fs::rename(tmp, dir / "checkpoint.pt");
+    if (p.keep_checkpoints)
+      fs::copy_file(dir / "checkpoint.pt", dir / ("checkpoint-" + std::to_string(st.steps) + ".pt"),
+                    fs::copy_options::overwrite_existing);
     std::ofstream(dir / "state.json") << to_json(st).dump(1) << "\n";
   }
 
@@ -172,21 +176,35 @@ const TrainState& Trainer::state() const { return impl_->st; }
 std::string Trainer::checkpoint_path() const { return (impl_->dir / "checkpoint.pt").string(); }
 
 std::pair<int, std::array<float, 3>> Trainer::choose(const Td3& td3, const Observation& obs, bool explore,
-                                                     const TrainParams& p, std::mt19937_64& rng) {
+                                                     const TrainParams& p, std::mt19937_64& rng,
+                                                     const ClearCheck& clear) {
   const PointScores s = td3.evaluate(obs.features, obs.object_points);
-  int point = static_cast<int>(std::max_element(s.q.begin(), s.q.end()) - s.q.begin());
+  // Each point's draw weight; a point found blocked gets none and another is drawn.
+  std::vector<double> w(s.q.size(), 1.0);
+  const float top = *std::max_element(s.q.begin(), s.q.end());
+  if (explore)
+    for (std::size_t i = 0; i < w.size(); ++i) w[i] = std::exp((s.q[i] - top) / std::max(1e-6, p.temperature));
+  std::uniform_real_distribution<double> unit(0, 1);
+  int point = 0;
+  for (int checks = 0;;) {
+    if (!explore) {
+      // argmax of Q among the points not found blocked
+      double best = -std::numeric_limits<double>::infinity();
+      for (std::size_t i = 0; i < w.size(); ++i)
+        if (w[i] > 0 && s.q[i] > best) best = s.q[i], point = static_cast<int>(i);
+    } else if (unit(rng) < p.epsilon) {
+      std::vector<double> open(w.size());
+      for (std::size_t i = 0; i < w.size(); ++i) open[i] = w[i] > 0 ? 1 : 0;
+      point = std::discrete_distribution<int>(open.begin(), open.end())(rng);
+    } else {
+      point = std::discrete_distribution<int>(w.begin(), w.end())(rng);
+    }
+    if (!clear || clear(point, s.motion[static_cast<std::size_t>(point)])) break;
+    w[static_cast<std::size_t>(point)] = 0;
+    if (++checks >= p.clear_checks || std::all_of(w.begin(), w.end(), [](double v) { return v <= 0; })) break;
+  }
   std::array<float, 3> motion = s.motion[static_cast<std::size_t>(point)];
   if (!explore) return {point, motion};
-  std::uniform_real_distribution<double> unit(0, 1);
-  if (unit(rng) < p.epsilon) {
-    point = std::uniform_int_distribution<int>(0, obs.object_points - 1)(rng);
-  } else {
-    const float top = s.q[static_cast<std::size_t>(point)];
-    std::vector<double> w;
-    for (const float q : s.q) w.push_back(std::exp((q - top) / std::max(1e-6, p.temperature)));
-    point = std::discrete_distribution<int>(w.begin(), w.end())(rng);
-  }
-  motion = s.motion[static_cast<std::size_t>(point)];
   std::normal_distribution<float> noise(0, static_cast<float>(p.motion_noise));
   for (auto& v : motion) v = std::clamp(v + noise(rng), -1.0f, 1.0f);
   return {point, motion};
@@ -241,7 +259,8 @@ void Trainer::run(const std::function<void(const TrainProgress&)>& on_progress, 
         actions.push_back({std::uniform_int_distribution<int>(0, obs.object_points - 1)(m.rng),
                            {uniform(m.rng), uniform(m.rng), uniform(m.rng)}});
       else
-        actions.push_back(choose(*m.td3, obs, true, m.p, m.rng));
+        actions.push_back(choose(*m.td3, obs, true, m.p, m.rng,
+                                 [&](int point, const std::array<float, 3>& motion) { return s.env->clear(point, motion); }));
     }
     std::vector<StepResult> results(m.slots.size());
     std::vector<char> demonstrated(m.slots.size(), 0);

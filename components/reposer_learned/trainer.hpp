@@ -34,7 +34,9 @@ struct TrainParams {
   double epsilon = 0.1;             // a uniformly drawn contact point
   double temperature = 0.05;        // of the softmax over Q when drawing the contact point
   double motion_noise = 0.2;        // standard deviation on the actor's motion
+  int clear_checks = 50;            // per choice of the policy's point (see Trainer::choose)
   int64_t checkpoint_every = 2000;  // environment steps
+  bool keep_checkpoints = false;    // also keep each as checkpoint-STEPS.pt
   uint64_t seed = 1;
   uint64_t episode_seed = 1000000;  // the benchmark's sampler from here (evaluation uses 0...)
   NetworkConfig network;
@@ -90,9 +92,13 @@ class Trainer {
   std::string checkpoint_path() const;
 
   // The object point and motion the policy picks for an observation: argmax Q, or
-  // drawn as in training with `rng` when `explore`.
+  // drawn as in training with `rng` when `explore`. With `clear`, among the points
+  // whose push it passes (as reposer_learned proposes only pushes the hand can start;
+  // at most `params.clear_checks` are asked, then the last drawn is taken).
+  using ClearCheck = std::function<bool(int point, const std::array<float, 3>& motion)>;
   static std::pair<int, std::array<float, 3>> choose(const Td3& td3, const Observation& obs, bool explore,
-                                                      const TrainParams& params, std::mt19937_64& rng);
+                                                      const TrainParams& params, std::mt19937_64& rng,
+                                                      const ClearCheck& clear = {});
 
  private:
   struct Impl;

@@ -87,11 +87,17 @@ int main(int argc, char** argv) {
       ->capture_default_str()->check(CLI::NonNegativeNumber);
   app.add_option("--bc-weight", p.td3.bc_weight, "pull of the actor towards demonstrated motions (TD3+BC)")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
+  app.add_option("--margin-weight", p.td3.margin_weight,
+                 "weight of the critics' large-margin term on demonstrations (DQfD): it teaches the point choice")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  app.add_option("--margin", p.td3.margin, "Q by which other points should score below a demonstrated one")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
   app.add_option("--random-steps", p.random_steps, "uniformly random actions after any demonstrations")
       ->capture_default_str();
   app.add_option("--replay", p.replay, "transitions kept")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--checkpoint-every", p.checkpoint_every, "environment steps between checkpoints")
       ->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_flag("--keep-checkpoints", p.keep_checkpoints, "also keep every checkpoint as OUT/checkpoint-STEPS.pt");
   app.add_option("--seed", p.seed, "the learner's seed")->capture_default_str();
   app.add_option("--episode-seed", p.episode_seed, "first benchmark seed trained on (evaluation uses 0 and up)")
       ->capture_default_str();

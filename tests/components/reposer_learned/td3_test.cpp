@@ -116,6 +116,27 @@ TEST(Td3, DemonstrationsPullTheActor) {
   EXPECT_NEAR(m[1], -0.8, 0.2);
 }
 
+// Demonstrations at one point of each observation, the reward no help (all zero): the
+// large-margin term alone makes each observation's demonstrated point its best.
+TEST(Td3, TheMarginTermTeachesThePointChoice) {
+  Td3::set_threads(1);
+  Batch b = random_batch(16, 8);  // positions (the first features) about a metre apart
+  for (int i = 0; i < b.size; ++i) b.demo[static_cast<std::size_t>(i)] = 1;
+  Td3Params p;
+  p.margin_weight = 1;
+  p.margin = 0.1;
+  p.critic_lr = 1e-3;
+  Td3 td3(small_network(), p, 9);
+  for (int i = 0; i < 400; ++i) td3.update(b);
+  int best_is_demo = 0;
+  for (int i = 0; i < b.size; ++i) {
+    const std::vector<float> state(b.obs.begin() + i * kPoints * kFeatures, b.obs.begin() + (i + 1) * kPoints * kFeatures);
+    const auto q = td3.evaluate(state, kObject).q;
+    best_is_demo += std::max_element(q.begin(), q.end()) - q.begin() == b.point[static_cast<std::size_t>(i)];
+  }
+  EXPECT_GE(best_is_demo, 14) << "of 16";
+}
+
 TEST(Td3, ACheckpointRoundTripsBitForBit) {
   Td3::set_threads(1);
   const auto dir = std::filesystem::temp_directory_path() / ("td3_test_" + std::to_string(::getpid()));

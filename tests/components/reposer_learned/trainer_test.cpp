@@ -4,6 +4,7 @@
 #include "components/reposer_learned/trainer.hpp"
 
 #include <filesystem>
+#include <random>
 #include <fstream>
 #include <string>
 
@@ -57,6 +58,27 @@ TEST(Trainer, DemonstrationsThenPretrainingThenThePolicyAndResume) {
   EXPECT_EQ(again.state().steps, 10);
   EXPECT_EQ(again.state().updates, 7 + 1) << "no second pretraining after a resume";
   std::filesystem::remove_all(dir);
+}
+
+// The policy's point is one whose push the hand can start, as at runtime; the check is
+// asked at most clear_checks times.
+TEST(Trainer, ThePolicyChoosesAmongClearPoints) {
+  Td3 td3(NetworkConfig{kFeatures, 16, 16}, Td3Params{}, 1);
+  Observation obs;
+  obs.object_points = 20;
+  std::mt19937_64 rng(3);
+  std::normal_distribution<float> n(0, 1);
+  for (int i = 0; i < 40 * kFeatures; ++i) obs.features.push_back(n(rng));
+  TrainParams p;
+  p.clear_checks = 50;
+  int asked = 0;
+  const Trainer::ClearCheck only_7 = [&](int point, const std::array<float, 3>&) { return ++asked, point == 7; };
+  EXPECT_EQ(Trainer::choose(td3, obs, false, p, rng, only_7).first, 7);
+  for (int i = 0; i < 20; ++i) EXPECT_EQ(Trainer::choose(td3, obs, true, p, rng, only_7).first, 7);
+  p.clear_checks = 5;
+  asked = 0;
+  Trainer::choose(td3, obs, true, p, rng, [&](int, const std::array<float, 3>&) { return ++asked, false; });
+  EXPECT_EQ(asked, 5);
 }
 
 }  // namespace
