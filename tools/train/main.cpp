@@ -20,12 +20,20 @@ namespace {
 
 volatile std::sig_atomic_t g_stop = 0;
 
+// Runs a gnuplot script; false (and a word on stderr) when gnuplot fails.
+bool gnuplot(const std::string& script, const std::string& log) {
+  const std::string cmd = "gnuplot '" + script + "' 2>'" + log + "'";
+  if (std::system(cmd.c_str()) == 0) return true;
+  std::cerr << "exg train: no plot (gnuplot failed; see " << log << ")\n";
+  return false;
+}
+
 // The learning curve: success over the last 100 episodes and the mean return, against
 // environment steps, from train.csv (to curve.csv, then gnuplot draws curve.png).
 void plot(const std::string& dir) {
   std::ifstream in(dir + "/train.csv");
   std::ofstream curve(dir + "/curve.csv");
-  curve << "env_steps,success_last_100,return_last_100\n";
+  curve << "env_steps,success_last_100,return_last_100,minutes\n";
   std::string line;
   std::getline(in, line);  // the header
   std::deque<std::pair<double, double>> window;
@@ -33,7 +41,7 @@ void plot(const std::string& dir) {
     std::vector<std::string> f;
     std::stringstream ss(line);
     for (std::string v; std::getline(ss, v, ',');) f.push_back(v);
-    if (f.size() < 7) continue;
+    if (f.size() < 14) continue;
     window.emplace_back(std::stod(f[5]), std::stod(f[6]));
     if (window.size() > 100) window.pop_front();
     double success = 0, ret = 0;
@@ -42,7 +50,7 @@ void plot(const std::string& dir) {
       ret += r;
     }
     const auto n = static_cast<double>(window.size());
-    curve << f[2] << ',' << success / n << ',' << ret / n << '\n';
+    curve << f[2] << ',' << success / n << ',' << ret / n << ',' << std::stod(f[13]) / 60 << '\n';
   }
   curve.close();
   std::ofstream gp(dir + "/curve.gp");
@@ -56,9 +64,24 @@ void plot(const std::string& dir) {
      << "plot '" << dir << "/curve.csv' every ::1 using 1:2 with lines lw 2 title 'success', "
      << "'' every ::1 using 1:3 axes x1y2 with lines title 'return'\n";
   gp.close();
-  const std::string cmd = "gnuplot '" + dir + "/curve.gp' 2>'" + dir + "/gnuplot.log'";
-  if (std::system(cmd.c_str()) != 0)
-    std::cerr << "exg train: no learning curve (gnuplot failed; see " << dir << "/gnuplot.log)\n";
+  gnuplot(dir + "/curve.gp", dir + "/gnuplot.log");
+}
+
+// This run's success against training time beside other runs' (their curve.csv), in
+// compare.png: runs with and without demonstrations, on the budget that counts.
+void plot_comparison(const std::string& dir, const std::vector<std::string>& others) {
+  std::ofstream gp(dir + "/compare.gp");
+  gp << "set terminal pngcairo size 900,500 noenhanced\n"
+     << "set output '" << dir << "/compare.png'\n"
+     << "set datafile separator ','\n"
+     << "set key bottom right\nset grid\n"
+     << "set xlabel 'training time, minutes (2 cores)'\nset ylabel 'success, last 100 episodes'\nset yrange [0:1]\n"
+     << "set title 'reposer_learned: success (goal flow under 3 cm) during training'\n"
+     << "plot '" << dir << "/curve.csv' every ::1 using 4:2 with lines lw 2 title '" << dir << "'";
+  for (const auto& o : others) gp << ", '" << o << "/curve.csv' every ::1 using 4:2 with lines lw 2 title '" << o << "'";
+  gp << "\n";
+  gp.close();
+  gnuplot(dir + "/compare.gp", dir + "/gnuplot.log");
 }
 
 }  // namespace
@@ -67,12 +90,16 @@ int main(int argc, char** argv) {
   using exg::reposer_learned::TrainParams;
   TrainParams p;
   std::string out = "out/train";
-  bool resume = false;
+  bool resume = false, plot_only = false;
+  std::vector<std::string> compare;
   CLI::App app{"exg train: trains reposer_learned's TD3 point policy (HACMan) in the headless environment.\n"
                "Writes OUT/train.csv (a line per episode), OUT/checkpoint.pt and OUT/state.json (every\n"
                "--checkpoint-every steps and at the end; Ctrl-C checkpoints and stops), OUT/curve.png."};
   app.add_option("--out", out, "output directory")->capture_default_str();
   app.add_flag("--resume", resume, "go on from OUT's checkpoint (the replay buffer starts empty)");
+  app.add_flag("--plot", plot_only, "only draw OUT's curve (and --compare) from its train.csv, no training");
+  app.add_option("--compare", compare, "other runs' directories: OUT/compare.png has their success beside OUT's, "
+                                       "against training time");
   app.add_option("--steps", p.steps, "environment steps in all")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--envs", p.envs, "environments stepping at once (0: one per core)")->capture_default_str();
   app.add_option("--batch", p.batch, "TD3 batch size")->capture_default_str()->check(CLI::Range(1, 4096));
@@ -110,6 +137,19 @@ int main(int argc, char** argv) {
   app.add_option("--background-points", p.env.observation.background_points, "background points per observation")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
+  auto draw = [&] {
+    plot(out);
+    for (const auto& o : compare) plot(o);
+    if (!compare.empty()) plot_comparison(out, compare);
+  };
+  if (plot_only) {
+    if (!std::filesystem::exists(out + "/train.csv")) {
+      std::cerr << "error: " << out << " holds no train.csv to plot\n";
+      return 1;
+    }
+    draw();
+    return 0;
+  }
   std::signal(SIGINT, [](int) { g_stop = 1; });
   try {
     exg::reposer_learned::Trainer trainer(p, out, resume);
@@ -130,7 +170,7 @@ int main(int argc, char** argv) {
         },
         [] { return g_stop != 0; });
     std::fprintf(stderr, "\n");
-    plot(out);
+    draw();
     std::printf("%lld steps, %lld episodes, %lld updates in %.0f s; checkpoint %s\n",
                 static_cast<long long>(trainer.state().steps), static_cast<long long>(trainer.state().episodes),
                 static_cast<long long>(trainer.state().updates), trainer.state().seconds,
