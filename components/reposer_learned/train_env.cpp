@@ -71,7 +71,18 @@ bool TrainEnv::on_floor(const Eigen::Isometry3d& pose) const {
          std::abs(from_center.y()) < bin.inner_half_y;
 }
 
-std::optional<std::pair<int, std::array<float, 3>>> TrainEnv::demonstration(reposer_mpc::MpcParams mpc) {
+int TrainEnv::nearest_point(const Eigen::Vector3d& contact) const {
+  int point = 0;
+  double nearest = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < obs_.object_points; ++i) {
+    const double dist = (obs_.contacts[static_cast<std::size_t>(i)] - contact).squaredNorm();
+    if (dist < nearest) nearest = dist, point = i;
+  }
+  return point;
+}
+
+std::optional<std::pair<int, std::array<float, 3>>> TrainEnv::demonstration(reposer_mpc::MpcParams mpc,
+                                                                           std::vector<TriedStep>* tried) {
   if (!data_) throw std::logic_error("TrainEnv::demonstration before a successful reset");
   reposer_mpc::ObjectView view;
   view.pose = pose_;
@@ -87,20 +98,39 @@ std::optional<std::pair<int, std::array<float, 3>>> TrainEnv::demonstration(repo
   mpc.max_push_m = std::min(mpc.max_push_m, params_.scale.motion_m);
   mpc.surface_points = std::max(mpc.surface_points, obs_.object_points);  // every point a candidate
   mpc.rollout = params_.rollout;
+  mpc.keep_tried = tried != nullptr;
+  mpc.horizon = 1;
   models_.world.set_object({pose_, size_});
   const auto clear = reposer_mpc::hand_clear_check(models_.hand, models_.world, params_.approach_standoff_m);
   const reposer_mpc::Decision d = reposer_mpc::decide(*model_, view, goal_, nullptr, mpc, clear);
-  if (!d.found) return std::nullopt;
-  int point = 0;
-  double nearest = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < obs_.object_points; ++i) {
-    const double dist = (obs_.contacts[static_cast<std::size_t>(i)] - d.action.contact).squaredNorm();
-    if (dist < nearest) nearest = dist, point = i;
+  auto scaled = [&](const Eigen::Vector3d& m) {
+    std::array<float, 3> motion{};
+    for (int j = 0; j < 3; ++j)
+      motion[static_cast<std::size_t>(j)] = static_cast<float>(std::clamp(m[j] / params_.scale.motion_m, -1.0, 1.0));
+    return motion;
+  };
+  if (tried) {
+    for (const auto& t : d.tried) {
+      std::vector<Eigen::Vector3d> points, normals;
+      box_surface(t.rest, size_, params_.surface_points, rng_, points, normals);
+      const Observation next = make_observation(points, normals, t.rest, goal_, scene_, params_.observation, rng_);
+      tried->push_back({nearest_point(t.action.contact), scaled(t.action.motion), judge(t.rest, next, false, steps_ + 1),
+                        next.features});
+    }
   }
-  std::array<float, 3> motion{};
-  for (int j = 0; j < 3; ++j)
-    motion[static_cast<std::size_t>(j)] = static_cast<float>(std::clamp(d.action.motion[j] / params_.scale.motion_m, -1.0, 1.0));
-  return std::make_pair(point, motion);
+  if (!d.found) return std::nullopt;
+  return std::make_pair(nearest_point(d.action.contact), scaled(d.action.motion));
+}
+
+StepResult TrainEnv::judge(const Eigen::Isometry3d& pose, const Observation& obs, bool blocked, int steps) const {
+  StepResult r;
+  r.outcome = blocked ? "blocked" : on_floor(pose) ? "pushed" : "off_floor";
+  r.goal_flow = obs.goal_flow;
+  r.reward = -r.goal_flow - (r.outcome == "off_floor" ? params_.off_floor_penalty : 0.0) -
+             (r.outcome == "blocked" ? params_.blocked_penalty : 0.0);
+  r.success = r.outcome != "off_floor" && r.goal_flow < params_.success_flow_m;
+  r.done = r.success || r.outcome == "off_floor" || steps >= params_.max_steps;
+  return r;
 }
 
 bool TrainEnv::clear(int point, const std::array<float, 3>& motion) {
@@ -113,21 +143,13 @@ StepResult TrainEnv::step(int point, const std::array<float, 3>& motion) {
   if (!data_) throw std::logic_error("TrainEnv::step before a successful reset");
   const reposer_mpc::PushAction push = push_of(obs_, point, motion, params_.scale);
   ++steps_;
-  StepResult r;
-  if (!clear(point, motion)) {
-    r.outcome = "blocked";
-  } else {
+  const bool blocked = !clear(point, motion);
+  if (!blocked) {
     data_->push(push, params_.rollout);
     pose_ = data_->box_pose();
-    r.outcome = on_floor(pose_) ? "pushed" : "off_floor";
   }
   observe();
-  r.goal_flow = obs_.goal_flow;
-  r.reward = -r.goal_flow - (r.outcome == "off_floor" ? params_.off_floor_penalty : 0.0) -
-             (r.outcome == "blocked" ? params_.blocked_penalty : 0.0);
-  r.success = r.outcome != "off_floor" && r.goal_flow < params_.success_flow_m;
-  r.done = r.success || r.outcome == "off_floor" || steps_ >= params_.max_steps;
-  return r;
+  return judge(pose_, obs_, blocked, steps_);
 }
 
 }  // namespace exg::reposer_learned

@@ -56,6 +56,15 @@ struct StepResult {
   std::string outcome;   // "pushed", "blocked" (the hand would hit the scene) or "off_floor"
 };
 
+// One of the pushes a demonstration's search tried from the current state, as a step
+// of this environment: where the box came to rest is a next state like step's.
+struct TriedStep {
+  int point = 0;
+  std::array<float, 3> motion{};
+  StepResult result;
+  std::vector<float> next;  // the observation's features at the rest
+};
+
 class TrainEnv {
  public:
   explicit TrainEnv(const EnvParams& params = {});
@@ -79,8 +88,11 @@ class TrainEnv {
   // contact is one of the observation's object points (they are its surface), its
   // motion scaled into [-1, 1]^3 (`mpc`'s longest push is capped at the scale, so no
   // component is clipped). With the episode's true physics and no reach check: a
-  // demonstration, not a baseline. Empty when the decision finds nothing.
-  std::optional<std::pair<int, std::array<float, 3>>> demonstration(reposer_mpc::MpcParams mpc);
+  // demonstration, not a baseline. Empty when the decision finds nothing. With `tried`,
+  // also every push the search rolled out (from this same state, in this same model:
+  // transitions of this environment, good and bad, the critic can learn from).
+  std::optional<std::pair<int, std::array<float, 3>>> demonstration(reposer_mpc::MpcParams mpc,
+                                                                    std::vector<TriedStep>* tried = nullptr);
   // The physics model of this episode's box, for demonstrations (reposer_mpc's decide).
   const reposer_mpc::InternalModel& model() const { return *model_; }
   grasping::GraspModels& grasp_models() { return models_; }
@@ -88,6 +100,10 @@ class TrainEnv {
 
  private:
   void observe();
+  // The step's result for the box now at `pose` (observed as `obs`) after a push
+  // with `outcome` ("pushed" or "blocked"), this episode's `steps`-th.
+  StepResult judge(const Eigen::Isometry3d& pose, const Observation& obs, bool blocked, int steps) const;
+  int nearest_point(const Eigen::Vector3d& contact) const;
   bool on_floor(const Eigen::Isometry3d& pose) const;
 
   EnvParams params_;

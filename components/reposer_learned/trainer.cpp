@@ -78,7 +78,7 @@ nlohmann::json policy_metadata(const EnvParams& e) {
 }
 
 nlohmann::json to_json(const TrainState& s) {
-  return {{"steps", s.steps}, {"episodes", s.episodes}, {"updates", s.updates},
+  return {{"steps", s.steps}, {"episodes", s.episodes}, {"updates", s.updates}, {"tried", s.tried},
           {"next_episode_seed", s.next_episode_seed}, {"seconds", s.seconds}};
 }
 
@@ -149,6 +149,7 @@ Trainer::Trainer(const TrainParams& params, const std::string& dir, bool resume)
     m.st.steps = j.at("steps");
     m.st.episodes = j.at("episodes");
     m.st.updates = j.at("updates");
+    m.st.tried = j.value("tried", int64_t{0});
     m.st.next_episode_seed = j.at("next_episode_seed");
     m.st.seconds = j.at("seconds");
     m.rng.seed(m.p.seed + static_cast<uint64_t>(m.st.steps));
@@ -264,6 +265,7 @@ void Trainer::run(const std::function<void(const TrainProgress&)>& on_progress, 
     }
     std::vector<StepResult> results(m.slots.size());
     std::vector<char> demonstrated(m.slots.size(), 0);
+    std::vector<std::vector<TriedStep>> tried(m.slots.size());
     {
       auto act = [&](std::size_t i) {
         Slot& s = m.slots[i];
@@ -272,7 +274,8 @@ void Trainer::run(const std::function<void(const TrainProgress&)>& on_progress, 
           mpc.time_budget_s = m.p.demo_budget_s;
           mpc.threads = 1;
           mpc.seed = m.p.seed + static_cast<uint64_t>(m.st.steps) * m.slots.size() + i;
-          if (const auto a = s.env->demonstration(mpc)) actions[i] = *a, demonstrated[i] = 1;
+          if (const auto a = s.env->demonstration(mpc, m.p.learn_tried ? &tried[i] : nullptr))
+            actions[i] = *a, demonstrated[i] = 1;
         }
         results[i] = s.env->step(actions[i].first, actions[i].second);
       };
@@ -294,6 +297,18 @@ void Trainer::run(const std::function<void(const TrainProgress&)>& on_progress, 
       // floor stop the value from counting what would come next.
       t.done = (r.success || r.outcome == "off_floor") ? 1.0f : 0.0f;
       t.demo = demonstrated[i];
+      // The search's other trials from the same state: transitions, not demonstrations.
+      for (TriedStep& k : tried[i]) {
+        Transition u;
+        u.obs = t.obs;
+        u.next = std::move(k.next);
+        u.point = k.point;
+        u.action = k.motion;
+        u.reward = static_cast<float>(k.result.reward);
+        u.done = (k.result.success || k.result.outcome == "off_floor") ? 1.0f : 0.0f;
+        m.replay.push(std::move(u));
+        ++m.st.tried;
+      }
       m.replay.push(std::move(t));
       ++m.st.steps;
       ++s.log.steps;

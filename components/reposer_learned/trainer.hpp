@@ -26,6 +26,10 @@ struct TrainParams {
   // actor's TD3+BC term (td3.bc_weight); random steps, if any, come after them.
   int64_t demo_steps = 0;
   double demo_budget_s = 0.3;
+  // Also learn from every push a demonstration's search rolled out (TriedStep): many
+  // transitions per demonstrated step, at no extra physics, which show the critic
+  // the pushes not to make as well.
+  bool learn_tried = false;
   // Learner updates on what the demonstrations filled the replay with, once they are
   // done and before the policy acts (the demonstrations come slowly; updates on them
   // are cheap by comparison).
@@ -47,6 +51,7 @@ struct TrainParams {
 // What the trainer has done so far, as written to its state file.
 struct TrainState {
   int64_t steps = 0, episodes = 0, updates = 0;
+  int64_t tried = 0;  // transitions from demonstrations' searches (TrainParams::learn_tried)
   uint64_t next_episode_seed = 0;
   double seconds = 0;  // of training, over all runs
 };

@@ -39,6 +39,9 @@ struct MpcParams {
   double graspable_bonus_m = 0.25;
   uint64_t seed = 1;
   RolloutOptions rollout;
+  // Keep every single-push rollout in Decision::tried (for training from the search's
+  // own trials); only with horizon 1.
+  bool keep_tried = false;
 };
 
 // The object as perception sees it.
@@ -60,6 +63,12 @@ using ClearCheck = std::function<bool(const PushAction& action)>;
 // end, on the deciding thread.
 using GraspCheck = std::function<bool(const Eigen::Isometry3d& rest)>;
 
+// A push the search rolled out and where it left the box.
+struct Tried {
+  PushAction action;
+  Eigen::Isometry3d rest = Eigen::Isometry3d::Identity();
+};
+
 struct Decision {
   bool found = false;
   PushAction action;
@@ -73,6 +82,7 @@ struct Decision {
   int clear_rejected = 0;         // samples drawn again because the hand would hit the scene
   int graspable_ends = 0;         // rollouts that left the box where a grasp fits
   double seconds = 0;
+  std::vector<Tried> tried;       // with MpcParams::keep_tried
 };
 
 // The cost of a candidate's predicted final pose: its goal flow (with the goal moved

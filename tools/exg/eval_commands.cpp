@@ -406,9 +406,14 @@ void add_eval_commands(CLI::App& app) {
       ->check([](const std::string& a) {
         return a.find(":=") == std::string::npos ? std::string("expected name:=value") : std::string();
       });
-  e->add_option("--launch", o->launch, "launch file of the system each job starts")->capture_default_str()
-      ->check(CLI::ExistingFile);
-  e->callback([o] { eval(*o); });
+  auto* launch = e->add_option("--launch", o->launch,
+                               "launch file of the system each job starts (with --reposer learned: bringup/learned.yaml)")
+                     ->capture_default_str()->check(CLI::ExistingFile);
+  e->callback([o, launch] {
+    // The default system re-poses with reposer_mpc; the learned one is in its own file.
+    if (o->reposer == "learned" && launch->count() == 0) o->launch = EXG_SOURCE_DIR "/bringup/learned.yaml";
+    eval(*o);
+  });
 }
 
 }  // namespace exg::cli

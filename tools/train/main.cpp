@@ -109,6 +109,8 @@ int main(int argc, char** argv) {
                  "steps acted by reposer_mpc first, kept as demonstrations (see --bc-weight)")->capture_default_str();
   app.add_option("--demo-budget", p.demo_budget_s, "seconds of reposer_mpc search per demonstrated step")
       ->capture_default_str()->check(CLI::Range(0.01, 60.0));
+  app.add_flag("--learn-tried", p.learn_tried,
+               "also learn from every push the demonstrations' searches rolled out (transitions, not demonstrations)");
   app.add_option("--pretrain-updates", p.pretrain_updates,
                  "learner updates on the demonstrations once they are done, before the policy acts")
       ->capture_default_str()->check(CLI::NonNegativeNumber);

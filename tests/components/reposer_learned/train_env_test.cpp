@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -86,6 +87,34 @@ TEST(TrainEnv, DemonstrationsAreActionsThatDoNotLoseGoalFlow) {
   std::printf("mean goal flow %.3f -> %.3f m over %d demonstrated steps\n", before / demonstrated,
               after / demonstrated, demonstrated);
   EXPECT_LE(after, before + 0.005 * demonstrated);
+}
+
+// The pushes a demonstration's search tried are this environment's own steps: taken
+// from the same state, each ends about where the search saw it end.
+TEST(TrainEnv, TheSearchsTrialsAreStepsOfTheEnvironment) {
+  TrainEnv env;
+  uint64_t seed = 1000000;
+  while (!env.reset(seed)) ++seed;
+  reposer_mpc::MpcParams mpc;
+  mpc.threads = 1;
+  mpc.max_rollouts = 32;
+  std::vector<TriedStep> tried;
+  env.demonstration(mpc, &tried);
+  ASSERT_GE(tried.size(), 8u);
+  std::vector<double> differences;
+  for (std::size_t k = 0; k < 8; ++k) {
+    const TriedStep& t = tried[k];
+    EXPECT_GE(t.point, 0);
+    EXPECT_LT(t.point, env.observation().object_points);
+    for (const float v : t.motion) EXPECT_LE(std::abs(v), 1.0f);
+    EXPECT_EQ(t.next.size(), env.observation().features.size());
+    EXPECT_NEAR(t.result.reward, -t.result.goal_flow - (t.result.outcome == "off_floor" ? 1.0 : 0.0), 1e-9);
+    ASSERT_TRUE(env.reset(seed));
+    differences.push_back(std::abs(env.step(t.point, t.motion).goal_flow - t.result.goal_flow));
+  }
+  std::sort(differences.begin(), differences.end());
+  std::printf("goal flow after a tried push, search against environment: median difference %.4f m\n", differences[4]);
+  EXPECT_LT(differences[4], 0.01);
 }
 
 TEST(TrainEnv, ActionsAreAtObjectPoints) {
