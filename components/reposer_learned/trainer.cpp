@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 
@@ -209,6 +210,45 @@ std::pair<int, std::array<float, 3>> Trainer::choose(const Td3& td3, const Obser
   std::normal_distribution<float> noise(0, static_cast<float>(p.motion_noise));
   for (auto& v : motion) v = std::clamp(v + noise(rng), -1.0f, 1.0f);
   return {point, motion};
+}
+
+EnvEvaluation evaluate_in_env(const Td3* policy, const TrainParams& p, uint64_t first_seed, int episodes,
+                              const std::function<void(int)>& on_episode) {
+  TrainEnv env(p.env);
+  std::mt19937_64 rng(p.seed);
+  EnvEvaluation e;
+  for (uint64_t seed = first_seed; e.episodes < episodes; ++seed) {
+    if (!env.reset(seed)) continue;
+    e.initial_flow += env.observation().goal_flow;
+    StepResult r;
+    do {
+      std::pair<int, std::array<float, 3>> a;
+      std::optional<std::pair<int, std::array<float, 3>>> demo;
+      if (policy) {
+        a = Trainer::choose(*policy, env.observation(), false, p, rng,
+                            [&](int point, const std::array<float, 3>& motion) { return env.clear(point, motion); });
+      } else {
+        reposer_mpc::MpcParams mpc;
+        mpc.time_budget_s = p.demo_budget_s;
+        mpc.threads = 1;
+        mpc.seed = seed * 16 + static_cast<uint64_t>(env.steps());
+        demo = env.demonstration(mpc);
+        a = demo ? *demo : std::make_pair(0, std::array<float, 3>{0, 0, 0});
+      }
+      r = env.step(a.first, a.second);
+      e.blocked += r.outcome == "blocked";
+    } while (!r.done);
+    e.final_flow += r.goal_flow;
+    e.successes += r.success;
+    ++e.episodes;
+    if (on_episode) on_episode(e.episodes);
+  }
+  if (e.episodes > 0) {
+    e.initial_flow /= e.episodes;
+    e.final_flow /= e.episodes;
+    e.blocked /= e.episodes;
+  }
+  return e;
 }
 
 void Trainer::run(const std::function<void(const TrainProgress&)>& on_progress, const std::function<bool()>& stop) {

@@ -81,6 +81,18 @@ struct PolicySettings {
 // @throws std::runtime_error when `metadata` is not a trainer's.
 PolicySettings policy_settings(const std::string& metadata);
 
+// How a policy does in the training environment, acting greedily (argmax Q among the
+// points whose push the hand can start), or how the demonstrator does (reposer_mpc's
+// decision, as demonstrations are made) when `policy` is null: the imitation gap in
+// minutes, without the whole system.
+struct EnvEvaluation {
+  int episodes = 0, successes = 0;
+  double initial_flow = 0, final_flow = 0;  // means, m
+  double blocked = 0;                        // blocked pushes per episode
+};
+EnvEvaluation evaluate_in_env(const Td3* policy, const TrainParams& params, uint64_t first_seed, int episodes,
+                              const std::function<void(int done)>& on_episode = {});
+
 class Trainer {
  public:
   // `dir` receives train.csv, checkpoint.pt and state.json; with `resume`, training

@@ -92,11 +92,18 @@ int main(int argc, char** argv) {
   std::string out = "out/train";
   bool resume = false, plot_only = false;
   std::vector<std::string> compare;
+  std::string evaluate;
+  int eval_episodes = 50;
   CLI::App app{"exg train: trains reposer_learned's TD3 point policy (HACMan) in the headless environment.\n"
                "Writes OUT/train.csv (a line per episode), OUT/checkpoint.pt and OUT/state.json (every\n"
                "--checkpoint-every steps and at the end; Ctrl-C checkpoints and stops), OUT/curve.png."};
   app.add_option("--out", out, "output directory")->capture_default_str();
   app.add_flag("--resume", resume, "go on from OUT's checkpoint (the replay buffer starts empty)");
+  app.add_option("--evaluate", evaluate,
+                 "no training: act greedily with this checkpoint (or 'mpc': the demonstrator, --demo-budget each) "
+                 "in the training environment for --eval-episodes from --episode-seed, and say how it did");
+  app.add_option("--eval-episodes", eval_episodes, "episodes of --evaluate")->capture_default_str()
+      ->check(CLI::PositiveNumber);
   app.add_flag("--plot", plot_only, "only draw OUT's curve (and --compare) from its train.csv, no training");
   app.add_option("--compare", compare, "other runs' directories: OUT/compare.png has their success beside OUT's, "
                                        "against training time");
@@ -139,6 +146,31 @@ int main(int argc, char** argv) {
   app.add_option("--background-points", p.env.observation.background_points, "background points per observation")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
+  if (!evaluate.empty()) {
+    try {
+      std::unique_ptr<exg::reposer_learned::Td3> policy;
+      if (evaluate != "mpc") {
+        policy = exg::reposer_learned::Td3::load(evaluate);
+        const auto settings = exg::reposer_learned::policy_settings(policy->metadata());
+        p.env.observation = settings.observation;
+        p.env.scale = settings.scale;
+      }
+      exg::reposer_learned::Td3::set_threads(1);
+      const auto e = exg::reposer_learned::evaluate_in_env(policy.get(), p, p.episode_seed, eval_episodes, [&](int done) {
+        std::fprintf(stderr, "\r%d/%d episodes", done, eval_episodes);
+      });
+      std::fprintf(stderr, "\n");
+      std::printf("%s in the training environment, seeds from %llu: success %d/%d (goal flow under %.0f cm), "
+                  "mean goal flow %.3f -> %.3f m, %.2f blocked pushes per episode\n",
+                  evaluate == "mpc" ? "the demonstrator (reposer_mpc)" : evaluate.c_str(),
+                  static_cast<unsigned long long>(p.episode_seed), e.successes, e.episodes,
+                  100 * p.env.success_flow_m, e.initial_flow, e.final_flow, e.blocked);
+    } catch (const std::exception& ex) {
+      std::cerr << "error: " << ex.what() << "\n";
+      return 1;
+    }
+    return 0;
+  }
   auto draw = [&] {
     plot(out);
     for (const auto& o : compare) plot(o);

@@ -81,5 +81,19 @@ TEST(Trainer, ThePolicyChoosesAmongClearPoints) {
   EXPECT_EQ(asked, 5);
 }
 
+// The in-environment evaluation plays whole episodes greedily and counts them.
+TEST(Trainer, EvaluationInTheEnvironmentPlaysWholeEpisodes) {
+  TrainParams p = tiny();
+  Td3 td3(p.network, Td3Params{}, 2);
+  int reported = 0;
+  const EnvEvaluation e = evaluate_in_env(&td3, p, 1000000, 2, [&](int done) { reported = done; });
+  EXPECT_EQ(e.episodes, 2);
+  EXPECT_EQ(reported, 2);
+  EXPECT_LE(e.successes, 2);
+  EXPECT_GT(e.initial_flow, 0.0);
+  EXPECT_GE(e.final_flow, 0.0);
+  EXPECT_LE(e.blocked, p.env.max_steps);
+}
+
 }  // namespace
 }  // namespace exg::reposer_learned
