@@ -213,7 +213,7 @@ std::pair<int, std::array<float, 3>> Trainer::choose(const Td3& td3, const Obser
 }
 
 EnvEvaluation evaluate_in_env(const Td3* policy, const TrainParams& p, uint64_t first_seed, int episodes,
-                              const std::function<void(int)>& on_episode) {
+                              const std::function<void(int)>& on_episode, bool at_demonstrated_points) {
   TrainEnv env(p.env);
   std::mt19937_64 rng(p.seed);
   EnvEvaluation e;
@@ -224,16 +224,19 @@ EnvEvaluation evaluate_in_env(const Td3* policy, const TrainParams& p, uint64_t 
     do {
       std::pair<int, std::array<float, 3>> a;
       std::optional<std::pair<int, std::array<float, 3>>> demo;
-      if (policy) {
-        a = Trainer::choose(*policy, env.observation(), false, p, rng,
-                            [&](int point, const std::array<float, 3>& motion) { return env.clear(point, motion); });
-      } else {
+      if (!policy || at_demonstrated_points) {
         reposer_mpc::MpcParams mpc;
         mpc.time_budget_s = p.demo_budget_s;
         mpc.threads = 1;
         mpc.seed = seed * 16 + static_cast<uint64_t>(env.steps());
         demo = env.demonstration(mpc);
         a = demo ? *demo : std::make_pair(0, std::array<float, 3>{0, 0, 0});
+        if (policy)
+          a.second = policy->evaluate(env.observation().features, env.observation().object_points)
+                         .motion[static_cast<std::size_t>(a.first)];
+      } else {
+        a = Trainer::choose(*policy, env.observation(), false, p, rng,
+                            [&](int point, const std::array<float, 3>& motion) { return env.clear(point, motion); });
       }
       r = env.step(a.first, a.second);
       e.blocked += r.outcome == "blocked";

@@ -90,8 +90,11 @@ struct EnvEvaluation {
   double initial_flow = 0, final_flow = 0;  // means, m
   double blocked = 0;                        // blocked pushes per episode
 };
+// With `at_demonstrated_points`, the policy acts at the demonstrator's point with its
+// own motion there: how much of the gap is the choice of point, how much the motion.
 EnvEvaluation evaluate_in_env(const Td3* policy, const TrainParams& params, uint64_t first_seed, int episodes,
-                              const std::function<void(int done)>& on_episode = {});
+                              const std::function<void(int done)>& on_episode = {},
+                              bool at_demonstrated_points = false);
 
 class Trainer {
  public:

@@ -94,6 +94,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> compare;
   std::string evaluate;
   int eval_episodes = 50;
+  bool at_demonstrated = false;
   CLI::App app{"exg train: trains reposer_learned's TD3 point policy (HACMan) in the headless environment.\n"
                "Writes OUT/train.csv (a line per episode), OUT/checkpoint.pt and OUT/state.json (every\n"
                "--checkpoint-every steps and at the end; Ctrl-C checkpoints and stops), OUT/curve.png."};
@@ -104,6 +105,8 @@ int main(int argc, char** argv) {
                  "in the training environment for --eval-episodes from --episode-seed, and say how it did");
   app.add_option("--eval-episodes", eval_episodes, "episodes of --evaluate")->capture_default_str()
       ->check(CLI::PositiveNumber);
+  app.add_flag("--at-demonstrated-points", at_demonstrated,
+               "with --evaluate CHECKPOINT: act at the demonstrator's point with the policy's motion there");
   app.add_flag("--plot", plot_only, "only draw OUT's curve (and --compare) from its train.csv, no training");
   app.add_option("--compare", compare, "other runs' directories: OUT/compare.png has their success beside OUT's, "
                                        "against training time");
@@ -156,13 +159,14 @@ int main(int argc, char** argv) {
         p.env.scale = settings.scale;
       }
       exg::reposer_learned::Td3::set_threads(1);
-      const auto e = exg::reposer_learned::evaluate_in_env(policy.get(), p, p.episode_seed, eval_episodes, [&](int done) {
-        std::fprintf(stderr, "\r%d/%d episodes", done, eval_episodes);
-      });
+      const auto e = exg::reposer_learned::evaluate_in_env(
+          policy.get(), p, p.episode_seed, eval_episodes,
+          [&](int done) { std::fprintf(stderr, "\r%d/%d episodes", done, eval_episodes); }, at_demonstrated);
       std::fprintf(stderr, "\n");
       std::printf("%s in the training environment, seeds from %llu: success %d/%d (goal flow under %.0f cm), "
                   "mean goal flow %.3f -> %.3f m, %.2f blocked pushes per episode\n",
-                  evaluate == "mpc" ? "the demonstrator (reposer_mpc)" : evaluate.c_str(),
+                  evaluate == "mpc" ? "the demonstrator (reposer_mpc)"
+                  : at_demonstrated ? (evaluate + " at the demonstrator's points").c_str() : evaluate.c_str(),
                   static_cast<unsigned long long>(p.episode_seed), e.successes, e.episodes,
                   100 * p.env.success_flow_m, e.initial_flow, e.final_flow, e.blocked);
     } catch (const std::exception& ex) {
