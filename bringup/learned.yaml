@@ -1,6 +1,6 @@
 # bringup/demo.yaml with reposer_learned re-posing in place of reposer_mpc: the trained
 # policy in $(var checkpoint) (models/policies/README.md says how one is made).
-#   exg eval --launch bringup/learned.yaml --reposer learned --episodes 200
+#   exg eval --reposer learned --episodes 200          (exg eval takes this file for it)
 #   exg eval --launch bringup/learned.yaml --launch-arg checkpoint:=out/train/checkpoint.pt --reposer learned
 launch:
   - arg: {name: checkpoint, default: "$(dirname)/../models/policies/learned.pt", description: the policy reposer_learned loads}
