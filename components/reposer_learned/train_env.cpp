@@ -56,11 +56,13 @@ bool TrainEnv::reset(uint64_t seed) {
   return true;
 }
 
-void TrainEnv::observe() {
+Observation TrainEnv::observation_at(const Eigen::Isometry3d& pose) {
   std::vector<Eigen::Vector3d> points, normals;
-  box_surface(pose_, size_, params_.surface_points, rng_, points, normals);
-  obs_ = make_observation(points, normals, pose_, goal_, scene_, params_.observation, rng_);
+  box_surface(pose, size_, params_.surface_points, rng_, points, normals);
+  return make_observation(points, normals, pose, goal_, scene_, params_.observation, rng_);
 }
+
+void TrainEnv::observe() { obs_ = observation_at(pose_); }
 
 bool TrainEnv::on_floor(const Eigen::Isometry3d& pose) const {
   double low = pose.translation().z();
@@ -111,9 +113,7 @@ std::optional<std::pair<int, std::array<float, 3>>> TrainEnv::demonstration(repo
   };
   if (tried) {
     for (const auto& t : d.tried) {
-      std::vector<Eigen::Vector3d> points, normals;
-      box_surface(t.rest, size_, params_.surface_points, rng_, points, normals);
-      const Observation next = make_observation(points, normals, t.rest, goal_, scene_, params_.observation, rng_);
+      const Observation next = observation_at(t.rest);
       tried->push_back({nearest_point(t.action.contact), scaled(t.action.motion), judge(t.rest, next, false, steps_ + 1),
                         next.features});
     }

@@ -100,6 +100,8 @@ class TrainEnv {
 
  private:
   void observe();
+  // The observation of the box at `pose` (drawn with the episode's generator).
+  Observation observation_at(const Eigen::Isometry3d& pose);
   // The step's result for the box now at `pose` (observed as `obs`) after a push
   // with `outcome` ("pushed" or "blocked"), this episode's `steps`-th.
   StepResult judge(const Eigen::Isometry3d& pose, const Observation& obs, bool blocked, int steps) const;

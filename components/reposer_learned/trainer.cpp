@@ -7,7 +7,6 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
-#include <optional>
 #include <stdexcept>
 #include <thread>
 
@@ -81,6 +80,15 @@ nlohmann::json policy_metadata(const EnvParams& e) {
 nlohmann::json to_json(const TrainState& s) {
   return {{"steps", s.steps}, {"episodes", s.episodes}, {"updates", s.updates}, {"tried", s.tried},
           {"next_episode_seed", s.next_episode_seed}, {"seconds", s.seconds}};
+}
+
+// reposer_mpc as the demonstrator: `p.demo_budget_s` on one core (one environment each).
+reposer_mpc::MpcParams demonstrator(const TrainParams& p, uint64_t seed) {
+  reposer_mpc::MpcParams mpc;
+  mpc.time_budget_s = p.demo_budget_s;
+  mpc.threads = 1;
+  mpc.seed = seed;
+  return mpc;
 }
 
 }  // namespace
@@ -223,13 +231,8 @@ EnvEvaluation evaluate_in_env(const Td3* policy, const TrainParams& p, uint64_t 
     StepResult r;
     do {
       std::pair<int, std::array<float, 3>> a;
-      std::optional<std::pair<int, std::array<float, 3>>> demo;
       if (!policy || at_demonstrated_points) {
-        reposer_mpc::MpcParams mpc;
-        mpc.time_budget_s = p.demo_budget_s;
-        mpc.threads = 1;
-        mpc.seed = seed * 16 + static_cast<uint64_t>(env.steps());
-        demo = env.demonstration(mpc);
+        const auto demo = env.demonstration(demonstrator(p, seed * 16 + static_cast<uint64_t>(env.steps())));
         a = demo ? *demo : std::make_pair(0, std::array<float, 3>{0, 0, 0});
         if (policy)
           a.second = policy->evaluate(env.observation().features, env.observation().object_points)
@@ -313,10 +316,7 @@ void Trainer::run(const std::function<void(const TrainProgress&)>& on_progress, 
       auto act = [&](std::size_t i) {
         Slot& s = m.slots[i];
         if (demo) {
-          reposer_mpc::MpcParams mpc;
-          mpc.time_budget_s = m.p.demo_budget_s;
-          mpc.threads = 1;
-          mpc.seed = m.p.seed + static_cast<uint64_t>(m.st.steps) * m.slots.size() + i;
+          const auto mpc = demonstrator(m.p, m.p.seed + static_cast<uint64_t>(m.st.steps) * m.slots.size() + i);
           if (const auto a = s.env->demonstration(mpc, m.p.learn_tried ? &tried[i] : nullptr))
             actions[i] = *a, demonstrated[i] = 1;
         }

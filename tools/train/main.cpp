@@ -20,6 +20,15 @@ namespace {
 
 volatile std::sig_atomic_t g_stop = 0;
 
+// The start of a gnuplot script drawing `png` from a CSV file, success on the y axis.
+void gnuplot_preamble(std::ostream& gp, const std::string& png) {
+  gp << "set terminal pngcairo size 900,500 noenhanced\n"
+     << "set output '" << png << "'\n"
+     << "set datafile separator ','\n"
+     << "set key bottom right\nset grid\n"
+     << "set ylabel 'success, last 100 episodes'\nset yrange [0:1]\n";
+}
+
 // Runs a gnuplot script; false (and a word on stderr) when gnuplot fails.
 bool gnuplot(const std::string& script, const std::string& log) {
   const std::string cmd = "gnuplot '" + script + "' 2>'" + log + "'";
@@ -54,11 +63,8 @@ void plot(const std::string& dir) {
   }
   curve.close();
   std::ofstream gp(dir + "/curve.gp");
-  gp << "set terminal pngcairo size 900,500 noenhanced\n"
-     << "set output '" << dir << "/curve.png'\n"
-     << "set datafile separator ','\n"
-     << "set key bottom right\nset grid\n"
-     << "set xlabel 'environment steps'\nset ylabel 'success, last 100 episodes'\nset yrange [0:1]\n"
+  gnuplot_preamble(gp, dir + "/curve.png");
+  gp << "set xlabel 'environment steps'\n"
      << "set y2label 'return, last 100 episodes'\nset ytics nomirror\nset y2tics\n"
      << "set title 'reposer_learned: TD3 training in " << dir << "'\n"
      << "plot '" << dir << "/curve.csv' every ::1 using 1:2 with lines lw 2 title 'success', "
@@ -71,11 +77,8 @@ void plot(const std::string& dir) {
 // compare.png: runs with and without demonstrations, on the budget that counts.
 void plot_comparison(const std::string& dir, const std::vector<std::string>& others) {
   std::ofstream gp(dir + "/compare.gp");
-  gp << "set terminal pngcairo size 900,500 noenhanced\n"
-     << "set output '" << dir << "/compare.png'\n"
-     << "set datafile separator ','\n"
-     << "set key bottom right\nset grid\n"
-     << "set xlabel 'training time, minutes (2 cores)'\nset ylabel 'success, last 100 episodes'\nset yrange [0:1]\n"
+  gnuplot_preamble(gp, dir + "/compare.png");
+  gp << "set xlabel 'training time, minutes (2 cores)'\n"
      << "set title 'reposer_learned: success (goal flow under 3 cm) during training'\n"
      << "plot '" << dir << "/curve.csv' every ::1 using 4:2 with lines lw 2 title '" << dir << "'";
   for (const auto& o : others) gp << ", '" << o << "/curve.csv' every ::1 using 4:2 with lines lw 2 title '" << o << "'";
