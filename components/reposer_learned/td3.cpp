@@ -85,7 +85,7 @@ nlohmann::json to_json(const NetworkConfig& n, const Td3Params& p) {
           {"td3",
            {{"gamma", p.gamma}, {"tau", p.tau}, {"actor_lr", p.actor_lr}, {"critic_lr", p.critic_lr},
             {"policy_noise", p.policy_noise}, {"noise_clip", p.noise_clip}, {"policy_delay", p.policy_delay}, {"actor_start", p.actor_start},
-            {"bc_weight", p.bc_weight}, {"margin_weight", p.margin_weight}, {"margin", p.margin},
+            {"bc_weight", p.bc_weight}, {"actor_q_weight", p.actor_q_weight}, {"margin_weight", p.margin_weight}, {"margin", p.margin},
             {"margin_radius_m", p.margin_radius_m}}}};
 }
 
@@ -236,7 +236,7 @@ UpdateStats Td3::update(const Batch& b) {
     // Every object point's motion is improved, not only the one acted at (HACMan).
     const Tensor pa = m.actor->forward(s);
     const Tensor q = m.critic1->forward(s, pa).slice(1, 0, O);
-    Tensor actor_loss = -q.mean();
+    Tensor actor_loss = -m.p.actor_q_weight * q.mean();
     if (m.p.bc_weight > 0 && demo.sum().item<float>() > 0) {
       // TD3+BC: Q normalised by its scale, plus the distance to the demonstrated motion.
       const Tensor chosen = pa.gather(1, idx.unsqueeze(2).expand({B, 1, 3})).squeeze(1);
@@ -305,6 +305,7 @@ std::unique_ptr<Td3> Td3::load(const std::string& path, const Td3Params* params)
     p.bc_weight = t.at("bc_weight");
     // Checkpoints from before the margin term have none.
     p.margin_weight = t.value("margin_weight", 0.0);
+    p.actor_q_weight = t.value("actor_q_weight", 1.0);
     p.margin = t.value("margin", p.margin);
     p.margin_radius_m = t.value("margin_radius_m", p.margin_radius_m);
     auto td3 = std::make_unique<Td3>(n, params ? *params : p, 0);

@@ -30,6 +30,7 @@ struct Td3Params {
   int actor_start = 0;           // critic updates before the actor's first: a raw critic's
                                  // slopes drive a tanh actor into its corners, where it sticks
   double bc_weight = 0;          // pull of the actor towards demonstrated motions (TD3+BC); 0: none
+  double actor_q_weight = 1;     // of the critic's Q in the actor's loss; 0 with bc_weight: BC alone
   // DQfD's large-margin term on the critics, for demonstrated transitions: every other
   // object point (with the actor's motion there) should score at least `margin` below
   // the demonstrated point and motion, the margin growing from 0 at the demonstrated

@@ -12,54 +12,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "components/reposer_learned/replay.hpp"
+
 namespace exg::reposer_learned {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 namespace {
-
-struct Transition {
-  std::vector<float> obs, next;
-  int64_t point = 0;
-  std::array<float, 3> action{};
-  float reward = 0, done = 0, demo = 0;
-};
-
-// A ring of the last `capacity` transitions.
-class Replay {
- public:
-  explicit Replay(int64_t capacity) : capacity_(static_cast<std::size_t>(std::max<int64_t>(1, capacity))) {}
-  void push(Transition t) {
-    if (items_.size() < capacity_) items_.push_back(std::move(t));
-    else items_[next_] = std::move(t);
-    next_ = (next_ + 1) % capacity_;
-  }
-  std::size_t size() const { return items_.size(); }
-  Batch sample(int size, int points, int object_points, std::mt19937_64& rng) const {
-    Batch b;
-    b.size = size;
-    b.points = points;
-    b.object_points = object_points;
-    b.features = kFeatures;
-    std::uniform_int_distribution<std::size_t> pick(0, items_.size() - 1);
-    for (int i = 0; i < size; ++i) {
-      const Transition& t = items_[pick(rng)];
-      b.obs.insert(b.obs.end(), t.obs.begin(), t.obs.end());
-      b.next_obs.insert(b.next_obs.end(), t.next.begin(), t.next.end());
-      b.point.push_back(t.point);
-      b.action.insert(b.action.end(), t.action.begin(), t.action.end());
-      b.reward.push_back(t.reward);
-      b.done.push_back(t.done);
-      b.demo.push_back(t.demo);
-    }
-    return b;
-  }
-
- private:
-  std::size_t capacity_, next_ = 0;
-  std::vector<Transition> items_;
-};
 
 // One environment and the episode it is in.
 struct Slot {
@@ -119,8 +79,9 @@ struct Trainer::Impl {
   std::deque<EpisodeLog> recent;
   UpdateStats last_update;
   double owed_updates = 0;
+  bool pretrain_pending = false;  // demonstrations loaded from a file, not yet learned from
 
-  Impl(const TrainParams& params, const std::string& d) : p(params), dir(d), replay(params.replay), rng(params.seed) {}
+  Impl(const TrainParams& params, const std::string& d) : p(params), dir(d), replay(params.replay, params.demo_share), rng(params.seed) {}
 
   void write_checkpoint() {
     const fs::path tmp = dir / "checkpoint.pt.tmp";
@@ -130,6 +91,35 @@ struct Trainer::Impl {
       fs::copy_file(dir / "checkpoint.pt", dir / ("checkpoint-" + std::to_string(st.steps) + ".pt"),
                     fs::copy_options::overwrite_existing);
     std::ofstream(dir / "state.json") << to_json(st).dump(1) << "\n";
+  }
+
+  void save_demonstrations() const {
+    TransitionFileHeader h;
+    h.points = p.env.observation.object_points + p.env.observation.background_points;
+    h.object_points = p.env.observation.object_points;
+    h.demonstrated_steps = st.steps;
+    h.next_episode_seed = st.next_episode_seed;
+    h.seconds = st.seconds;
+    h.settings = policy_metadata(p.env).dump();
+    save_transitions(p.demos_out, h, replay.all());
+  }
+
+  // The transitions of `p.demos_in` into the replay; on a fresh run, also the state
+  // they stand for (the steps and time that made them), and pretraining is due.
+  void load_demonstrations(bool fresh) {
+    TransitionFileHeader h;
+    std::vector<Transition> loaded = load_transitions(p.demos_in, h);
+    if (h.settings != policy_metadata(p.env).dump())
+      throw std::runtime_error("the transitions in " + p.demos_in + " were observed with other settings (" +
+                               h.settings + ") than this run's (" + policy_metadata(p.env).dump() + ")");
+    for (Transition& t : loaded) replay.push(std::move(t));
+    p.demo_steps = h.demonstrated_steps;
+    if (!fresh) return;
+    st.steps = h.demonstrated_steps;
+    st.tried = h.transitions - static_cast<int64_t>(replay.demonstrations());
+    st.seconds = h.seconds;
+    st.next_episode_seed = h.next_episode_seed;
+    pretrain_pending = true;
   }
 
   void finish_episode(Slot& s) {
@@ -173,6 +163,7 @@ Trainer::Trainer(const TrainParams& params, const std::string& dir, bool resume)
              "critic_loss,q_mean,seconds\n";
   }
   if (!m.csv) throw std::runtime_error("cannot write " + csv.string());
+  if (!m.p.demos_in.empty()) m.load_demonstrations(!resume);
   // One torch thread: with two, an update takes longer here (exg_bench_learned: 544 ms
   // against 366 ms for the default network), torch's and OpenBLAS's threads contending.
   Td3::set_threads(1);
@@ -284,6 +275,14 @@ void Trainer::run(const std::function<void(const TrainProgress&)>& on_progress, 
     m.last_update = m.td3->update(m.replay.sample(m.p.batch, N, O, m.rng));
     ++m.st.updates;
   };
+  auto pretrain = [&] {
+    for (int64_t k = 0; k < m.p.pretrain_updates && !(stop && stop()); ++k) {
+      learn();
+      if (k % 20 == 0) report();
+    }
+  };
+  if (m.pretrain_pending && m.replay.size() >= static_cast<std::size_t>(m.p.batch)) pretrain();
+  m.pretrain_pending = false;
   while (m.st.steps < m.p.steps && !(stop && stop())) {
     for (Slot& s : m.slots) {
       if (s.live) continue;
@@ -362,11 +361,14 @@ void Trainer::run(const std::function<void(const TrainProgress&)>& on_progress, 
       s.log.off_floor = r.outcome == "off_floor";
       if (r.done) m.finish_episode(s);
     }
-    if (demo && m.st.steps >= m.p.demo_steps && m.replay.size() >= static_cast<std::size_t>(m.p.batch)) {
-      for (int64_t k = 0; k < m.p.pretrain_updates && !(stop && stop()); ++k) {
-        learn();
-        if (k % 20 == 0) report();
+    if (demo && m.st.steps >= m.p.demo_steps) {
+      if (!m.p.demos_out.empty()) {
+        const auto now = Clock::now();
+        m.st.seconds += std::chrono::duration<double>(now - last).count();
+        last = now;
+        m.save_demonstrations();
       }
+      if (m.replay.size() >= static_cast<std::size_t>(m.p.batch)) pretrain();
     }
     m.owed_updates += m.p.updates_per_step * static_cast<double>(m.slots.size());
     while (m.owed_updates >= 1 && m.replay.size() >= static_cast<std::size_t>(m.p.batch)) {

@@ -34,6 +34,12 @@ struct TrainParams {
   // done and before the policy acts (the demonstrations come slowly; updates on them
   // are cheap by comparison).
   int64_t pretrain_updates = 0;
+  // The demonstrations (and their searches' trials) are the slow part of a run: a
+  // fresh run writes them to `demos_out` once they are done, and one with `demos_in`
+  // starts from such a file in their place (its steps, seconds and episode seeds
+  // count as this run's; a resumed run reloads them into its replay).
+  std::string demos_out, demos_in;
+  double demo_share = 0;            // of each batch drawn from the demonstrations; 0: as kept
   int64_t replay = 20000;           // transitions kept
   double epsilon = 0.1;             // a uniformly drawn contact point
   double temperature = 0.05;        // of the softmax over Q when drawing the contact point

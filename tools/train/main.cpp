@@ -129,6 +129,17 @@ int main(int argc, char** argv) {
       ->capture_default_str()->check(CLI::NonNegativeNumber);
   app.add_option("--bc-weight", p.td3.bc_weight, "pull of the actor towards demonstrated motions (TD3+BC)")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
+  app.add_option("--actor-q-weight", p.td3.actor_q_weight,
+                 "weight of the critic's Q in the actor's loss (0 with --bc-weight: the actor by BC alone)")
+      ->capture_default_str();
+  app.add_option("--demos-out", p.demos_out,
+                 "write the demonstrations (and with --learn-tried their searches' trials) to this file once done")
+      ->capture_default_str();
+  app.add_option("--demos", p.demos_in,
+                 "start from a file --demos-out wrote instead of demonstrating (its steps, time and seeds count)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--demo-share", p.demo_share, "share of each batch drawn from the demonstrations (0: as kept)")
+      ->capture_default_str()->check(CLI::Range(0.0, 1.0));
   app.add_option("--margin-weight", p.td3.margin_weight,
                  "weight of the critics' large-margin term on demonstrations (DQfD): it teaches the point choice")
       ->capture_default_str()->check(CLI::NonNegativeNumber);

@@ -3,6 +3,8 @@
 // and does not pretrain again.
 #include "components/reposer_learned/trainer.hpp"
 
+#include "components/reposer_learned/replay.hpp"
+
 #include <filesystem>
 #include <random>
 #include <fstream>
@@ -58,6 +60,48 @@ TEST(Trainer, DemonstrationsThenPretrainingThenThePolicyAndResume) {
   EXPECT_EQ(again.state().steps, 10);
   EXPECT_EQ(again.state().updates, 7 + 1) << "no second pretraining after a resume";
   std::filesystem::remove_all(dir);
+}
+
+// A run can write its demonstrations to a file, and another start from that file in
+// their place: at the demonstrated steps and seconds, pretrained, not demonstrating.
+TEST(Trainer, AFileOfDemonstrationsStandsInForMakingThem) {
+  const auto base = std::filesystem::temp_directory_path() / ("exg_trainer_demos_" + std::to_string(getpid()));
+  std::filesystem::remove_all(base);
+  TrainParams p = tiny();
+  p.steps = 4;  // the demonstrations only
+  p.learn_tried = true;
+  p.demos_out = (base / "demos.bin").string();
+  TrainState made;
+  {
+    Trainer t(p, (base / "made").string(), false);
+    t.run({});
+    made = t.state();
+  }
+  ASSERT_TRUE(std::filesystem::exists(p.demos_out));
+  TransitionFileHeader h;
+  const auto kept = load_transitions(p.demos_out, h);
+  EXPECT_EQ(h.demonstrated_steps, 4);
+  EXPECT_EQ(static_cast<int64_t>(kept.size()), 4 + made.tried);
+  EXPECT_GT(made.tried, 0);
+
+  TrainParams q = tiny();
+  q.demo_steps = 0;
+  q.demos_in = p.demos_out;
+  q.steps = 6;
+  Trainer t(q, (base / "from_file").string(), false);
+  EXPECT_EQ(t.state().steps, 4);
+  EXPECT_EQ(t.state().tried, made.tried);
+  EXPECT_EQ(t.state().next_episode_seed, made.next_episode_seed);
+  t.run({});
+  EXPECT_EQ(t.state().steps, 6);
+  EXPECT_EQ(t.state().updates, 3 + 1) << "the pretraining on the file, then one round of the policy";
+  EXPECT_GT(t.state().seconds, h.seconds);
+
+  TrainParams other = q;
+  other.env.observation.object_points = 30;
+  EXPECT_THROW(Trainer(other, (base / "other").string(), false), std::runtime_error)
+      << "transitions observed with other settings";
+  std::filesystem::remove_all(base);
 }
 
 // The policy's point is one whose push the hand can start, as at runtime; the check is
