@@ -63,8 +63,11 @@ void BM_decide(benchmark::State& st) {
 }
 BENCHMARK(BM_decide)->ArgsProduct({{0, 1}, {1, 2}})->Unit(benchmark::kMillisecond);
 
+// Arg: whether a grasp fitting ends the episode (a grasp check after every push).
 void BM_env_step(benchmark::State& st) {
-  TrainEnv env;
+  EnvParams params;
+  params.end_when_graspable = st.range(0) != 0;
+  TrainEnv env(params);
   std::mt19937_64 rng(2);
   std::uniform_real_distribution<float> u(-1, 1);
   uint64_t seed = 1000000;
@@ -83,7 +86,7 @@ void BM_env_step(benchmark::State& st) {
   }
   st.counters["pushed_share"] = steps ? static_cast<double>(pushed) / steps : 0;
 }
-BENCHMARK(BM_env_step)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_env_step)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
@@ -100,8 +103,9 @@ int main(int argc, char** argv) {
       rows.push_back({label + ", " + shape_names[s] + ", 2 threads", two, "ms", "1 thread", one});
     }
   }
-  const auto& env = bench::median_of(m, "BM_env_step");
-  bench::Row row{"training environment step (random action)", env.real_ms, "ms"};
+  const auto& env = bench::median_of(m, "BM_env_step/1");
+  bench::Row row{"training environment step (random action), with the grasp check", env.real_ms, "ms",
+                 "goal flow only", bench::median_of(m, "BM_env_step/0").real_ms};
   row.note = std::to_string(static_cast<int>(100 * env.counters.at("pushed_share"))) + "% pushed, the rest blocked";
   rows.push_back(row);
   bench::append_rows(json, "reposer_learned", rows);

@@ -5,6 +5,8 @@
 #include <nlohmann/json.hpp>
 #include <torch/torch.h>
 
+#include "components/reposer_learned/observation.hpp"
+
 namespace exg::reposer_learned {
 
 namespace {
@@ -13,17 +15,27 @@ using torch::Tensor;
 using torch::nn::Linear;
 
 // Per-point features from a shared MLP, joined with the max-pooled global feature.
+// Each feature's factor into the network: lengths in NetworkConfig::length_unit_m.
+Tensor input_scale(const NetworkConfig& c) {
+  Tensor s = torch::ones({c.features});
+  if (c.features == kFeatures)
+    for (const int first : {kPositionFeature, kFlowFeature}) s.slice(0, first, first + 3).fill_(1.0 / c.length_unit_m);
+  return s;
+}
+
 struct EncoderImpl : torch::nn::Module {
   explicit EncoderImpl(const NetworkConfig& c)
-      : local1(register_module("local1", Linear(c.features, c.hidden))),
+      : scale(input_scale(c)),  // not a buffer: rebuilt from the configuration, so older checkpoints load
+        local1(register_module("local1", Linear(c.features, c.hidden))),
         local2(register_module("local2", Linear(c.hidden, c.global))),
         joint(register_module("joint", Linear(c.hidden + c.global, c.hidden))) {}
   // [B, N, features] -> [B, N, hidden]
   Tensor forward(const Tensor& x) {
-    const Tensor h = torch::relu(local1(x));
+    const Tensor h = torch::relu(local1(x * scale));
     const Tensor g = std::get<0>(torch::relu(local2(h)).max(1, /*keepdim=*/true));
     return torch::relu(joint(torch::cat({h, g.expand({-1, x.size(1), -1})}, 2)));
   }
+  Tensor scale;
   Linear local1, local2, joint;
 };
 TORCH_MODULE(Encoder);
@@ -81,7 +93,7 @@ std::vector<Tensor> joined(const std::vector<Tensor>& a, const std::vector<Tenso
 }
 
 nlohmann::json to_json(const NetworkConfig& n, const Td3Params& p) {
-  return {{"network", {{"features", n.features}, {"hidden", n.hidden}, {"global", n.global}}},
+  return {{"network", {{"features", n.features}, {"hidden", n.hidden}, {"global", n.global}, {"length_unit_m", n.length_unit_m}}},
           {"td3",
            {{"gamma", p.gamma}, {"tau", p.tau}, {"actor_lr", p.actor_lr}, {"critic_lr", p.critic_lr},
             {"policy_noise", p.policy_noise}, {"noise_clip", p.noise_clip}, {"policy_delay", p.policy_delay}, {"actor_start", p.actor_start},
@@ -112,7 +124,8 @@ struct Td3::Impl {
   std::string metadata;
 
   Impl(const NetworkConfig& n, const Td3Params& params, uint64_t seed) : net(n), p(params) {
-    if (n.features < 1 || n.hidden < 1 || n.global < 1) throw std::invalid_argument("network widths must be positive");
+    if (n.features < 1 || n.hidden < 1 || n.global < 1 || !(n.length_unit_m > 0))
+      throw std::invalid_argument("network widths and the length unit must be positive");
     torch::manual_seed(seed);
     actor = Actor(n);
     actor_target = Actor(n);
@@ -292,6 +305,7 @@ std::unique_ptr<Td3> Td3::load(const std::string& path, const Td3Params* params)
     n.features = j.at("network").at("features");
     n.hidden = j.at("network").at("hidden");
     n.global = j.at("network").at("global");
+    n.length_unit_m = j.at("network").value("length_unit_m", 1.0);
     Td3Params p;
     const auto& t = j.at("td3");
     p.gamma = t.at("gamma");

@@ -17,6 +17,10 @@ struct NetworkConfig {
   int features = 10;  // per point (observation.hpp's kFeatures)
   int hidden = 64;    // per-point feature width
   int global = 128;   // max-pooled feature width
+  // Lengths (the positions and goal flows, observation.hpp) enter the network in this
+  // unit: in metres a box's points differ by centimetres, which the first layer can
+  // barely tell apart next to unit normals and masks. Checkpoints from before it: 1.
+  double length_unit_m = 0.1;
 };
 
 struct Td3Params {

@@ -26,7 +26,8 @@ TrainEnv::TrainEnv(const EnvParams& params)
     : params_(params),
       statics_(planners::load_scene_statics(params.scene)),
       scene_(sample_scene_points(statics_)),
-      hand_(models_.hand.at(Eigen::Isometry3d::Identity(), 0.0)) {}
+      hand_(models_.hand.at(Eigen::Isometry3d::Identity(), 0.0)),
+      grasp_world_(std::make_unique<planners::CollisionWorld>(params.scene)) {}
 
 TrainEnv::~TrainEnv() = default;
 
@@ -41,6 +42,7 @@ bool TrainEnv::reset(uint64_t seed) {
   const auto decision = pose_reasoner::reason_goal(start, size_, models_.robot, models_.world, models_.hand);
   if (!decision.found) return false;
   goal_ = decision.goal.pose;
+  graspable_ = params_.end_when_graspable ? reposer_mpc::grasp_check(models_.hand, *grasp_world_, size_) : nullptr;
 
   reposer_mpc::NominalPhysics physics;  // the episode's own: the training sim is randomised like the benchmark
   physics.density = spec_.density;
@@ -104,7 +106,7 @@ std::optional<std::pair<int, std::array<float, 3>>> TrainEnv::demonstration(repo
   mpc.horizon = 1;
   models_.world.set_object({pose_, size_});
   const auto clear = reposer_mpc::hand_clear_check(models_.hand, models_.world, params_.approach_standoff_m);
-  const reposer_mpc::Decision d = reposer_mpc::decide(*model_, view, goal_, nullptr, mpc, clear);
+  const reposer_mpc::Decision d = reposer_mpc::decide(*model_, view, goal_, nullptr, mpc, clear, graspable_);
   auto scaled = [&](const Eigen::Vector3d& m) {
     std::array<float, 3> motion{};
     for (int j = 0; j < 3; ++j)
@@ -114,7 +116,7 @@ std::optional<std::pair<int, std::array<float, 3>>> TrainEnv::demonstration(repo
   if (tried) {
     for (const auto& t : d.tried) {
       const Observation next = observation_at(t.rest);
-      tried->push_back({nearest_point(t.action.contact), scaled(t.action.motion), judge(t.rest, next, false, steps_ + 1),
+      tried->push_back({nearest_point(t.action.contact), scaled(t.action.motion), judge(t.rest, next, false, steps_ + 1, t.graspable),
                         next.features});
     }
   }
@@ -122,13 +124,16 @@ std::optional<std::pair<int, std::array<float, 3>>> TrainEnv::demonstration(repo
   return std::make_pair(nearest_point(d.action.contact), scaled(d.action.motion));
 }
 
-StepResult TrainEnv::judge(const Eigen::Isometry3d& pose, const Observation& obs, bool blocked, int steps) const {
+StepResult TrainEnv::judge(const Eigen::Isometry3d& pose, const Observation& obs, bool blocked, int steps,
+                           std::optional<bool> graspable) const {
   StepResult r;
   r.outcome = blocked ? "blocked" : on_floor(pose) ? "pushed" : "off_floor";
   r.goal_flow = obs.goal_flow;
   r.reward = -r.goal_flow - (r.outcome == "off_floor" ? params_.off_floor_penalty : 0.0) -
              (r.outcome == "blocked" ? params_.blocked_penalty : 0.0);
-  r.success = r.outcome != "off_floor" && r.goal_flow < params_.success_flow_m;
+  // A blocked push leaves the box as it was, where no grasp fitted.
+  r.graspable = r.outcome == "pushed" && graspable_ && (graspable ? *graspable : graspable_(pose));
+  r.success = r.outcome != "off_floor" && (r.goal_flow < params_.success_flow_m || r.graspable);
   r.done = r.success || r.outcome == "off_floor" || steps >= params_.max_steps;
   return r;
 }

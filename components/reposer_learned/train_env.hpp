@@ -4,8 +4,10 @@
 // HACMan's observation from points drawn on the box's faces, a cheap stand-in for the
 // rendered and completed cloud. An action is an object point of the observation and a
 // motion in [-1, 1]^3, the same as at runtime. Reward: minus the goal flow after the
-// step; an episode ends on success (goal flow under 3 cm), after 10 steps, or when the
-// box leaves the floor. No DDS, no torch.
+// step; an episode ends on success — the goal flow under 3 cm, or (as the executive
+// grasps as soon as it can) the box where a grasp fits it — after 10 steps, or when the
+// box leaves the floor. The demonstrator then searches as reposer_mpc does in the
+// system, with its bonus for graspable ends. No DDS, no torch.
 #pragma once
 #include <array>
 #include <cstdint>
@@ -41,6 +43,10 @@ struct EnvParams {
   int surface_points = 1000;          // drawn on the box's faces per observation
   double success_flow_m = 0.03;
   int max_steps = 10;
+  // End an episode, as a success, where a grasp fits the box as it rests (the
+  // executive's rule: it grasps then); the demonstrator gets reposer_mpc's bonus for
+  // such ends. Off: only the goal flow counts.
+  bool end_when_graspable = true;
   double off_floor_penalty = 1.0;     // taken from the reward when the box leaves the floor
   double blocked_penalty = 0.02;      // when the hand cannot start the push (it would hit the scene)
   double approach_standoff_m = 0.05;  // the executive's pre-contact distance, where the hand must be clear
@@ -53,6 +59,7 @@ struct StepResult {
   double goal_flow = 0;  // m, after the step
   bool done = false;
   bool success = false;
+  bool graspable = false;  // a grasp fits the box where it rests (EnvParams::end_when_graspable)
   std::string outcome;   // "pushed", "blocked" (the hand would hit the scene) or "off_floor"
 };
 
@@ -104,7 +111,9 @@ class TrainEnv {
   Observation observation_at(const Eigen::Isometry3d& pose);
   // The step's result for the box now at `pose` (observed as `obs`) after a push
   // with `outcome` ("pushed" or "blocked"), this episode's `steps`-th.
-  StepResult judge(const Eigen::Isometry3d& pose, const Observation& obs, bool blocked, int steps) const;
+  // `graspable`: already known (the search's), else asked where it matters.
+  StepResult judge(const Eigen::Isometry3d& pose, const Observation& obs, bool blocked, int steps,
+                   std::optional<bool> graspable = std::nullopt) const;
   int nearest_point(const Eigen::Vector3d& contact) const;
   bool on_floor(const Eigen::Isometry3d& pose) const;
 
@@ -113,6 +122,8 @@ class TrainEnv {
   ScenePoints scene_;
   grasping::GraspModels models_;
   std::vector<planners::PlacedShape> hand_;
+  std::unique_ptr<planners::CollisionWorld> grasp_world_;  // the grasp check's own: it moves its object
+  reposer_mpc::GraspCheck graspable_;                      // for this episode's box; empty when not asked
   std::unique_ptr<reposer_mpc::InternalModel> model_;
   std::unique_ptr<reposer_mpc::InternalModel::Data> data_;
   sim::EpisodeSpec spec_;

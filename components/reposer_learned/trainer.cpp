@@ -164,6 +164,13 @@ Trainer::Trainer(const TrainParams& params, const std::string& dir, bool resume)
   }
   if (!m.csv) throw std::runtime_error("cannot write " + csv.string());
   if (!m.p.demos_in.empty()) m.load_demonstrations(!resume);
+  // The file gets what the replay holds when the demonstrations are done: a search
+  // tries about 10 pushes per demonstrated step (0.3 s), so the ring must hold them all.
+  const int64_t made = m.p.demo_steps * (m.p.learn_tried ? 12 : 1);
+  if (!m.p.demos_out.empty() && m.p.replay < made)
+    throw std::invalid_argument("--demos-out keeps what the replay holds: --replay " + std::to_string(m.p.replay) +
+                                " would drop some of the about " + std::to_string(made) +
+                                " transitions the demonstrations make; raise it");
   // One torch thread: with two, an update takes longer here (exg_bench_learned: 544 ms
   // against 366 ms for the default network), torch's and OpenBLAS's threads contending.
   Td3::set_threads(1);
@@ -237,6 +244,7 @@ EnvEvaluation evaluate_in_env(const Td3* policy, const TrainParams& p, uint64_t 
     } while (!r.done);
     e.final_flow += r.goal_flow;
     e.successes += r.success;
+    e.graspable += r.graspable;
     ++e.episodes;
     if (on_episode) on_episode(e.episodes);
   }
@@ -245,6 +253,40 @@ EnvEvaluation evaluate_in_env(const Td3* policy, const TrainParams& p, uint64_t 
     e.final_flow /= e.episodes;
     e.blocked /= e.episodes;
   }
+  return e;
+}
+
+ImitationEvaluation evaluate_imitation(const Td3& policy, const std::vector<Transition>& demonstrations,
+                                       int object_points) {
+  ImitationEvaluation e;
+  std::vector<double> errors, ranks;
+  double squared = 0;
+  for (const Transition& t : demonstrations) {
+    if (t.demo <= 0) continue;
+    const PointScores s = policy.evaluate(t.obs, object_points);
+    const auto best = static_cast<std::size_t>(std::max_element(s.q.begin(), s.q.end()) - s.q.begin());
+    const auto at = [&](std::size_t i) {
+      return Eigen::Vector3f(t.obs[i * kFeatures + kPositionFeature], t.obs[i * kFeatures + kPositionFeature + 1],
+                             t.obs[i * kFeatures + kPositionFeature + 2]);
+    };
+    const auto demo = static_cast<std::size_t>(t.point);
+    errors.push_back((at(best) - at(demo)).norm());
+    const float q_demo = s.q[demo];
+    ranks.push_back(static_cast<double>(std::count_if(s.q.begin(), s.q.end(), [&](float q) { return q > q_demo; })) /
+                    static_cast<double>(s.q.size()));
+    for (int k = 0; k < 3; ++k) squared += std::pow(s.motion[demo][static_cast<std::size_t>(k)] - t.action[static_cast<std::size_t>(k)], 2);
+    ++e.states;
+  }
+  if (e.states == 0) return e;
+  const auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  e.point_within_3cm = static_cast<double>(std::count_if(errors.begin(), errors.end(), [](double d) { return d < 0.03; })) /
+                       e.states;
+  e.median_point_error_m = median(errors);
+  e.demo_point_rank = median(ranks);
+  e.motion_rms = std::sqrt(squared / (3.0 * e.states));
   return e;
 }
 
@@ -279,6 +321,10 @@ void Trainer::run(const std::function<void(const TrainProgress&)>& on_progress, 
     for (int64_t k = 0; k < m.p.pretrain_updates && !(stop && stop()); ++k) {
       learn();
       if (k % 20 == 0) report();
+      // The policy as pretraining goes, to see when more updates stop helping.
+      if (m.p.keep_checkpoints && (k + 1) % 1000 == 0)
+        m.td3->save((m.dir / ("checkpoint-pretrain-" + std::to_string(k + 1) + ".pt")).string(),
+                    policy_metadata(m.p.env).dump());
     }
   };
   if (m.pretrain_pending && m.replay.size() >= static_cast<std::size_t>(m.p.batch)) pretrain();

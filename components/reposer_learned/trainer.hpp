@@ -10,6 +10,7 @@
 #include <functional>
 #include <string>
 
+#include "components/reposer_learned/replay.hpp"
 #include "components/reposer_learned/td3.hpp"
 #include "components/reposer_learned/train_env.hpp"
 
@@ -93,6 +94,7 @@ PolicySettings policy_settings(const std::string& metadata);
 // minutes, without the whole system.
 struct EnvEvaluation {
   int episodes = 0, successes = 0;
+  int graspable = 0;                         // of the successes, those a fitting grasp ended
   double initial_flow = 0, final_flow = 0;  // means, m
   double blocked = 0;                        // blocked pushes per episode
 };
@@ -101,6 +103,19 @@ struct EnvEvaluation {
 EnvEvaluation evaluate_in_env(const Td3* policy, const TrainParams& params, uint64_t first_seed, int episodes,
                               const std::function<void(int done)>& on_episode = {},
                               bool at_demonstrated_points = false);
+
+// How closely a policy imitates demonstrations (a file --demos-out wrote, e.g. of
+// seeds it was not trained on), without stepping any environment: where its argmax-Q
+// point lies from the demonstrated one, and its motion there against the demonstrated.
+struct ImitationEvaluation {
+  int states = 0;
+  double point_within_3cm = 0;     // share of states
+  double median_point_error_m = 0;
+  double motion_rms = 0;           // per component, in the action's [-1, 1] units
+  double demo_point_rank = 0;      // median share of object points the critic scores above the demonstrated one
+};
+ImitationEvaluation evaluate_imitation(const Td3& policy, const std::vector<Transition>& demonstrations,
+                                       int object_points);
 
 class Trainer {
  public:

@@ -232,12 +232,13 @@ Decision decide(const InternalModel& model, const ObjectView& object, const Eige
     evaluate(batch);
     for (auto& c : batch) {
       if (c.cost == kInf) continue;
-      if (p.keep_tried && horizon == 1) out.tried.push_back({to_world(surface, c.actions.front(), object.pose), c.rest});
       if (graspable && c.on_floor && graspable(c.rest)) {
         c.graspable = true;
         c.cost -= p.graspable_bonus_m;
         ++out.graspable_ends;
       }
+      if (p.keep_tried && horizon == 1)
+        out.tried.push_back({to_world(surface, c.actions.front(), object.pose), c.rest, c.graspable});
       evaluated.push_back(std::move(c));
     }
     std::sort(evaluated.begin(), evaluated.end(), [](const Candidate& a, const Candidate& b) { return a.cost < b.cost; });

@@ -67,6 +67,7 @@ using GraspCheck = std::function<bool(const Eigen::Isometry3d& rest)>;
 struct Tried {
   PushAction action;
   Eigen::Isometry3d rest = Eigen::Isometry3d::Identity();
+  bool graspable = false;  // a grasp fits it there (asked only with a GraspCheck)
 };
 
 struct Decision {

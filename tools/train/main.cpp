@@ -79,7 +79,7 @@ void plot_comparison(const std::string& dir, const std::vector<std::string>& oth
   std::ofstream gp(dir + "/compare.gp");
   gnuplot_preamble(gp, dir + "/compare.png");
   gp << "set xlabel 'training time, minutes (2 cores)'\n"
-     << "set title 'reposer_learned: success (goal flow under 3 cm) during training'\n"
+     << "set title 'reposer_learned: success (a grasp fits, or goal flow under 3 cm) during training'\n"
      << "plot '" << dir << "/curve.csv' every ::1 using 4:2 with lines lw 2 title '" << dir << "'";
   for (const auto& o : others) gp << ", '" << o << "/curve.csv' every ::1 using 4:2 with lines lw 2 title '" << o << "'";
   gp << "\n";
@@ -98,6 +98,7 @@ int main(int argc, char** argv) {
   std::string evaluate;
   int eval_episodes = 50;
   bool at_demonstrated = false;
+  std::string imitation;
   CLI::App app{"exg train: trains reposer_learned's TD3 point policy (HACMan) in the headless environment.\n"
                "Writes OUT/train.csv (a line per episode), OUT/checkpoint.pt and OUT/state.json (every\n"
                "--checkpoint-every steps and at the end; Ctrl-C checkpoints and stops), OUT/curve.png."};
@@ -110,6 +111,10 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_flag("--at-demonstrated-points", at_demonstrated,
                "with --evaluate CHECKPOINT: act at the demonstrator's point with the policy's motion there");
+  app.add_option("--imitation", imitation,
+                 "with --evaluate CHECKPOINT: how closely it imitates this file's demonstrations (--demos-out), "
+                 "without stepping the environment")
+      ->check(CLI::ExistingFile);
   app.add_flag("--plot", plot_only, "only draw OUT's curve (and --compare) from its train.csv, no training");
   app.add_option("--compare", compare, "other runs' directories: OUT/compare.png has their success beside OUT's, "
                                        "against training time");
@@ -150,18 +155,26 @@ int main(int argc, char** argv) {
   app.add_option("--replay", p.replay, "transitions kept")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--checkpoint-every", p.checkpoint_every, "environment steps between checkpoints")
       ->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_flag("--keep-checkpoints", p.keep_checkpoints, "also keep every checkpoint as OUT/checkpoint-STEPS.pt");
+  app.add_flag("--keep-checkpoints", p.keep_checkpoints, "also keep every checkpoint as OUT/checkpoint-STEPS.pt, and one every 1000 pretraining updates "
+                "(OUT/checkpoint-pretrain-UPDATES.pt)");
   app.add_option("--seed", p.seed, "the learner's seed")->capture_default_str();
   app.add_option("--episode-seed", p.episode_seed, "first benchmark seed trained on (evaluation uses 0 and up)")
       ->capture_default_str();
   app.add_option("--hidden", p.network.hidden, "per-point feature width")->capture_default_str();
   app.add_option("--global", p.network.global, "global feature width")->capture_default_str();
+  app.add_option("--length-unit", p.network.length_unit_m, "metres per unit of the network's position and flow inputs")
+      ->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--actor-lr", p.td3.actor_lr, "the actor's Adam learning rate")->capture_default_str();
   app.add_option("--critic-lr", p.td3.critic_lr, "the critics' Adam learning rate")->capture_default_str();
   app.add_option("--actor-start", p.td3.actor_start, "critic updates before the actor's first")->capture_default_str();
+  bool goal_flow_only = false;
+  app.add_flag("--goal-flow-only", goal_flow_only,
+               "episodes succeed only by goal flow under 3 cm, not also where a grasp fits (and the demonstrator "
+               "gets no bonus for graspable ends)");
   app.add_option("--object-points", p.env.observation.object_points, "object points per observation")->capture_default_str();
   app.add_option("--background-points", p.env.observation.background_points, "background points per observation")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  p.env.end_when_graspable = !goal_flow_only;
 
   if (!evaluate.empty()) {
     try {
@@ -173,15 +186,30 @@ int main(int argc, char** argv) {
         p.env.scale = settings.scale;
       }
       exg::reposer_learned::Td3::set_threads(1);
+      if (!imitation.empty()) {
+        if (!policy) throw std::runtime_error("--imitation measures a checkpoint, not the demonstrator");
+        exg::reposer_learned::TransitionFileHeader h;
+        const auto demos = exg::reposer_learned::load_transitions(imitation, h);
+        if (h.object_points != p.env.observation.object_points ||
+            h.points != p.env.observation.object_points + p.env.observation.background_points)
+          throw std::runtime_error(imitation + " was observed with other point counts than the checkpoint");
+        const auto m = exg::reposer_learned::evaluate_imitation(*policy, demos, h.object_points);
+        std::printf("%s on %d demonstrated states of %s: argmax-Q point within 3 cm of the demonstrated one %.0f%%, "
+                    "median %.1f cm off; the demonstrated point's median rank %.0f%% from the top; "
+                    "motion there %.2f RMS per component off\n",
+                    evaluate.c_str(), m.states, imitation.c_str(), 100 * m.point_within_3cm,
+                    100 * m.median_point_error_m, 100 * m.demo_point_rank, m.motion_rms);
+        return 0;
+      }
       const auto e = exg::reposer_learned::evaluate_in_env(
           policy.get(), p, p.episode_seed, eval_episodes,
           [&](int done) { std::fprintf(stderr, "\r%d/%d episodes", done, eval_episodes); }, at_demonstrated);
       std::fprintf(stderr, "\n");
-      std::printf("%s in the training environment, seeds from %llu: success %d/%d (goal flow under %.0f cm), "
-                  "mean goal flow %.3f -> %.3f m, %.2f blocked pushes per episode\n",
+      std::printf("%s in the training environment, seeds from %llu: success %d/%d (%d where a grasp fits, the "
+                  "rest goal flow under %.0f cm), mean goal flow %.3f -> %.3f m, %.2f blocked pushes per episode\n",
                   evaluate == "mpc" ? "the demonstrator (reposer_mpc)"
                   : at_demonstrated ? (evaluate + " at the demonstrator's points").c_str() : evaluate.c_str(),
-                  static_cast<unsigned long long>(p.episode_seed), e.successes, e.episodes,
+                  static_cast<unsigned long long>(p.episode_seed), e.successes, e.episodes, e.graspable,
                   100 * p.env.success_flow_m, e.initial_flow, e.final_flow, e.blocked);
     } catch (const std::exception& ex) {
       std::cerr << "error: " << ex.what() << "\n";

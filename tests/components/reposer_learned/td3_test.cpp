@@ -41,7 +41,8 @@ double mean_abs_error(const std::vector<float>& q, const std::vector<float>& tar
   return e / static_cast<double>(q.size());
 }
 
-NetworkConfig small_network() { return NetworkConfig{kFeatures, 32, 32}; }
+// The random features here are of unit scale already, lengths included.
+NetworkConfig small_network() { return NetworkConfig{kFeatures, 32, 32, 1.0}; }
 
 // Terminal transitions: the target is the reward itself, so Q must move to it.
 TEST(Td3, UpdatesMoveBothCriticsTowardsTheTarget) {

@@ -2,6 +2,8 @@
 // the reposer's physics model, HACMan's reward and episode ends.
 #include "components/reposer_learned/train_env.hpp"
 
+#include "components/reposer_mpc/reachability.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -98,6 +100,7 @@ TEST(TrainEnv, TheSearchsTrialsAreStepsOfTheEnvironment) {
   reposer_mpc::MpcParams mpc;
   mpc.threads = 1;
   mpc.max_rollouts = 32;
+  mpc.time_budget_s = 60;  // the rollouts, not a loaded machine's clock, end the search
   std::vector<TriedStep> tried;
   env.demonstration(mpc, &tried);
   ASSERT_GE(tried.size(), 8u);
@@ -115,6 +118,46 @@ TEST(TrainEnv, TheSearchsTrialsAreStepsOfTheEnvironment) {
   std::sort(differences.begin(), differences.end());
   std::printf("goal flow after a tried push, search against environment: median difference %.4f m\n", differences[4]);
   EXPECT_LT(differences[4], 0.01);
+}
+
+// As the executive grasps as soon as a grasp fits, a push that leaves the box where one
+// fits ends the episode as a success; with end_when_graspable off, only the goal flow
+// counts. The pushes come from the search, which finds such ends (its bonus).
+TEST(TrainEnv, AnEpisodeEndsAsASuccessWhereAGraspFits) {
+  TrainEnv env;
+  EnvParams flow_only;
+  flow_only.end_when_graspable = false;
+  TrainEnv other(flow_only);
+  int graspable = 0;
+  for (uint64_t seed = 1000000; seed < 1000012 && graspable < 1; ++seed) {
+    if (!env.reset(seed)) continue;
+    reposer_mpc::MpcParams mpc;
+    mpc.threads = 1;
+    mpc.max_rollouts = 64;
+    mpc.time_budget_s = 60;
+    std::vector<TriedStep> tried;
+    env.demonstration(mpc, &tried);
+    for (const TriedStep& t : tried) {
+      if (!t.result.graspable) continue;
+      ++graspable;
+      EXPECT_TRUE(t.result.success);
+      EXPECT_TRUE(t.result.done);
+      // The same push as a step: judged by the grasp check where the box came to rest.
+      ASSERT_TRUE(env.reset(seed));
+      const StepResult r = env.step(t.point, t.motion);
+      if (r.graspable) EXPECT_TRUE(r.success && r.done);
+      grasping::GraspModels models;
+      planners::CollisionWorld world(env.params().scene);
+      const Eigen::Vector3d size(env.episode().size[0], env.episode().size[1], env.episode().size[2]);
+      EXPECT_EQ(r.graspable, r.outcome == "pushed" && reposer_mpc::grasp_check(models.hand, world, size)(env.pose()));
+      ASSERT_TRUE(other.reset(seed));
+      const StepResult f = other.step(t.point, t.motion);
+      EXPECT_FALSE(f.graspable);
+      EXPECT_EQ(f.success, f.outcome != "off_floor" && f.goal_flow < flow_only.success_flow_m);
+      break;
+    }
+  }
+  EXPECT_GE(graspable, 1) << "the search found pushes that leave the box graspable";
 }
 
 TEST(TrainEnv, ActionsAreAtObjectPoints) {

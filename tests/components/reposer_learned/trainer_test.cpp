@@ -71,6 +71,10 @@ TEST(Trainer, AFileOfDemonstrationsStandsInForMakingThem) {
   p.steps = 4;  // the demonstrations only
   p.learn_tried = true;
   p.demos_out = (base / "demos.bin").string();
+  TrainParams small = p;
+  small.replay = 10;
+  EXPECT_THROW(Trainer(small, (base / "small").string(), false), std::invalid_argument)
+      << "a replay that would drop some of the searches' trials before they are written";
   TrainState made;
   {
     Trainer t(p, (base / "made").string(), false);
