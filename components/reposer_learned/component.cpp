@@ -3,8 +3,10 @@
 // lifecycle manager can swap it with reposer_mpc: perception's object, the goal pose
 // and the arm's joints in, the push to make out. The policy scores every object point
 // (its first critic's Q of the actor's motion there); the best points in turn are
-// checked as reposer_mpc checks its candidates — the hand clear of the scene, then the
+// checked (or, with point_temperature, points in the order of a draw from softmax(Q/T))
+// as reposer_mpc checks its candidates — the hand clear of the scene, then the
 // arm's very plan — and the first that passes is the action.
+#include <cmath>
 #include <limits>
 #include <numeric>
 #include <random>
@@ -33,6 +35,9 @@ class ReposerLearned : public component::Component {
     p.declare("max_checks", int64_t{12}, "best-scored points whose push is checked for reachability", 1.0, 1000.0);
     p.declare("plan_time_s", 0.2, "planning time of each reachability check", 0.01, 10.0);
     p.declare("seed", int64_t{1}, "seed of the observation's point draw (each decision adds its step)", 0.0, 1e15);
+    p.declare("point_temperature", 0.0,
+              "0: points in order of Q (argmax first, HACMan's rule at evaluation); T > 0: in the order of a draw "
+              "without replacement from softmax(Q / T), as the policy explored in training", 0.0, 10.0);
   }
 
  protected:
@@ -83,9 +88,16 @@ class ReposerLearned : public component::Component {
     const PointScores scores = policy_->evaluate(obs.features, obs.object_points);
 
     // The best points first; the first whose push the arm can carry out is the action.
+    // With a temperature, Q/T plus Gumbel noise sorts them as a draw from softmax(Q/T)
+    // without replacement would.
+    std::vector<double> key(scores.q.begin(), scores.q.end());
+    if (const double t = param<double>("point_temperature"); t > 0) {
+      std::uniform_real_distribution<double> unit(1e-12, 1.0);
+      for (double& k : key) k = k / t - std::log(-std::log(unit(rng)));
+    }
     std::vector<int> order(scores.q.size());
     std::iota(order.begin(), order.end(), 0);
-    std::sort(order.begin(), order.end(), [&](int a, int b) { return scores.q[a] > scores.q[b]; });
+    std::sort(order.begin(), order.end(), [&](int a, int b) { return key[a] > key[b]; });
     models_->world.set_object({pose, size});
     planners::Joints start;
     std::copy(r.joints.begin(), r.joints.end(), start.begin());

@@ -219,7 +219,7 @@ std::pair<int, std::array<float, 3>> Trainer::choose(const Td3& td3, const Obser
 }
 
 EnvEvaluation evaluate_in_env(const Td3* policy, const TrainParams& p, uint64_t first_seed, int episodes,
-                              const std::function<void(int)>& on_episode, bool at_demonstrated_points) {
+                              const std::function<void(int)>& on_episode, const EnvEvaluationOptions& options) {
   TrainEnv env(p.env);
   std::mt19937_64 rng(p.seed);
   EnvEvaluation e;
@@ -229,14 +229,14 @@ EnvEvaluation evaluate_in_env(const Td3* policy, const TrainParams& p, uint64_t 
     StepResult r;
     do {
       std::pair<int, std::array<float, 3>> a;
-      if (!policy || at_demonstrated_points) {
+      if (!policy || options.at_demonstrated_points) {
         const auto demo = env.demonstration(demonstrator(p, seed * 16 + static_cast<uint64_t>(env.steps())));
         a = demo ? *demo : std::make_pair(0, std::array<float, 3>{0, 0, 0});
         if (policy)
           a.second = policy->evaluate(env.observation().features, env.observation().object_points)
                          .motion[static_cast<std::size_t>(a.first)];
       } else {
-        a = Trainer::choose(*policy, env.observation(), false, p, rng,
+        a = Trainer::choose(*policy, env.observation(), options.sampled, p, rng,
                             [&](int point, const std::array<float, 3>& motion) { return env.clear(point, motion); });
       }
       r = env.step(a.first, a.second);
@@ -317,6 +317,12 @@ void Trainer::run(const std::function<void(const TrainProgress&)>& on_progress, 
     m.last_update = m.td3->update(m.replay.sample(m.p.batch, N, O, m.rng));
     ++m.st.updates;
   };
+  // Training time: every second of run() counts, pretraining included.
+  auto tick = [&] {
+    const auto now = Clock::now();
+    m.st.seconds += std::chrono::duration<double>(now - last).count();
+    last = now;
+  };
   auto pretrain = [&] {
     for (int64_t k = 0; k < m.p.pretrain_updates && !(stop && stop()); ++k) {
       learn();
@@ -329,6 +335,7 @@ void Trainer::run(const std::function<void(const TrainProgress&)>& on_progress, 
   };
   if (m.pretrain_pending && m.replay.size() >= static_cast<std::size_t>(m.p.batch)) pretrain();
   m.pretrain_pending = false;
+  tick();
   while (m.st.steps < m.p.steps && !(stop && stop())) {
     for (Slot& s : m.slots) {
       if (s.live) continue;
@@ -409,9 +416,7 @@ void Trainer::run(const std::function<void(const TrainProgress&)>& on_progress, 
     }
     if (demo && m.st.steps >= m.p.demo_steps) {
       if (!m.p.demos_out.empty()) {
-        const auto now = Clock::now();
-        m.st.seconds += std::chrono::duration<double>(now - last).count();
-        last = now;
+        tick();
         m.save_demonstrations();
       }
       if (m.replay.size() >= static_cast<std::size_t>(m.p.batch)) pretrain();
@@ -421,9 +426,7 @@ void Trainer::run(const std::function<void(const TrainProgress&)>& on_progress, 
       learn();
       m.owed_updates -= 1;
     }
-    const auto now = Clock::now();
-    m.st.seconds += std::chrono::duration<double>(now - last).count();
-    last = now;
+    tick();
     if (m.st.steps >= next_checkpoint) {
       m.write_checkpoint();
       next_checkpoint += m.p.checkpoint_every;

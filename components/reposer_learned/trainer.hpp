@@ -98,11 +98,18 @@ struct EnvEvaluation {
   double initial_flow = 0, final_flow = 0;  // means, m
   double blocked = 0;                        // blocked pushes per episode
 };
-// With `at_demonstrated_points`, the policy acts at the demonstrator's point with its
-// own motion there: how much of the gap is the choice of point, how much the motion.
+struct EnvEvaluationOptions {
+  // The policy acts at the demonstrator's point with its own motion there: how much of
+  // the gap is the choice of point, how much the motion.
+  bool at_demonstrated_points = false;
+  // The policy's contact point drawn as in training (softmax of Q over
+  // params.temperature, params.epsilon uniform, params.motion_noise on the motion)
+  // instead of argmax Q.
+  bool sampled = false;
+};
 EnvEvaluation evaluate_in_env(const Td3* policy, const TrainParams& params, uint64_t first_seed, int episodes,
                               const std::function<void(int done)>& on_episode = {},
-                              bool at_demonstrated_points = false);
+                              const EnvEvaluationOptions& options = {});
 
 // How closely a policy imitates demonstrations (a file --demos-out wrote, e.g. of
 // seeds it was not trained on), without stepping any environment: where its argmax-Q

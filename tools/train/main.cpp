@@ -97,7 +97,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> compare;
   std::string evaluate;
   int eval_episodes = 50;
-  bool at_demonstrated = false;
+  bool at_demonstrated = false, sampled = false;
   std::string imitation;
   CLI::App app{"exg train: trains reposer_learned's TD3 point policy (HACMan) in the headless environment.\n"
                "Writes OUT/train.csv (a line per episode), OUT/checkpoint.pt and OUT/state.json (every\n"
@@ -111,6 +111,9 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_flag("--at-demonstrated-points", at_demonstrated,
                "with --evaluate CHECKPOINT: act at the demonstrator's point with the policy's motion there");
+  app.add_flag("--sampled", sampled,
+               "with --evaluate CHECKPOINT: the contact point drawn from softmax(Q / --temperature) (with --epsilon "
+               "and --motion-noise, as in training) instead of argmax Q");
   app.add_option("--imitation", imitation,
                  "with --evaluate CHECKPOINT: how closely it imitates this file's demonstrations (--demos-out), "
                  "without stepping the environment")
@@ -152,6 +155,12 @@ int main(int argc, char** argv) {
       ->capture_default_str()->check(CLI::NonNegativeNumber);
   app.add_option("--random-steps", p.random_steps, "uniformly random actions after any demonstrations")
       ->capture_default_str();
+  app.add_option("--epsilon", p.epsilon, "share of the policy's contact points drawn uniformly while exploring")
+      ->capture_default_str()->check(CLI::Range(0.0, 1.0));
+  app.add_option("--temperature", p.temperature, "of the softmax over Q the policy's contact point is drawn from")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--motion-noise", p.motion_noise, "standard deviation of the noise on the actor's motion while exploring")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
   app.add_option("--replay", p.replay, "transitions kept")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--checkpoint-every", p.checkpoint_every, "environment steps between checkpoints")
       ->capture_default_str()->check(CLI::PositiveNumber);
@@ -203,12 +212,15 @@ int main(int argc, char** argv) {
       }
       const auto e = exg::reposer_learned::evaluate_in_env(
           policy.get(), p, p.episode_seed, eval_episodes,
-          [&](int done) { std::fprintf(stderr, "\r%d/%d episodes", done, eval_episodes); }, at_demonstrated);
+          [&](int done) { std::fprintf(stderr, "\r%d/%d episodes", done, eval_episodes); },
+          {at_demonstrated, sampled});
       std::fprintf(stderr, "\n");
       std::printf("%s in the training environment, seeds from %llu: success %d/%d (%d where a grasp fits, the "
                   "rest goal flow under %.0f cm), mean goal flow %.3f -> %.3f m, %.2f blocked pushes per episode\n",
                   evaluate == "mpc" ? "the demonstrator (reposer_mpc)"
-                  : at_demonstrated ? (evaluate + " at the demonstrator's points").c_str() : evaluate.c_str(),
+                  : at_demonstrated ? (evaluate + " at the demonstrator's points").c_str()
+                  : sampled         ? (evaluate + ", its points drawn from softmax(Q / T)").c_str()
+                                    : evaluate.c_str(),
                   static_cast<unsigned long long>(p.episode_seed), e.successes, e.episodes, e.graspable,
                   100 * p.env.success_flow_m, e.initial_flow, e.final_flow, e.blocked);
     } catch (const std::exception& ex) {
