@@ -4,6 +4,7 @@
 #   exg eval --launch bringup/learned.yaml --launch-arg checkpoint:=out/train/checkpoint.pt --reposer learned
 launch:
   - arg: {name: checkpoint, default: "$(dirname)/../models/policies/learned.pt", description: the policy reposer_learned loads}
+  - arg: {name: point_temperature, default: "0.0", description: "0: the best-scored point first; T > 0: points drawn from softmax(Q / T)"}
   - arg: {name: respawn, default: "true", description: restart a process that dies}
   - arg: {name: heartbeat_timeout, default: "2.0", description: seconds without a heartbeat before a component is lost}
   - arg: {name: respawn_timeout, default: "30.0", description: seconds the manager waits for a lost component to come back}
@@ -12,7 +13,7 @@ launch:
       name: reposer_learned_container
       respawn: $(var respawn)
       components:
-        - {type: reposer_learned::ReposerLearned, name: reposer_learned, params: {checkpoint: $(var checkpoint)}}
+        - {type: reposer_learned::ReposerLearned, name: reposer_learned, params: {checkpoint: $(var checkpoint), point_temperature: $(var point_temperature)}}
   - include:
       file: $(dirname)/system.yaml
       args: {reposer: reposer_learned, respawn: $(var respawn), heartbeat_timeout: $(var heartbeat_timeout),
