@@ -67,6 +67,10 @@ PolicySettings policy_settings(const std::string& metadata) {
   }
 }
 
+bool ended_in_success(const Transition& t, const EnvParams& env) {
+  return t.done > 0 && t.reward > -0.5 * env.off_floor_penalty;
+}
+
 struct Trainer::Impl {
   TrainParams p;
   fs::path dir;
@@ -112,7 +116,10 @@ struct Trainer::Impl {
     if (h.settings != policy_metadata(p.env).dump())
       throw std::runtime_error("the transitions in " + p.demos_in + " were observed with other settings (" +
                                h.settings + ") than this run's (" + policy_metadata(p.env).dump() + ")");
-    for (Transition& t : loaded) replay.push(std::move(t));
+    for (Transition& t : loaded) {
+      if (p.imitate_successes) t.demo = ended_in_success(t, p.env) ? 1.0f : 0.0f;
+      replay.push(std::move(t));
+    }
     p.demo_steps = h.demonstrated_steps;
     if (!fresh) return;
     st.steps = h.demonstrated_steps;
@@ -392,6 +399,7 @@ void Trainer::run(const std::function<void(const TrainProgress&)>& on_progress, 
       // floor stop the value from counting what would come next.
       t.done = (r.success || r.outcome == "off_floor") ? 1.0f : 0.0f;
       t.demo = demonstrated[i];
+      if (m.p.imitate_successes) t.demo = demonstrated[i] && r.success ? 1.0f : 0.0f;
       // The search's other trials from the same state: transitions, not demonstrations.
       for (TriedStep& k : tried[i]) {
         Transition u;
@@ -401,6 +409,7 @@ void Trainer::run(const std::function<void(const TrainProgress&)>& on_progress, 
         u.action = k.motion;
         u.reward = static_cast<float>(k.result.reward);
         u.done = (k.result.success || k.result.outcome == "off_floor") ? 1.0f : 0.0f;
+        if (m.p.imitate_successes) u.demo = k.result.success ? 1.0f : 0.0f;
         m.replay.push(std::move(u));
         ++m.st.tried;
       }

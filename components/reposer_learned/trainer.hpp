@@ -40,6 +40,10 @@ struct TrainParams {
   // starts from such a file in their place (its steps, seconds and episode seeds
   // count as this run's; a resumed run reloads them into its replay).
   std::string demos_out, demos_in;
+  // Only transitions that ended in success — demonstrated or among the search's trials —
+  // teach as demonstrations (the BC and margin terms): the demonstrator's other picks
+  // are one of about ten random candidates, noisy labels.
+  bool imitate_successes = false;
   double demo_share = 0;            // of each batch drawn from the demonstrations; 0: as kept
   int64_t replay = 20000;           // transitions kept
   double epsilon = 0.1;             // a uniformly drawn contact point
@@ -123,6 +127,11 @@ struct ImitationEvaluation {
 };
 ImitationEvaluation evaluate_imitation(const Td3& policy, const std::vector<Transition>& demonstrations,
                                        int object_points);
+
+// Whether a stored transition ended in success (TrainParams::imitate_successes): success
+// and leaving the floor both end one, but leaving the floor costs at least the
+// off-floor penalty and success never half of it.
+bool ended_in_success(const Transition& t, const EnvParams& env);
 
 class Trainer {
  public:

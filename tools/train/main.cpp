@@ -146,6 +146,8 @@ int main(int argc, char** argv) {
   app.add_option("--demos", p.demos_in,
                  "start from a file --demos-out wrote instead of demonstrating (its steps, time and seeds count)")
       ->check(CLI::ExistingFile);
+  app.add_flag("--imitate-successes", p.imitate_successes,
+               "only demonstrated or tried transitions that ended in success teach as demonstrations (BC, margin)");
   app.add_option("--demo-share", p.demo_share, "share of each batch drawn from the demonstrations (0: as kept)")
       ->capture_default_str()->check(CLI::Range(0.0, 1.0));
   app.add_option("--margin-weight", p.td3.margin_weight,

@@ -108,6 +108,23 @@ TEST(Trainer, AFileOfDemonstrationsStandsInForMakingThem) {
   std::filesystem::remove_all(base);
 }
 
+// With imitate_successes, what teaches as a demonstration is a transition that ended
+// in success; leaving the floor also ends one, but is no success.
+TEST(Trainer, SuccessesAreTheTransitionsThatEndWell) {
+  EnvParams env;
+  Transition t;
+  t.done = 1;
+  t.reward = -0.02f;  // the goal reached
+  EXPECT_TRUE(ended_in_success(t, env));
+  t.reward = -0.3f;   // a grasp fits, far from the goal pose
+  EXPECT_TRUE(ended_in_success(t, env));
+  t.reward = static_cast<float>(-0.05 - env.off_floor_penalty);  // off the floor
+  EXPECT_FALSE(ended_in_success(t, env));
+  t.done = 0;
+  t.reward = -0.02f;  // out of steps, or on its way
+  EXPECT_FALSE(ended_in_success(t, env));
+}
+
 // The policy's point is one whose push the hand can start, as at runtime; the check is
 // asked at most clear_checks times.
 TEST(Trainer, ThePolicyChoosesAmongClearPoints) {
