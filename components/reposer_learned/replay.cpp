@@ -24,6 +24,10 @@ void get(std::istream& in, T* v, std::size_t n) {
 
 }  // namespace
 
+// The header's fields, one list for writing and reading (JSON keys as the members).
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TransitionFileHeader, points, object_points, features, transitions,
+                                   demonstrated_steps, next_episode_seed, seconds, settings)
+
 Replay::Replay(int64_t capacity, double demo_share)
     : capacity_(static_cast<std::size_t>(std::max<int64_t>(1, capacity))), demo_share_(demo_share) {}
 
@@ -76,14 +80,9 @@ std::vector<const Transition*> Replay::all() const {
 void save_transitions(const std::string& path, const TransitionFileHeader& h,
                       const std::vector<const Transition*>& transitions) {
   const std::size_t floats = static_cast<std::size_t>(h.points) * static_cast<std::size_t>(h.features);
-  const nlohmann::json j = {{"points", h.points},
-                            {"object_points", h.object_points},
-                            {"features", h.features},
-                            {"transitions", transitions.size()},
-                            {"demonstrated_steps", h.demonstrated_steps},
-                            {"next_episode_seed", h.next_episode_seed},
-                            {"seconds", h.seconds},
-                            {"settings", h.settings}};
+  TransitionFileHeader written = h;
+  written.transitions = static_cast<int64_t>(transitions.size());
+  const nlohmann::json j = written;
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
@@ -113,15 +112,7 @@ std::vector<Transition> load_transitions(const std::string& path, TransitionFile
   if (magic != kMagic || !std::getline(in, line))
     throw std::runtime_error("'" + path + "' is not a file of exg train's transitions");
   try {
-    const auto j = nlohmann::json::parse(line);
-    h.points = j.at("points");
-    h.object_points = j.at("object_points");
-    h.features = j.at("features");
-    h.transitions = j.at("transitions");
-    h.demonstrated_steps = j.at("demonstrated_steps");
-    h.next_episode_seed = j.at("next_episode_seed");
-    h.seconds = j.at("seconds");
-    h.settings = j.at("settings");
+    h = nlohmann::json::parse(line).get<TransitionFileHeader>();
   } catch (const nlohmann::json::exception& e) {
     throw std::runtime_error("'" + path + "' has a bad header: " + std::string(e.what()));
   }
