@@ -29,11 +29,16 @@ for t in "${TARGETS[@]}"; do
   found=out/fuzz/${t%_fuzz}
   mkdir -p "$found"
   echo "== $t: $SECONDS_EACH s from $(ls "$corpus" | wc -l) inputs in $corpus"
+  log=out/fuzz/$t.log
+  status=0
   "$BUILD/bin/$t" -max_total_time="$SECONDS_EACH" -timeout=10 -rss_limit_mb=4096 -max_len=65536 \
-    -print_final_stats=1 -artifact_prefix=out/fuzz/"$t"- "$found" "$corpus" 2>&1 | grep -E "^(#|==|INFO: seed|stat::|SUMMARY|.*ERROR)" | tail -25
-  status=${PIPESTATUS[0]}
+    -print_final_stats=1 -artifact_prefix=out/fuzz/"$t"- "$found" "$corpus" >"$log" 2>&1 || status=$?
+  grep -E "^(#|==|INFO: seed|stat::|SUMMARY|.*ERROR)" "$log" | tail -25
   if [ "$status" -ne 0 ]; then
-    echo "$t failed (exit $status); the input is in out/fuzz/" >&2
+    # The why (an uncaught exception, a sanitizer's report, the stack) is in the lines
+    # that are not libFuzzer's progress.
+    grep -vE "^#[0-9]+" "$log" | tail -60 >&2
+    echo "$t failed (exit $status); the input is in out/fuzz/, the whole log in $log" >&2
     exit "$status"
   fi
 done

@@ -108,24 +108,35 @@ struct Trainer::Impl {
     save_transitions(p.demos_out, h, replay.all());
   }
 
-  // The transitions of `p.demos_in` into the replay; on a fresh run, also the state
-  // they stand for (the steps and time that made them), and pretraining is due.
+  // The transitions of the files `p.demos_in` into the replay; on a fresh run, also
+  // the state they stand for (the steps and time that made them, added up), and
+  // pretraining is due.
   void load_demonstrations(bool fresh) {
-    TransitionFileHeader h;
-    std::vector<Transition> loaded = load_transitions(p.demos_in, h);
-    if (h.settings != policy_metadata(p.env).dump())
-      throw std::runtime_error("the transitions in " + p.demos_in + " were observed with other settings (" +
-                               h.settings + ") than this run's (" + policy_metadata(p.env).dump() + ")");
-    for (Transition& t : loaded) {
-      if (p.imitate_successes) t.demo = ended_in_success(t, p.env) ? 1.0f : 0.0f;
-      replay.push(std::move(t));
+    const std::string settings = policy_metadata(p.env).dump();
+    int64_t steps = 0, transitions = 0;
+    double seconds = 0;
+    uint64_t next_seed = 0;
+    for (const std::string& file : p.demos_in) {
+      TransitionFileHeader h;
+      std::vector<Transition> loaded = load_transitions(file, h);
+      if (h.settings != settings)
+        throw std::runtime_error("the transitions in " + file + " were observed with other settings (" + h.settings +
+                                 ") than this run's (" + settings + ")");
+      for (Transition& t : loaded) {
+        if (p.imitate_successes) t.demo = ended_in_success(t, p.env) ? 1.0f : 0.0f;
+        replay.push(std::move(t));
+      }
+      steps += h.demonstrated_steps;
+      transitions += h.transitions;
+      seconds += h.seconds;
+      next_seed = std::max(next_seed, h.next_episode_seed);
     }
-    p.demo_steps = h.demonstrated_steps;
+    p.demo_steps = steps;
     if (!fresh) return;
-    st.steps = h.demonstrated_steps;
-    st.tried = h.transitions - static_cast<int64_t>(replay.demonstrations());
-    st.seconds = h.seconds;
-    st.next_episode_seed = h.next_episode_seed;
+    st.steps = steps;
+    st.tried = transitions - static_cast<int64_t>(replay.demonstrations());
+    st.seconds = seconds;
+    st.next_episode_seed = next_seed;
     pretrain_pending = true;
   }
 

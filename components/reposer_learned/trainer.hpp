@@ -37,9 +37,12 @@ struct TrainParams {
   int64_t pretrain_updates = 0;
   // The demonstrations (and their searches' trials) are the slow part of a run: a
   // fresh run writes them to `demos_out` once they are done, and one with `demos_in`
-  // starts from such a file in their place (its steps, seconds and episode seeds
-  // count as this run's; a resumed run reloads them into its replay).
-  std::string demos_out, demos_in;
+  // starts from such files in their place (their steps and seconds add up and count
+  // as this run's, episodes go on after the last file's seeds; a resumed run reloads
+  // them into its replay). Files made side by side should start at distinct
+  // --episode-seed values, far enough apart not to share episodes.
+  std::string demos_out;
+  std::vector<std::string> demos_in;
   // Only transitions that ended in success — demonstrated or among the search's trials —
   // teach as demonstrations (the BC and margin terms): the demonstrator's other picks
   // are one of about ten random candidates, noisy labels.

@@ -35,6 +35,9 @@ class Parser {
     std::error_code ec;
     const fs::path abs = fs::weakly_canonical(fs::absolute(path), ec);
     if (!fs::exists(abs)) throw LaunchError(included_from + "launch file '" + path + "' does not exist");
+    // yaml-cpp reading a directory ends the process (the stream's error escapes a
+    // noexcept frame), so say what it is first.
+    if (!fs::is_regular_file(abs)) throw LaunchError(included_from + "launch file '" + path + "' is not a file");
     for (const auto& f : stack_)
       if (f == abs.string()) {
         std::string chain;

@@ -108,6 +108,10 @@ TEST_F(LaunchFiles, EveryKindOfInvalidFile) {
             "unknown_arg.yaml:2:23: unknown arg 'who' in $(var who) (declared before this point: none)");
   EXPECT_EQ(error_of(write("missing_include.yaml", "launch:\n  - include: {file: nowhere.yaml}\n")),
             "missing_include.yaml:2:21: launch file 'nowhere.yaml' does not exist");
+  EXPECT_EQ(error_of(write("dir_include.yaml", "launch:\n  - include: {file: $(dirname)/..}\n")),
+            "dir_include.yaml:2:21: launch file '..' is not a file")
+      << "found by the fuzzer: reading a directory ended the process";
+  EXPECT_EQ(error_of(dir_.string()), "launch file '" + dir_.string() + "' is not a file");
   write("a.yaml", "launch:\n  - include: {file: b.yaml}\n");
   write("b.yaml", "launch:\n  - include: {file: a.yaml}\n");
   EXPECT_EQ(error_of((dir_ / "a.yaml").string()),

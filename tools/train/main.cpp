@@ -144,7 +144,8 @@ int main(int argc, char** argv) {
                  "write the demonstrations (and with --learn-tried their searches' trials) to this file once done")
       ->capture_default_str();
   app.add_option("--demos", p.demos_in,
-                 "start from a file --demos-out wrote instead of demonstrating (its steps, time and seeds count)")
+                 "start from files --demos-out wrote instead of demonstrating (their steps and time add up and count; "
+                 "give files made from distinct --episode-seed)")
       ->check(CLI::ExistingFile);
   app.add_flag("--imitate-successes", p.imitate_successes,
                "only demonstrated or tried transitions that ended in success teach as demonstrations (BC, margin)");

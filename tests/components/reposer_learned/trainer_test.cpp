@@ -90,7 +90,7 @@ TEST(Trainer, AFileOfDemonstrationsStandsInForMakingThem) {
 
   TrainParams q = tiny();
   q.demo_steps = 0;
-  q.demos_in = p.demos_out;
+  q.demos_in = {p.demos_out};
   q.steps = 6;
   Trainer t(q, (base / "from_file").string(), false);
   EXPECT_EQ(t.state().steps, 4);
@@ -100,6 +100,13 @@ TEST(Trainer, AFileOfDemonstrationsStandsInForMakingThem) {
   EXPECT_EQ(t.state().steps, 6);
   EXPECT_EQ(t.state().updates, 3 + 1) << "the pretraining on the file, then one round of the policy";
   EXPECT_GT(t.state().seconds, h.seconds);
+
+  TrainParams twice = q;
+  twice.demos_in = {p.demos_out, p.demos_out};
+  Trainer both(twice, (base / "two_files").string(), false);
+  EXPECT_EQ(both.state().steps, 2 * 4) << "two files' steps add up";
+  EXPECT_EQ(both.state().tried, 2 * made.tried);
+  EXPECT_DOUBLE_EQ(both.state().seconds, 2 * h.seconds);
 
   TrainParams other = q;
   other.env.observation.object_points = 30;

@@ -1,0 +1,3 @@
+# The demo systeratep).
+launch:
+  - include: {file: $(dirname)/../}
