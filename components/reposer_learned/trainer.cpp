@@ -183,8 +183,10 @@ Trainer::Trainer(const TrainParams& params, const std::string& dir, bool resume)
   if (!m.csv) throw std::runtime_error("cannot write " + csv.string());
   if (!m.p.demos_in.empty()) m.load_demonstrations(!resume);
   // The file gets what the replay holds when the demonstrations are done: a search
-  // tries about 10 pushes per demonstrated step (0.3 s), so the ring must hold them all.
-  const int64_t made = m.p.demo_steps * (m.p.learn_tried ? 12 : 1);
+  // tries up to about 40 pushes per second of its budget (10 in 0.3 s), so the ring
+  // must hold them all.
+  const int64_t per_step = m.p.learn_tried ? 2 + static_cast<int64_t>(std::ceil(40 * m.p.demo_budget_s)) : 1;
+  const int64_t made = m.p.demo_steps * per_step;
   if (!m.p.demos_out.empty() && m.p.replay < made)
     throw std::invalid_argument("--demos-out keeps what the replay holds: --replay " + std::to_string(m.p.replay) +
                                 " would drop some of the about " + std::to_string(made) +
