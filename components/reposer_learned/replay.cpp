@@ -1,7 +1,7 @@
 #include "components/reposer_learned/replay.hpp"
 
 #include <algorithm>
-#include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <stdexcept>
 
@@ -98,9 +98,10 @@ void save_transitions(const std::string& path, const TransitionFileHeader& h,
       put(out, t->obs.data(), floats);
       put(out, t->next.data(), floats);
     }
+    out.close();  // a full disk may only show when the last bytes go out
     if (!out) throw std::runtime_error("cannot write " + tmp);
   }
-  std::rename(tmp.c_str(), path.c_str());
+  std::filesystem::rename(tmp, path);  // throws, saying why, where it cannot
 }
 
 std::vector<Transition> load_transitions(const std::string& path, TransitionFileHeader& h) {
