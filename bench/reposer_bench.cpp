@@ -120,6 +120,7 @@ int main(int argc, char** argv) {
       reposer_mpc::InternalModel model(statics, hand, obj.box_size, {}, timestep);
       reposer_mpc::MpcParams p;
       p.time_budget_s = budget;
+      p.max_rollouts = 0;  // what the budget buys: the rollouts it made are printed
       p.seed = 1 + s;
       p.rollout.speed_mps = kPushSpeed;
       models.world.set_object({obj.box_pose, obj.box_size});

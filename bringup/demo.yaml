@@ -6,13 +6,13 @@ launch:
   - arg: {name: respawn, default: "true", description: restart a process that dies}
   - arg: {name: heartbeat_timeout, default: "2.0", description: seconds without a heartbeat before a component is lost}
   - arg: {name: respawn_timeout, default: "30.0", description: seconds the manager waits for a lost component to come back}
-  - arg: {name: reposer_budget, default: "1.0", description: seconds reposer_mpc may take per decision}
+  - arg: {name: reposer_rollouts, default: "256", description: model rollouts per reposer_mpc decision}
   - arg: {name: service_timeout, default: "30.0", description: seconds the executive waits for any other component's answer}
   - container:
       name: reposer_mpc_container
       respawn: $(var respawn)
       components:
-        - {type: reposer_mpc::ReposerMpc, name: reposer_mpc, params: {time_budget_s: $(var reposer_budget)}}
+        - {type: reposer_mpc::ReposerMpc, name: reposer_mpc, params: {rollouts: $(var reposer_rollouts)}}
   - include:
       file: $(dirname)/system.yaml
       args: {reposer: reposer_mpc, respawn: $(var respawn), heartbeat_timeout: $(var heartbeat_timeout),

@@ -7,6 +7,8 @@
 #include <mutex>
 
 #include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/base/terminationconditions/IterationTerminationCondition.h>
+#include <ompl/geometric/PathSimplifier.h>
 #include <ompl/geometric/SimpleSetup.h>
 #include <ompl/geometric/planners/est/BiEST.h>
 #include <ompl/geometric/planners/est/EST.h>
@@ -30,24 +32,60 @@ namespace og = ompl::geometric;
 
 namespace {
 
-using Factory = std::function<ob::PlannerPtr(const ob::SpaceInformationPtr&)>;
+// OMPL's random generators draw their seeds from one process-wide sequence, so a
+// plan would depend on every plan made before it in the process. Each generator a
+// plan uses is seeded from the request instead: the planner's own (where it has one),
+// every state sampler, and the path simplifier's.
+template <class P>
+class Seeded : public P {
+ public:
+  Seeded(const ob::SpaceInformationPtr& si, std::uint_fast32_t seed) : P(si) {
+    if constexpr (requires { this->rng_; }) this->rng_.setLocalSeed(seed);
+  }
+};
+
+class SeededSampler : public ob::RealVectorStateSampler {
+ public:
+  SeededSampler(const ob::StateSpace* space, std::uint_fast32_t seed) : RealVectorStateSampler(space) {
+    rng_.setLocalSeed(seed);
+  }
+};
+
+class SeededSimplifier : public og::PathSimplifier {
+ public:
+  SeededSimplifier(const ob::SpaceInformationPtr& si, std::uint_fast32_t seed) : PathSimplifier(si) {
+    rng_.setLocalSeed(seed);
+  }
+};
+
+using Factory = std::function<ob::PlannerPtr(const ob::SpaceInformationPtr&, std::uint_fast32_t seed)>;
+
+template <class P>
+Factory seeded() {
+  return [](const ob::SpaceInformationPtr& si, std::uint_fast32_t seed) { return std::make_shared<Seeded<P>>(si, seed); };
+}
 
 const std::map<std::string, Factory>& factories() {
   static const std::map<std::string, Factory> f{
-      {"RRTConnect", [](auto si) { return std::make_shared<og::RRTConnect>(si); }},
-      {"RRT", [](auto si) { return std::make_shared<og::RRT>(si); }},
-      {"RRTstar", [](auto si) { return std::make_shared<og::RRTstar>(si); }},
-      {"BiTRRT", [](auto si) { return std::make_shared<og::BiTRRT>(si); }},
-      {"KPIECE1", [](auto si) { return std::make_shared<og::KPIECE1>(si); }},
-      {"BKPIECE1", [](auto si) { return std::make_shared<og::BKPIECE1>(si); }},
-      {"LBKPIECE1", [](auto si) { return std::make_shared<og::LBKPIECE1>(si); }},
-      {"PRM", [](auto si) { return std::make_shared<og::PRM>(si); }},
-      {"LazyPRM", [](auto si) { return std::make_shared<og::LazyPRM>(si); }},
-      {"EST", [](auto si) { return std::make_shared<og::EST>(si); }},
-      {"BiEST", [](auto si) { return std::make_shared<og::BiEST>(si); }},
-      {"SBL", [](auto si) { return std::make_shared<og::SBL>(si); }},
+      {"RRTConnect", seeded<og::RRTConnect>()}, {"RRT", seeded<og::RRT>()},
+      {"RRTstar", seeded<og::RRTstar>()},       {"BiTRRT", seeded<og::BiTRRT>()},
+      {"KPIECE1", seeded<og::KPIECE1>()},       {"BKPIECE1", seeded<og::BKPIECE1>()},
+      {"LBKPIECE1", seeded<og::LBKPIECE1>()},   {"PRM", seeded<og::PRM>()},
+      {"LazyPRM", seeded<og::LazyPRM>()},       {"EST", seeded<og::EST>()},
+      {"BiEST", seeded<og::BiEST>()},           {"SBL", seeded<og::SBL>()},
   };
   return f;
+}
+
+// The request's seed: the caller's, mixed with where the plan starts and ends, so
+// two different plans of one episode do not share a random sequence.
+std::uint_fast32_t request_seed(uint64_t seed, const Joints& start, const Joints& goal) {
+  uint64_t h = seed ^ 0x9E3779B97F4A7C15ull;
+  for (const Joints* q : {&start, &goal})
+    for (double v : *q) {
+      h ^= std::hash<double>{}(v) + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
+    }
+  return static_cast<std::uint_fast32_t>(h ^ (h >> 32));
 }
 
 Joints to_joints(const ob::State* s) {
@@ -136,13 +174,9 @@ JointPath plan_joint_path(RobotModel& robot, const CollisionWorld& world, const 
     return finish(PlanStatus::SUCCESS, "");
   }
 
-  // OMPL has one process-wide random seed, settable only before its first use:
-  // plans are repeatable for the same sequence of queries in a process.
-  static std::once_flag seeded;
-  std::call_once(seeded, [&] {
-    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-    ompl::RNG::setSeed(o.seed);
-  });
+  static std::once_flag quiet;
+  std::call_once(quiet, [] { ompl::msg::setLogLevel(ompl::msg::LOG_WARN); });
+  const std::uint_fast32_t seed = request_seed(o.seed, from, goal);
   auto space = std::make_shared<ob::RealVectorStateSpace>(kDof);
   ob::RealVectorBounds bounds(kDof);
   for (int i = 0; i < kDof; ++i) {
@@ -150,6 +184,11 @@ JointPath plan_joint_path(RobotModel& robot, const CollisionWorld& world, const 
     bounds.setHigh(i, robot.upper()[i]);
   }
   space->setBounds(bounds);
+  // Every sampler the plan allocates, in the order it allocates them.
+  auto samplers = std::make_shared<std::uint_fast32_t>(seed);
+  space->setStateSamplerAllocator([samplers](const ob::StateSpace* sp) -> ob::StateSamplerPtr {
+    return std::make_shared<SeededSampler>(sp, ++*samplers);
+  });
   og::SimpleSetup ss(space);
   ss.setStateValidityChecker([&](const ob::State* s) {
     return state_valid(robot, world, to_joints(s), o.finger_width_m, o.allowed, nullptr);
@@ -162,12 +201,21 @@ JointPath plan_joint_path(RobotModel& robot, const CollisionWorld& world, const 
     g[i] = goal[i];
   }
   ss.setStartAndGoalStates(s, g);
-  ss.setPlanner(factory->second(ss.getSpaceInformation()));
-  const ob::PlannerStatus status = ss.solve(o.timeout_s);
-  if (status != ob::PlannerStatus::EXACT_SOLUTION)
-    return finish(PlanStatus::TIMEOUT, o.planner + " found no path within " + std::to_string(o.timeout_s) + " s");
-  ss.simplifySolution(std::max(0.05, o.timeout_s / 4));
-  for (const ob::State* st : ss.getSolutionPath().getStates()) out.waypoints.push_back(to_joints(st));
+  ss.setPlanner(factory->second(ss.getSpaceInformation(), seed));
+  // Bounded by iterations, which repeat on any load; the clock is only a safety net.
+  ob::IterationTerminationCondition iterations(static_cast<unsigned>(std::max(1, o.max_iterations)));
+  const ob::PlannerStatus status =
+      ss.solve(ob::plannerOrTerminationCondition(iterations, ob::timedPlannerTerminationCondition(o.timeout_s)));
+  if (status != ob::PlannerStatus::EXACT_SOLUTION) {
+    const bool timed_out = iterations.getTimesCalled() <= static_cast<unsigned>(o.max_iterations);
+    return finish(PlanStatus::TIMEOUT, o.planner + " found no path within " +
+                                           (timed_out ? std::to_string(o.timeout_s) + " s (the safety net)"
+                                                      : std::to_string(o.max_iterations) + " iterations"));
+  }
+  og::PathGeometric& path = ss.getSolutionPath();
+  ob::IterationTerminationCondition simplify_steps(static_cast<unsigned>(std::max(1, o.simplify_iterations)));
+  SeededSimplifier(ss.getSpaceInformation(), seed + 1).simplify(path, simplify_steps);
+  for (const ob::State* st : path.getStates()) out.waypoints.push_back(to_joints(st));
   return finish(PlanStatus::SUCCESS, "");
 }
 

@@ -22,11 +22,13 @@ struct TimedPoint {
 
 struct PlannerOptions {
   std::string planner = "RRTConnect";  // any OMPL geometric planner, see planner_names()
-  double timeout_s = 2.0;
+  int max_iterations = 4000;           // planner iterations: the bound that repeats on any load
+  int simplify_iterations = 40;        // checks of the path simplifier's termination condition
+  double timeout_s = 10.0;             // a safety net only: a plan this slow depends on the load
   double check_resolution_rad = 0.01;  // longest joint step between collision checks
   double finger_width_m = 0.08;        // fingers as they are during the motion
   Allowed allowed = Allowed::nothing;
-  uint64_t seed = 1;                   // IK restarts; OMPL's process-wide seed on its first use
+  uint64_t seed = 1;                   // IK restarts and, mixed with start and goal, every OMPL sampler
 };
 
 struct JointPath {

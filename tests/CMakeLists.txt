@@ -19,6 +19,9 @@ endfunction()
 exg_add_test(lifecycle_test SOURCES runtime/lifecycle_test.cpp LIBS exg_component)
 exg_add_test(parameters_test SOURCES runtime/parameters_test.cpp LIBS exg_component)
 exg_add_test(types_test SOURCES idl/types_test.cpp LIBS exg_dds)
+exg_add_test(no_oracle_test SOURCES idl/no_oracle_test.cpp)
+exg_add_test(results_test SOURCES tools/results_test.cpp LIBS exg_results_lib)
+exg_add_test(grasp_judgement_test SOURCES components/executive/grasp_judgement_test.cpp)
 exg_add_test(dds_test SOURCES runtime/dds_test.cpp LIBS exg_dds)
 exg_add_test(component_test SOURCES runtime/component_test.cpp LIBS exg_component)
 exg_add_test(container_test SOURCES runtime/container_test.cpp LIBS exg_container_lib)
@@ -59,7 +62,7 @@ add_dependencies(faults_test exg exg_container exg_sim exg_perception exg_graspi
   exg_reposer_mpc exg_executive exg_lifecycle_manager)
 exg_add_test(bad_input_test SOURCES integration/bad_input_test.cpp LIBS exg_dds TIMEOUT 300)
 add_dependencies(bad_input_test exg exg_container exg_sim exg_perception exg_grasping exg_pose_reasoner exg_motion
-  exg_reposer_mpc exg_executive)
+  exg_reposer_mpc exg_reposer_learned exg_executive)
 exg_add_test(td3_test SOURCES components/reposer_learned/td3_test.cpp LIBS exg_reposer_learned_lib TIMEOUT 300)
 exg_add_test(replay_test SOURCES components/reposer_learned/replay_test.cpp LIBS exg_reposer_learned_lib TIMEOUT 60)
 exg_add_test(observation_test SOURCES components/reposer_learned/observation_test.cpp LIBS exg_reposer_learned_lib
@@ -71,3 +74,7 @@ exg_add_test(trainer_test SOURCES components/reposer_learned/trainer_test.cpp LI
 exg_add_test(learned_swap_test SOURCES integration/learned_swap_test.cpp LIBS exg_dds TIMEOUT 420)
 add_dependencies(learned_swap_test exg exg_train exg_container exg_sim exg_perception exg_grasping exg_pose_reasoner
   exg_motion exg_reposer_mpc exg_reposer_learned exg_executive exg_lifecycle_manager)
+# reposer_learned's plugin is the runtime alone: no training environment, no simulator.
+add_test(NAME reposer_learned_plugin_is_runtime_only
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/symbols.sh $<TARGET_FILE:exg_reposer_learned>
+    "ReposerLearned" "TrainEnv|Trainer|exg::sim::")

@@ -1,6 +1,7 @@
 // executive::Executive — runs episodes over the system's services. Serves
 // exg/executive/run_episode (seed, reposer) → EpisodeResult. It never reads the
-// ground truth; the evaluator does.
+// ground truth and judges its grasp by the finger width alone; the evaluator judges
+// success from the ground truth.
 #include "components/executive/episode.hpp"
 #include "runtime/component/registry.hpp"
 
@@ -15,7 +16,10 @@ class Executive : public component::Component {
     params().declare("service_timeout_s", 30.0, "timeout of each call to another component", 0.1, 600.0);
     params().declare("plan_timeout_s", 60.0, "timeout of a motion plan", 0.1, 600.0);
     params().declare("max_grasp_attempts", int64_t{10}, "best grasps tried in turn when planning fails", 1.0, 100.0);
-    params().declare("hold_s", 1.0, "the lifted object must stay between the fingers this long", 0.0, 30.0);
+    params().declare("hold_s", 1.0, "the arm holds the lifted object still this long before judging the grasp", 0.0, 30.0);
+    params().declare("min_grasp_width_m", 0.01, "fingers closer than this after closing hold nothing", 0.0, 0.08);
+    params().declare("max_width_drift_m", 0.005, "the finger width may change this much through lift and hold", 0.0,
+                     0.08);
     params().declare("max_steps", int64_t{10}, "re-posing steps when the request does not say", 0.0, 100.0);
     params().declare("propose_timeout_s", 60.0, "timeout of a reposer's decision", 0.1, 600.0);
     params().declare("push_speed_mps", 0.08, "hand speed along a push", 0.005, 0.5);
@@ -39,6 +43,8 @@ class Executive : public component::Component {
       o.plan_timeout = std::chrono::milliseconds(static_cast<int64_t>(1000 * param<double>("plan_timeout_s")));
       o.max_grasp_attempts = param<int>("max_grasp_attempts");
       o.hold_s = param<double>("hold_s");
+      o.grasp_judgement.min_width_m = param<double>("min_grasp_width_m");
+      o.grasp_judgement.max_drift_m = param<double>("max_width_drift_m");
       o.max_steps = r.max_steps > 0 ? r.max_steps : param<int>("max_steps");
       o.propose_timeout = std::chrono::milliseconds(static_cast<int64_t>(1000 * param<double>("propose_timeout_s")));
       o.push_speed_mps = param<double>("push_speed_mps");

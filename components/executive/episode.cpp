@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "components/executive/grasp_judgement.hpp"
 #include "components/reposing/goal_flow.hpp"
+#include "components/reposing/seeds.hpp"
 #include "exg/msg/eigen.hpp"
 
 namespace exg::executive {
@@ -96,7 +98,10 @@ EpisodeResult EpisodeRunner::attempt(uint64_t seed, const std::string& reposer, 
   const auto timeout = o.service_timeout;
 
   // Runs plan segments in turn; the first that stops early ends the run and says why.
-  auto execute_segments = [&](const std::vector<PlanSegment>& segments, ExecuteReply& last) -> std::string {
+  // `widths`, when given, gets the finger widths from the last close on: the close's
+  // final width, then each later segment's span.
+  auto execute_segments = [&](const std::vector<PlanSegment>& segments, ExecuteReply& last,
+                              std::vector<WidthSpan>* widths = nullptr) -> std::string {
     for (const auto& seg : segments) {
       ExecuteRequest ex{};
       if (seg.is_gripper) {
@@ -107,6 +112,11 @@ EpisodeResult EpisodeRunner::attempt(uint64_t seed, const std::string& reposer, 
         ex.trajectory = seg.trajectory;
       }
       last = call(execute_, ex, timeout);
+      if (widths && seg.is_gripper && seg.gripper_width == 0) {
+        widths->assign(1, {last.final_state.finger_width, last.final_state.finger_width});
+      } else if (widths && !widths->empty()) {
+        widths->push_back({last.min_finger_width, last.max_finger_width});
+      }
       if (!last.status.ok) return seg.label + ": " + last.status.message;
     }
     return "";
@@ -148,8 +158,8 @@ EpisodeResult EpisodeRunner::attempt(uint64_t seed, const std::string& reposer, 
     const Vector3 first_size = object.box_size;
     next("certify");
     const auto planar = checked(call(planar_, DetectPlanarRequest{{}, object}, timeout), "certify_failed");
-    result.certified = planar.grasps.empty();
-    if (!result.certified) throw StageFailure("not_certified", "the planar baseline grasps it at the start");
+    result.certification = planar.grasps.empty() ? Certification::UNGRASPABLE : Certification::GRASPABLE;
+    if (!planar.grasps.empty()) throw StageFailure("not_certified", "the planar baseline grasps it at the start");
     next("reason");
     const auto goal = call(reason_, ReasonRequest{{}, object}, timeout);
     result.goal_found = goal.goal.found;
@@ -220,7 +230,9 @@ EpisodeResult EpisodeRunner::attempt(uint64_t seed, const std::string& reposer, 
         if (plan.status.ok) {
           next("execute_grasp");
           ExecuteReply done;
-          if (auto why = execute_segments(plan.segments, done); !why.empty()) throw StageFailure("execute_failed", why);
+          std::vector<WidthSpan> widths;
+          if (auto why = execute_segments(plan.segments, done, &widths); !why.empty())
+            throw StageFailure("execute_failed", why);
           next("hold");
           ExecuteRequest hold{};
           hold.kind = ExecuteKind::EXECUTE_TRAJECTORY;
@@ -230,9 +242,11 @@ EpisodeResult EpisodeRunner::attempt(uint64_t seed, const std::string& reposer, 
           hold.trajectory.points = {still};
           hold.trajectory.goal_tolerance = 0.1;
           done = call(execute_, hold, timeout);
-          result.grasped = done.object_between_fingers;
+          if (!widths.empty()) widths.push_back({done.min_finger_width, done.max_finger_width});
+          const std::string not_held = judge_grasp(widths, o.grasp_judgement);
+          result.grasped = not_held.empty();
           if (result.grasped) break;
-          if (step >= steps) throw StageFailure("dropped", "the object is not between the fingers after the hold");
+          if (step >= steps) throw StageFailure("dropped", not_held);
           // It slipped: let go, look again and carry on while steps remain, with
           // another grasp (the same one on a box that has not moved slips again).
           ++result.drops;
@@ -259,6 +273,7 @@ EpisodeResult EpisodeRunner::attempt(uint64_t seed, const std::string& reposer, 
       ask.step = step;
       ask.push_speed = o.push_speed_mps;
       ask.push_standoff = o.push_standoff_m;
+      ask.rng_seed = reposing::mix_seed(seed, static_cast<uint64_t>(step));
       const auto proposal = checked(call(propose_, ask, o.propose_timeout), "reposer_failed");
       // Whichever reposer is active answers: one of another kind than asked for (a typo,
       // or a swap not made) ends the episode rather than quietly standing in.

@@ -16,6 +16,7 @@
 #include <chrono>
 #include <string>
 
+#include "components/executive/grasp_judgement.hpp"
 #include "components/lifecycle_manager/loss_watch.hpp"
 #include "exg/msg/types.hpp"
 #include "runtime/dds/service.hpp"
@@ -27,7 +28,8 @@ struct EpisodeOptions {
   std::chrono::milliseconds plan_timeout{60000};
   std::chrono::milliseconds propose_timeout{60000};
   int max_grasp_attempts = 10;  // best grasps tried in turn when planning fails
-  double hold_s = 1.0;          // the lifted object must stay between the fingers this long
+  double hold_s = 1.0;          // the arm holds the lifted object still this long
+  GraspJudgement grasp_judgement;  // how the finger width says the object is held
   int max_steps = 10;           // re-posing steps
   double push_speed_mps = 0.08;
   double push_standoff_m = 0.05;

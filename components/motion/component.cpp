@@ -37,7 +37,9 @@ class Motion : public component::Component {
     params().declare("scene", std::string(EXG_SOURCE_DIR "/models/scene.xml"), "MJCF of the static scene");
     component::ParamDecl planner{"planner", std::string("RRTConnect"), "OMPL geometric planner", {}, {}, planners::planner_names()};
     params().declare(planner);
-    params().declare("timeout_s", 2.0, "planning time limit per free-space motion", 0.01, 60.0);
+    params().declare("max_iterations", int64_t{4000}, "planner iterations per free-space motion (repeat on any load)",
+                     1.0, 1e7);
+    params().declare("timeout_s", 10.0, "safety net: wall-clock limit per free-space motion", 0.01, 60.0);
     params().declare("padding_m", 0.005, "safety margin around the robot's collision shapes", 0.0, 0.05);
   }
 
@@ -65,6 +67,7 @@ class Motion : public component::Component {
     std::copy(r.start.begin(), r.start.end(), start.begin());
     planners::PlannerOptions o;
     o.planner = r.planner.empty() ? param<std::string>("planner") : r.planner;
+    o.max_iterations = param<int>("max_iterations");
     o.timeout_s = r.timeout > 0 ? r.timeout : param<double>("timeout_s");
     world_->clear_object();
     if (r.world.has_box) world_->set_object({from_msg(r.world.box_pose), from_msg(r.world.box_size)});

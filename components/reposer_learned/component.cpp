@@ -12,8 +12,10 @@
 #include <random>
 
 #include "components/grasping/antipodal.hpp"
-#include "components/reposer_learned/trainer.hpp"
+#include "components/reposer_learned/policy.hpp"
+#include "components/reposer_learned/td3.hpp"
 #include "components/reposer_mpc/reachability.hpp"
+#include "components/reposing/seeds.hpp"
 #include "exg/msg/eigen.hpp"
 #include "exg/msg/validate.hpp"
 #include "runtime/component/registry.hpp"
@@ -33,8 +35,9 @@ class ReposerLearned : public component::Component {
     p.declare("scene", std::string(EXG_SOURCE_DIR "/models/scene.xml"), "MJCF of the static scene");
     p.declare("threads", int64_t{1}, "torch threads for the policy's forward pass", 1.0, 64.0);
     p.declare("max_checks", int64_t{12}, "best-scored points whose push is checked for reachability", 1.0, 1000.0);
-    p.declare("plan_time_s", 0.2, "planning time of each reachability check", 0.01, 10.0);
-    p.declare("seed", int64_t{1}, "seed of the observation's point draw (each decision adds its step)", 0.0, 1e15);
+    p.declare("plan_iterations", int64_t{400}, "planner iterations of each reachability check", 1.0, 1e6);
+    p.declare("seed", int64_t{1}, "seed of the observation's point draw (mixed with each request's rng_seed)", 0.0,
+              1e15);
     p.declare("point_temperature", 0.0,
               "0: points in order of Q (argmax first, HACMan's rule at evaluation); T > 0: in the order of a draw "
               "without replacement from softmax(Q / T), as the policy explored in training", 0.0, 10.0);
@@ -77,13 +80,18 @@ class ReposerLearned : public component::Component {
     msg::require_propose(r);
     const Eigen::Isometry3d pose = from_msg(r.object.box_pose), goal = from_msg(r.goal_pose);
     const Eigen::Vector3d size = from_msg(r.object.box_size);
+    // The policy sees a normal at every point it may push on.
+    if (r.object.completed_normals.size() != r.object.completed.size())
+      throw std::invalid_argument("the object's completed surface needs a normal per point (" +
+                                  std::to_string(r.object.completed.size() / 3) + " points, " +
+                                  std::to_string(r.object.completed_normals.size() / 3) + " normals)");
     std::vector<Eigen::Vector3d> surface, normals;
     for (std::size_t i = 0; i + 2 < r.object.completed.size(); i += 3) {
       surface.emplace_back(r.object.completed[i], r.object.completed[i + 1], r.object.completed[i + 2]);
       normals.emplace_back(r.object.completed_normals[i], r.object.completed_normals[i + 1],
                            r.object.completed_normals[i + 2]);
     }
-    std::mt19937_64 rng(static_cast<uint64_t>(param<int64_t>("seed")) + static_cast<uint64_t>(std::max(0, r.step)));
+    std::mt19937_64 rng(reposing::mix_seed(static_cast<uint64_t>(param<int64_t>("seed")), r.rng_seed));
     const Observation obs = make_observation(surface, normals, pose, goal, scene_, settings_.observation, rng);
     const PointScores scores = policy_->evaluate(obs.features, obs.object_points);
 
@@ -104,7 +112,7 @@ class ReposerLearned : public component::Component {
     reposer_mpc::ReachOptions reach;
     reach.standoff_m = r.push_standoff;
     reach.speed_mps = r.push_speed;
-    reach.planner.timeout_s = param<double>("plan_time_s");
+    reach.planner.max_iterations = param<int>("plan_iterations");
     const auto clear = reposer_mpc::hand_clear_check(models_->hand, models_->world, reach.standoff_m);
     const auto reachable = reposer_mpc::push_plan_check(models_->robot, models_->world, start, reach);
     ProposeReply rep;

@@ -8,20 +8,6 @@
 
 namespace exg::reposer_learned {
 
-reposer_mpc::PushAction push_of(const Observation& obs, int point, const std::array<float, 3>& motion,
-                                const ActionScale& scale) {
-  if (point < 0 || point >= obs.object_points) throw std::out_of_range("an action must be at an object point");
-  reposer_mpc::PushAction a;
-  a.contact = obs.contacts[static_cast<std::size_t>(point)];
-  a.normal = obs.normals[static_cast<std::size_t>(point)];
-  for (int i = 0; i < 3; ++i) a.motion[i] = scale.motion_m * std::clamp<double>(motion[static_cast<std::size_t>(i)], -1, 1);
-  // The fingertips cannot go through the floor: the push ends no lower than the lowest
-  // TCP a push may have (as reposer_mpc keeps its pushes).
-  const double start_z = planners::push_contact_tcp(a.contact, a.motion).translation().z();
-  a.motion.z() = std::max(a.motion.z(), planners::kLowestPushTcpZ - start_z);
-  return a;
-}
-
 TrainEnv::TrainEnv(const EnvParams& params)
     : params_(params),
       statics_(planners::load_scene_statics(params.scene)),

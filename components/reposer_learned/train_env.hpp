@@ -19,20 +19,12 @@
 #include "components/grasping/antipodal.hpp"
 #include "components/pose_reasoner/pose_reasoner.hpp"
 #include "components/reposer_learned/observation.hpp"
+#include "components/reposer_learned/policy.hpp"
 #include "components/reposer_mpc/internal_model.hpp"
 #include "components/reposer_mpc/mpc.hpp"
 #include "components/sim/episode.hpp"
 
 namespace exg::reposer_learned {
-
-struct ActionScale {
-  double motion_m = 0.15;  // metres per unit of each motion component
-};
-
-// The push an action stands for: the chosen object point, its normal, the scaled motion
-// (its end raised where it would take the fingertips below the lowest push height).
-reposer_mpc::PushAction push_of(const Observation& obs, int point, const std::array<float, 3>& motion,
-                                const ActionScale& scale);
 
 struct EnvParams {
   std::string scene = EXG_SOURCE_DIR "/models/scene.xml";

@@ -30,12 +30,7 @@ struct Slot {
 
 // What the runtime needs to act as the policy was trained: the observation's and the
 // action's settings.
-nlohmann::json policy_metadata(const EnvParams& e) {
-  return {{"object_points", e.observation.object_points},
-          {"background_points", e.observation.background_points},
-          {"background_radius_m", e.observation.background_radius_m},
-          {"motion_m", e.scale.motion_m}};
-}
+std::string metadata_of(const EnvParams& e) { return policy_metadata({e.observation, e.scale}); }
 
 nlohmann::json to_json(const TrainState& s) {
   return {{"steps", s.steps}, {"episodes", s.episodes}, {"updates", s.updates}, {"tried", s.tried},
@@ -46,26 +41,13 @@ nlohmann::json to_json(const TrainState& s) {
 reposer_mpc::MpcParams demonstrator(const TrainParams& p, uint64_t seed) {
   reposer_mpc::MpcParams mpc;
   mpc.time_budget_s = p.demo_budget_s;
+  mpc.max_rollouts = 0;  // the budget alone, as the demonstrations were made
   mpc.threads = 1;
   mpc.seed = seed;
   return mpc;
 }
 
 }  // namespace
-
-PolicySettings policy_settings(const std::string& metadata) {
-  try {
-    const auto j = nlohmann::json::parse(metadata);
-    PolicySettings s;
-    s.observation.object_points = j.at("object_points");
-    s.observation.background_points = j.at("background_points");
-    s.observation.background_radius_m = j.at("background_radius_m");
-    s.scale.motion_m = j.at("motion_m");
-    return s;
-  } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error("the checkpoint does not say how its policy observes and acts: " + std::string(e.what()));
-  }
-}
 
 bool ended_in_success(const Transition& t, const EnvParams& env) {
   return t.done > 0 && t.reward > -0.5 * env.off_floor_penalty;
@@ -89,7 +71,7 @@ struct Trainer::Impl {
 
   void write_checkpoint() {
     const fs::path tmp = dir / "checkpoint.pt.tmp";
-    td3->save(tmp.string(), policy_metadata(p.env).dump());
+    td3->save(tmp.string(), metadata_of(p.env));
     fs::rename(tmp, dir / "checkpoint.pt");
     if (p.keep_checkpoints)
       fs::copy_file(dir / "checkpoint.pt", dir / ("checkpoint-" + std::to_string(st.steps) + ".pt"),
@@ -104,7 +86,7 @@ struct Trainer::Impl {
     h.demonstrated_steps = st.steps;
     h.next_episode_seed = st.next_episode_seed;
     h.seconds = st.seconds;
-    h.settings = policy_metadata(p.env).dump();
+    h.settings = metadata_of(p.env);
     save_transitions(p.demos_out, h, replay.all());
   }
 
@@ -112,7 +94,7 @@ struct Trainer::Impl {
   // the state they stand for (the steps and time that made them, added up), and
   // pretraining is due.
   void load_demonstrations(bool fresh) {
-    const std::string settings = policy_metadata(p.env).dump();
+    const std::string settings = metadata_of(p.env);
     int64_t steps = 0, transitions = 0;
     double seconds = 0;
     uint64_t next_seed = 0;
@@ -350,7 +332,7 @@ void Trainer::run(const std::function<void(const TrainProgress&)>& on_progress, 
       // The policy as pretraining goes, to see when more updates stop helping.
       if (m.p.keep_checkpoints && (k + 1) % 1000 == 0)
         m.td3->save((m.dir / ("checkpoint-pretrain-" + std::to_string(k + 1) + ".pt")).string(),
-                    policy_metadata(m.p.env).dump());
+                    metadata_of(m.p.env));
     }
   };
   if (m.pretrain_pending && m.replay.size() >= static_cast<std::size_t>(m.p.batch)) pretrain();

@@ -87,14 +87,6 @@ struct TrainProgress {
   double critic_loss = 0, q_mean = 0;
 };
 
-// The settings a checkpoint's policy was trained with (stored in it as JSON metadata).
-struct PolicySettings {
-  ObservationParams observation;
-  ActionScale scale;
-};
-// @throws std::runtime_error when `metadata` is not a trainer's.
-PolicySettings policy_settings(const std::string& metadata);
-
 // How a policy does in the training environment, acting greedily (argmax Q among the
 // points whose push the hand can start), or how the demonstrator does (reposer_mpc's
 // decision, as demonstrations are made) when `policy` is null: the imitation gap in

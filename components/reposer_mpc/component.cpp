@@ -8,6 +8,7 @@
 #include "components/reposer_mpc/reachability.hpp"
 #include "exg/msg/eigen.hpp"
 #include "runtime/component/registry.hpp"
+#include "components/reposing/seeds.hpp"
 #include "exg/msg/validate.hpp"
 
 namespace exg::reposer_mpc {
@@ -21,7 +22,9 @@ class ReposerMpc : public component::Component {
     auto& p = params();
     p.declare("scene", std::string(EXG_SOURCE_DIR "/models/scene.xml"), "MJCF of the static scene");
     p.declare("gripper_file", std::string(EXG_SOURCE_DIR "/bringup/params/gripper.yaml"), "the gripper's facts");
-    p.declare("time_budget_s", 1.0, "wall-clock time per decision", 0.05, 60.0);
+    p.declare("rollouts", int64_t{256}, "model rollouts per decision (0: the time budget alone)", 0.0, 1e6);
+    p.declare("time_budget_s", 0.0,
+              "wall-clock limit per decision (0: none; a decision then repeats exactly, whatever the load)", 0.0, 60.0);
     p.declare("threads", int64_t{0}, "rollout threads (0: one per core)", 0.0, 64.0);
     p.declare("samples", int64_t{32}, "candidates per CEM iteration", 1.0, 10000.0);
     p.declare("elites", int64_t{6}, "best candidates that shape the next iteration", 1.0, 1000.0);
@@ -33,7 +36,7 @@ class ReposerMpc : public component::Component {
     p.declare("timestep_s", 0.002, "physics step of the model", 0.0005, 0.01);
     p.declare("graspable_bonus_m", 0.25,
               "goal flow a push earns by leaving the box where a grasp fits (0: goal flow alone)", 0.0, 10.0);
-    p.declare("seed", int64_t{1}, "random seed of the sampler (each decision adds its step)", 0.0, 1e15);
+    p.declare("seed", int64_t{1}, "random seed of the sampler (mixed with each request's rng_seed)", 0.0, 1e15);
   }
 
  protected:
@@ -86,7 +89,10 @@ class ReposerMpc : public component::Component {
     if (!goal.matrix().allFinite()) throw std::invalid_argument("the goal pose is not finite");
 
     MpcParams p;
+    p.max_rollouts = param<int>("rollouts");
     p.time_budget_s = param<double>("time_budget_s");
+    if (p.max_rollouts <= 0 && p.time_budget_s <= 0)
+      throw std::invalid_argument("rollouts and time_budget_s are both 0: a decision needs one of them");
     p.threads = param<int>("threads");
     p.samples = param<int>("samples");
     p.elites = param<int>("elites");
@@ -94,7 +100,7 @@ class ReposerMpc : public component::Component {
     p.min_push_m = param<double>("min_push_m");
     p.max_push_m = param<double>("max_push_m");
     p.graspable_bonus_m = param<double>("graspable_bonus_m");
-    p.seed = static_cast<uint64_t>(param<int64_t>("seed")) + static_cast<uint64_t>(std::max(0, r.step));
+    p.seed = reposing::mix_seed(static_cast<uint64_t>(param<int64_t>("seed")), r.rng_seed);
     p.rollout.speed_mps = r.push_speed;  // the push as the executive will carry it out
     const InternalModel model(statics_, hand_, view.size, physics_, param<double>("timestep_s"));
 

@@ -143,6 +143,10 @@ Decision decide(const InternalModel& model, const ObjectView& object, const Eige
                 const ReachCheck& reachable, const MpcParams& p, const ClearCheck& clear,
                 const GraspCheck& graspable) {
   const auto t0 = Clock::now();
+  // Without a time budget the search is bounded by counts alone (rollouts, reach
+  // checks), so a decision is a function of its inputs and seed, whatever the load.
+  const bool clocked = p.time_budget_s > 0;
+  if (!clocked && p.max_rollouts <= 0) throw std::invalid_argument("decide() needs max_rollouts or a time budget");
   const auto budget = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(p.time_budget_s));
   const auto search_end = t0 + std::chrono::duration_cast<Clock::duration>(budget * (1 - p.reach_share));
   const auto end = t0 + budget;
@@ -178,6 +182,8 @@ Decision decide(const InternalModel& model, const ObjectView& object, const Eige
 
   // Rolls `batch` out on all threads until done or the search time is up; every
   // thread finishes at least one rollout so a tiny budget still decides something.
+  // Each candidate's result goes to its own slot, so which thread rolled it out does
+  // not matter: the batch reads back in its own order.
   std::atomic<int> rollouts{0};
   auto out_of_rollouts = [&] { return p.max_rollouts > 0 && rollouts.load() >= p.max_rollouts; };
   auto evaluate = [&](std::vector<Candidate>& batch) {
@@ -185,7 +191,7 @@ Decision decide(const InternalModel& model, const ObjectView& object, const Eige
     auto work = [&](InternalModel::Data& d) {
       bool first = true;
       for (std::size_t i; (i = next++) < batch.size();) {
-        if (!first && (Clock::now() > search_end || out_of_rollouts())) break;
+        if (!first && clocked && Clock::now() > search_end) break;
         first = false;
         d.restore();
         for (std::size_t k = 0; k < batch[i].actions.size(); ++k)
@@ -207,9 +213,12 @@ Decision decide(const InternalModel& model, const ObjectView& object, const Eige
   Sampler sampler(surface, object.pose, p);
   const int horizon = std::max(1, p.horizon);
   std::vector<Candidate> evaluated, elites;
-  for (int iter = 0; iter == 0 || (Clock::now() < search_end && !out_of_rollouts()); ++iter) {
+  for (int iter = 0; iter == 0 || ((!clocked || Clock::now() < search_end) && !out_of_rollouts()); ++iter) {
     const double shrink = std::pow(0.6, iter);
-    std::vector<Candidate> batch(static_cast<std::size_t>(std::max(1, p.samples)));
+    // The last batch is cut to the rollouts left, so a decision makes exactly max_rollouts.
+    int size = std::max(1, p.samples);
+    if (p.max_rollouts > 0) size = std::max(1, std::min(size, p.max_rollouts - rollouts.load()));
+    std::vector<Candidate> batch(static_cast<std::size_t>(size));
     for (std::size_t b = 0; b < batch.size(); ++b) {
       // A quarter stays fresh so the search keeps looking elsewhere.
       const bool fresh = elites.empty() || b % 4 == 3;
@@ -241,7 +250,8 @@ Decision decide(const InternalModel& model, const ObjectView& object, const Eige
         out.tried.push_back({to_world(surface, c.actions.front(), object.pose), c.rest, c.graspable});
       evaluated.push_back(std::move(c));
     }
-    std::sort(evaluated.begin(), evaluated.end(), [](const Candidate& a, const Candidate& b) { return a.cost < b.cost; });
+    std::stable_sort(evaluated.begin(), evaluated.end(),
+                     [](const Candidate& a, const Candidate& b) { return a.cost < b.cost; });
     elites.assign(evaluated.begin(), evaluated.begin() + std::min<std::size_t>(evaluated.size(), std::max(1, p.elites)));
     out.iterations = iter + 1;
   }
@@ -258,7 +268,7 @@ Decision decide(const InternalModel& model, const ObjectView& object, const Eige
     });
   };
   for (std::size_t i = 0, checks = 0; i < evaluated.size() && static_cast<int>(checks) < p.max_reach_checks; ++i) {
-    if (checks > 0 && Clock::now() > end) break;
+    if (checks > 0 && clocked && Clock::now() > end) break;
     const PushAction a = to_world(surface, evaluated[i].actions.front(), object.pose);
     if (like_unreachable(a)) continue;
     ++checks;

@@ -2,8 +2,10 @@
 // contact point on the completed object surface and a 3-D push), each candidate
 // rolled out in the internal model and scored by the goal flow of the box's
 // predicted pose; the best candidates are then checked for an approach the arm can
-// reach without collision. Works to a wall-clock budget, on several threads (one
-// MjData each over one MjModel). No DDS.
+// reach without collision. Bounded by a number of rollouts (the default: the same
+// inputs and seed give the same decision on any load and any number of threads) or,
+// for a real robot, by a wall-clock budget; on several threads (one MjData each over
+// one MjModel). No DDS.
 #pragma once
 #include <cstdint>
 #include <functional>
@@ -16,9 +18,9 @@
 namespace exg::reposer_mpc {
 
 struct MpcParams {
-  double time_budget_s = 1.0;   // wall clock per decision, reachability checks included
-  int max_rollouts = 0;         // stop the search after this many too (0: the budget alone);
-                                // with one thread, a decision is then the same every time
+  int max_rollouts = 256;       // rollouts per decision (0: the time budget alone)
+  double time_budget_s = 0;     // wall clock per decision, reachability checks included (0: none,
+                                // the decision is bounded by counts and repeatable)
   int threads = 0;              // 0: one per core
   int samples = 32;             // candidates per CEM iteration
   int elites = 6;               // kept to shape the next iteration

@@ -1,6 +1,6 @@
 // The reposer's checks that the arm can carry a push out: the very plan the motion
 // component will make (planners' plan_push: free approach, move to contact, push,
-// retreat), with a short planning timeout. No DDS.
+// retreat), with a short planning budget (iterations). No DDS.
 #pragma once
 #include "components/grasping/antipodal.hpp"
 #include "components/reposer_mpc/mpc.hpp"
@@ -11,7 +11,8 @@ namespace exg::reposer_mpc {
 struct ReachOptions {
   double standoff_m = 0.05;   // as the executive asks motion for
   double speed_mps = 0.05;
-  planners::PlannerOptions planner{"RRTConnect", 0.2};
+  // A short search: a push the planner cannot find quickly is not worth waiting for.
+  planners::PlannerOptions planner{.planner = "RRTConnect", .max_iterations = 400, .timeout_s = 2.0};
 };
 
 // A check against `world` (whose object should be the fitted box) from joints `start`.

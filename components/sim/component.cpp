@@ -1,7 +1,8 @@
 // sim::Sim — the simulated world on DDS. Serves exg/sim/{reset,capture,execute};
 // publishes exg/sim/points (also at publish_rate_hz while active),
 // exg/sim/robot_state, exg/sim/clock, and exg/sim/ground_truth (for the evaluator
-// only). The physics only advance while a command runs, as fast as the CPU allows
+// only: at each reset, every state_period_s of sim time while a command runs, and
+// after it, so the evaluator can judge a hold all the way through). The physics only advance while a command runs, as fast as the CPU allows
 // unless real_time is set.
 #include <yaml-cpp/yaml.h>
 
@@ -29,9 +30,8 @@ msg::RobotState to_msg(const RobotStateData& s) {
   m.ee_pose.position = {s.ee_position[0], s.ee_position[1], s.ee_position[2]};
   m.ee_pose.orientation = {s.ee_quaternion[1], s.ee_quaternion[2], s.ee_quaternion[3], s.ee_quaternion[0]};
   m.finger_width = s.finger_width;
-  for (const auto& c : s.contacts)
-    m.contacts.push_back(msg::Contact{c.geom1, c.geom2, {c.position[0], c.position[1], c.position[2]},
-                                      {c.normal[0], c.normal[1], c.normal[2]}, c.normal_force});
+  m.gripper_force = s.gripper_force;
+  m.wrist_force = {s.wrist_force[0], s.wrist_force[1], s.wrist_force[2]};
   return m;
 }
 
@@ -191,6 +191,8 @@ class Sim : public component::Component {
     t.box_mass = b.mass;
     t.friction = e.friction;
     t.placement = e.placement;
+    t.floor_z = world_->floor_z();
+    t.box_between_pads = world_->box_between_fingers();
     truth_->write(t);
   }
 
@@ -212,7 +214,15 @@ class Sim : public component::Component {
     ExecOptions o;
     o.real_time = param<bool>("real_time");
     o.observe_period_s = param<double>("state_period_s");
-    o.observer = [this] { publish_state(); };
+    // The gripper's width through the command, as its driver would report it.
+    double min_width = world_->robot_state().finger_width, max_width = min_width;
+    o.observer = [&] {
+      publish_state();
+      publish_truth();
+      const double w = world_->robot_state().finger_width;
+      min_width = std::min(min_width, w);
+      max_width = std::max(max_width, w);
+    };
     ExecResult result;
     switch (r.kind) {
       case ExecuteKind::EXECUTE_TRAJECTORY: {
@@ -251,7 +261,8 @@ class Sim : public component::Component {
     rep.final_state = to_msg(world_->robot_state());
     rep.sim_duration = result.sim_duration_s;
     rep.max_contact_force = result.max_contact_force_N;
-    rep.object_between_fingers = world_->box_between_fingers();
+    rep.min_finger_width = std::min(min_width, rep.final_state.finger_width);
+    rep.max_finger_width = std::max(max_width, rep.final_state.finger_width);
     return rep;
   }
 

@@ -49,6 +49,8 @@ World::World(const std::string& scene_xml, const GripperParams& gripper) : gripp
     pad_geom_[i] = require_id(m_, mjOBJ_GEOM, pads[i]);
     m_->geom_friction[3 * pad_geom_[i]] = gripper.pad_friction;
   }
+  floor_geom_ = require_id(m_, mjOBJ_GEOM, "bin_floor");
+
   tcp_site_ = require_id(m_, mjOBJ_SITE, "tcp");
   box_body_ = require_id(m_, mjOBJ_BODY, "box");
   box_geom_ = require_id(m_, mjOBJ_GEOM, "box_geom");
@@ -199,20 +201,17 @@ RobotStateData World::robot_state() const {
   std::copy(d_->site_xpos + 3 * tcp_site_, d_->site_xpos + 3 * tcp_site_ + 3, s.ee_position);
   mju_mat2Quat(s.ee_quaternion, d_->site_xmat + 9 * tcp_site_);
   s.finger_width = d_->qpos[finger_qpos_[0]] + d_->qpos[finger_qpos_[1]];
+  s.gripper_force = (std::abs(d_->ctrl[kArmDof]) + std::abs(d_->ctrl[kArmDof + 1])) / 2;
   for (int i = 0; i < d_->ncon; ++i) {
     const mjContact& c = d_->contact[i];
-    if (!is_robot_geom(c.geom1) && !is_robot_geom(c.geom2)) continue;
-    mjtNum f[6];
+    const bool robot1 = is_robot_geom(c.geom1), robot2 = is_robot_geom(c.geom2);
+    if (robot1 == robot2) continue;  // not the robot's, or the robot on itself
+    mjtNum f[6], world_f[3];
     mj_contactForce(m_, d_, i, f);
-    Contact k;
-    const char* n1 = mj_id2name(m_, mjOBJ_GEOM, c.geom1);
-    const char* n2 = mj_id2name(m_, mjOBJ_GEOM, c.geom2);
-    k.geom1 = n1 ? n1 : std::to_string(c.geom1);
-    k.geom2 = n2 ? n2 : std::to_string(c.geom2);
-    std::copy(c.pos, c.pos + 3, k.position);
-    std::copy(c.frame, c.frame + 3, k.normal);
-    k.normal_force = f[0];
-    s.contacts.push_back(k);
+    // The contact frame's rows are its normal (geom1 -> geom2) and tangents; the force
+    // acts on geom2, and its opposite on geom1.
+    mju_mulMatTVec(world_f, c.frame, f, 3, 3);
+    for (int k = 0; k < 3; ++k) s.wrist_force[k] += robot2 ? world_f[k] : -world_f[k];
   }
   return s;
 }
@@ -240,6 +239,11 @@ double World::robot_contact_force() const {
 
 double World::finger_speed() const {
   return std::max(std::abs(d_->qvel[finger_dof_[0]]), std::abs(d_->qvel[finger_dof_[1]]));
+}
+
+double World::floor_z() const {
+  // A box geom: its centre plus its half height (the floor lies flat).
+  return d_->geom_xpos[3 * floor_geom_ + 2] + m_->geom_size[3 * floor_geom_ + 2];
 }
 
 bool World::box_between_fingers() const {

@@ -26,20 +26,14 @@ struct GripperParams {
   double pad_friction = 1.5;  // sliding friction of the finger pads
 };
 
-struct Contact {
-  std::string geom1, geom2;
-  double position[3];
-  double normal[3];
-  double normal_force;  // N
-};
-
 struct RobotStateData {
   double time = 0;
   JointVector q{}, qd{};
   double ee_position[3]{};     // tool centre point (site "tcp"), world frame
   double ee_quaternion[4]{};   // w, x, y, z
   double finger_width = 0;     // m, distance between the pads
-  std::vector<Contact> contacts;  // contacts that involve the robot
+  double gripper_force = 0;    // N, the fingers' mean motor force (at the grip force: stalled)
+  double wrist_force[3]{};     // N, world frame: net force of everything else on the robot's contacts
 };
 
 struct BoxTruth {
@@ -76,7 +70,8 @@ class World {
   BoxTruth box_truth() const;  // for the evaluator and tests only
   // Sum of normal forces of contacts between the robot and anything else.
   double robot_contact_force() const;
-  bool box_between_fingers() const;  // both pads touch the box
+  bool box_between_fingers() const;  // both pads touch the box: for the evaluator only
+  double floor_z() const;            // top of the bin floor (geom "bin_floor")
   double finger_speed() const;       // the faster finger's |velocity|, m/s
 
   const mjModel* model() const { return m_; }
@@ -99,6 +94,7 @@ class World {
   int finger_qpos_[2]{}, finger_dof_[2]{};
   int tcp_site_ = -1, box_body_ = -1, box_geom_ = -1, box_qpos_ = -1, box_dof_ = -1;
   int pad_geom_[2]{};
+  int floor_geom_ = -1;
   int first_robot_body_ = -1, last_robot_body_ = -1;
 
   enum class Mode { joints, tcp } mode_ = Mode::joints;

@@ -25,6 +25,7 @@ class BadInput : public ::testing::Test {
  protected:
   exg::testing::Launch launch_{std::string(EXG_SOURCE_DIR) + "/bringup/eval.yaml"};
   exg::dds::Participant pp_{"bad_input_test"};
+  const std::array<double, 7> good_joints_{};  // zeros: finite, so only the object is wrong
 
   void SetUp() override {
     ASSERT_TRUE(launch_.started());
@@ -136,6 +137,24 @@ TEST_F(BadInput, EveryServiceAnswersBadRequestsWithAnErrorAndStaysUp) {
     expect_errors(six_dof, b);
     expect_errors(reason, c);
     expect_errors(propose, d);
+
+    // reposer_learned, swapped in, answers them the same way, and a surface without
+    // normals (the policy reads one per point) too; then reposer_mpc again.
+    for (const char* step : {"component load eval_container reposer_learned::ReposerLearned --name reposer_learned",
+                             "lifecycle set reposer_learned configure", "lifecycle set reposer_mpc deactivate",
+                             "lifecycle set reposer_learned activate"}) {
+      const auto [code, out] = exg::testing::run_exg(step);
+      ASSERT_EQ(code, 0) << step << ": " << out;
+    }
+    ProposeRequest no_normals = bad_joints;
+    no_normals.joints[3] = good_joints_[3];
+    no_normals.object.completed_normals.clear();
+    d.push_back({no_normals, "a normal per point"});
+    expect_errors(propose, d);
+    for (const char* step : {"lifecycle set reposer_learned deactivate", "lifecycle set reposer_mpc activate"}) {
+      const auto [code, out] = exg::testing::run_exg(step);
+      ASSERT_EQ(code, 0) << step << ": " << out;
+    }
   }
   {  // Motion: starts, goals and primitives.
     Client<PlanRequest, PlanReply> plan(pp_, "exg/motion/plan");

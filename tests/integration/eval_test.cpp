@@ -16,10 +16,12 @@ namespace {
 
 std::pair<int, std::string> exg(const std::string& args) { return exg::testing::run_exg(args); }
 
+// The result lines of a file (its provenance records aside).
 std::vector<nlohmann::json> lines(const std::string& path) {
   std::vector<nlohmann::json> out;
   std::ifstream in(path);
-  for (std::string l; std::getline(in, l);) out.push_back(nlohmann::json::parse(l));
+  for (std::string l; std::getline(in, l);)
+    if (auto j = nlohmann::json::parse(l); !j.contains("provenance")) out.push_back(j);
   return out;
 }
 
@@ -32,8 +34,18 @@ TEST(Eval, ResultLinesAndResume) {
   EXPECT_NE(text.find("grasp success: 0/2"), std::string::npos) << text;
   auto got = lines(out);
   ASSERT_EQ(got.size(), 2u);
+  {  // The first line says what ran.
+    std::ifstream in(out);
+    std::string first;
+    std::getline(in, first);
+    const auto p = nlohmann::json::parse(first);
+    ASSERT_TRUE(p.contains("provenance")) << first;
+    EXPECT_EQ(p["provenance"]["commit"].get<std::string>().size(), 40u) << first;
+    EXPECT_TRUE(p["provenance"]["parameters"].contains("executive")) << first;
+    EXPECT_TRUE(p["provenance"]["parameters"]["sim"].contains("friction")) << first;
+  }
   for (const auto& j : got) {
-    EXPECT_TRUE(j["certified"].get<bool>());
+    EXPECT_EQ(j["certification"], "ungraspable");
     EXPECT_FALSE(j["success"].get<bool>()) << "the baseline does not grasp flat boxes";
     EXPECT_TRUE(j["stage_seconds"].contains("perceive"));
     EXPECT_EQ(j["box_size"].size(), 3u);
@@ -49,12 +61,18 @@ TEST(Eval, ResultLinesAndResume) {
   EXPECT_NE(exg("eval --seeds 1 --seed 3 --out " + out + base).second.find("excludes"), std::string::npos);
   EXPECT_NE(exg("eval --launch-arg checkpoint --out " + out + base).second.find("expected name:=value"),
             std::string::npos);
+  // Wrong input is refused before anything starts, and leaves no file behind.
+  const std::string never = out + ".never";
+  std::tie(rc, text) = exg("eval --reposer nonsense --out " + never + base);
+  EXPECT_NE(rc, 0);
+  EXPECT_NE(text.find("unknown reposer 'nonsense' (known: learned, mpc, none)"), std::string::npos) << text;
+  std::tie(rc, text) = exg("eval --seed -1 --out " + never + base);
+  EXPECT_NE(rc, 0);
+  EXPECT_NE(text.find("--seed"), std::string::npos) << text;
+  EXPECT_FALSE(std::filesystem::exists(never));
   std::set<uint64_t> seeds;
   int valid = 0;
-  std::ifstream in(out);
-  for (std::string l; std::getline(in, l);) {
-    const auto j = nlohmann::json::parse(l, nullptr, false);
-    if (j.is_discarded()) continue;
+  for (const auto& j : lines(out)) {
     ++valid;
     seeds.insert(j["seed"].get<uint64_t>());
   }
@@ -70,6 +88,9 @@ TEST(Eval, ResultLinesAndResume) {
   EXPECT_NE(html.find("grasp success</th><td>0/4"), std::string::npos);
   EXPECT_NE(html.find("<svg"), std::string::npos);
   EXPECT_NE(html.find("data:image/png;base64,"), std::string::npos);
+  EXPECT_NE(html.find("<h2>Episodes</h2>"), std::string::npos);
+  EXPECT_NE(html.find("<tr><td>14</td><td>no_grasp</td>"), std::string::npos);
+  EXPECT_NE(html.find("<h2>Provenance</h2><table><tr><th>commit</th>"), std::string::npos);
   std::filesystem::remove_all(dir);
   std::filesystem::remove(out);
 }

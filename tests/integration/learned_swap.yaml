@@ -12,7 +12,7 @@ launch:
         - {type: pose_reasoner::PoseReasoner, name: pose_reasoner, state: active}
         - {type: motion::Motion, name: motion, state: active}
         - {type: executive::Executive, name: executive, state: active, params: {max_steps: 2}}
-        - {type: reposer_mpc::ReposerMpc, name: reposer_mpc, params: {time_budget_s: 0.3}}
+        - {type: reposer_mpc::ReposerMpc, name: reposer_mpc, params: {rollouts: 64}}
         - {type: reposer_learned::ReposerLearned, name: reposer_learned, state: inactive,
            params: {checkpoint: $(var checkpoint)}}
         - type: lifecycle_manager::LifecycleManager

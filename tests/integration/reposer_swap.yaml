@@ -10,8 +10,8 @@ launch:
         - {type: pose_reasoner::PoseReasoner, name: pose_reasoner, state: active}
         - {type: motion::Motion, name: motion, state: active}
         - {type: executive::Executive, name: executive, state: active, params: {max_steps: 1}}
-        - {type: reposer_mpc::ReposerMpc, name: reposer_mpc, params: {time_budget_s: 0.3}}
-        - {type: reposer_mpc::ReposerMpc, name: reposer_mpc_alt, state: inactive, params: {time_budget_s: 0.3}}
+        - {type: reposer_mpc::ReposerMpc, name: reposer_mpc, params: {rollouts: 64}}
+        - {type: reposer_mpc::ReposerMpc, name: reposer_mpc_alt, state: inactive, params: {rollouts: 64}}
         - type: lifecycle_manager::LifecycleManager
           name: lifecycle_manager
           state: active

@@ -1,5 +1,7 @@
 #include "tools/exg/cli_common.hpp"
 
+#include <fstream>
+
 #include <atomic>
 #include <csignal>
 
@@ -87,6 +89,16 @@ void install_interrupt_handler() {
   sa.sa_handler = [](int) { g_interrupted = true; };
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+}
+
+std::string command_line() {
+  std::ifstream in("/proc/self/cmdline", std::ios::binary);
+  std::string out, arg;
+  while (std::getline(in, arg, '\0')) {
+    if (!out.empty()) out += ' ';
+    out += arg.find_first_of(" '\"") == std::string::npos ? arg : "'" + arg + "'";
+  }
+  return out;
 }
 
 }  // namespace exg::cli

@@ -30,6 +30,9 @@ dds_qos_t* matching_reader_qos(graph::Graph& g, const std::string& topic, int de
 // YAML-like text; sequences longer than `max_array` are shortened (0: never).
 std::string to_text(const YAML::Node& n, std::size_t max_array);
 
+// This process's command line, as typed (from /proc/self/cmdline).
+std::string command_line();
+
 // Set by SIGINT/SIGTERM for commands that run until interrupted.
 bool interrupted();
 void install_interrupt_handler();

@@ -2,8 +2,11 @@
 // eval.yaml) in its own DDS domain; one JSON line per episode, appended and flushed
 // whole (a crash or Ctrl-C never leaves half a line); --resume skips seeds already in
 // the file; a progress bar with ETA and the running success rate; a summary with a
-// 95% Wilson interval and failure counts. The evaluator is the one reader of
-// exg/sim/ground_truth: it confirms the lift against the true box.
+// 95% Wilson interval and counts by outcome (tools/exg/results.hpp holds the rules).
+// The evaluator is the one reader of exg/sim/ground_truth: it judges success from
+// every ground-truth sample of the hold, not from the executive's word. The first
+// line a run writes is its provenance: commit, command, launch file and the
+// parameters of every component.
 //
 // Faults: a job's system dies with it (even with exg eval SIGKILLed), and a job
 // does not start on a domain where another system still runs. The executive retries
@@ -17,6 +20,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstring>
+#include <ctime>
 #include <fcntl.h>
 
 #include <filesystem>
@@ -30,10 +34,11 @@
 #include <nlohmann/json.hpp>
 
 #include "components/lifecycle_manager/loss_watch.hpp"
+#include "runtime/dds/executor.hpp"
 #include "runtime/dds/service.hpp"
 #include "tools/exg/cli_common.hpp"
 #include "tools/exg/process_memory.hpp"
-#include "tools/exg/stats.hpp"
+#include "tools/exg/results.hpp"
 
 extern char** environ;
 
@@ -91,23 +96,80 @@ struct EvalOptions {
   std::string launch = EXG_SOURCE_DIR "/bringup/demo.yaml";  // lifecycle-managed, a process per component
   std::vector<std::string> launch_args;                      // name:=value, as exg launch takes them
   std::string memory;  // JSON lines: every process's RSS after each episode
+  std::string command;  // as typed, for the provenance
 };
+
+// The reposers a launch file of bringup/ serves, and the file.
+const std::map<std::string, std::string>& known_reposers() {
+  static const std::map<std::string, std::string> k{{"none", EXG_SOURCE_DIR "/bringup/demo.yaml"},
+                                                    {"mpc", EXG_SOURCE_DIR "/bringup/demo.yaml"},
+                                                    {"learned", EXG_SOURCE_DIR "/bringup/learned.yaml"}};
+  return k;
+}
 
 struct Tally {
   std::mutex mutex;
-  int done = 0, certified = 0, successes = 0;
-  std::map<std::string, int> reasons;
+  int done = 0, benchmark = 0, successes = 0;
 };
 
-json to_json(const msg::EpisodeResult& r, const msg::GroundTruth& before, const msg::GroundTruth& after, bool success) {
+// Every ground-truth sample of the episode in flight, gathered on an executor thread
+// as the sim publishes them (about 50 per second of sim time while a command runs).
+class TruthLog {
+ public:
+  explicit TruthLog(dds::Participant& pp)
+      : executor_(pp),
+        reader_(pp, executor_, "exg/sim/ground_truth", dds::QosProfile::state,
+                [this](const msg::GroundTruth& g) {
+                  std::lock_guard lock(mutex_);
+                  samples_.push_back(g);
+                  last_ = steady_clock::now();
+                },
+                4096) {
+    executor_.start();
+  }
+  ~TruthLog() { executor_.stop(); }
+  void clear() {
+    std::lock_guard lock(mutex_);
+    samples_.clear();
+  }
+  // The samples of `seed`, once none has come for `quiet` (the last ones of the episode
+  // may still be on their way when the executive's reply arrives), at most `limit`.
+  std::vector<msg::GroundTruth> of(uint64_t seed, milliseconds quiet, milliseconds limit) {
+    for (const auto end = steady_clock::now() + limit; steady_clock::now() < end;) {
+      {
+        std::lock_guard lock(mutex_);
+        if (steady_clock::now() - last_ > quiet) break;
+      }
+      std::this_thread::sleep_for(milliseconds(10));
+    }
+    std::lock_guard lock(mutex_);
+    std::vector<msg::GroundTruth> out;
+    for (const auto& g : samples_)
+      if (g.seed == seed) out.push_back(g);
+    return out;
+  }
+
+ private:
+  dds::Executor executor_;
+  std::mutex mutex_;
+  std::vector<msg::GroundTruth> samples_;
+  steady_clock::time_point last_ = steady_clock::now();
+  dds::Reader<msg::GroundTruth> reader_;
+};
+
+json to_json(const msg::EpisodeResult& r, const std::vector<msg::GroundTruth>& truth,
+             const results::HoldVerdict& hold, bool success) {
+  const msg::GroundTruth before = truth.empty() ? msg::GroundTruth{} : truth.front();
   json j;
   j["seed"] = r.seed;
   j["reposer"] = r.reposer;
-  j["box_size"] = {before.box_size.x, before.box_size.y, before.box_size.z};
-  j["box_mass"] = before.box_mass;
-  j["friction"] = before.friction;
-  j["placement"] = before.placement;
-  j["certified"] = r.certified;
+  if (!truth.empty()) {  // a system lost before its reset never said what the box was
+    j["box_size"] = {before.box_size.x, before.box_size.y, before.box_size.z};
+    j["box_mass"] = before.box_mass;
+    j["friction"] = before.friction;
+    j["placement"] = before.placement;
+  }
+  j["certification"] = results::to_string(r.certification);
   j["goal_found"] = r.goal_found;
   j["goal_face"] = r.goal_face;
   const auto& g = r.goal_pose;
@@ -136,8 +198,10 @@ json to_json(const msg::EpisodeResult& r, const msg::GroundTruth& before, const 
   j["grasp_attempts"] = r.grasp_attempts;
   j["drops"] = r.drops;
   j["executive_grasped"] = r.grasped;
-  j["lift_m"] = after.box_pose.position.z - before.box_pose.position.z;
+  j["held_s"] = hold.held_s;
+  j["max_lift_m"] = hold.max_height_m;  // the box's lowest corner above the floor, at its highest
   j["success"] = success;
+  if (!success && r.certification == msg::Certification::UNGRASPABLE) j["evaluator"] = hold.why_not;
   j["failure_reason"] = r.failure_reason;
   j["failure_detail"] = r.failure_detail;
   json stages = json::object();
@@ -154,8 +218,8 @@ void progress(Tally& t, int total, steady_clock::time_point start) {
   const double elapsed = duration<double>(steady_clock::now() - start).count();
   const double eta = t.done ? elapsed / t.done * (total - t.done) : 0;
   const int width = 30, filled = total ? width * t.done / total : width;
-  std::fprintf(stderr, "\r[%s%s] %d/%d  success %d/%d certified  ETA %.0f s   ", std::string(filled, '#').c_str(),
-               std::string(width - filled, '.').c_str(), t.done, total, t.successes, t.certified, eta);
+  std::fprintf(stderr, "\r[%s%s] %d/%d  success %d/%d  ETA %.0f s   ", std::string(filled, '#').c_str(),
+               std::string(width - filled, '.').c_str(), t.done, total, t.successes, t.benchmark, eta);
   std::fflush(stderr);
 }
 
@@ -179,6 +243,49 @@ void wait_for_quiet_domain(dds::Participant& pp, const std::string& domain) {
   for (const auto& c : seen) who += (who.empty() ? "" : ", ") + c;
   throw CliError("DDS domain " + domain + " is in use by another system (heartbeats from " + who +
                  "); stop it or pick other domains with --domain-base");
+}
+
+// The output of `command` run in the source tree, trailing newline cut ("" if it fails).
+std::string source_tree(const std::string& command) {
+  const std::string full = "git -C '" EXG_SOURCE_DIR "' " + command + " 2>/dev/null";
+  std::string out;
+  if (FILE* f = popen(full.c_str(), "r")) {
+    char buf[256];
+    while (std::fgets(buf, sizeof buf, f)) out += buf;
+    pclose(f);
+  }
+  while (!out.empty() && out.back() == '\n') out.pop_back();
+  return out;
+}
+
+// What ran: the code, the command, the launch file, and every running component's
+// parameters as it answers list_parameters.
+json provenance(dds::Participant& pp, const EvalOptions& o) {
+  json p;
+  p["commit"] = source_tree("rev-parse HEAD");
+  p["uncommitted_changes"] = !source_tree("status --porcelain --untracked-files=no").empty();
+  p["command"] = o.command;
+  p["launch"] = o.launch;
+  p["launch_args"] = o.launch_args;
+  p["reposer"] = o.reposer;
+  p["jobs"] = o.jobs;
+  p["started"] = std::time(nullptr);
+  graph::Graph g(pp);
+  g.wait(milliseconds(1500));
+  const std::string suffix = "/list_parameters/request";
+  for (const auto& [topic, info] : g.topics()) {
+    if (topic.rfind("exg/", 0) != 0 || !topic.ends_with(suffix) || info.readers.empty()) continue;
+    const std::string name = topic.substr(4, topic.size() - suffix.size() - 4);
+    try {
+      dds::Client<msg::ListParametersRequest, msg::ListParametersReply> list(pp, "exg/" + name + "/list_parameters");
+      json params = json::object();
+      for (const auto& pi : list.call({}, seconds(5)).params) params[pi.name] = pi.value;
+      p["parameters"][name] = params;
+    } catch (const std::exception& e) {
+      p["parameters"][name] = {{"error", e.what()}};
+    }
+  }
+  return p;
 }
 
 void run_job(int job, const std::vector<uint64_t>& seeds, const EvalOptions& o, std::ofstream& out,
@@ -205,9 +312,7 @@ void run_job(int job, const std::vector<uint64_t>& seeds, const EvalOptions& o, 
   } stop_system{launcher};
 
   dds::Client<msg::RunEpisodeRequest, msg::RunEpisodeReply> run(pp, "exg/executive/run_episode");
-  // Deep enough to hold every truth the sim publishes during an episode (one per
-  // reset and per command): the first of a seed is the start, the last the end.
-  dds::Reader<msg::GroundTruth> truth(pp, "exg/sim/ground_truth", dds::QosProfile::state, 256);
+  TruthLog truth(pp);
   // The executive retries what other lost components interrupt; its own loss is ours
   // to see: a loss of it since `executive_losses` means the system is not whole.
   lifecycle_manager::LossWatch watch(pp);
@@ -229,13 +334,19 @@ void run_job(int job, const std::vector<uint64_t>& seeds, const EvalOptions& o, 
   };
   const auto executive_lost = [&] { return watch.losses("executive") != executive_losses; };
   wait_up("the system did not come up");
+  if (job == 0) {
+    const json record{{"provenance", provenance(pp, o)}};
+    std::lock_guard lock(out_mutex);
+    out << record.dump() << "\n";
+    out.flush();
+  }
   for (uint64_t seed : seeds) {
     if (interrupted()) break;
     msg::RunEpisodeReply rep;
     json lost_executive = json::array();  // attempts cut short by the executive's own loss
     for (int attempt = 0;; ++attempt) {
       if (executive_lost()) wait_up("the executive was lost and not restored");  // between episodes
-      truth.take();  // what came before this attempt
+      truth.clear();  // what came before this attempt
       try {
         rep = run.call(msg::RunEpisodeRequest{{}, seed, o.reposer, 0}, seconds(600), executive_lost);
         break;
@@ -255,19 +366,13 @@ void run_job(int job, const std::vector<uint64_t>& seeds, const EvalOptions& o, 
     }
     if (!rep.status.ok && rep.result.failure_reason != "component_lost")  // the request itself is wrong
       throw CliError("episode " + std::to_string(seed) + ": the executive refused it: " + rep.status.message);
-    std::vector<msg::GroundTruth> seen;
-    for (int i = 0; i < 40; ++i) {  // reliable, so they arrive; allow for the last in flight
-      for (auto& g : truth.take())
-        if (g.seed == seed) seen.push_back(g);
-      std::this_thread::sleep_for(milliseconds(5));
-    }
-    if (seen.empty() && rep.result.failure_reason != "component_lost")
+    const std::vector<msg::GroundTruth> seen = truth.of(seed, milliseconds(100), seconds(2));
+    if (seen.empty() && rep.result.certification != msg::Certification::COULD_NOT_TELL)
       throw CliError("no ground truth for episode " + std::to_string(seed));
-    const msg::GroundTruth before = seen.empty() ? msg::GroundTruth{} : seen.front();
-    const msg::GroundTruth after = seen.empty() ? before : seen.back();
-    const bool lifted = after.box_pose.position.z - before.box_pose.position.z >= 0.10;
-    const bool success = rep.status.ok && rep.result.certified && rep.result.grasped && lifted;
-    json line = to_json(rep.result, before, after, success);
+    const results::HoldVerdict hold = results::judge_hold(seen);
+    const bool success = rep.result.certification == msg::Certification::UNGRASPABLE && hold.held;
+    json line = to_json(rep.result, seen, hold, success);
+    line["job"] = job;
     for (auto& i : lost_executive) line["interruptions"].push_back(i);
     {
       std::lock_guard lock(out_mutex);
@@ -286,9 +391,8 @@ void run_job(int job, const std::vector<uint64_t>& seeds, const EvalOptions& o, 
       memory->flush();
     }
     ++tally.done;
-    tally.certified += rep.result.certified;
+    tally.benchmark += rep.result.certification != msg::Certification::GRASPABLE;
     tally.successes += success;
-    ++tally.reasons[success ? "success" : rep.result.failure_reason.empty() ? "not_lifted" : rep.result.failure_reason];
     progress(tally, total, start);
   }
 }
@@ -297,22 +401,17 @@ void eval(const EvalOptions& o) {
   install_interrupt_handler();
   std::set<uint64_t> done;
   if (o.resume && std::filesystem::exists(o.out)) {
-    // A run killed mid-write leaves a partial last line: cut it off, its seed runs again.
-    {
+    // A run killed mid-write leaves a partial last line: cut it off, its seed runs
+    // again. Any other bad line is an error (read_results names it).
+    const results::ResultsFile earlier = results::read_results(o.out);
+    if (earlier.torn_last_line) {
       std::ifstream raw(o.out, std::ios::binary);
       const std::string all((std::istreambuf_iterator<char>(raw)), std::istreambuf_iterator<char>());
       const auto last_newline = all.rfind('\n');
-      const std::size_t keep = last_newline == std::string::npos ? 0 : last_newline + 1;
-      if (keep < all.size()) std::filesystem::resize_file(o.out, keep);
+      std::filesystem::resize_file(o.out, last_newline == std::string::npos ? 0 : last_newline + 1);
+      std::fprintf(stderr, "%s: cut a torn last line (its seed runs again)\n", o.out.c_str());
     }
-    std::ifstream in(o.out);
-    for (std::string line; std::getline(in, line);) {
-      try {
-        done.insert(json::parse(line).at("seed").get<uint64_t>());
-      } catch (const std::exception&) {
-        // a torn last line from a killed run: that seed runs again
-      }
-    }
+    for (const auto& line : earlier.lines) done.insert(line["seed"].get<uint64_t>());
   } else if (std::ifstream(o.out).good()) {
     throw CliError(o.out + " exists; use --resume to continue it or remove it");
   }
@@ -349,38 +448,7 @@ void eval(const EvalOptions& o) {
     if (!e.empty()) throw CliError(e);
 
   // Summary over the whole file (resumed runs included).
-  std::ifstream in(o.out);
-  int n = 0, certified = 0, success = 0;
-  std::map<std::string, int> reasons;
-  // Success by the box's larger footprint edge and by friction, certified episodes only.
-  std::map<std::string, std::pair<int, int>> by_size, by_friction;
-  for (std::string line; std::getline(in, line);) {
-    const json j = json::parse(line, nullptr, false);
-    if (j.is_discarded()) continue;
-    ++n;
-    if (!j["certified"].get<bool>()) {
-      ++reasons["not_certified (excluded)"];
-      continue;
-    }
-    ++certified;
-    const bool ok = j["success"].get<bool>();
-    if (ok) ++success;
-    const double edge = std::max(j["box_size"][0].get<double>(), j["box_size"][1].get<double>());
-    auto& s1 = by_size[bin_label(edge, 0.10, 0.05)];
-    auto& s2 = by_friction[bin_label(j["friction"].get<double>(), 0.3, 0.1)];
-    s1.first += ok, ++s1.second, s2.first += ok, ++s2.second;
-    ++reasons[j["success"].get<bool>() ? "success" : j["failure_reason"].get<std::string>()];
-  }
-  const auto [lo, hi] = wilson_interval(success, certified);
-  std::printf("%d episodes in %s, %d certified ungraspable at the start\n", n, o.out.c_str(), certified);
-  std::printf("grasp success: %d/%d = %.1f%% (95%% Wilson interval %.1f%% .. %.1f%%)\n", success, certified,
-              certified ? 100.0 * success / certified : 0.0, 100 * lo, 100 * hi);
-  std::printf("by outcome:\n");
-  for (const auto& [r, c] : reasons) std::printf("  %-28s %d\n", r.c_str(), c);
-  std::printf("success by the box's longer footprint edge (m):\n");
-  for (const auto& [b, v] : by_size) std::printf("  %-28s %d/%d\n", b.c_str(), v.first, v.second);
-  std::printf("success by table and bin friction:\n");
-  for (const auto& [b, v] : by_friction) std::printf("  %-28s %d/%d\n", b.c_str(), v.first, v.second);
+  std::fputs(results::format_summary(results::summarize(results::read_results(o.out).lines)).c_str(), stdout);
 }
 
 }  // namespace
@@ -388,12 +456,13 @@ void eval(const EvalOptions& o) {
 void add_eval_commands(CLI::App& app) {
   auto o = std::make_shared<EvalOptions>();
   auto* e = app.add_subcommand("eval", "run seeded episodes and write one JSON line each");
-  auto* first = e->add_option("--seed", o->seed, "first seed")->capture_default_str();
+  auto* first = e->add_option("--seed", o->seed, "first seed")->capture_default_str()->check(CLI::NonNegativeNumber);
   auto* count = e->add_option("--episodes", o->episodes, "how many episodes")->capture_default_str()
                     ->check(CLI::PositiveNumber);
   e->add_option("--seeds", o->seeds, "these seeds instead, e.g. 12,40,41 (an earlier run's failures)")
+      ->check(CLI::NonNegativeNumber)
       ->delimiter(',')->excludes(first)->excludes(count);
-  e->add_option("--reposer", o->reposer, "reposer to use (none: grasp at once)")->capture_default_str();
+  e->add_option("--reposer", o->reposer, "reposer to use: none (grasp at once), mpc or learned")->capture_default_str();
   e->add_option("--jobs", o->jobs, "episodes at a time, each with its own system and DDS domain")
       ->capture_default_str()->check(CLI::Range(1, 16));
   e->add_option("--out", o->out, "results file (JSON lines)")->capture_default_str();
@@ -410,8 +479,16 @@ void add_eval_commands(CLI::App& app) {
                                "launch file of the system each job starts (with --reposer learned: bringup/learned.yaml)")
                      ->capture_default_str()->check(CLI::ExistingFile);
   e->callback([o, launch] {
+    // Refused before anything starts: a reposer no launch file serves.
+    const auto known = known_reposers().find(o->reposer);
+    if (known == known_reposers().end()) {
+      std::string names;
+      for (const auto& [k, file] : known_reposers()) names += (names.empty() ? "" : ", ") + k;
+      throw CliError("unknown reposer '" + o->reposer + "' (known: " + names + ")");
+    }
     // The default system re-poses with reposer_mpc; the learned one is in its own file.
-    if (o->reposer == "learned" && launch->count() == 0) o->launch = EXG_SOURCE_DIR "/bringup/learned.yaml";
+    if (launch->count() == 0) o->launch = known->second;
+    o->command = command_line();
     eval(*o);
   });
 }

@@ -1,5 +1,7 @@
-// exg report FILE --out DIR: one self-contained HTML page (plots as inline SVG,
-// frames as inline PNG) from an exg eval results file, viewable offline.
+// exg report FILE... --out DIR: one self-contained HTML page (plots as inline SVG,
+// frames as inline PNG) from exg eval results files, viewable offline. Several files
+// (shards of one benchmark) are merged, a seed once; the counting is
+// tools/exg/results.hpp's, as exg eval's summary.
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +14,7 @@
 #include "components/sim/cloud.hpp"
 #include "components/sim/world.hpp"
 #include "tools/exg/cli_common.hpp"
+#include "tools/exg/results.hpp"
 #include "tools/exg/stats.hpp"
 
 namespace exg::cli {
@@ -22,7 +25,7 @@ using json = nlohmann::json;
 namespace fs = std::filesystem;
 
 struct ReportOptions {
-  std::string file;
+  std::vector<std::string> files;
   std::string out = "out/report";
   int frames = 4;
 };
@@ -97,7 +100,7 @@ std::string flow_lines(const std::vector<json>& rows) {
     << "' y='" << h - 8 << "' font-size='10'>start</text><text x='" << w - 60 << "' y='" << h - 8
     << "' font-size='10'>step " << steps << "</text>";
   for (const auto& j : rows) {
-    if (!j.value("certified", false) || j["goal_flow"].empty()) continue;
+    if (results::certification_of(j) == "graspable" || j["goal_flow"].empty()) continue;
     s << "<polyline fill='none' stroke-width='1' stroke='" << (j.value("success", false) ? "#2a9d4a" : "#999")
       << "' stroke-opacity='0.6' points='" << x(0) << "," << y(j.value("initial_goal_flow", 0.0));
     std::size_t k = 0;
@@ -108,40 +111,69 @@ std::string flow_lines(const std::vector<json>& rows) {
   return s.str();
 }
 
-void report(const ReportOptions& o) {
-  std::ifstream in(o.file);
-  if (!in) throw CliError("cannot read " + o.file);
-  std::vector<json> rows;
-  for (std::string line; std::getline(in, line);) {
-    auto j = json::parse(line, nullptr, false);
-    if (!j.is_discarded()) rows.push_back(j);
-  }
-  if (rows.empty()) throw CliError(o.file + " has no result lines");
-  int certified = 0, success = 0;
-  std::map<std::string, int> outcomes;
-  std::map<std::string, std::pair<int, int>> by_size, by_friction, by_density;
-  std::map<std::string, std::pair<double, int>> stage_time;
+// As a table: every tally of `m` with its rate.
+std::string tally_rows(const std::map<std::string, results::Tally>& m) {
+  std::ostringstream s;
+  for (const auto& [k, v] : m)
+    s << "<tr><td>" << html_escape(k) << "</td><td>" << v.successes << "/" << v.trials << "</td></tr>";
+  return s.str();
+}
+
+// One row per episode: what became of it and why, in seed order.
+std::string episode_table(std::vector<json> rows) {
+  std::sort(rows.begin(), rows.end(), [](const json& a, const json& b) { return a["seed"] < b["seed"]; });
+  std::ostringstream s;
+  s << "<table><tr><th>seed</th><th>outcome</th><th>reason</th><th>steps</th><th>decision time (s)</th></tr>";
   for (const auto& j : rows) {
+    double decide = 0;
+    for (const auto& a : j["actions"]) decide += a.value("decision_s", 0.0);
+    std::string why = j.value("failure_detail", "");
+    if (j.contains("evaluator")) why = "evaluator: " + j["evaluator"].get<std::string>() + (why.empty() ? "" : "; " + why);
+    char t[32];
+    std::snprintf(t, sizeof t, "%.2f", decide);
+    s << "<tr><td>" << j["seed"].get<uint64_t>() << "</td><td>" << html_escape(results::outcome_of(j)) << "</td><td>"
+      << html_escape(why.size() > 160 ? why.substr(0, 160) + "..." : why) << "</td><td>" << j["actions"].size()
+      << "</td><td>" << t << "</td></tr>";
+  }
+  s << "</table>";
+  return s.str();
+}
+
+// What ran, from each exg eval run's provenance record.
+std::string provenance_section(const std::vector<json>& records) {
+  std::ostringstream s;
+  s << "<h2>Provenance</h2>";
+  if (records.empty()) return s.str() + "<p>The results files say nothing of what ran (written before provenance was kept).</p>";
+  for (const auto& p : records) {
+    s << "<table><tr><th>commit</th><td>" << html_escape(p.value("commit", "?"))
+      << (p.value("uncommitted_changes", false) ? " (with uncommitted changes)" : "") << "</td></tr><tr><th>command</th><td><code>"
+      << html_escape(p.value("command", "?")) << "</code></td></tr><tr><th>launch file</th><td>"
+      << html_escape(p.value("launch", "?")) << "</td></tr></table><details><summary>parameters of every component</summary><table>";
+    if (p.contains("parameters"))
+      for (const auto& [component, params] : p["parameters"].items())
+        for (const auto& [name, value] : params.items())
+          s << "<tr><td>" << html_escape(component) << "</td><td>" << html_escape(name) << "</td><td>"
+            << html_escape(value.is_string() ? value.get<std::string>() : value.dump()) << "</td></tr>";
+    s << "</table></details>";
+  }
+  return s.str();
+}
+
+void report(const ReportOptions& o) {
+  const results::ResultsFile merged = results::merge_results(o.files);
+  const std::vector<json>& rows = merged.lines;
+  std::string sources;
+  for (const auto& f : o.files) sources += (sources.empty() ? "" : ", ") + f;
+  if (merged.torn_last_line) std::cerr << "warning: a torn last line was skipped\n";
+  if (rows.empty()) throw CliError(sources + " has no result lines");
+  const results::Summary sum = results::summarize(rows);
+  std::map<std::string, std::pair<double, int>> stage_time;
+  for (const auto& j : rows)
     for (auto& [stage, t] : j["stage_seconds"].items()) {
       stage_time[stage].first += t.get<double>();
       ++stage_time[stage].second;
     }
-    if (!j["certified"].get<bool>()) {
-      ++outcomes["not certified (excluded)"];
-      continue;
-    }
-    ++certified;
-    const bool ok = j["success"].get<bool>();
-    success += ok;
-    ++outcomes[ok ? "success" : j["failure_reason"].get<std::string>()];
-    const auto& sz = j["box_size"];
-    const double volume = sz[0].get<double>() * sz[1].get<double>() * sz[2].get<double>();
-    auto add = [&](auto& m, const std::string& k) { m[k].first += ok, ++m[k].second; };
-    add(by_size, bin_label(std::max(sz[0].get<double>(), sz[1].get<double>()), 0.10, 0.05));
-    add(by_friction, bin_label(j["friction"].get<double>(), 0.3, 0.1));
-    add(by_density, bin_label(j["box_mass"].get<double>() / volume, 50, 30));
-  }
-  const auto [lo, hi] = wilson_interval(success, certified);
+  const auto [lo, hi] = wilson_interval(sum.successes, sum.denominator());
 
   fs::create_directories(o.out);
   std::ostringstream h;
@@ -149,25 +181,35 @@ void report(const ReportOptions& o) {
        "body{font-family:sans-serif;max-width:1000px;margin:2em auto;color:#222}table{border-collapse:collapse}"
        "td,th{border:1px solid #ccc;padding:4px 10px;text-align:left}figure{display:inline-block;margin:1em}"
        "img{width:320px;border:1px solid #ccc}</style></head><body>";
-  h << "<h1>exgrasp evaluation</h1><p>" << html_escape(o.file) << ": " << rows.size() << " episodes, reposer "
+  h << "<h1>exgrasp evaluation</h1><p>" << html_escape(sources) << ": " << rows.size() << " episodes, reposer "
     << html_escape(rows.front().value("reposer", "?")) << "</p>";
-  h << "<h2>Summary</h2><table><tr><th>episodes</th><td>" << rows.size() << "</td></tr><tr><th>certified ungraspable</th><td>"
-    << certified << "</td></tr><tr><th>grasp success</th><td>" << success << "/" << certified << " = "
-    << (certified ? 100.0 * success / certified : 0.0) << "% (95% Wilson interval " << 100 * lo << "% .. " << 100 * hi
-    << "%)</td></tr></table>";
+  h << "<h2>Summary</h2><table><tr><th>episodes</th><td>" << sum.episodes
+    << "</td></tr><tr><th>ungraspable at the start (the benchmark)</th><td>" << sum.ungraspable
+    << "</td></tr><tr><th>could not tell (failures before certification, counted)</th><td>" << sum.could_not_tell
+    << "</td></tr><tr><th>graspable at the start (excluded)</th><td>" << sum.graspable
+    << "</td></tr><tr><th>grasp success</th><td>" << sum.successes << "/" << sum.denominator() << " = "
+    << (sum.denominator() ? 100.0 * sum.successes / sum.denominator() : 0.0) << "% (95% Wilson interval " << 100 * lo
+    << "% .. " << 100 * hi << "%)</td></tr></table>"
+    << "<p>Success is the evaluator's, from the ground truth: the box's lowest corner at least 5 cm above the bin floor "
+       "and between the pads through the last second of the episode, sampled every 20 ms of sim time.</p>";
   h << "<h3>Outcomes</h3><table>";
-  for (const auto& [k, v] : outcomes) h << "<tr><td>" << html_escape(k) << "</td><td>" << v << "</td></tr>";
+  for (const auto& [k, v] : sum.outcomes) h << "<tr><td>" << html_escape(k) << "</td><td>" << v << "</td></tr>";
   h << "</table><h3>Mean time per stage (s)</h3><table>";
   for (const auto& [k, v] : stage_time) h << "<tr><td>" << html_escape(k) << "</td><td>" << v.first / v.second << "</td></tr>";
   h << "</table><h2>Success against the physics</h2>";
-  h << bars("success by the box's longer footprint edge (m)", by_size) << bars("success by friction", by_friction)
-    << bars("success by density (kg/m³)", by_density);
+  auto as_pairs = [](const std::map<std::string, results::Tally>& m) {
+    std::map<std::string, std::pair<int, int>> out;
+    for (const auto& [k, v] : m) out[k] = {v.successes, v.trials};
+    return out;
+  };
+  h << bars("success by the box's longer footprint edge (m)", as_pairs(sum.by_size))
+    << bars("success by friction", as_pairs(sum.by_friction)) << bars("success by density (kg/m³)", as_pairs(sum.by_density));
   h << "<h2>Goal flow over re-posing steps</h2>";
   std::map<std::string, std::pair<int, int>> by_steps;  // steps taken, among the grasped
   bool any_steps = false;
   for (const auto& j : rows) {
     any_steps = any_steps || !j["actions"].empty();
-    if (j.value("certified", false) && j.value("success", false)) {
+    if (j.value("success", false)) {
       const std::size_t n = j["actions"].size();
       ++by_steps[(n < 10 ? " " : "") + std::to_string(n)].first;
     }
@@ -199,6 +241,7 @@ void report(const ReportOptions& o) {
       << html_escape(rows[k]["success"].get<bool>() ? "grasped" : rows[k].value("failure_reason", "")) << "</figcaption></figure>";
   }
   fs::remove_all(o.out + "/frames");
+  h << "<h2>Episodes</h2>" << episode_table(rows) << provenance_section(merged.provenance);
   h << "</body></html>\n";
   std::ofstream(o.out + "/index.html") << h.str();
   std::cout << "report: " << fs::absolute(o.out + "/index.html").string() << "\n";
@@ -208,8 +251,9 @@ void report(const ReportOptions& o) {
 
 void add_report_commands(CLI::App& app) {
   auto o = std::make_shared<ReportOptions>();
-  auto* r = app.add_subcommand("report", "an HTML page from an exg eval results file");
-  r->add_option("file", o->file, "results file (JSON lines)")->required()->check(CLI::ExistingFile);
+  auto* r = app.add_subcommand("report", "an HTML page from exg eval results files (shards are merged)");
+  r->add_option("files", o->files, "results files (JSON lines); several are merged, a seed once")
+      ->required()->check(CLI::ExistingFile);
   r->add_option("--out", o->out, "output folder")->capture_default_str();
   r->add_option("--frames", o->frames, "episodes whose start is rendered")->capture_default_str();
   r->callback([o] { report(*o); });

@@ -96,6 +96,7 @@ int main(int argc, char** argv) {
   bool resume = false, plot_only = false;
   std::vector<std::string> compare;
   std::string evaluate;
+  uint64_t eval_seed = 5000;  // the validation seeds the checkpoints are chosen on
   int eval_episodes = 50;
   bool at_demonstrated = false, sampled = false;
   std::string imitation;
@@ -106,7 +107,10 @@ int main(int argc, char** argv) {
   app.add_flag("--resume", resume, "go on from OUT's checkpoint (the replay buffer starts empty)");
   app.add_option("--evaluate", evaluate,
                  "no training: act greedily with this checkpoint (or 'mpc': the demonstrator, --demo-budget each) "
-                 "in the training environment for --eval-episodes from --episode-seed, and say how it did");
+                 "in the training environment for --eval-episodes from --eval-seed, and say how it did");
+  app.add_option("--eval-seed", eval_seed,
+                 "first seed of --evaluate: the validation seeds (the benchmark is 0-199, training from --episode-seed)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
   app.add_option("--eval-episodes", eval_episodes, "episodes of --evaluate")->capture_default_str()
       ->check(CLI::PositiveNumber);
   app.add_flag("--at-demonstrated-points", at_demonstrated,
@@ -170,7 +174,7 @@ int main(int argc, char** argv) {
   app.add_flag("--keep-checkpoints", p.keep_checkpoints, "also keep every checkpoint as OUT/checkpoint-STEPS.pt, and one every 1000 pretraining updates "
                 "(OUT/checkpoint-pretrain-UPDATES.pt)");
   app.add_option("--seed", p.seed, "the learner's seed")->capture_default_str();
-  app.add_option("--episode-seed", p.episode_seed, "first benchmark seed trained on (evaluation uses 0 and up)")
+  app.add_option("--episode-seed", p.episode_seed, "first benchmark seed trained on")
       ->capture_default_str();
   app.add_option("--hidden", p.network.hidden, "per-point feature width")->capture_default_str();
   app.add_option("--global", p.network.global, "global feature width")->capture_default_str();
@@ -214,7 +218,7 @@ int main(int argc, char** argv) {
         return 0;
       }
       const auto e = exg::reposer_learned::evaluate_in_env(
-          policy.get(), p, p.episode_seed, eval_episodes,
+          policy.get(), p, eval_seed, eval_episodes,
           [&](int done) { std::fprintf(stderr, "\r%d/%d episodes", done, eval_episodes); },
           {at_demonstrated, sampled});
       std::fprintf(stderr, "\n");

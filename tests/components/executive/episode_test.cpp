@@ -24,7 +24,7 @@ TEST(Episode, BaselineEpisodeIsCertifiedAndFindsNoGraspOnAFlatBox) {
   ASSERT_TRUE(rep.status.ok) << rep.status.message;
   const auto& r = rep.result;
   EXPECT_EQ(r.seed, 5u);
-  EXPECT_TRUE(r.certified);
+  EXPECT_EQ(r.certification, Certification::UNGRASPABLE);
   EXPECT_FALSE(r.grasped);
   EXPECT_EQ(r.failure_reason, "no_grasp") << r.failure_detail;
   EXPECT_TRUE(r.goal_found) << "the pose reasoner knows a graspable pose";

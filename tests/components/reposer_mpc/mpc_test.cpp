@@ -121,6 +121,33 @@ TEST(Mpc, TheChosenActionLowersGoalFlowInTheModel) {
               d.predicted_goal_flow, 0.01);
 }
 
+// Bounded by rollouts (the default), a decision is a function of its inputs and seed:
+// the same on one thread or two, with exactly the rollouts asked for.
+TEST(Mpc, ADecisionByRolloutsIsTheSameOnAnyNumberOfThreads) {
+  auto& f = fixture();
+  const Seen s = observe(5);
+  InternalModel model(f.statics, f.hand, s.view.size, {});
+  planners::CollisionWorld world(kScene);
+  world.set_object({s.view.pose, s.view.size});
+  std::vector<Decision> d;
+  for (int threads : {1, 2, 1}) {
+    MpcParams p;
+    p.max_rollouts = 70;  // two whole batches of 32 and a cut one of 6
+    p.threads = threads;
+    p.seed = 42;
+    d.push_back(decide(model, s.view, s.goal, push_plan_check(f.models.robot, world, planners::RobotModel::kHome, {}),
+                       p, hand_clear_check(f.models.hand, world, 0.05)));
+  }
+  for (const Decision& x : d) {
+    ASSERT_TRUE(x.found) << x.why_not;
+    EXPECT_EQ(x.rollouts, 70);
+    EXPECT_EQ(x.iterations, 3);
+    EXPECT_EQ(x.action.contact, d[0].action.contact);
+    EXPECT_EQ(x.action.motion, d[0].action.motion);
+    EXPECT_EQ(x.predicted_goal_flow, d[0].predicted_goal_flow);
+  }
+}
+
 TEST(Mpc, KeepsToItsTimeBudget) {
   auto& f = fixture();
   const Seen s = observe(5);
@@ -130,6 +157,7 @@ TEST(Mpc, KeepsToItsTimeBudget) {
   for (double budget : {0.3, 1.0}) {
     MpcParams p;
     p.time_budget_s = budget;
+    p.max_rollouts = 0;  // the budget alone
     // The deadline may be overrun by the check or rollout already under way, so the
     // allowance is the slowest check this run saw (a sanitizer build's are several
     // times slower) plus one rollout, not a fixed figure.
