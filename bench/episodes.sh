@@ -60,7 +60,7 @@ t2=$(run_eval 2 "$work/j2.jsonl")
 python3 - "$work" "$t1" "$t2" "$EPISODES" "$ROWS" <<'EOF'
 import json, statistics, sys
 work, t1, t2, n, rows_path = sys.argv[1], float(sys.argv[2]), float(sys.argv[3]), int(sys.argv[4]), sys.argv[5]
-eps = [json.loads(l) for l in open(f"{work}/j1.jsonl")]
+eps = [e for e in map(json.loads, open(f"{work}/j1.jsonl")) if "provenance" not in e]  # results, not what ran
 rows = []
 def row(figure, value, unit, **extra):
     rows.append({"group": "episode", "figure": figure, "value": value, "unit": unit, **extra})

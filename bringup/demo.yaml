@@ -6,7 +6,7 @@ launch:
   - arg: {name: respawn, default: "true", description: restart a process that dies}
   - arg: {name: heartbeat_timeout, default: "2.0", description: seconds without a heartbeat before a component is lost}
   - arg: {name: respawn_timeout, default: "30.0", description: seconds the manager waits for a lost component to come back}
-  - arg: {name: reposer_rollouts, default: "256", description: model rollouts per reposer_mpc decision}
+  - arg: {name: reposer_rollouts, default: "96", description: model rollouts per reposer_mpc decision}
   - arg: {name: service_timeout, default: "30.0", description: seconds the executive waits for any other component's answer}
   - container:
       name: reposer_mpc_container

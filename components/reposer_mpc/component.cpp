@@ -22,7 +22,7 @@ class ReposerMpc : public component::Component {
     auto& p = params();
     p.declare("scene", std::string(EXG_SOURCE_DIR "/models/scene.xml"), "MJCF of the static scene");
     p.declare("gripper_file", std::string(EXG_SOURCE_DIR "/bringup/params/gripper.yaml"), "the gripper's facts");
-    p.declare("rollouts", int64_t{256}, "model rollouts per decision (0: the time budget alone)", 0.0, 1e6);
+    p.declare("rollouts", int64_t{96}, "model rollouts per decision (0: the time budget alone)", 0.0, 1e6);
     p.declare("time_budget_s", 0.0,
               "wall-clock limit per decision (0: none; a decision then repeats exactly, whatever the load)", 0.0, 60.0);
     p.declare("threads", int64_t{0}, "rollout threads (0: one per core)", 0.0, 64.0);

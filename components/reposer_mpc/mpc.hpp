@@ -18,7 +18,7 @@
 namespace exg::reposer_mpc {
 
 struct MpcParams {
-  int max_rollouts = 256;       // rollouts per decision (0: the time budget alone)
+  int max_rollouts = 96;        // rollouts per decision (0: the time budget alone)
   double time_budget_s = 0;     // wall clock per decision, reachability checks included (0: none,
                                 // the decision is bounded by counts and repeatable)
   int threads = 0;              // 0: one per core

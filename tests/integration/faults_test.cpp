@@ -28,7 +28,7 @@ std::vector<json> lines(const std::string& path) {
   std::ifstream in(path);
   for (std::string l; std::getline(in, l);) {
     const json j = json::parse(l, nullptr, false);
-    if (!j.is_discarded()) out.push_back(j);
+    if (!j.is_discarded() && !j.contains("provenance")) out.push_back(j);  // results, not what ran
   }
   return out;
 }
@@ -41,7 +41,7 @@ std::string domain_base() { return std::to_string(std::atoi(std::getenv("EXG_DOM
 
 // What a line says about its episode, without timings (which differ run to run).
 json outcome(json j) {
-  for (const char* k : {"stage_seconds", "interruptions"}) j.erase(k);
+  for (const char* k : {"stage_seconds", "interruptions", "job"}) j.erase(k);
   return j;
 }
 

@@ -75,23 +75,26 @@ TEST(Planner, TheSameRequestGivesTheSamePathWhateverCameBefore) {
   RobotModel robot(kRobot);
   CollisionWorld world(kScene);
   world.set_object(box_in_bin());
-  std::mt19937_64 rng(5);
-  std::vector<std::pair<Joints, Joints>> queries;
-  for (int k = 0; k < 6; ++k) queries.push_back({random_valid(robot, world, rng), random_valid(robot, world, rng)});
   PlannerOptions o;
   o.timeout_s = 60;  // the safety net far off: iterations end the search
+  // Queries the straight line does not solve, so OMPL's sampling decides the path.
+  std::mt19937_64 rng(5);
+  std::vector<std::pair<Joints, Joints>> queries;
   std::vector<JointPath> first;
-  for (const auto& [a, b] : queries) first.push_back(plan_joint_path(robot, world, a, b, o));
-  int planned = 0;
+  for (int k = 0; k < 300 && queries.size() < 4; ++k) {
+    const Joints a = random_valid(robot, world, rng), b = random_valid(robot, world, rng);
+    if (motion_valid(robot, world, a, b, o.finger_width_m, Allowed::nothing, o.check_resolution_rad)) continue;
+    queries.push_back({a, b});
+    first.push_back(plan_joint_path(robot, world, a, b, o));
+  }
+  ASSERT_EQ(queries.size(), 4u);
   for (int k = static_cast<int>(queries.size()) - 1; k >= 0; --k) {  // again, in the other order
     const auto again = plan_joint_path(robot, world, queries[k].first, queries[k].second, o);
     ASSERT_EQ(again.status, first[k].status) << again.message;
     ASSERT_EQ(again.waypoints.size(), first[k].waypoints.size());
     for (std::size_t i = 0; i < again.waypoints.size(); ++i)
       for (int j = 0; j < kDof; ++j) EXPECT_EQ(again.waypoints[i][j], first[k].waypoints[i][j]);
-    planned += again.waypoints.size() > 2;  // a planner's path, not the straight line
   }
-  EXPECT_GE(planned, 2) << "the queries should need the planner, not only the straight line";
 }
 
 TEST(Planner, RandomPathsInTheBinSceneStayCollisionFree) {

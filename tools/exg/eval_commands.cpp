@@ -19,6 +19,7 @@
 
 #include <cmath>
 #include <csignal>
+#include <condition_variable>
 #include <cstring>
 #include <ctime>
 #include <fcntl.h>
@@ -112,6 +113,25 @@ struct Tally {
   int done = 0, benchmark = 0, successes = 0;
 };
 
+// Opened once job 0 has written the provenance line, which must come first in the file.
+class Gate {
+ public:
+  void open() {
+    std::lock_guard lock(mutex_);
+    open_ = true;
+    cv_.notify_all();
+  }
+  void wait() {
+    std::unique_lock lock(mutex_);
+    cv_.wait(lock, [this] { return open_; });
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  bool open_ = false;
+};
+
 // Every ground-truth sample of the episode in flight, gathered on an executor thread
 // as the sim publishes them (about 50 per second of sim time while a command runs).
 class TruthLog {
@@ -202,6 +222,10 @@ json to_json(const msg::EpisodeResult& r, const std::vector<msg::GroundTruth>& t
   j["max_lift_m"] = hold.max_height_m;  // the box's lowest corner above the floor, at its highest
   j["success"] = success;
   if (!success && r.certification == msg::Certification::UNGRASPABLE) j["evaluator"] = hold.why_not;
+  // What the rule before the hold was sampled looked at: the box's centre against its
+  // reset height and the pads at the very end (to compare the two rules on one run).
+  j["centre_lift_m"] = truth.empty() ? 0.0 : truth.back().box_pose.position.z - before.box_pose.position.z;
+  j["pads_at_end"] = !truth.empty() && truth.back().box_between_pads;
   j["failure_reason"] = r.failure_reason;
   j["failure_detail"] = r.failure_detail;
   json stages = json::object();
@@ -289,7 +313,15 @@ json provenance(dds::Participant& pp, const EvalOptions& o) {
 }
 
 void run_job(int job, const std::vector<uint64_t>& seeds, const EvalOptions& o, std::ofstream& out,
-             std::ofstream* memory, std::mutex& out_mutex, Tally& tally, int total, steady_clock::time_point start) {
+             std::ofstream* memory, std::mutex& out_mutex, Tally& tally, int total, steady_clock::time_point start,
+             Gate& provenance_written) {
+  // Job 0 opens the gate however it ends, so the others never wait for ever.
+  struct OpenOnExit {
+    Gate* gate;
+    ~OpenOnExit() {
+      if (gate) gate->open();
+    }
+  } open_on_exit{job == 0 ? &provenance_written : nullptr};
   if (seeds.empty()) return;
   const std::string domain = std::to_string(o.domain_base + job);
   dds::Participant pp("exg/eval", std::stoi(domain));
@@ -339,6 +371,7 @@ void run_job(int job, const std::vector<uint64_t>& seeds, const EvalOptions& o, 
     std::lock_guard lock(out_mutex);
     out << record.dump() << "\n";
     out.flush();
+    provenance_written.open();
   }
   for (uint64_t seed : seeds) {
     if (interrupted()) break;
@@ -374,6 +407,7 @@ void run_job(int job, const std::vector<uint64_t>& seeds, const EvalOptions& o, 
     json line = to_json(rep.result, seen, hold, success);
     line["job"] = job;
     for (auto& i : lost_executive) line["interruptions"].push_back(i);
+    provenance_written.wait();
     {
       std::lock_guard lock(out_mutex);
       out << line.dump() << "\n";
@@ -431,13 +465,14 @@ void eval(const EvalOptions& o) {
   if (!o.memory.empty()) memory = std::make_unique<std::ofstream>(o.memory, o.resume ? std::ios::app : std::ios::trunc);
   std::mutex out_mutex;
   Tally tally;
+  Gate provenance_written;
   const auto start = steady_clock::now();
   std::vector<std::thread> jobs;
   std::vector<std::string> errors(o.jobs);
   for (int j = 0; j < o.jobs; ++j)
     jobs.emplace_back([&, j] {
       try {
-        run_job(j, per_job[j], o, out, memory.get(), out_mutex, tally, total, start);
+        run_job(j, per_job[j], o, out, memory.get(), out_mutex, tally, total, start, provenance_written);
       } catch (const std::exception& e) {
         errors[j] = e.what();
       }
