@@ -7,7 +7,7 @@
 #include <mutex>
 
 #include <ompl/base/spaces/RealVectorStateSpace.h>
-#include <ompl/base/terminationconditions/IterationTerminationCondition.h>
+#include <ompl/base/spaces/RealVectorStateProjections.h>
 #include <ompl/geometric/PathSimplifier.h>
 #include <ompl/geometric/SimpleSetup.h>
 #include <ompl/geometric/planners/est/BiEST.h>
@@ -16,7 +16,6 @@
 #include <ompl/geometric/planners/kpiece/KPIECE1.h>
 #include <ompl/geometric/planners/kpiece/LBKPIECE1.h>
 #include <ompl/geometric/planners/prm/LazyPRM.h>
-#include <ompl/geometric/planners/prm/PRM.h>
 #include <ompl/geometric/planners/rrt/BiTRRT.h>
 #include <ompl/geometric/planners/rrt/RRT.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
@@ -35,7 +34,8 @@ namespace {
 // OMPL's random generators draw their seeds from one process-wide sequence, so a
 // plan would depend on every plan made before it in the process. Each generator a
 // plan uses is seeded from the request instead: the planner's own (where it has one),
-// every state sampler, and the path simplifier's.
+// every state sampler, and the path simplifier's. PRM is not offered: it grows its
+// roadmap on a second thread, timed by the clock, so no count bounds it.
 template <class P>
 class Seeded : public P {
  public:
@@ -70,8 +70,8 @@ const std::map<std::string, Factory>& factories() {
       {"RRTConnect", seeded<og::RRTConnect>()}, {"RRT", seeded<og::RRT>()},
       {"RRTstar", seeded<og::RRTstar>()},       {"BiTRRT", seeded<og::BiTRRT>()},
       {"KPIECE1", seeded<og::KPIECE1>()},       {"BKPIECE1", seeded<og::BKPIECE1>()},
-      {"LBKPIECE1", seeded<og::LBKPIECE1>()},   {"PRM", seeded<og::PRM>()},
-      {"LazyPRM", seeded<og::LazyPRM>()},       {"EST", seeded<og::EST>()},
+      {"LBKPIECE1", seeded<og::LBKPIECE1>()},   {"LazyPRM", seeded<og::LazyPRM>()},
+      {"EST", seeded<og::EST>()},
       {"BiEST", seeded<og::BiEST>()},           {"SBL", seeded<og::SBL>()},
   };
   return f;
@@ -174,8 +174,13 @@ JointPath plan_joint_path(RobotModel& robot, const CollisionWorld& world, const 
     return finish(PlanStatus::SUCCESS, "");
   }
 
-  static std::once_flag quiet;
-  std::call_once(quiet, [] { ompl::msg::setLogLevel(ompl::msg::LOG_WARN); });
+  static std::once_flag once;
+  std::call_once(once, [] {
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    // What no request seeds (KPIECE's discretisation) at least starts from a fixed
+    // seed, so it repeats for the same sequence of plans in a process.
+    ompl::RNG::setSeed(1);
+  });
   const std::uint_fast32_t seed = request_seed(o.seed, from, goal);
   auto space = std::make_shared<ob::RealVectorStateSpace>(kDof);
   ob::RealVectorBounds bounds(kDof);
@@ -184,6 +189,10 @@ JointPath plan_joint_path(RobotModel& robot, const CollisionWorld& world, const 
     bounds.setHigh(i, robot.upper()[i]);
   }
   space->setBounds(bounds);
+  // A fixed projection for the planners that use one (the KPIECE family, SBL):
+  // OMPL's default for seven dimensions is a random one.
+  space->registerDefaultProjection(
+      std::make_shared<ob::RealVectorOrthogonalProjectionEvaluator>(space.get(), std::vector<unsigned>{0, 1, 3}));
   // Every sampler the plan allocates, in the order it allocates them.
   auto samplers = std::make_shared<std::uint_fast32_t>(seed);
   space->setStateSamplerAllocator([samplers](const ob::StateSpace* sp) -> ob::StateSamplerPtr {
@@ -202,19 +211,25 @@ JointPath plan_joint_path(RobotModel& robot, const CollisionWorld& world, const 
   }
   ss.setStartAndGoalStates(s, g);
   ss.setPlanner(factory->second(ss.getSpaceInformation(), seed));
-  // Bounded by iterations, which repeat on any load; the clock is only a safety net.
-  ob::IterationTerminationCondition iterations(static_cast<unsigned>(std::max(1, o.max_iterations)));
-  const ob::PlannerStatus status =
-      ss.solve(ob::plannerOrTerminationCondition(iterations, ob::timedPlannerTerminationCondition(o.timeout_s)));
-  if (status != ob::PlannerStatus::EXACT_SOLUTION) {
-    const bool timed_out = iterations.getTimesCalled() <= static_cast<unsigned>(o.max_iterations);
+  // Bounded by iterations, which repeat on any load; the clock is only a safety net
+  // (a plan it stops depends on the load, and says so).
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.timeout_s);
+  bool clock_stopped = false;
+  auto bounded = [&](int max_calls, int& calls) {
+    return ob::PlannerTerminationCondition([&, max_calls] {
+      if (++calls > max_calls) return true;
+      clock_stopped = std::chrono::steady_clock::now() > deadline;
+      return clock_stopped;
+    });
+  };
+  const ob::PlannerStatus status = ss.solve(bounded(std::max(1, o.max_iterations), out.iterations));
+  if (status != ob::PlannerStatus::EXACT_SOLUTION)
     return finish(PlanStatus::TIMEOUT, o.planner + " found no path within " +
-                                           (timed_out ? std::to_string(o.timeout_s) + " s (the safety net)"
-                                                      : std::to_string(o.max_iterations) + " iterations"));
-  }
+                                           (clock_stopped ? std::to_string(o.timeout_s) + " s (the safety net: depends on the load)"
+                                                          : std::to_string(o.max_iterations) + " iterations"));
   og::PathGeometric& path = ss.getSolutionPath();
-  ob::IterationTerminationCondition simplify_steps(static_cast<unsigned>(std::max(1, o.simplify_iterations)));
-  SeededSimplifier(ss.getSpaceInformation(), seed + 1).simplify(path, simplify_steps);
+  int simplify_calls = 0;
+  SeededSimplifier(ss.getSpaceInformation(), seed ^ 0x5bd1e995u).simplify(path, bounded(std::max(1, o.simplify_iterations), simplify_calls));
   for (const ob::State* st : path.getStates()) out.waypoints.push_back(to_joints(st));
   return finish(PlanStatus::SUCCESS, "");
 }

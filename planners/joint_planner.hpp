@@ -24,7 +24,7 @@ struct PlannerOptions {
   std::string planner = "RRTConnect";  // any OMPL geometric planner, see planner_names()
   int max_iterations = 4000;           // planner iterations: the bound that repeats on any load
   int simplify_iterations = 40;        // checks of the path simplifier's termination condition
-  double timeout_s = 10.0;             // a safety net only: a plan this slow depends on the load
+  double timeout_s = 60.0;             // a safety net only: a plan it stops depends on the load
   double check_resolution_rad = 0.01;  // longest joint step between collision checks
   double finger_width_m = 0.08;        // fingers as they are during the motion
   Allowed allowed = Allowed::nothing;
@@ -36,6 +36,7 @@ struct JointPath {
   std::string message;
   std::vector<Joints> waypoints;  // start first, goal last
   double planning_time_s = 0;
+  int iterations = 0;             // of the planner (0: the straight line was free)
 };
 
 std::vector<std::string> planner_names();

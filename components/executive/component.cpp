@@ -14,7 +14,7 @@ class Executive : public component::Component {
  public:
   explicit Executive(const component::ComponentOptions& o) : Component(o) {
     params().declare("service_timeout_s", 30.0, "timeout of each call to another component", 0.1, 600.0);
-    params().declare("plan_timeout_s", 60.0, "timeout of a motion plan", 0.1, 600.0);
+    params().declare("plan_timeout_s", 120.0, "timeout of a motion plan (motion's own safety net is 60 s)", 0.1, 600.0);
     params().declare("max_grasp_attempts", int64_t{10}, "best grasps tried in turn when planning fails", 1.0, 100.0);
     params().declare("hold_s", 1.0, "the arm holds the lifted object still this long before judging the grasp", 0.0, 30.0);
     params().declare("min_grasp_width_m", 0.01, "fingers closer than this after closing hold nothing", 0.0, 0.08);

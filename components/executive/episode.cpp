@@ -96,6 +96,14 @@ EpisodeResult EpisodeRunner::attempt(uint64_t seed, const std::string& reposer, 
     t0 = Clock::now();
   };
   const auto timeout = o.service_timeout;
+  // Every command goes through here: the sim clock at its end is the episode's end so
+  // far (the evaluator waits for the ground truth up to it).
+  auto execute = [&](const ExecuteRequest& req) {
+    ExecuteReply rep = call(execute_, req, timeout);
+    const Time& t = rep.final_state.header.stamp;
+    if (t.sec != 0 || t.nanosec != 0) result.sim_end = t;  // a refused command has no state
+    return rep;
+  };
 
   // Runs plan segments in turn; the first that stops early ends the run and says why.
   // `widths`, when given, gets the finger widths from the last close on: the close's
@@ -111,7 +119,7 @@ EpisodeResult EpisodeRunner::attempt(uint64_t seed, const std::string& reposer, 
         ex.kind = ExecuteKind::EXECUTE_TRAJECTORY;
         ex.trajectory = seg.trajectory;
       }
-      last = call(execute_, ex, timeout);
+      last = execute(ex);
       if (widths && seg.is_gripper && seg.gripper_width == 0) {
         widths->assign(1, {last.final_state.finger_width, last.final_state.finger_width});
       } else if (widths && !widths->empty()) {
@@ -126,14 +134,14 @@ EpisodeResult EpisodeRunner::attempt(uint64_t seed, const std::string& reposer, 
     ExecuteRequest open{};
     open.kind = ExecuteKind::EXECUTE_GRIPPER;
     open.gripper = {0.08, 0};
-    return checked(call(execute_, open, timeout), "execute_failed").final_state;
+    return checked(execute(open), "execute_failed").final_state;
   };
   // Straight up by `distance`, off whatever the hand presses on.
   auto back_up = [&](double distance) {
     ExecuteRequest up{};
     up.kind = ExecuteKind::EXECUTE_PUSH;
     up.push = CartesianPush{{0, 0, 1}, distance, o.push_speed_mps, kRetreatForceN};
-    return call(execute_, up, timeout).final_state;
+    return execute(up).final_state;
   };
   // Capture and perceive; with a `reference_size` (the first fit's), the box's axes are
   // put in the first fit's order, which the goal pose refers to.
@@ -153,7 +161,7 @@ EpisodeResult EpisodeRunner::attempt(uint64_t seed, const std::string& reposer, 
   };
 
   try {
-    checked(call(reset_, ResetRequest{{}, seed}, timeout), "reset_failed");
+    result.sim_end = checked(call(reset_, ResetRequest{{}, seed}, timeout), "reset_failed").sim_time;
     ObjectEstimate object = observe(nullptr);
     const Vector3 first_size = object.box_size;
     next("certify");
@@ -241,7 +249,7 @@ EpisodeResult EpisodeRunner::attempt(uint64_t seed, const std::string& reposer, 
           still.positions = done.final_state.positions;
           hold.trajectory.points = {still};
           hold.trajectory.goal_tolerance = 0.1;
-          done = call(execute_, hold, timeout);
+          done = execute(hold);
           if (!widths.empty()) widths.push_back({done.min_finger_width, done.max_finger_width});
           const std::string not_held = judge_grasp(widths, o.grasp_judgement);
           result.grasped = not_held.empty();

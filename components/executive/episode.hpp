@@ -25,7 +25,7 @@ namespace exg::executive {
 
 struct EpisodeOptions {
   std::chrono::milliseconds service_timeout{30000};
-  std::chrono::milliseconds plan_timeout{60000};
+  std::chrono::milliseconds plan_timeout{120000};
   std::chrono::milliseconds propose_timeout{60000};
   int max_grasp_attempts = 10;  // best grasps tried in turn when planning fails
   double hold_s = 1.0;          // the arm holds the lifted object still this long

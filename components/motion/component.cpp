@@ -35,11 +35,11 @@ class Motion : public component::Component {
   explicit Motion(const component::ComponentOptions& o) : Component(o) {
     params().declare("robot", std::string(EXG_SOURCE_DIR "/models/panda.xml"), "MJCF of the arm and hand");
     params().declare("scene", std::string(EXG_SOURCE_DIR "/models/scene.xml"), "MJCF of the static scene");
-    component::ParamDecl planner{"planner", std::string("RRTConnect"), "OMPL geometric planner", {}, {}, planners::planner_names()};
+    component::ParamDecl planner{"planner", std::string("RRTConnect"), "OMPL geometric planner (the KPIECE family and SBL do not repeat a plan exactly)", {}, {}, planners::planner_names()};
     params().declare(planner);
     params().declare("max_iterations", int64_t{4000}, "planner iterations per free-space motion (repeat on any load)",
                      1.0, 1e7);
-    params().declare("timeout_s", 10.0, "safety net: wall-clock limit per free-space motion", 0.01, 60.0);
+    params().declare("timeout_s", 60.0, "safety net: wall-clock limit per free-space motion (a plan it stops depends on the load)", 0.01, 600.0);
     params().declare("padding_m", 0.005, "safety margin around the robot's collision shapes", 0.0, 0.05);
   }
 

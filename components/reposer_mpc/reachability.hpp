@@ -12,7 +12,7 @@ struct ReachOptions {
   double standoff_m = 0.05;   // as the executive asks motion for
   double speed_mps = 0.05;
   // A short search: a push the planner cannot find quickly is not worth waiting for.
-  planners::PlannerOptions planner{.planner = "RRTConnect", .max_iterations = 400, .timeout_s = 2.0};
+  planners::PlannerOptions planner{.planner = "RRTConnect", .max_iterations = 400, .timeout_s = 10.0};
 };
 
 // A check against `world` (whose object should be the fitted box) from joints `start`.

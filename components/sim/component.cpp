@@ -93,7 +93,9 @@ class Sim : public component::Component {
     points_ = make_writer<PointCloud>("points", dds::QosProfile::sensor);
     state_ = make_writer<msg::RobotState>("robot_state", dds::QosProfile::sensor);
     clock_ = make_writer<SimClock>("clock", dds::QosProfile::sensor);
-    truth_ = make_writer<GroundTruth>("ground_truth", dds::QosProfile::state);
+    // Deep: a command publishes a burst of samples, and a reliable writer that kept
+    // only the last would drop those a slow reader had not yet acknowledged.
+    truth_ = make_writer<GroundTruth>("ground_truth", dds::QosProfile::state, 4096);
     reset_srv_ = make_service<ResetRequest, ResetReply>("reset", [this](const ResetRequest& r) { return reset(r); });
     capture_srv_ = make_service<CaptureRequest, CaptureReply>("capture", [this](const CaptureRequest&) {
       require_active();
@@ -185,6 +187,7 @@ class Sim : public component::Component {
     GroundTruth t;
     t.header = {to_time(world_->time()), "world"};
     t.seed = e.seed;
+    t.sample_index = truth_index_++;
     t.box_pose.position = {b.position[0], b.position[1], b.position[2]};
     t.box_pose.orientation = {b.quaternion[1], b.quaternion[2], b.quaternion[3], b.quaternion[0]};
     t.box_size = {b.size[0], b.size[1], b.size[2]};
@@ -199,6 +202,7 @@ class Sim : public component::Component {
   ResetReply reset(const ResetRequest& r) {
     require_active();
     world_->reset(sample_episode(r.seed, ranges_), param<double>("settle_s"));
+    truth_index_ = 0;
     publish_state();
     publish_truth();
     log().info("episode {}: {}", r.seed, world_->episode().placement);
@@ -277,6 +281,7 @@ class Sim : public component::Component {
   std::unique_ptr<dds::Service<CaptureRequest, CaptureReply>> capture_srv_;
   std::unique_ptr<dds::Service<ExecuteRequest, ExecuteReply>> execute_srv_;
   uint64_t timer_ = 0, state_timer_ = 0;
+  uint32_t truth_index_ = 0;  // of the episode's ground-truth samples
 };
 
 }  // namespace exg::sim

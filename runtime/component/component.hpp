@@ -91,8 +91,8 @@ class Component {
   }
 
   template <class T>
-  std::unique_ptr<dds::Writer<T>> make_writer(const std::string& topic, dds::QosProfile qos) {
-    return std::make_unique<dds::Writer<T>>(*participant_, resolve(topic), qos);
+  std::unique_ptr<dds::Writer<T>> make_writer(const std::string& topic, dds::QosProfile qos, int depth = 0) {
+    return std::make_unique<dds::Writer<T>>(*participant_, resolve(topic), qos, depth);
   }
   template <class T>
   std::unique_ptr<dds::Reader<T>> make_reader(const std::string& topic, dds::QosProfile qos,

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sys/wait.h>
 
@@ -93,6 +94,37 @@ TEST(Eval, ResultLinesAndResume) {
   EXPECT_NE(html.find("<h2>Provenance</h2><table><tr><th>commit</th>"), std::string::npos);
   std::filesystem::remove_all(dir);
   std::filesystem::remove(out);
+}
+
+// A seed's line is a function of the seed and the code: re-posing episodes of
+// reposer_mpc give the same lines, timing aside, with one job and with two.
+TEST(Eval, TheSameSeedGivesTheSameLineWithAnyJobs) {
+  const std::string base = " --domain-base " + std::to_string(std::atoi(std::getenv("EXG_DOMAIN")) + 70);
+  auto run = [&](int jobs) {
+    const std::string out =
+        std::filesystem::temp_directory_path() / ("exg_repeat_" + std::to_string(getpid()) + "_" + std::to_string(jobs));
+    std::filesystem::remove(out);
+    const auto [rc, text] = exg("eval --seeds 1,3 --reposer mpc --launch-arg reposer_rollouts:=32 --jobs " +
+                                std::to_string(jobs) + " --out " + out + base);
+    EXPECT_EQ(rc, 0) << text;
+    std::map<uint64_t, nlohmann::json> by_seed;
+    for (auto j : lines(out)) {
+      for (const char* k : {"stage_seconds", "job"}) j.erase(k);
+      for (auto& a : j["actions"]) a.erase("decision_s");
+      by_seed[j["seed"].get<uint64_t>()] = j;
+    }
+    std::filesystem::remove(out);
+    return by_seed;
+  };
+  const auto one = run(1), two = run(2);
+  ASSERT_EQ(one.size(), 2u);
+  int steps = 0;
+  for (const auto& [seed, j] : one) {
+    ASSERT_TRUE(two.count(seed));
+    EXPECT_EQ(j, two.at(seed)) << "seed " << seed;
+    steps += static_cast<int>(j["actions"].size());
+  }
+  EXPECT_GT(steps, 0) << "the episodes should re-pose, or the check says little";
 }
 
 }  // namespace

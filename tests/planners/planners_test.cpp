@@ -76,7 +76,7 @@ TEST(Planner, TheSameRequestGivesTheSamePathWhateverCameBefore) {
   CollisionWorld world(kScene);
   world.set_object(box_in_bin());
   PlannerOptions o;
-  o.timeout_s = 60;  // the safety net far off: iterations end the search
+  o.timeout_s = 600;  // the safety net far off: iterations end the search
   // Queries the straight line does not solve, so OMPL's sampling decides the path.
   std::mt19937_64 rng(5);
   std::vector<std::pair<Joints, Joints>> queries;
@@ -94,6 +94,19 @@ TEST(Planner, TheSameRequestGivesTheSamePathWhateverCameBefore) {
     ASSERT_EQ(again.waypoints.size(), first[k].waypoints.size());
     for (std::size_t i = 0; i < again.waypoints.size(); ++i)
       for (int j = 0; j < kDof; ++j) EXPECT_EQ(again.waypoints[i][j], first[k].waypoints[i][j]);
+    std::printf("query %d: %d iterations, %.3f s\n", k, again.iterations, again.planning_time_s);
+  }
+  // The other planners whose every generator a request seeds (not the KPIECE family,
+  // whose discretisation keeps a generator of its own, nor SBL).
+  for (const char* name : {"RRT", "BiTRRT", "EST", "BiEST", "LazyPRM"}) {
+    PlannerOptions p = o;
+    p.planner = name;
+    p.max_iterations = 300;
+    const auto a = plan_joint_path(robot, world, queries[0].first, queries[0].second, p);
+    plan_joint_path(robot, world, queries[1].first, queries[1].second, p);  // another plan between
+    const auto b = plan_joint_path(robot, world, queries[0].first, queries[0].second, p);
+    EXPECT_EQ(a.status, b.status) << name;
+    EXPECT_EQ(a.waypoints, b.waypoints) << name;
   }
 }
 
@@ -101,6 +114,11 @@ TEST(Planner, RandomPathsInTheBinSceneStayCollisionFree) {
   RobotModel robot(kRobot);
   CollisionWorld world(kScene);
   world.set_object(box_in_bin());
+  // The planner checks every 0.01 rad with the robot padded by 5 mm; the padding is
+  // what keeps the robot itself clear between those checks, so the dense check here
+  // is of the robot as it is.
+  CollisionWorld bare(kScene, 0.0);
+  bare.set_object(box_in_bin());
   std::mt19937_64 rng(11);
   int planned = 0;
   for (int k = 0; k < 15; ++k) {
@@ -115,7 +133,7 @@ TEST(Planner, RandomPathsInTheBinSceneStayCollisionFree) {
     ++planned;
     for (std::size_t i = 1; i < path.waypoints.size(); ++i) {
       std::string what;
-      EXPECT_TRUE(motion_valid(robot, world, path.waypoints[i - 1], path.waypoints[i], o.finger_width_m,
+      EXPECT_TRUE(motion_valid(robot, bare, path.waypoints[i - 1], path.waypoints[i], o.finger_width_m,
                                Allowed::nothing, 0.002, &what))
           << what;
     }

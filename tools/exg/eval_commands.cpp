@@ -17,6 +17,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cmath>
 #include <csignal>
 #include <condition_variable>
@@ -113,24 +114,6 @@ struct Tally {
   int done = 0, benchmark = 0, successes = 0;
 };
 
-// Opened once job 0 has written the provenance line, which must come first in the file.
-class Gate {
- public:
-  void open() {
-    std::lock_guard lock(mutex_);
-    open_ = true;
-    cv_.notify_all();
-  }
-  void wait() {
-    std::unique_lock lock(mutex_);
-    cv_.wait(lock, [this] { return open_; });
-  }
-
- private:
-  std::mutex mutex_;
-  std::condition_variable cv_;
-  bool open_ = false;
-};
 
 // Every ground-truth sample of the episode in flight, gathered on an executor thread
 // as the sim publishes them (about 50 per second of sim time while a command runs).
@@ -142,7 +125,7 @@ class TruthLog {
                 [this](const msg::GroundTruth& g) {
                   std::lock_guard lock(mutex_);
                   samples_.push_back(g);
-                  last_ = steady_clock::now();
+                  cv_.notify_all();
                 },
                 4096) {
     executor_.start();
@@ -152,28 +135,39 @@ class TruthLog {
     std::lock_guard lock(mutex_);
     samples_.clear();
   }
-  // The samples of `seed`, once none has come for `quiet` (the last ones of the episode
-  // may still be on their way when the executive's reply arrives), at most `limit`.
-  std::vector<msg::GroundTruth> of(uint64_t seed, milliseconds quiet, milliseconds limit) {
-    for (const auto end = steady_clock::now() + limit; steady_clock::now() < end;) {
-      {
-        std::lock_guard lock(mutex_);
-        if (steady_clock::now() - last_ > quiet) break;
-      }
-      std::this_thread::sleep_for(milliseconds(10));
-    }
-    std::lock_guard lock(mutex_);
+  // The samples of `seed`'s last reset on, once the one stamped `end` (the sim clock
+  // when the episode's last command ended) has come, waiting at most `limit`.
+  // `why_incomplete` says what is missing: that sample, or some between (their
+  // sample indices have a gap).
+  std::vector<msg::GroundTruth> of(uint64_t seed, const msg::Time& end, milliseconds limit,
+                                   std::string& why_incomplete) {
+    auto at_or_after = [&](const msg::Time& t) { return t.sec > end.sec || (t.sec == end.sec && t.nanosec >= end.nanosec); };
+    auto arrived = [&] {
+      return std::any_of(samples_.begin(), samples_.end(),
+                         [&](const msg::GroundTruth& g) { return g.seed == seed && at_or_after(g.header.stamp); });
+    };
+    std::unique_lock lock(mutex_);
+    const bool complete = cv_.wait_for(lock, limit, arrived);
     std::vector<msg::GroundTruth> out;
-    for (const auto& g : samples_)
-      if (g.seed == seed) out.push_back(g);
+    for (const auto& g : samples_) {
+      if (g.seed != seed) continue;
+      if (g.sample_index == 0) out.clear();  // a reset: what came before was another attempt
+      out.push_back(g);
+    }
+    why_incomplete.clear();
+    if (!complete) why_incomplete = "the last sample of the episode never came";
+    for (std::size_t i = 0; i < out.size() && why_incomplete.empty(); ++i)
+      if (out[i].sample_index != i)
+        why_incomplete = std::to_string(static_cast<long long>(out[i].sample_index) - static_cast<long long>(i)) + " samples lost before sample " +
+                         std::to_string(out[i].sample_index);
     return out;
   }
 
  private:
   dds::Executor executor_;
   std::mutex mutex_;
+  std::condition_variable cv_;
   std::vector<msg::GroundTruth> samples_;
-  steady_clock::time_point last_ = steady_clock::now();
   dds::Reader<msg::GroundTruth> reader_;
 };
 
@@ -221,7 +215,8 @@ json to_json(const msg::EpisodeResult& r, const std::vector<msg::GroundTruth>& t
   j["held_s"] = hold.held_s;
   j["max_lift_m"] = hold.max_height_m;  // the box's lowest corner above the floor, at its highest
   j["success"] = success;
-  if (!success && r.certification == msg::Certification::UNGRASPABLE) j["evaluator"] = hold.why_not;
+  if (!success && r.certification == msg::Certification::UNGRASPABLE)
+    j["evaluator"] = hold.held ? "held, but the executive ended the episode as " + r.failure_reason : hold.why_not;
   // What the rule before the hold was sampled looked at: the box's centre against its
   // reset height and the pads at the very end (to compare the two rules on one run).
   j["centre_lift_m"] = truth.empty() ? 0.0 : truth.back().box_pose.position.z - before.box_pose.position.z;
@@ -314,14 +309,7 @@ json provenance(dds::Participant& pp, const EvalOptions& o) {
 
 void run_job(int job, const std::vector<uint64_t>& seeds, const EvalOptions& o, std::ofstream& out,
              std::ofstream* memory, std::mutex& out_mutex, Tally& tally, int total, steady_clock::time_point start,
-             Gate& provenance_written) {
-  // Job 0 opens the gate however it ends, so the others never wait for ever.
-  struct OpenOnExit {
-    Gate* gate;
-    ~OpenOnExit() {
-      if (gate) gate->open();
-    }
-  } open_on_exit{job == 0 ? &provenance_written : nullptr};
+             std::atomic<bool>& provenance_written) {
   if (seeds.empty()) return;
   const std::string domain = std::to_string(o.domain_base + job);
   dds::Participant pp("exg/eval", std::stoi(domain));
@@ -366,12 +354,14 @@ void run_job(int job, const std::vector<uint64_t>& seeds, const EvalOptions& o, 
   };
   const auto executive_lost = [&] { return watch.losses("executive") != executive_losses; };
   wait_up("the system did not come up");
-  if (job == 0) {
+  // The first job whose system is up says what ran, before any job writes a result.
+  if (!provenance_written) {
     const json record{{"provenance", provenance(pp, o)}};
     std::lock_guard lock(out_mutex);
-    out << record.dump() << "\n";
-    out.flush();
-    provenance_written.open();
+    if (!provenance_written.exchange(true)) {
+      out << record.dump() << "\n";
+      out.flush();
+    }
   }
   for (uint64_t seed : seeds) {
     if (interrupted()) break;
@@ -399,15 +389,19 @@ void run_job(int job, const std::vector<uint64_t>& seeds, const EvalOptions& o, 
     }
     if (!rep.status.ok && rep.result.failure_reason != "component_lost")  // the request itself is wrong
       throw CliError("episode " + std::to_string(seed) + ": the executive refused it: " + rep.status.message);
-    const std::vector<msg::GroundTruth> seen = truth.of(seed, milliseconds(100), seconds(2));
-    if (seen.empty() && rep.result.certification != msg::Certification::COULD_NOT_TELL)
-      throw CliError("no ground truth for episode " + std::to_string(seed));
-    const results::HoldVerdict hold = results::judge_hold(seen);
-    const bool success = rep.result.certification == msg::Certification::UNGRASPABLE && hold.held;
+    // Success: a benchmark episode the executive ended holding the box, and the ground
+    // truth, every sample of it, says the box was held.
+    std::string incomplete;
+    const bool started = rep.result.sim_end.sec != 0 || rep.result.sim_end.nanosec != 0;
+    const std::vector<msg::GroundTruth> seen =
+        truth.of(seed, rep.result.sim_end, started ? seconds(10) : milliseconds(500), incomplete);
+    results::HoldVerdict hold = results::judge_hold(seen);
+    if (!incomplete.empty()) hold = {false, 0, hold.max_height_m, "the ground truth is incomplete: " + incomplete};
+    const bool success = rep.result.certification == msg::Certification::UNGRASPABLE && hold.held &&
+                         rep.result.failure_reason.empty();
     json line = to_json(rep.result, seen, hold, success);
     line["job"] = job;
     for (auto& i : lost_executive) line["interruptions"].push_back(i);
-    provenance_written.wait();
     {
       std::lock_guard lock(out_mutex);
       out << line.dump() << "\n";
@@ -465,7 +459,7 @@ void eval(const EvalOptions& o) {
   if (!o.memory.empty()) memory = std::make_unique<std::ofstream>(o.memory, o.resume ? std::ios::app : std::ios::trunc);
   std::mutex out_mutex;
   Tally tally;
-  Gate provenance_written;
+  std::atomic<bool> provenance_written{false};
   const auto start = steady_clock::now();
   std::vector<std::thread> jobs;
   std::vector<std::string> errors(o.jobs);

@@ -84,6 +84,7 @@ std::string certification_of(const json& line) {
 json without_timing(json line) {
   line.erase("stage_seconds");
   line.erase("job");
+  line.erase("interruptions");  // a lost component is the machine's doing; the retry's result stands
   if (line.contains("actions"))
     for (auto& a : line["actions"]) a.erase("decision_s");
   return line;
@@ -121,6 +122,18 @@ ResultsFile read_results(const std::string& path) {
     if (!j.contains("certification") && !j.contains("certified"))
       throw std::runtime_error(where + ": the result has no 'certification'");
     if (!j["seed"].is_number_unsigned()) throw std::runtime_error(where + ": 'seed' is not a non-negative integer");
+    if (j.contains("certification")) {
+      const json& c = j["certification"];
+      if (!c.is_string() || (c != "ungraspable" && c != "graspable" && c != "could_not_tell"))
+        throw std::runtime_error(where + ": 'certification' is not ungraspable, graspable or could_not_tell");
+    }
+    if (j.contains("box_size")) {
+      const json& b = j["box_size"];
+      if (!b.is_array() || b.size() != 3 || !std::all_of(b.begin(), b.end(), [](const json& x) { return x.is_number(); }))
+        throw std::runtime_error(where + ": 'box_size' is not three numbers");
+    }
+    if (!j["success"].is_boolean()) throw std::runtime_error(where + ": 'success' is not true or false");
+    if (!j["actions"].is_array()) throw std::runtime_error(where + ": 'actions' is not a list");
     j["source"] = where;
     out.lines.push_back(std::move(j));
   }

@@ -3,11 +3,12 @@
 // outcomes are counted, and how results files are read, checked, merged and summed
 // up. `exg eval` and `exg report` both go through it, so they count alike.
 //
-// Success, judged by the evaluator alone: the episode is certified ungraspable at the
-// start, and through at least `min_hold_s` of sim time that ends with the episode the
-// box's lowest corner is at least `min_height_m` above the bin floor with both finger
-// pads on it, in every ground-truth sample (the sim publishes one each 20 ms of sim
-// time while a command runs).
+// Success, judged by the evaluator from the ground truth: the episode is certified
+// ungraspable at the start, the executive ended it holding the box, and through at
+// least `min_hold_s` of sim time that ends with the episode the box's lowest corner is
+// at least `min_height_m` above the bin floor with both finger pads on it, in every
+// ground-truth sample (the sim publishes one each 20 ms of sim time while a command
+// runs; a lost sample makes the episode a failure, not a guess).
 //
 // Certification has three outcomes: ungraspable (the benchmark's episodes), graspable
 // at the start (excluded, as the benchmark defines), and could not tell (the system
@@ -51,8 +52,9 @@ std::string to_string(msg::Certification c);
 std::string certification_of(const json& line);
 
 // The parts of a line that depend on the machine, not on the seed and the code: stage
-// and decision times, and the job that ran it. A seed's line without them is the same
-// on any load and with any number of jobs.
+// and decision times, the job that ran it, and the interruptions of lost components
+// (the retry's result stands). A seed's line without them is the same on any load and
+// with any number of jobs.
 json without_timing(json line);
 
 struct ResultsFile {
