@@ -6,6 +6,7 @@
 // thread, so the manager's own services stay responsive while it waits.
 #include <deque>
 #include <future>
+#include <optional>
 
 #include "components/lifecycle_manager/liveliness.hpp"
 #include "runtime/component/registry.hpp"
@@ -132,13 +133,28 @@ class LifecycleManager : public component::Component {
         ChangeStateRequest req;
         req.transition = t;
         ChangeStateReply rep;
+        bool late = false;
         try {
           rep = client.call(req, ms("service_timeout_s"));
+        } catch (const dds::ServiceError& e) {
+          // Slow is not failed: a configure that loads models on a busy machine can take
+          // longer than one call's timeout. Wait for where it settles, then go on from there.
+          const std::optional<State> settled =
+              e.kind() == dds::ServiceError::Kind::timeout ? settled_state(c, discovery_timeout) : std::nullopt;
+          if (!settled) {
+            log().error("{} of '{}': {}", component::to_string(t), c, e.what());
+            event(c, ManagerEventKind::RESTORE_FAILED, e.what());
+            return false;
+          }
+          log().warn("{} of '{}' answered late; it is {}", component::to_string(t), c, component::to_string(*settled));
+          current_[c] = now = *settled;
+          late = true;
         } catch (const std::exception& e) {
           log().error("{} of '{}': {}", component::to_string(t), c, e.what());
           event(c, ManagerEventKind::RESTORE_FAILED, e.what());
           return false;
         }
+        if (late) break;  // re-plan from the state it settled in
         current_[c] = now = rep.state;
         if (rep.outcome == "REJECTED") break;  // our idea of its state was stale: re-plan from the reply
         if (!rep.status.ok) {
@@ -151,6 +167,20 @@ class LifecycleManager : public component::Component {
       }
     }
     return now == goal;
+  }
+
+  // The primary state `c` settles in (a transition in flight answers no other call
+  // until it ends), asking until `deadline_in` runs out; nullopt if it never answers.
+  std::optional<State> settled_state(const std::string& c, std::chrono::milliseconds deadline_in) {
+    const auto deadline = std::chrono::steady_clock::now() + deadline_in;
+    while (std::chrono::steady_clock::now() < deadline && !stop_) {
+      try {
+        const State s = state_clients_.at(c)->call({}, ms("service_timeout_s")).state;
+        if (s == State::UNCONFIGURED || s == State::INACTIVE || s == State::ACTIVE || s == State::FINALIZED) return s;
+      } catch (const dds::ServiceError&) {
+      }
+    }
+    return std::nullopt;
   }
 
   SwapReply on_swap(const SwapRequest& req) {
