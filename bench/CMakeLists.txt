@@ -17,6 +17,10 @@ target_link_libraries(exg_bench_planners PRIVATE exg_planners exg_sim_lib exg_be
 add_executable(exg_bench_perception perception_bench.cpp)
 target_link_libraries(exg_bench_perception PRIVATE exg_pose_reasoner_lib exg_sim_lib exg_bench_support)
 
+add_executable(exg_bench_box_fit box_fit_bench.cpp)
+target_link_libraries(exg_bench_box_fit PRIVATE exg_perception_lib exg_sim_lib CLI11::CLI11 nlohmann_json::nlohmann_json exg_warnings)
+target_include_directories(exg_bench_box_fit PRIVATE ${PROJECT_SOURCE_DIR})
+
 add_executable(exg_bench_reposer reposer_bench.cpp)
 target_link_libraries(exg_bench_reposer PRIVATE exg_reposer_mpc_lib exg_pose_reasoner_lib exg_sim_lib exg_perception_lib exg_warnings)
 

@@ -3,6 +3,7 @@
 // publishes the latest on exg/perception/object; serves exg/perception/perceive for
 // a given cloud. Bad clouds get an error naming the problem; the component stays up.
 #include "components/perception/perception.hpp"
+#include "components/sim/depth_sensor.hpp"
 #include "exg/msg/eigen.hpp"
 #include "runtime/component/registry.hpp"
 #include "exg/msg/validate.hpp"
@@ -26,6 +27,8 @@ class Perception : public component::Component {
     p.declare("cluster_tolerance_m", 0.012, "Euclidean clustering distance", 0.001, 0.1);
     p.declare("min_cluster_points", int64_t{60}, "smallest cluster that counts as an object", 1.0, 1e6);
     p.declare("max_points", int64_t{2000000}, "larger clouds are refused", 1.0, 1e8);
+    p.declare("depth_sensor_file", std::string(EXG_SOURCE_DIR "/bringup/params/depth_sensor.yaml"),
+              "the cameras' sensor model, which the margins follow (the sim's file)");
     p.declare("estimate_on_topic", true, "estimate every cloud that arrives on the points topic");
   }
 
@@ -43,6 +46,8 @@ class Perception : public component::Component {
     params_.cluster_tolerance_m = param<double>("cluster_tolerance_m");
     params_.min_cluster_points = param<int>("min_cluster_points");
     params_.max_points = static_cast<std::size_t>(param<int64_t>("max_points"));
+    const sim::DepthSensorModel sensor = sim::load_depth_sensor(param<std::string>("depth_sensor_file"));
+    axial_noise_at_1m_m_ = sensor.enabled ? sensor.axial_noise_at_1m_m : 0.0;
     object_ = make_writer<msg::ObjectEstimate>("object", dds::QosProfile::state);
     service_ = make_service<PerceiveRequest, PerceiveReply>("perceive", [this](const PerceiveRequest& r) {
       if (state() != component::State::ACTIVE) throw std::runtime_error("perception is not active");
@@ -87,7 +92,11 @@ class Perception : public component::Component {
 
  private:
   msg::ObjectEstimate estimate(const PointCloud& cloud) {
-    const auto e = estimate_object(cloud.points, params_);
+    PerceptionParams p = params_;
+    std::vector<Eigen::Vector3d> origins;
+    for (const auto& o : cloud.camera_origins) origins.emplace_back(o.x, o.y, o.z);
+    p.depth_sigma_m = depth_sigma_at_bin(axial_noise_at_1m_m_, origins, p.bin);
+    const auto e = estimate_object(cloud.points, p);
     msg::ObjectEstimate m;
     m.header = cloud.header;
     m.visible = e.visible;
@@ -104,6 +113,7 @@ class Perception : public component::Component {
   }
 
   PerceptionParams params_;
+  double axial_noise_at_1m_m_ = 0;  // the sensor's; the noise at the bin follows from where the cloud's cameras are
   PointCloud last_;
   std::unique_ptr<dds::Writer<msg::ObjectEstimate>> object_;
   std::unique_ptr<dds::Reader<PointCloud>> points_;

@@ -5,6 +5,7 @@
 
 #include <pcl/console/print.h>
 #include <pcl/features/normal_3d.h>
+#include <pcl/filters/statistical_outlier_removal.h>
 #include <pcl/point_types.h>
 #include <pcl/sample_consensus/method_types.h>
 #include <pcl/sample_consensus/model_types.h>
@@ -84,7 +85,23 @@ std::vector<float> to_xyz(const Cloud& c) {
   return out;
 }
 
+// A threshold tuned for perfect depth, widened to k sigma of the sensor's noise.
+double widened(double nominal, double k, const PerceptionParams& p) { return std::max(nominal, k * p.depth_sigma_m); }
+
+double median(std::vector<double> v) {
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
 }  // namespace
+
+double depth_sigma_at_bin(double axial_noise_at_1m_m, const std::vector<Eigen::Vector3d>& camera_origins,
+                          const BinGeometry& bin) {
+  const Eigen::Vector3d centre(bin.center_x, bin.center_y, bin.floor_z);
+  double farthest = 0;
+  for (const auto& o : camera_origins) farthest = std::max(farthest, (o - centre).norm());
+  return axial_noise_at_1m_m * farthest * farthest;
+}
 
 double box_surface_distance(const Eigen::Isometry3d& pose, const Eigen::Vector3d& size, const Eigen::Vector3d& p) {
   const Eigen::Vector3d q = (pose.inverse() * p).cwiseAbs() - size / 2;
@@ -154,7 +171,7 @@ ObjectEstimate fit_box(const std::vector<float>& xyz, double floor_z, const Perc
     seg.setOptimizeCoefficients(true);
     seg.setModelType(pcl::SACMODEL_PLANE);
     seg.setMethodType(pcl::SAC_RANSAC);
-    seg.setDistanceThreshold(0.004);
+    seg.setDistanceThreshold(widened(0.004, 2.5, params));
     seg.setMaxIterations(300);
     seg.setInputCloud(cloud);
     pcl::PointIndices inl;
@@ -168,7 +185,7 @@ ObjectEstimate fit_box(const std::vector<float>& xyz, double floor_z, const Perc
       for (std::size_t i = 0; i < cloud->size(); ++i)
         if (!used[i]) rest->push_back((*cloud)[i]);
       Eigen::Vector3d m;
-      const auto side = plane_along(rest, n1.cast<float>(), false, 0.004, m, off);
+      const auto side = plane_along(rest, n1.cast<float>(), false, widened(0.004, 2.5, params), m, off);
       if (side.size() >= 20) n2 = (m - m.dot(n1) * n1).normalized();
       else n2 = min_area_axis(*cloud, n1);
     } else {
@@ -187,6 +204,21 @@ ObjectEstimate fit_box(const std::vector<float>& xyz, double floor_z, const Perc
     for (std::size_t i = 0; i < cloud->size(); ++i) t[i] = at(*cloud, i).dot(R.col(k));
     lo[k] = percentile(t, 0.002);
     hi[k] = percentile(t, 0.998);
+    if (params.depth_sigma_m > 0) {
+      // Noise scatters a face's points to both sides of it, so the extremes lie
+      // outside the box: a face that is seen lies at the median of its points
+      // (those near the extreme whose normals point along the axis).
+      const double band = widened(0.006, 4, params);
+      for (const double sign : {-1.0, 1.0}) {
+        double& extreme = sign > 0 ? hi[k] : lo[k];
+        std::vector<double> face;
+        for (std::size_t i = 0; i < cloud->size(); ++i) {
+          const Eigen::Vector3d n(est.visible_normals[3 * i], est.visible_normals[3 * i + 1], est.visible_normals[3 * i + 2]);
+          if (sign * n.dot(R.col(k)) > 0.9 && std::abs(t[i] - extreme) < band) face.push_back(t[i]);
+        }
+        if (face.size() >= 20) extreme = median(face);
+      }
+    }
   }
   // The bottom is never seen: the box reaches down to the support plane. Extend
   // along the axis closest to vertical until the lowest corner touches the floor.
@@ -257,10 +289,11 @@ ObjectEstimate estimate_object(const std::vector<float>& xyz, const PerceptionPa
   {
     auto near = pcl::make_shared<Cloud>();
     for (const auto& q : *inside)
-      if (std::abs(q.z - b.floor_z) < 0.004) near->push_back(q);
+      if (std::abs(q.z - b.floor_z) < widened(0.004, 4, p)) near->push_back(q);
     Eigen::Vector3d n;
     double off;
-    if (plane_along(near, Eigen::Vector3f::UnitZ(), true, 0.0015, n, off).size() > 100) floor_z = n.z() > 0 ? off : -off;
+    if (plane_along(near, Eigen::Vector3f::UnitZ(), true, widened(0.0015, 1.5, p), n, off).size() > 100)
+      floor_z = n.z() > 0 ? off : -off;
   }
   double wall[4] = {b.center_x + b.inner_half_x, b.center_x - b.inner_half_x, b.center_y + b.inner_half_y,
                     b.center_y - b.inner_half_y};
@@ -272,13 +305,14 @@ ObjectEstimate estimate_object(const std::vector<float>& xyz, const PerceptionPa
     Eigen::Vector3d n;
     double off;
     const Eigen::Vector3f ax = axis == 0 ? Eigen::Vector3f::UnitX() : Eigen::Vector3f::UnitY();
-    if (plane_along(near, ax, true, 0.003, n, off).size() > 100) wall[w] = n[axis] > 0 ? off : -off;
+    if (plane_along(near, ax, true, widened(0.003, 2, p), n, off).size() > 100) wall[w] = n[axis] > 0 ? off : -off;
   }
+  const double floor_margin = widened(p.floor_margin_m, 2.5, p), wall_margin = widened(p.wall_margin_m, 2.5, p);
   auto object_region = pcl::make_shared<Cloud>();
   for (const auto& q : *inside) {
-    if (q.z < floor_z + p.floor_margin_m) continue;
-    if (q.x > wall[0] - p.wall_margin_m || q.x < wall[1] + p.wall_margin_m) continue;
-    if (q.y > wall[2] - p.wall_margin_m || q.y < wall[3] + p.wall_margin_m) continue;
+    if (q.z < floor_z + floor_margin) continue;
+    if (q.x > wall[0] - wall_margin || q.x < wall[1] + wall_margin) continue;
+    if (q.y > wall[2] - wall_margin || q.y < wall[3] + wall_margin) continue;
     object_region->push_back(q);
   }
   if (object_region->size() < static_cast<std::size_t>(p.min_cluster_points))
@@ -296,19 +330,29 @@ ObjectEstimate estimate_object(const std::vector<float>& xyz, const PerceptionPa
   const auto& largest = *std::max_element(clusters.begin(), clusters.end(), [](const auto& a, const auto& c) {
     return a.indices.size() < c.indices.size();
   });
-  Cloud object;
-  for (int i : largest.indices) object.push_back((*object_region)[i]);
-  ObjectEstimate est = fit_box(to_xyz(object), floor_z, p);
+  auto object = pcl::make_shared<Cloud>();
+  for (int i : largest.indices) object->push_back((*object_region)[i]);
+  if (p.depth_sigma_m > 0) {
+    // Stray points (a frayed edge, a floor point the margin missed) would stretch the box.
+    pcl::StatisticalOutlierRemoval<pcl::PointXYZ> sor;
+    sor.setInputCloud(object);
+    sor.setMeanK(16);
+    sor.setStddevMulThresh(2.0);
+    auto kept = pcl::make_shared<Cloud>();
+    sor.filter(*kept);
+    if (kept->size() >= static_cast<std::size_t>(p.min_cluster_points)) object = kept;
+  }
+  ObjectEstimate est = fit_box(to_xyz(*object), floor_z, p);
   est.clusters = static_cast<int>(clusters.size());
   if (est.method == "box") {
     // The box's lowest few millimetres were cut with the floor: take back the points
     // there that lie on the fitted box rather than on the floor.
     for (const auto& q : *inside) {
       const double above = q.z - floor_z;
-      if (above < 0 || above >= p.floor_margin_m) continue;
+      if (above < 0 || above >= floor_margin) continue;
       const Eigen::Vector3d v(q.x, q.y, q.z);
       const double d = std::abs(box_surface_distance(est.box_pose, est.box_size, v));
-      if (d >= 0.0015 || d >= above) continue;
+      if (d >= widened(0.0015, 1.5, p) || d >= above) continue;
       const Eigen::Vector3d local = est.box_pose.inverse() * v;
       int k = 0;
       for (int j = 1; j < 3; ++j)

@@ -2,7 +2,8 @@
 // floor and walls (nominal geometry, refined by RANSAC), cluster, keep the object,
 // estimate normals, fit an oriented box (robust to the unseen bottom and to faces
 // hidden against a wall) and sample its whole surface as the completed object.
-// Shapes that are not boxes fall back to extruding the visible points down to the
+// With a noisy sensor (PerceptionParams::depth_sigma_m), the margins follow the
+// noise. Shapes that are not boxes fall back to extruding the visible points down to the
 // support plane. No DDS.
 #pragma once
 #include <stdexcept>
@@ -31,7 +32,16 @@ struct PerceptionParams {
   double completion_spacing_m = 0.005;
   double box_residual_limit_m = 0.006;  // a worse box fit falls back to extrusion
   std::size_t max_points = 2000000;     // refuse larger clouds
+  // The depth sensor's axial noise (sigma) at the bin, 0 for perfect depth. Margins
+  // and plane thresholds grow with it, stray points are removed, and a face's place
+  // is the median of its points rather than their extreme.
+  double depth_sigma_m = 0;
 };
+
+// The axial noise at the bin of cameras at `camera_origins` whose sigma is
+// `axial_noise_at_1m_m` * z^2: that of the farthest camera, the noisiest.
+double depth_sigma_at_bin(double axial_noise_at_1m_m, const std::vector<Eigen::Vector3d>& camera_origins,
+                          const BinGeometry& bin);
 
 struct ObjectEstimate {
   std::vector<float> visible;          // xyz of the object's observed points

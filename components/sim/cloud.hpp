@@ -1,11 +1,14 @@
-// Fuses the cameras' points into one cloud: crop to the workspace, then a PCL
-// voxel grid. Also writes clouds and images for people to look at.
+// Fuses the cameras' points into one cloud: crop to the workspace, optionally
+// register each camera to the cell's fixture (the bin's floor and inner walls, whose
+// places are known), so that no camera's calibration error tears an object in two,
+// then a PCL voxel grid. Also writes clouds and images for people to look at.
 #pragma once
 #include <array>
 #include <string>
 #include <vector>
 
 #include "components/sim/cameras.hpp"
+#include "components/sim/episode.hpp"
 
 namespace exg::sim {
 
@@ -14,12 +17,19 @@ struct CloudOptions {
   double max_depth_m = 3.0;                     // ignore returns farther than this
   std::array<double, 3> crop_min{0.15, -0.4, -0.03};  // workspace box, world frame
   std::array<double, 3> crop_max{0.85, 0.4, 0.5};
+  // Align each camera's points to the bin's known planes (point-to-plane ICP): for
+  // cameras whose extrinsics are off by a few millimetres and a fraction of a degree.
+  bool register_cameras = false;
+  BinGeometry bin;                              // where the fixture is
+  double bin_wall_top_z = 0.107;
+  double register_gate_m = 0.015;               // a point this near a plane is on it (first pass)
 };
 
 struct FusedCloud {
   std::vector<float> xyz;  // x0 y0 z0 x1 y1 z1 ...
   std::vector<std::array<double, 3>> camera_origins;
   std::size_t raw_points = 0;  // before cropping and downsampling
+  std::vector<double> registration_shift_m;  // per camera: how far registration moved its points, on average
   std::size_t size() const { return xyz.size() / 3; }
 };
 

@@ -8,6 +8,7 @@
 
 #include "components/sim/cloud.hpp"
 #include "components/sim/commands.hpp"
+#include "components/sim/depth_noise.hpp"
 #include "runtime/component/registry.hpp"
 
 namespace exg::sim {
@@ -60,6 +61,8 @@ class Sim : public component::Component {
     p.declare("camera_width", int64_t{640}, "pixels across each depth image", 16.0, 1280.0);
     p.declare("camera_height", int64_t{480}, "pixels down each depth image", 16.0, 960.0);
     p.declare("cameras", std::vector<std::string>{}, "cameras to render (empty: all of the scene's)");
+    p.declare("depth_sensor_file", std::string(EXG_SOURCE_DIR "/bringup/params/depth_sensor.yaml"),
+              "the depth sensor model (noise, missing pixels, calibration error); depth_perfect.yaml for none");
     p.declare("voxel_m", 0.005, "voxel grid leaf of the fused cloud (0: no downsampling)", 0.0, 0.1);
     p.declare("publish_rate_hz", 1.0, "clouds per second on exg/sim/points while active (0: only on capture)", 0.0, 30.0);
     p.declare("real_time", false, "pace the physics to the wall clock while executing");
@@ -86,6 +89,7 @@ class Sim : public component::Component {
       *range = {v[0], v[1]};
     }
     ranges_.wall_probability = param<double>("wall_probability");
+    sensor_ = load_depth_sensor(param<std::string>("depth_sensor_file"));
     world_ = std::make_unique<World>(param<std::string>("scene"), read_gripper(param<std::string>("gripper_file")));
     cameras_ = std::make_unique<DepthCameras>(world_->model(), param<int>("camera_width"), param<int>("camera_height"),
                                               param<std::vector<std::string>>("cameras"));
@@ -168,7 +172,9 @@ class Sim : public component::Component {
   PointCloud capture() {
     CloudOptions o;
     o.voxel_m = param<double>("voxel_m");
-    const FusedCloud fused = fuse_cloud(cameras_->render(world_->data()), o);
+    o.register_cameras = sensor_.miscalibrated();
+    const auto images = sense(cameras_->render(world_->data()), sensor_, world_->episode().seed, world_->time());
+    const FusedCloud fused = fuse_cloud(images, o);
     PointCloud pc;
     pc.header = {to_time(world_->time()), "world"};
     pc.points = fused.xyz;
@@ -271,6 +277,7 @@ class Sim : public component::Component {
   }
 
   EpisodeRanges ranges_;
+  DepthSensorModel sensor_;
   std::unique_ptr<World> world_;
   std::unique_ptr<DepthCameras> cameras_;
   std::unique_ptr<dds::Writer<PointCloud>> points_;
