@@ -145,6 +145,6 @@ int main(int argc, char** argv) {
                   "mm", "perfect depth", 1e3 * quantile(by_model[0].column(&FitError::centre_m), 0.95)});
   rows.push_back({"box fit edge error p95, noisy depth", 1e3 * quantile(by_model[1].column(&FitError::edge_m), 0.95),
                   "mm", "perfect depth", 1e3 * quantile(by_model[0].column(&FitError::edge_m), 0.95)});
-  if (!json.empty()) bench::append_rows(json, "perception", rows);
+  if (!json.empty()) bench::append_rows(json, "sensor", rows);
   return 0;
 }

@@ -7,6 +7,7 @@ launch:
   - arg: {name: heartbeat_timeout, default: "2.0", description: seconds without a heartbeat before a component is lost}
   - arg: {name: respawn_timeout, default: "30.0", description: seconds the manager waits for a lost component to come back}
   - arg: {name: reposer_rollouts, default: "96", description: model rollouts per reposer_mpc decision}
+  - arg: {name: depth_sensor, default: "$(dirname)/params/depth_sensor.yaml", description: the cameras' sensor model (params/depth_perfect.yaml for perfect depth)}
   - arg: {name: service_timeout, default: "30.0", description: seconds the executive waits for any other component's answer}
   - container:
       name: reposer_mpc_container
@@ -16,4 +17,5 @@ launch:
   - include:
       file: $(dirname)/system.yaml
       args: {reposer: reposer_mpc, respawn: $(var respawn), heartbeat_timeout: $(var heartbeat_timeout),
-             respawn_timeout: $(var respawn_timeout), service_timeout: $(var service_timeout)}
+             respawn_timeout: $(var respawn_timeout), service_timeout: $(var service_timeout),
+             depth_sensor: $(var depth_sensor)}

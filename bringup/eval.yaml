@@ -1,11 +1,12 @@
 # The whole system in one process, without the lifecycle manager: the quickest to
 # start.  exg eval --launch bringup/eval.yaml  (the default is bringup/demo.yaml)
 launch:
+  - arg: {name: depth_sensor, default: "$(dirname)/params/depth_sensor.yaml", description: the cameras' sensor model (params/depth_perfect.yaml for perfect depth)}
   - container:
       name: eval_container
       components:
-        - {type: sim::Sim, name: sim, state: active, params: {publish_rate_hz: 0}}
-        - {type: perception::Perception, name: perception, state: active, params: {estimate_on_topic: false}}
+        - {type: sim::Sim, name: sim, state: active, params: {publish_rate_hz: 0, depth_sensor_file: $(var depth_sensor)}}
+        - {type: perception::Perception, name: perception, state: active, params: {estimate_on_topic: false, depth_sensor_file: $(var depth_sensor)}}
         - {type: grasping::Grasping, name: grasping, state: active}
         - {type: pose_reasoner::PoseReasoner, name: pose_reasoner, state: active}
         - {type: motion::Motion, name: motion, state: active}

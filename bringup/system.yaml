@@ -8,17 +8,18 @@ launch:
   - arg: {name: respawn, default: "true", description: restart a process that dies}
   - arg: {name: heartbeat_timeout, default: "2.0", description: seconds without a heartbeat before a component is lost}
   - arg: {name: respawn_timeout, default: "30.0", description: seconds the manager waits for a lost component to come back}
+  - arg: {name: depth_sensor, default: "$(dirname)/params/depth_sensor.yaml", description: the cameras' sensor model (params/depth_perfect.yaml for perfect depth)}
   - arg: {name: service_timeout, default: "30.0", description: seconds the executive waits for any other component's answer}
   - container:
       name: sim_container
       respawn: $(var respawn)
       components:
-        - {type: sim::Sim, name: sim, params: {publish_rate_hz: 0}}
+        - {type: sim::Sim, name: sim, params: {publish_rate_hz: 0, depth_sensor_file: $(var depth_sensor)}}
   - container:
       name: perception_container
       respawn: $(var respawn)
       components:
-        - {type: perception::Perception, name: perception, params: {estimate_on_topic: false}}
+        - {type: perception::Perception, name: perception, params: {estimate_on_topic: false, depth_sensor_file: $(var depth_sensor)}}
   - container:
       name: grasping_container
       respawn: $(var respawn)

@@ -36,6 +36,7 @@
 #include <nlohmann/json.hpp>
 
 #include "components/lifecycle_manager/loss_watch.hpp"
+#include "components/sim/depth_sensor.hpp"
 #include "runtime/dds/executor.hpp"
 #include "runtime/dds/service.hpp"
 #include "tools/exg/cli_common.hpp"
@@ -277,6 +278,32 @@ std::string source_tree(const std::string& command) {
   return out;
 }
 
+// The depth sensor model the sim ran with, from the file its parameter names (the
+// values, not only the path: the file may change after the run).
+json depth_sensor_record(const json& provenance) {
+  const json* file = nullptr;
+  if (provenance.contains("parameters") && provenance["parameters"].contains("sim"))
+    if (const auto& sim = provenance["parameters"]["sim"]; sim.contains("depth_sensor_file") && sim["depth_sensor_file"].is_string())
+      file = &sim["depth_sensor_file"];
+  if (!file) return {{"error", "the sim does not say which depth sensor file it read"}};
+  try {
+    const sim::DepthSensorModel m = sim::load_depth_sensor(file->get<std::string>());
+    return {{"file", *file},
+            {"noise", m.enabled},
+            {"axial_noise_at_1m_m", m.axial_noise_at_1m_m},
+            {"lateral_noise_px", m.lateral_noise_px},
+            {"edge_jump_m", m.edge_jump_m},
+            {"baseline_m", m.baseline_m},
+            {"grazing_limit_deg", m.grazing_limit_deg},
+            {"dropout", m.dropout},
+            {"depth_unit_m", m.depth_unit_m},
+            {"calibration_translation_m", m.calibration_translation_m},
+            {"calibration_rotation_deg", m.calibration_rotation_deg}};
+  } catch (const std::exception& e) {
+    return {{"file", *file}, {"error", e.what()}};
+  }
+}
+
 // What ran: the code, the command, the launch file, and every running component's
 // parameters as it answers list_parameters.
 json provenance(dds::Participant& pp, const EvalOptions& o) {
@@ -304,6 +331,7 @@ json provenance(dds::Participant& pp, const EvalOptions& o) {
       p["parameters"][name] = {{"error", e.what()}};
     }
   }
+  p["depth_sensor"] = depth_sensor_record(p);
   return p;
 }
 

@@ -111,14 +111,6 @@ std::string flow_lines(const std::vector<json>& rows) {
   return s.str();
 }
 
-// As a table: every tally of `m` with its rate.
-std::string tally_rows(const std::map<std::string, results::Tally>& m) {
-  std::ostringstream s;
-  for (const auto& [k, v] : m)
-    s << "<tr><td>" << html_escape(k) << "</td><td>" << v.successes << "/" << v.trials << "</td></tr>";
-  return s.str();
-}
-
 // One row per episode: what became of it and why, in seed order.
 std::string episode_table(std::vector<json> rows) {
   std::sort(rows.begin(), rows.end(), [](const json& a, const json& b) { return a["seed"] < b["seed"]; });
@@ -139,6 +131,27 @@ std::string episode_table(std::vector<json> rows) {
   return s.str();
 }
 
+// One line on the depth the cameras gave: perfect, or the sensor model's main figures.
+std::string depth_sensor_line(const json& p) {
+  if (!p.contains("depth_sensor")) {
+    // Runs before the record kept the model: the sim's parameter, or perfect depth.
+    const json sim = p.contains("parameters") ? p["parameters"].value("sim", json::object()) : json::object();
+    return sim.contains("depth_sensor_file") ? "from " + sim["depth_sensor_file"].get<std::string>()
+                                             : "perfect (the sim had no sensor model)";
+  }
+  const json& d = p["depth_sensor"];
+  if (d.contains("error")) return "unknown: " + d["error"].get<std::string>();
+  if (!d.value("noise", false)) return "perfect (" + d.value("file", "?") + ")";
+  char line[400];
+  std::snprintf(line, sizeof line,
+                "noisy: axial %.2f mm at 1 m (x z^2), missing pixels at edges and beyond %.0f deg, %.1f mm steps, "
+                "calibration error %.1f mm and %.2f deg a camera (%s)",
+                1e3 * d.value("axial_noise_at_1m_m", 0.0), d.value("grazing_limit_deg", 0.0), 1e3 * d.value("depth_unit_m", 0.0),
+                1e3 * d.value("calibration_translation_m", 0.0), d.value("calibration_rotation_deg", 0.0),
+                d.value("file", "?").c_str());
+  return line;
+}
+
 // What ran, from each exg eval run's provenance record.
 std::string provenance_section(const std::vector<json>& records) {
   std::ostringstream s;
@@ -148,7 +161,8 @@ std::string provenance_section(const std::vector<json>& records) {
     s << "<table><tr><th>commit</th><td>" << html_escape(p.value("commit", "?"))
       << (p.value("uncommitted_changes", false) ? " (with uncommitted changes)" : "") << "</td></tr><tr><th>command</th><td><code>"
       << html_escape(p.value("command", "?")) << "</code></td></tr><tr><th>launch file</th><td>"
-      << html_escape(p.value("launch", "?")) << "</td></tr></table><details><summary>parameters of every component</summary><table>";
+      << html_escape(p.value("launch", "?")) << "</td></tr><tr><th>depth sensor</th><td>" << html_escape(depth_sensor_line(p))
+      << "</td></tr></table><details><summary>parameters of every component</summary><table>";
     if (p.contains("parameters"))
       for (const auto& [component, params] : p["parameters"].items())
         for (const auto& [name, value] : params.items())
