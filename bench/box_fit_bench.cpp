@@ -109,9 +109,12 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "seed %llu (%s): %s\n", static_cast<unsigned long long>(seed), m ? "noisy" : "perfect",
                      err.what());
       }
-      if (m == 1 && co.register_cameras)
-        std::fprintf(stderr, "seed %llu registration moved cameras by %.1f, %.1f mm\n", static_cast<unsigned long long>(seed),
-                     1e3 * cloud.registration_shift_m[1], 1e3 * cloud.registration_shift_m[2]);
+      if (m == 1 && co.register_cameras) {
+        std::string moved;
+        for (double d : cloud.registration_shift_m) moved += (moved.empty() ? "" : ", ") + std::to_string(1e3 * d).substr(0, 4);
+        std::fprintf(stderr, "seed %llu: registration moved the cameras' points by %s mm\n",
+                     static_cast<unsigned long long>(seed), moved.c_str());
+      }
       by_model[m].errors.push_back(e);
       by_model[m].failed += e.failed;
       by_model[m].within += e.within();

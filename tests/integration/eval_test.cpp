@@ -44,6 +44,9 @@ TEST(Eval, ResultLinesAndResume) {
     EXPECT_EQ(p["provenance"]["commit"].get<std::string>().size(), 40u) << first;
     EXPECT_TRUE(p["provenance"]["parameters"].contains("executive")) << first;
     EXPECT_TRUE(p["provenance"]["parameters"]["sim"].contains("friction")) << first;
+    // The depth sensor model the episodes ran with: the default, noisy one.
+    EXPECT_TRUE(p["provenance"]["depth_sensor"].value("noise", false)) << first;
+    EXPECT_GT(p["provenance"]["depth_sensor"].value("axial_noise_at_1m_m", 0.0), 0.0) << first;
   }
   for (const auto& j : got) {
     EXPECT_EQ(j["certification"], "ungraspable");

@@ -288,6 +288,7 @@ json depth_sensor_record(const json& provenance) {
   if (!file) return {{"error", "the sim does not say which depth sensor file it read"}};
   try {
     const sim::DepthSensorModel m = sim::load_depth_sensor(file->get<std::string>());
+    if (!m.enabled) return {{"file", *file}, {"noise", false}};
     return {{"file", *file},
             {"noise", m.enabled},
             {"axial_noise_at_1m_m", m.axial_noise_at_1m_m},
