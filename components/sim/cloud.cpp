@@ -36,7 +36,9 @@ Eigen::Matrix4f fixture_registration(const Cloud& cloud, const std::array<double
   double gate = o.register_gate_m;
   for (int iteration = 0; iteration < 8; ++iteration, gate = std::max(0.004, 0.6 * gate)) {
     pcl::PointCloud<pcl::PointNormal> src, tgt;
+    std::size_t per_axis[3] = {0, 0, 0};  // pairs on planes facing x, y, z
     auto pair = [&](const Eigen::Vector3f& p, const Eigen::Vector3f& foot, const Eigen::Vector3f& n) {
+      ++per_axis[n.x() != 0 ? 0 : n.y() != 0 ? 1 : 2];
       pcl::PointNormal a, c;
       a.getVector3fMap() = p;
       c.getVector3fMap() = foot;
@@ -59,7 +61,9 @@ Eigen::Matrix4f fixture_registration(const Cloud& cloud, const std::array<double
       else if (sees_y_lo && in_x && wall_z && std::abs(p.y() - y_lo) < gate)
         pair(p, {p.x(), static_cast<float>(y_lo), p.z()}, Eigen::Vector3f::UnitY());
     }
-    if (src.size() < 200) break;  // too little of the fixture in view to say anything
+    // Planes facing one or two ways leave the motion along them free (the solve would
+    // be singular): without each of the three in view, the camera is left as it is.
+    if (per_axis[0] < 50 || per_axis[1] < 50 || per_axis[2] < 50) break;
     Eigen::Matrix4f step;
     estimate.estimateRigidTransformation(src, tgt, step);
     total = step * total;

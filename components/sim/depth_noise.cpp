@@ -60,7 +60,9 @@ void apply_depth_noise(CameraImage& img, const DepthSensorModel& m, uint64_t see
 
   // Grazing surfaces: the angle between the pixel's ray and the surface normal from
   // its neighbours. Pixels beside an edge have no such normal and are left to the
-  // edge effects.
+  // edge effects. (From 1 m at this focal length, a surface at the limit already
+  // steps more than edge_jump_m from pixel to pixel, so such pixels count as edges
+  // and few drop for grazing: a gap of the model, README.md says so.)
   const double cos_limit = std::cos(m.grazing_limit_deg * M_PI / 180.0);
   auto point = [&](int r, int c) {
     const double z = at(r, c);
@@ -99,7 +101,7 @@ void apply_depth_noise(CameraImage& img, const DepthSensorModel& m, uint64_t see
         const int cc = std::clamp(c + static_cast<int>(std::lround(m.lateral_noise_px * gauss(rng))), 0, W - 1);
         z = at(rr, cc);
       }
-      const double noise = gauss(rng), drop = uniform(rng);  // drawn for every pixel: the stream stays aligned
+      const double noise = gauss(rng), drop = uniform(rng);
       if (z <= 0 || missing[i] || drop < m.dropout) {
         img.depth[i] = 0;
         continue;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <set>
 #include <tuple>
 
@@ -100,39 +101,46 @@ TEST_P(Rendered, SegmentsAndFitsTheBox) {
 INSTANTIATE_TEST_SUITE_P(Seeds, Rendered, ::testing::Range<uint64_t>(0, 8));
 
 // Through the default depth sensor model (noise, missing pixels, calibration error,
-// the cameras registered to the bin): the box within 5 mm and 3 degrees.
-class NoisyRendered : public ::testing::TestWithParam<uint64_t> {};
-
-TEST_P(NoisyRendered, FitsTheBoxWithinFiveMillimetresAndThreeDegrees) {
+// the cameras registered to the bin): the box within 5 mm and 3 degrees in at least
+// 90 % of seeds 0-19 (the box-fit bench, bench/box_fit_bench.cpp, finds 97.5 % of
+// seeds 0-199; of these twenty it misses none).
+TEST(Perception, NoisyScenesFitTheBoxWithinFiveMillimetresAndThreeDegrees) {
   sim::World world(EXG_SOURCE_DIR "/models/scene.xml", {});
-  world.reset(sim::sample_episode(GetParam()));
   sim::DepthCameras cams(world.model(), 640, 480);
   const sim::DepthSensorModel sensor = sim::load_depth_sensor(EXG_SOURCE_DIR "/bringup/params/depth_sensor.yaml");
-  sim::CloudOptions co;
-  co.register_cameras = sensor.miscalibrated();
-  const auto cloud = sim::fuse_cloud(sim::sense(cams.render(world.data()), sensor, GetParam(), world.time()), co);
-  PerceptionParams p;
-  std::vector<Eigen::Vector3d> origins;
-  for (const auto& o : cloud.camera_origins) origins.emplace_back(o[0], o[1], o[2]);
-  p.depth_sigma_m = depth_sigma_at_bin(sensor.axial_noise_at_1m_m, origins, p.bin);
-  EXPECT_GT(p.depth_sigma_m, 0.001);
-  const auto est = estimate_object(cloud.xyz, p);
+  int within = 0;
+  const int seeds = 20;
+  for (uint64_t seed = 0; seed < seeds; ++seed) {
+    world.reset(sim::sample_episode(seed));
+    sim::CloudOptions co;
+    co.register_cameras = sensor.miscalibrated();
+    const auto cloud = sim::fuse_cloud(sim::sense(cams.render(world.data()), sensor, seed, world.time()), co);
+    PerceptionParams p;
+    std::vector<Eigen::Vector3d> origins;
+    for (const auto& o : cloud.camera_origins) origins.emplace_back(o[0], o[1], o[2]);
+    p.depth_sigma_m = depth_sigma_at_bin(sensor.axial_noise_at_1m_m, origins, p.bin);
+    ASSERT_GT(p.depth_sigma_m, 0.001);
+    const auto est = estimate_object(cloud.xyz, p);
 
-  const auto t = world.box_truth();
-  const Eigen::Matrix3d R = Eigen::Quaterniond(t.quaternion[0], t.quaternion[1], t.quaternion[2], t.quaternion[3]).toRotationMatrix();
-  EXPECT_LT((est.box_pose.translation() - Eigen::Vector3d(t.position[0], t.position[1], t.position[2])).norm(), 0.005);
-  for (int i = 0; i < 3; ++i) {
-    int j = 0;
-    for (int k = 1; k < 3; ++k)
-      if (std::abs(R.col(i).dot(est.box_pose.linear().col(k))) > std::abs(R.col(i).dot(est.box_pose.linear().col(j)))) j = k;
-    EXPECT_LT(std::acos(std::min(1.0, std::abs(R.col(i).dot(est.box_pose.linear().col(j))))) * 180 / M_PI, 3.0);
-    EXPECT_LT(std::abs(est.box_size[j] - t.size[i]), 0.005) << "edge " << i << " (" << world.episode().placement << ")";
+    const auto t = world.box_truth();
+    const Eigen::Matrix3d R =
+        Eigen::Quaterniond(t.quaternion[0], t.quaternion[1], t.quaternion[2], t.quaternion[3]).toRotationMatrix();
+    double centre = (est.box_pose.translation() - Eigen::Vector3d(t.position[0], t.position[1], t.position[2])).norm();
+    double edge = 0, angle = 0;
+    for (int i = 0; i < 3; ++i) {
+      int j = 0;
+      for (int k = 1; k < 3; ++k)
+        if (std::abs(R.col(i).dot(est.box_pose.linear().col(k))) > std::abs(R.col(i).dot(est.box_pose.linear().col(j)))) j = k;
+      angle = std::max(angle, std::acos(std::min(1.0, std::abs(R.col(i).dot(est.box_pose.linear().col(j))))) * 180 / M_PI);
+      edge = std::max(edge, std::abs(est.box_size[j] - t.size[i]));
+    }
+    const bool ok = centre <= 0.005 && edge <= 0.005 && angle <= 3.0;
+    within += ok;
+    if (!ok) std::printf("seed %llu: centre %.1f mm, edge %.1f mm, axes %.2f deg\n", static_cast<unsigned long long>(seed),
+                         1e3 * centre, 1e3 * edge, angle);
   }
+  EXPECT_GE(within, 18) << "of " << seeds;
 }
-
-// Seeds the box-fit bench (bench/box_fit_bench.cpp) fits within the bound; it finds
-// about 1 in 20 that does not (of seeds 0-39: 27, an edge 5.1 mm off, and 28, 8.7 mm).
-INSTANTIATE_TEST_SUITE_P(Seeds, NoisyRendered, ::testing::Values<uint64_t>(0, 2, 3, 7, 12, 21, 30, 33));
 
 }  // namespace
 }  // namespace exg::perception

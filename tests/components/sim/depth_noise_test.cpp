@@ -196,29 +196,55 @@ TEST(DepthNoise, PixelsGoMissingAtTheBoxsEdgesAndNotOnTheOpenFloor) {
   EXPECT_LT(on_floor, 3 * m.dropout) << floor_missing << " of " << floor << " floor pixels missing";
 }
 
-TEST(FuseCloud, RegistrationToTheFixturePutsEveryCameraBackOnTheFloor) {
+TEST(FuseCloud, RegistrationToTheFixturePutsEveryCameraBackOnTheFloorAndWalls) {
   Scene scene(5);
   DepthSensorModel calibration_only;
   calibration_only.axial_noise_at_1m_m = calibration_only.lateral_noise_px = calibration_only.dropout = 0;
   calibration_only.depth_unit_m = calibration_only.baseline_m = 0;
   calibration_only.grazing_limit_deg = 90;
   const auto images = sense(scene.images, calibration_only, 5, scene.world.time());
-  // The 95th percentile of the open floor's distance from its true height.
-  auto floor_error = [&](bool registered) {
-    CloudOptions o;
-    o.voxel_m = 0;
-    o.register_cameras = registered;
-    const auto cloud = fuse_cloud(images, o);
-    std::vector<double> d;
-    for (std::size_t i = 0; i < cloud.xyz.size(); i += 3)
-      if (std::abs(cloud.xyz[i] - 0.5) < 0.17 && std::abs(cloud.xyz[i + 1]) < 0.21 && cloud.xyz[i + 2] < 0.02)
-        d.push_back(std::abs(cloud.xyz[i + 2] - 0.01));
-    std::sort(d.begin(), d.end());
-    return d.at(d.size() * 95 / 100);
+  // The 95th percentile of how far the open floor and the walls' inner faces are
+  // from where they truly are, camera by camera: an error along the floor (x, y,
+  // yaw) shows on the walls.
+  auto worst_error = [&](bool registered) {
+    double worst = 0;
+    for (const auto& image : images) {
+      CloudOptions o;
+      o.voxel_m = 0;
+      o.register_cameras = registered;
+      const auto cloud = fuse_cloud({image}, o);
+      std::vector<double> floor, walls;
+      for (std::size_t i = 0; i < cloud.xyz.size(); i += 3) {
+        const double x = cloud.xyz[i], y = cloud.xyz[i + 1], z = cloud.xyz[i + 2];
+        const bool inside_x = std::abs(x - 0.5) < 0.17, inside_y = std::abs(y) < 0.21;
+        if (inside_x && inside_y && z < 0.02) floor.push_back(std::abs(z - 0.01));
+        if (z > 0.04 && z < 0.09 && inside_y && std::abs(std::abs(x - 0.5) - 0.215) < 0.006)
+          walls.push_back(std::abs(std::abs(x - 0.5) - 0.215));
+        if (z > 0.04 && z < 0.09 && inside_x && std::abs(std::abs(y) - 0.26) < 0.006)
+          walls.push_back(std::abs(std::abs(y) - 0.26));
+      }
+      for (auto* d : {&floor, &walls}) {
+        EXPECT_GT(d->size(), 100u) << image.name;
+        std::sort(d->begin(), d->end());
+        worst = std::max(worst, d->at(d->size() * 95 / 100));
+      }
+    }
+    return worst;
   };
-  const double raw = floor_error(false), registered = floor_error(true);
+  const double raw = worst_error(false), registered = worst_error(true);
   EXPECT_GT(raw, 0.002) << "the calibration error should be visible";
-  EXPECT_LT(registered, 0.0005) << "raw " << raw;
+  EXPECT_LT(registered, 0.001) << "raw " << raw;
+}
+
+TEST(DepthSensorFile, UnknownKeysAreRefused) {
+  const std::string typo = ::testing::TempDir() + "/typo_sensor.yaml";
+  std::ofstream(typo) << "axial_noise_1m: 0.002\n";
+  try {
+    load_depth_sensor(typo);
+    FAIL() << "a misspelt key was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown key 'axial_noise_1m'"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
