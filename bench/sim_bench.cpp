@@ -9,6 +9,7 @@
 #include "bench/gbench.hpp"
 #include "bench/rows.hpp"
 #include "components/sim/cloud.hpp"
+#include "components/sim/depth_noise.hpp"
 #include "components/sim/world.hpp"
 #include "runtime/container/container.hpp"
 
@@ -86,12 +87,28 @@ void BM_fuse_cloud(benchmark::State& state) {
   state.counters["points"] = static_cast<double>(points);
 }
 
+// The same cameras through the default depth sensor model: the pixel effects, the
+// fixture registration of each camera, and the fusion of a larger cloud.
+void BM_sense_and_fuse(benchmark::State& state) {
+  sim::World world(kScene, {});
+  world.reset(sim::sample_episode(1));
+  sim::DepthCameras cams(world.model(), 640, 480);
+  const auto images = cams.render(world.data());
+  const sim::DepthSensorModel sensor = sim::load_depth_sensor(EXG_SOURCE_DIR "/bringup/params/depth_sensor.yaml");
+  sim::CloudOptions o;
+  o.register_cameras = sensor.miscalibrated();
+  std::size_t points = 0;
+  for (auto _ : state) points = sim::fuse_cloud(sim::sense(images, sensor, 1, world.time()), o).size();
+  state.counters["points"] = static_cast<double>(points);
+}
+
 }  // namespace
 
 BENCHMARK(BM_bare_mj_step)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
 BENCHMARK(BM_sim_component)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
 BENCHMARK(BM_render_camera)->Unit(benchmark::kMillisecond)->Iterations(10)->UseRealTime();
 BENCHMARK(BM_fuse_cloud)->Unit(benchmark::kMillisecond)->Iterations(10)->UseRealTime();
+BENCHMARK(BM_sense_and_fuse)->Unit(benchmark::kMillisecond)->Iterations(10)->UseRealTime();
 
 int main(int argc, char** argv) {
   spdlog::set_level(spdlog::level::warn);  // the component's lifecycle, every repetition
@@ -99,6 +116,7 @@ int main(int argc, char** argv) {
   const auto m = bench::run_benchmarks(argc, argv, 7, json);
   auto bare = bench::median_of(m, "BM_bare_mj_step"), comp = bench::median_of(m, "BM_sim_component");
   auto render = bench::median_of(m, "BM_render_camera"), fuse = bench::median_of(m, "BM_fuse_cloud");
+  auto sensed = bench::median_of(m, "BM_sense_and_fuse");
   bench::Row steps{"physics steps/s, sim component over DDS", comp.counters["steps_per_s"], "steps/s",
                    "bare mj_step loop", bare.counters["steps_per_s"]};
   steps.ratio_min = 0.9;
@@ -106,6 +124,8 @@ int main(int argc, char** argv) {
                      {steps,
                       {"render one depth camera 640x480", render.real_ms / render.counters["cameras"], "ms"},
                       {"fuse 3 cameras into one cloud (5 mm voxels)", fuse.real_ms, "ms", "", NAN, {}, {}, {}, {},
-                       std::to_string(static_cast<int>(fuse.counters["points"])) + " points"}});
+                       std::to_string(static_cast<int>(fuse.counters["points"])) + " points"},
+                      {"sense (depth sensor model) and fuse 3 cameras", sensed.real_ms, "ms", "perfect depth fused",
+                       fuse.real_ms, {}, {}, {}, {}, std::to_string(static_cast<int>(sensed.counters["points"])) + " points"}});
   return 0;
 }
