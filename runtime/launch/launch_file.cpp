@@ -241,6 +241,13 @@ class Parser {
     p.name = component::full_name(s.ns, subst(s, n["name"]));
     if (n["respawn"]) p.respawn = as_bool(s, n["respawn"]);
     if (n["respawn_delay"]) p.respawn_delay_s = as_number(s, n["respawn_delay"], 0.0);
+    if (n["respawn_max_delay"]) p.respawn_max_delay_s = as_number(s, n["respawn_max_delay"], 0.0);
+    if (n["respawn_max_failures"]) {
+      const double f = as_number(s, n["respawn_max_failures"], 1.0);
+      if (f != static_cast<int>(f)) fail(s, n["respawn_max_failures"], "expected a whole number of failures");
+      p.respawn_max_failures = static_cast<int>(f);
+    }
+    if (n["respawn_window"]) p.respawn_window_s = as_number(s, n["respawn_window"], 0.0);
     if (n["env"]) {
       expect_map(s, n["env"], "env");
       for (const auto& kv : n["env"]) p.env[kv.first.as<std::string>()] = subst(s, kv.second);
@@ -251,7 +258,8 @@ class Parser {
   }
 
   void parse_container(Scope& s, const YAML::Node& n) {
-    check_keys(s, n, {"name", "respawn", "respawn_delay", "env", "components"});
+    check_keys(s, n, {"name", "respawn", "respawn_delay", "respawn_max_delay", "respawn_max_failures", "respawn_window", "env",
+                      "components"});
     ProcessSpec p;
     parse_common(s, n, p);
     std::vector<container::ComponentSpec> specs;
@@ -321,7 +329,8 @@ class Parser {
   }
 
   void parse_executable(Scope& s, const YAML::Node& n) {
-    check_keys(s, n, {"name", "cmd", "respawn", "respawn_delay", "env"});
+    check_keys(s, n, {"name", "cmd", "respawn", "respawn_delay", "respawn_max_delay", "respawn_max_failures",
+                      "respawn_window", "env"});
     ProcessSpec p;
     parse_common(s, n, p);
     if (!n["cmd"]) fail(s, n, "an executable needs a cmd (a string or a list)");

@@ -9,7 +9,10 @@
 //     - container:                     # an exg_container process
 //         name: talker_container
 //         respawn: true                # default false
-//         respawn_delay: 1.0           # seconds, default 1
+//         respawn_delay: 1.0           # seconds, default 1; doubles after each quick death
+//         respawn_max_delay: 30        # seconds, where the doubling stops
+//         respawn_max_failures: 5      # quick deaths in a row before giving up
+//         respawn_window: 10           # seconds; a run this long is not a quick death
 //         components:
 //           - type: demo::Talker
 //             name: talker
@@ -39,6 +42,9 @@ struct ProcessSpec {
   std::vector<std::string> argv;
   bool respawn = false;
   double respawn_delay_s = 1.0;
+  double respawn_max_delay_s = 30.0;
+  int respawn_max_failures = 5;
+  double respawn_window_s = 10.0;
   std::map<std::string, std::string> env;
   std::string origin;  // file:line where it was declared
 };

@@ -23,6 +23,8 @@ sigset_t supervised_signals() {
   return s;
 }
 
+std::chrono::milliseconds ms(double seconds) { return std::chrono::milliseconds(static_cast<int64_t>(seconds * 1000)); }
+
 std::string describe_status(int status) {
   if (WIFEXITED(status)) return "exited with code " + std::to_string(WEXITSTATUS(status));
   if (WIFSIGNALED(status)) return std::string("killed by ") + strsignal(WTERMSIG(status));
@@ -33,7 +35,12 @@ std::string describe_status(int status) {
 
 Supervisor::Supervisor(std::vector<ProcessSpec> processes, std::chrono::milliseconds shutdown_timeout)
     : shutdown_timeout_(shutdown_timeout) {
-  for (auto& p : processes) children_.push_back(Child{std::move(p)});
+  for (auto& p : processes) {
+    const RespawnLimits limits{ms(p.respawn_delay_s), ms(p.respawn_max_delay_s), p.respawn_max_failures,
+                               ms(p.respawn_window_s)};
+    children_.push_back(Child{std::move(p)});
+    children_.back().backoff = RespawnBackoff(limits);
+  }
 }
 
 void Supervisor::start(Child& c) {
@@ -63,6 +70,7 @@ void Supervisor::start(Child& c) {
   }
   c.pid = pid;
   c.running = true;
+  c.started_at = Clock::now();
   ++c.starts;
   spdlog::info("[launch] started {} (pid {})", c.spec.name, pid);
 }
@@ -76,10 +84,19 @@ void Supervisor::reap(int& first_error) {
       if (c.pid != pid || !c.running) continue;
       c.running = false;
       const bool failed = !(WIFEXITED(status) && WEXITSTATUS(status) == 0);
-      if (c.spec.respawn) {
-        c.respawn_at = Clock::now() + std::chrono::milliseconds(static_cast<int64_t>(c.spec.respawn_delay_s * 1000));
-        spdlog::warn("[launch] {} (pid {}) {}; respawning in {:.1f} s", c.spec.name, pid, describe_status(status),
-                     c.spec.respawn_delay_s);
+      const auto ran = std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - c.started_at);
+      const auto wait = c.spec.respawn ? c.backoff.on_exit(ran) : std::nullopt;
+      if (wait) {
+        c.respawn_at = Clock::now() + *wait;
+        spdlog::warn("[launch] {} (pid {}) {} after {:.1f} s; respawning in {:.1f} s", c.spec.name, pid,
+                     describe_status(status), ran.count() / 1e3, wait->count() / 1e3);
+      } else if (c.spec.respawn) {
+        c.done = true;
+        if (first_error == 0) first_error = WIFEXITED(status) && WEXITSTATUS(status) != 0 ? WEXITSTATUS(status) : 1;
+        spdlog::error("[launch] {} (pid {}) {}; it died {} times in a row within {:.1f} s of starting: not respawning "
+                      "it again (respawn_max_failures)",
+                      c.spec.name, pid, describe_status(status), c.backoff.failures(),
+                      c.backoff.limits().window.count() / 1e3);
       } else {
         c.done = true;
         if (failed && first_error == 0) first_error = WIFEXITED(status) ? WEXITSTATUS(status) : 1;

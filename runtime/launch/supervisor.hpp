@@ -1,5 +1,5 @@
-// Starts the processes of a launch description, respawns those that ask for it,
-// and on SIGINT/SIGTERM shuts them down in reverse start order: SIGTERM, then
+// Starts the processes of a launch description, respawns those that ask for it
+// (backing off, and giving up on one that keeps dying: RespawnBackoff), and on SIGINT/SIGTERM shuts them down in reverse start order: SIGTERM, then
 // SIGKILL for a process still running after the timeout.
 #pragma once
 #include <chrono>
@@ -8,6 +8,7 @@
 #include <sys/types.h>
 
 #include "runtime/launch/launch_file.hpp"
+#include "runtime/launch/respawn_backoff.hpp"
 
 namespace exg::launch {
 
@@ -28,7 +29,9 @@ class Supervisor {
     bool running = false;
     bool done = false;  // exited and will not respawn
     std::chrono::steady_clock::time_point respawn_at{};
+    std::chrono::steady_clock::time_point started_at{};
     int starts = 0;
+    RespawnBackoff backoff{RespawnLimits{}};
   };
   void start(Child& c);
   void reap(int& first_error);

@@ -8,6 +8,7 @@
 
 #include "runtime/container/container.hpp"
 #include "runtime/launch/launch_file.hpp"
+#include "runtime/launch/respawn_backoff.hpp"
 #include "runtime/launch/supervisor.hpp"
 
 namespace exg::launch {
@@ -99,7 +100,10 @@ TEST_F(LaunchFiles, EveryKindOfInvalidFile) {
   EXPECT_EQ(error_of(write("unknown_entity.yaml", "launch:\n  - node: {name: x}\n")),
             "unknown_entity.yaml:2:5: unknown entity 'node' (expected arg, include, group, container, executable)");
   EXPECT_EQ(error_of(write("unknown_key.yaml", "launch:\n  - container: {name: x, respwan: true}\n")),
-            "unknown_key.yaml:2:26: unknown key 'respwan' (expected one of: name, respawn, respawn_delay, env, components)");
+            "unknown_key.yaml:2:26: unknown key 'respwan' (expected one of: name, respawn, respawn_delay, respawn_max_delay, "
+            "respawn_max_failures, respawn_window, env, components)");
+  EXPECT_EQ(error_of(write("fractional.yaml", "launch:\n  - container: {name: x, respawn_max_failures: 2.5}\n")),
+            "fractional.yaml:2:48: expected a whole number of failures");
   EXPECT_EQ(error_of(write("wrong_type.yaml", "launch:\n  - container: {name: x, respawn: often}\n")),
             "wrong_type.yaml:2:35: expected a bool (true or false), got 'often'");
   EXPECT_EQ(error_of(write("negative.yaml", "launch:\n  - container: {name: x, respawn_delay: -1}\n")),
@@ -180,6 +184,46 @@ TEST(Supervisor, RespawnsAndStopsInReverseOrder) {
   }
   EXPECT_GE(starts, 3) << "respawned";
   EXPECT_EQ(terms, 1) << "terminated gracefully";
+  fs::remove(log);
+}
+
+TEST(RespawnBackoff, DoublesAfterQuickDeathsCapsAndGivesUp) {
+  using std::chrono::milliseconds;
+  RespawnBackoff b(RespawnLimits{milliseconds(500), milliseconds(3000), 5, milliseconds(10000)});
+  EXPECT_EQ(b.on_exit(milliseconds(100)), milliseconds(500));
+  EXPECT_EQ(b.on_exit(milliseconds(100)), milliseconds(1000));
+  EXPECT_EQ(b.on_exit(milliseconds(100)), milliseconds(2000));
+  EXPECT_EQ(b.on_exit(milliseconds(100)), milliseconds(3000)) << "capped";
+  EXPECT_EQ(b.on_exit(milliseconds(100)), std::nullopt) << "the fifth quick death in a row ends it";
+}
+
+TEST(RespawnBackoff, ARunAsLongAsTheWindowStartsAfresh) {
+  using std::chrono::milliseconds;
+  RespawnBackoff b(RespawnLimits{milliseconds(500), milliseconds(30000), 3, milliseconds(10000)});
+  EXPECT_EQ(b.on_exit(milliseconds(100)), milliseconds(500));
+  EXPECT_EQ(b.on_exit(milliseconds(100)), milliseconds(1000));
+  EXPECT_EQ(b.on_exit(milliseconds(10000)), milliseconds(500)) << "it ran well: a crash, not a crash loop";
+  EXPECT_EQ(b.on_exit(milliseconds(100)), milliseconds(1000));
+  EXPECT_EQ(b.on_exit(milliseconds(100)), std::nullopt);
+}
+
+TEST(Supervisor, GivesUpOnAProcessThatCannotStart) {
+  // A process that fails at once, respawned with a 50 ms base delay and at most 3
+  // quick deaths: started 3 times (waits 50 + 100 ms), then given up on, and run()
+  // returns its exit code because nothing is left running.
+  const auto log = fs::temp_directory_path() / ("exg_supervisor_give_up_" + std::to_string(getpid()));
+  fs::remove(log);
+  std::vector<ProcessSpec> ps(1);
+  ps[0].name = "broken";
+  ps[0].argv = {"sh", "-c", "echo start >> " + log.string() + "; exit 3"};
+  ps[0].respawn = true;
+  ps[0].respawn_delay_s = 0.05;
+  ps[0].respawn_max_failures = 3;
+  EXPECT_EQ(Supervisor(ps).run(), 3);
+  std::ifstream in(log);
+  int starts = 0;
+  for (std::string line; std::getline(in, line);) starts += line == "start";
+  EXPECT_EQ(starts, 3);
   fs::remove(log);
 }
 
