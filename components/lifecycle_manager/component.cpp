@@ -1,7 +1,8 @@
 // lifecycle_manager::LifecycleManager — brings an ordered list of components up
 // (configure, activate in order) and down (reverse), watches their heartbeats,
 // restores a respawned component to the state it had, and swaps which component
-// serves a role. Events go out on exg/<name>/events; swaps are served on
+// serves a role: a swap is a transaction (the new component must appear and configure
+// before the old one is touched, and any failure leaves the old one active again). Events go out on exg/<name>/events; swaps are served on
 // exg/<name>/swap. All DDS calls to managed components happen on one worker
 // thread, so the manager's own services stay responsive while it waits.
 #include <deque>
@@ -29,6 +30,12 @@ class LifecycleManager : public component::Component {
     params().declare("respawn_timeout_s", 30.0, "how long to wait for a lost component to come back", 0.0, 3600.0);
     params().declare("service_timeout_s", 5.0, "timeout of each lifecycle call to a component", 0.1, 600.0);
     params().declare("startup_timeout_s", 30.0, "how long to wait at bring-up for a component to appear", 0.1, 3600.0);
+    component::ParamDecl order{"swap_order", std::string("deactivate_first"),
+                               "in a swap, deactivate the old component before activating the new (never both "
+                               "active: two reposers would both answer a proposal) or activate the new first (never "
+                               "neither)",
+                               std::nullopt, std::nullopt, {"deactivate_first", "activate_first"}};
+    params().declare(std::move(order));
   }
 
  protected:
@@ -109,11 +116,18 @@ class LifecycleManager : public component::Component {
     if (worker_.joinable()) worker_.join();
   }
 
-  // Brings `c` to `goal` with lifecycle calls. Returns false (and reports) on failure.
+  // Brings `c` to `goal` with lifecycle calls, each waited for at most `call_timeout`.
+  // Returns false (and reports, and leaves the reason in failure_) on failure.
   bool drive(const std::string& c, State goal, std::chrono::milliseconds discovery_timeout) {
+    return drive(c, goal, discovery_timeout, ms("service_timeout_s"));
+  }
+  bool drive(const std::string& c, State goal, std::chrono::milliseconds discovery_timeout,
+             std::chrono::milliseconds call_timeout) {
+    failure_.clear();
     ChangeStateClient& client = *clients_.at(c);
     if (!client.wait_for_server(discovery_timeout)) {
-      log().error("component '{}' did not appear within {} ms", c, discovery_timeout.count());
+      failure_ = "'" + c + "' did not appear within " + seconds_text(discovery_timeout);
+      log().error("component {}", failure_);
       event(c, ManagerEventKind::RESTORE_FAILED, "not found");
       return false;
     }
@@ -122,7 +136,7 @@ class LifecycleManager : public component::Component {
       // Not heard from yet (this manager was just started, perhaps respawned while
       // the components ran on): ask rather than assume it is unconfigured.
       try {
-        now = state_clients_.at(c)->call({}, ms("service_timeout_s")).state;
+        now = state_clients_.at(c)->call({}, call_timeout).state;
       } catch (const dds::ServiceError&) {
         now = State::UNCONFIGURED;
       }
@@ -135,14 +149,15 @@ class LifecycleManager : public component::Component {
         ChangeStateReply rep;
         bool late = false;
         try {
-          rep = client.call(req, ms("service_timeout_s"));
+          rep = client.call(req, call_timeout);
         } catch (const dds::ServiceError& e) {
           // Slow is not failed: a configure that loads models on a busy machine can take
           // longer than one call's timeout. Wait for where it settles, then go on from there.
           const std::optional<State> settled =
               e.kind() == dds::ServiceError::Kind::timeout ? settled_state(c, discovery_timeout) : std::nullopt;
           if (!settled) {
-            log().error("{} of '{}': {}", component::to_string(t), c, e.what());
+            failure_ = std::string(component::to_string(t)) + " of '" + c + "': " + e.what();
+            log().error("{}", failure_);
             event(c, ManagerEventKind::RESTORE_FAILED, e.what());
             return false;
           }
@@ -150,7 +165,8 @@ class LifecycleManager : public component::Component {
           current_[c] = now = *settled;
           late = true;
         } catch (const std::exception& e) {
-          log().error("{} of '{}': {}", component::to_string(t), c, e.what());
+          failure_ = std::string(component::to_string(t)) + " of '" + c + "': " + e.what();
+          log().error("{}", failure_);
           event(c, ManagerEventKind::RESTORE_FAILED, e.what());
           return false;
         }
@@ -158,7 +174,8 @@ class LifecycleManager : public component::Component {
         current_[c] = now = rep.state;
         if (rep.outcome == "REJECTED") break;  // our idea of its state was stale: re-plan from the reply
         if (!rep.status.ok) {
-          log().error("{} of '{}' {}: {}", component::to_string(t), c, rep.outcome, rep.status.message);
+          failure_ = std::string(component::to_string(t)) + " of '" + c + "' " + rep.outcome + ": " + rep.status.message;
+          log().error("{}", failure_);
           event(c, ManagerEventKind::RESTORE_FAILED, rep.outcome + ": " + rep.status.message);
           return false;
         }
@@ -166,6 +183,8 @@ class LifecycleManager : public component::Component {
               std::string(component::to_string(t)) + " -> " + std::string(component::to_string(now)));
       }
     }
+    if (now != goal && failure_.empty())
+      failure_ = "'" + c + "' is " + std::string(component::to_string(now)) + ", not " + std::string(component::to_string(goal));
     return now == goal;
   }
 
@@ -183,40 +202,78 @@ class LifecycleManager : public component::Component {
     return std::nullopt;
   }
 
+  // A swap's whole budget: the caller's timeout less a margin for the reply, or four
+  // lifecycle calls when the caller gives none.
+  std::chrono::milliseconds swap_budget(const SwapRequest& req) const {
+    if (req.timeout_s <= 0) return 4 * ms("service_timeout_s");
+    const auto asked = std::chrono::milliseconds(static_cast<int64_t>(req.timeout_s * 1000));
+    return std::max(asked * 8 / 10, asked - std::chrono::milliseconds(500));
+  }
+
   SwapReply on_swap(const SwapRequest& req) {
     if (req.from == req.to) throw std::invalid_argument("swap needs two different components");
     auto done = std::make_shared<std::promise<std::string>>();
     auto result = done->get_future();
-    enqueue([this, req, done] {
-      if (std::find(managed_.begin(), managed_.end(), req.from) == managed_.end()) {
-        done->set_value("'" + req.from + "' is not managed by this manager");
-        return;
-      }
-      std::string error;
-      if (std::find(managed_.begin(), managed_.end(), req.to) == managed_.end()) {
-        // The new component takes the old one's place in the bring-up order.
-        managed_.insert(std::find(managed_.begin(), managed_.end(), req.from) + 1, req.to);
-        watch(req.to);
-      }
-      desired_[req.from] = State::INACTIVE;
-      desired_[req.to] = State::ACTIVE;
-      const auto wait = ms("service_timeout_s");
-      if (current_.count(req.from) ? current_[req.from] == State::ACTIVE : true)
-        if (!drive(req.from, State::INACTIVE, wait)) error = "could not deactivate '" + req.from + "'";
-      if (error.empty() && !drive(req.to, State::ACTIVE, wait)) error = "could not activate '" + req.to + "'";
-      if (error.empty()) {
-        log().info("swapped '{}' for '{}'", req.from, req.to);
-        event(req.to, ManagerEventKind::SWAPPED, "replaced " + req.from);
-      }
-      done->set_value(error);
-    });
-    if (result.wait_for(4 * ms("service_timeout_s")) != std::future_status::ready)
-      throw std::runtime_error("swap timed out");
+    const auto budget = swap_budget(req);
+    const auto deadline = Clock::now() + budget;
+    enqueue([this, req, done, deadline] { done->set_value(swap(req.from, req.to, deadline)); });
+    // The worker may be busy with another job first; the reply must still come in time.
+    if (result.wait_until(deadline + std::chrono::milliseconds(200)) != std::future_status::ready)
+      throw std::runtime_error("swap of '" + req.from + "' for '" + req.to + "' did not finish within " +
+                               seconds_text(budget) + " (the manager was busy; see its log)");
     const std::string error = result.get();
     if (!error.empty()) throw std::runtime_error(error);
     SwapReply rep;
     rep.status.ok = true;
     return rep;
+  }
+
+  // The swap itself, on the worker: "" on success, else the reason, with `from` active
+  // again (or as it was) and `to` back where it was.
+  std::string swap(const std::string& from, const std::string& to, Clock::time_point deadline) {
+    if (std::find(managed_.begin(), managed_.end(), from) == managed_.end())
+      return "'" + from + "' is not managed by this manager";
+    const auto left = [&] {
+      return std::max(std::chrono::milliseconds(1),
+                      std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()));
+    };
+    const auto call = [&] { return std::min(ms("service_timeout_s"), left()); };
+    const bool new_member = std::find(managed_.begin(), managed_.end(), to) == managed_.end();
+    if (new_member) watch(to);
+    const State from_was = current_.count(from) ? current_[from] : State::ACTIVE;
+    // Keep time to put things back: the new component gets under half of what is left
+    // to appear and configure.
+    if (!drive(to, State::INACTIVE, left() * 4 / 10, call())) {
+      const std::string why = failure_;
+      if (new_member) tracker_->unwatch(to);
+      return "swap refused, '" + from + "' left " + std::string(component::to_string(from_was)) + ": " + why;
+    }
+    std::string why;
+    const bool deactivate_first = param<std::string>("swap_order") == "deactivate_first";
+    if (deactivate_first) {
+      if (from_was == State::ACTIVE && !drive(from, State::INACTIVE, call(), call())) why = failure_;
+      else if (!drive(to, State::ACTIVE, call(), call())) why = failure_;
+    } else {
+      if (!drive(to, State::ACTIVE, call(), call())) why = failure_;
+      else if (from_was == State::ACTIVE && !drive(from, State::INACTIVE, call(), call())) why = failure_;
+    }
+    if (why.empty()) {
+      if (new_member) managed_.insert(std::find(managed_.begin(), managed_.end(), from) + 1, to);
+      desired_[from] = State::INACTIVE;
+      desired_[to] = State::ACTIVE;
+      log().info("swapped '{}' for '{}'", from, to);
+      event(to, ManagerEventKind::SWAPPED, "replaced " + from);
+      return "";
+    }
+    // Roll back: the new one out of service first (deactivate_first never has both active).
+    const bool to_back = drive(to, State::INACTIVE, call(), call());
+    const bool from_back = from_was != State::ACTIVE || drive(from, State::ACTIVE, call(), call());
+    if (new_member) tracker_->unwatch(to);
+    log().error("swap of '{}' for '{}' failed ({}); rolled back: '{}' {}, '{}' {}", from, to, why, from,
+                from_back ? "active" : "NOT active", to, to_back ? "inactive" : "not inactive");
+    const std::string after = from_back ? "'" + from + "' is active again"
+                                        : "'" + from + "' could NOT be reactivated: " + failure_;
+    return "swap failed and was rolled back (" + after + "): " + why;
   }
 
   void work() {
@@ -283,7 +340,12 @@ class LifecycleManager : public component::Component {
     }
   }
 
+  static std::string seconds_text(std::chrono::milliseconds d) {
+    return fmt::format("{:.1f} s", d.count() / 1e3);
+  }
+
   std::vector<std::string> managed_;
+  std::string failure_;  // why the last drive() failed; worker only
   std::unique_ptr<LivelinessTracker> tracker_;
   std::map<std::string, std::unique_ptr<ChangeStateClient>> clients_;
   std::map<std::string, std::unique_ptr<GetStateClient>> state_clients_;

@@ -28,6 +28,7 @@ class LivelinessTracker {
   explicit LivelinessTracker(std::chrono::milliseconds timeout) : timeout_(timeout) {}
 
   void watch(const std::string& component);
+  void unwatch(const std::string& component) { entries_.erase(component); }
   bool watched(const std::string& component) const { return entries_.count(component) != 0; }
 
   // A heartbeat arrived at `now`. Heartbeats of unwatched components are ignored.

@@ -13,14 +13,14 @@ namespace exg::container {
 using namespace exg::msg;
 using component::State;
 
-namespace {
-
 std::string default_name(const std::string& type) {
   const auto sep = type.rfind("::");
   std::string n = sep == std::string::npos ? type : type.substr(sep + 2);
   std::transform(n.begin(), n.end(), n.begin(), [](unsigned char c) { return std::tolower(c); });
   return n;
 }
+
+namespace {
 
 [[noreturn]] void spec_error(const YAML::Node& n, const std::string& what) {
   const auto m = n.Mark();

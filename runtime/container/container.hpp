@@ -25,6 +25,9 @@ struct ComponentSpec {
   std::map<std::string, std::string> param_origins;
 };
 
+// The name a component of `type` gets when its spec names none: "demo::Talker" -> "talker".
+std::string default_name(const std::string& type);
+
 // Parses a YAML list of component specs (what `exg launch` passes to exg_container).
 // @throws std::runtime_error with line and column on a malformed spec.
 std::vector<ComponentSpec> parse_specs(const YAML::Node& list);

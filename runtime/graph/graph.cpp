@@ -74,8 +74,10 @@ Graph::~Graph() {
   dds_delete(subscription_reader_);
 }
 
-void Graph::update() {
+bool Graph::update() {
+  bool changed = false;
   take_all<dds_builtintopic_participant_t>(participant_reader_, [&](const auto& p, bool alive) {
+    changed = true;
     const std::string guid = to_string(p.key);
     if (!alive) {
       participants_.erase(guid);
@@ -97,6 +99,7 @@ void Graph::update() {
   });
   auto on_endpoint = [&](bool is_writer) {
     return [&, is_writer](const dds_builtintopic_endpoint_t& e, bool alive) {
+      changed = true;
       const std::string guid = to_string(e.key);
       if (!alive) {
         endpoints_.erase(guid);
@@ -114,6 +117,19 @@ void Graph::update() {
   };
   take_all<dds_builtintopic_endpoint_t>(publication_reader_, on_endpoint(true));
   take_all<dds_builtintopic_endpoint_t>(subscription_reader_, on_endpoint(false));
+  return changed;
+}
+
+bool Graph::settle(std::chrono::milliseconds limit, std::chrono::milliseconds quiet) {
+  const auto start = std::chrono::steady_clock::now();
+  auto last_change = start;
+  while (true) {
+    const auto now = std::chrono::steady_clock::now();
+    if (update()) last_change = now;
+    if (!participants().empty() && now - last_change >= quiet) return true;
+    if (now - start >= limit) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
 }
 
 void Graph::wait(std::chrono::milliseconds d) {

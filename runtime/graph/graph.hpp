@@ -52,10 +52,14 @@ class Graph {
   Graph(const Graph&) = delete;
   Graph& operator=(const Graph&) = delete;
 
-  // Reads what discovery learned since the last call.
-  void update();
+  // Reads what discovery learned since the last call; true if anything changed.
+  bool update();
   // Updates for `d`: discovery on loopback takes a few hundred milliseconds.
   void wait(std::chrono::milliseconds d);
+  // Updates until discovery has settled: another participant is known and nothing
+  // was learned for `quiet` (a participant's endpoints follow it within tens of
+  // milliseconds on loopback). False when `limit` passed first, as on an empty domain.
+  bool settle(std::chrono::milliseconds limit, std::chrono::milliseconds quiet = std::chrono::milliseconds(250));
 
   std::vector<ParticipantInfo> participants() const;
   std::vector<EndpointInfo> endpoints() const;

@@ -252,7 +252,7 @@ class Parser {
       expect_map(s, n["env"], "env");
       for (const auto& kv : n["env"]) p.env[kv.first.as<std::string>()] = subst(s, kv.second);
     }
-    p.origin = s.file + ":" + std::to_string(n.Mark().line + 1);
+    p.origin = located(s, n);
     for (const auto& other : out_.processes)
       if (other.name == p.name) fail(s, n["name"], "a process named '" + p.name + "' exists already (" + other.origin + ")");
   }
@@ -325,6 +325,7 @@ class Parser {
     YAML::Emitter e;
     e << YAML::Flow << container::specs_to_yaml(specs);
     p.argv = {std::string(EXG_BIN_DIR) + "/exg_container", "--name", p.name, "--spec", e.c_str()};
+    p.components = std::move(specs);
     out_.processes.push_back(std::move(p));
   }
 

@@ -30,6 +30,8 @@
 #include <string>
 #include <vector>
 
+#include "runtime/container/container.hpp"
+
 namespace exg::launch {
 
 class LaunchError : public std::runtime_error {
@@ -46,7 +48,8 @@ struct ProcessSpec {
   int respawn_max_failures = 5;
   double respawn_window_s = 10.0;
   std::map<std::string, std::string> env;
-  std::string origin;  // file:line where it was declared
+  std::string origin;  // file:line:column where it was declared
+  std::vector<container::ComponentSpec> components;  // a container's, as its argv passes them
 };
 
 struct LaunchDescription {

@@ -117,4 +117,76 @@ TEST_F(Demo, EchoSwapKillRestore) {
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
 }
 
+TEST_F(Demo, ASwapThatCannotHappenLeavesTheOldComponentActive) {
+  ASSERT_TRUE(eventually([] { return exg("lifecycle get talker --timeout 1").out == "active\n"; }, 30s))
+      << exg("lifecycle list").out;
+  // The component to swap in does not exist: the talker is never touched, and the
+  // reason comes back within the CLI's own timeout.
+  const auto t0 = std::chrono::steady_clock::now();
+  auto ghost = exg("lifecycle swap talker ghost --timeout 3");
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(ghost.rc, 1) << ghost.out;
+  EXPECT_NE(ghost.out.find("error: swap refused, 'talker' left active: 'ghost' did not appear within"), std::string::npos)
+      << ghost.out;
+  EXPECT_LT(took, 3.0 + 1.5) << "the CLI waited past its timeout (process start included)";
+  EXPECT_EQ(exg("lifecycle get talker").out, "active\n");
+  EXPECT_TRUE(eventually([] { return exg("topic echo exg/listener/heard --count 1").out.find("sender: talker\n") != std::string::npos; }, 10s));
+  // The manager did not adopt the ghost: a real swap still works afterwards.
+  auto swap = exg("lifecycle swap talker talker_alt");
+  EXPECT_EQ(swap.rc, 0) << swap.out;
+  EXPECT_EQ(exg("lifecycle get talker_alt").out, "active\n");
+  EXPECT_EQ(exg("lifecycle get talker").out, "inactive\n");
+}
+
+TEST_F(Demo, PublishingAnotherTypeOnATopicIsRefused) {
+  ASSERT_TRUE(eventually([] { return exg("lifecycle get talker --timeout 1").out == "active\n"; }, 30s));
+  auto wrong = exg("topic pub exg/chatter exg::msg::Heartbeat '{}'");
+  EXPECT_EQ(wrong.rc, 1);
+  EXPECT_EQ(wrong.out, "error: topic 'exg/chatter' has type exg::msg::Chatter, not exg::msg::Heartbeat "
+                       "(see `exg topic info exg/chatter`)\n");
+}
+
+// Mistakes caught before anything is on the domain.
+TEST(Cli, WrongInputIsAClearError) {
+  auto typo = exg("topci list");
+  EXPECT_EQ(typo.rc, 1);
+  EXPECT_NE(typo.out.find("error: unknown command 'topci' for 'exg' (did you mean 'topic'?); commands: topic,"),
+            std::string::npos)
+      << typo.out;
+  auto sub = exg("lifecycle sett talker activate");
+  EXPECT_NE(sub.out.find("error: unknown command 'sett' for 'exg lifecycle' (did you mean 'set'?)"), std::string::npos)
+      << sub.out;
+  auto bare = exg("lifecycle");
+  EXPECT_EQ(bare.out, "error: 'exg lifecycle' needs a command: get, set, list, swap (see exg lifecycle --help)\n");
+  auto version = exg("--version");
+  EXPECT_EQ(version.out.rfind("exg 0.", 0), 0u) << version.out;
+  auto rate = exg("topic pub exg/chatter exg::msg::Chatter '{}' --rate -1");
+  EXPECT_NE(rate.rc, 0);
+  EXPECT_NE(rate.out.find("--rate: must be 0 or more, got -1"), std::string::npos) << rate.out;
+  auto timeout = exg("lifecycle get talker --timeout -2");
+  EXPECT_NE(timeout.rc, 0);
+  EXPECT_NE(timeout.out.find("--timeout: must be more than 0, got -2"), std::string::npos) << timeout.out;
+
+  // Nothing on the domain: said, not an empty list.
+  const std::string empty = "EXG_DOMAIN=230 " + std::string(EXG_BIN_DIR) + "/exg topic list --wait 0.5 2>&1";
+  FILE* p = popen(empty.c_str(), "r");
+  std::string out;
+  char buf[512];
+  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  EXPECT_EQ(WEXITSTATUS(pclose(p)), 1);
+  EXPECT_EQ(out.rfind("error: no participants on domain 230", 0), 0u) << out;
+
+  // Launch files checked without starting anything.
+  auto good = exg("launch --check " + std::string(EXG_SOURCE_DIR) + "/bringup/talker_demo.yaml");
+  EXPECT_EQ(good.rc, 0) << good.out;
+  EXPECT_NE(good.out.find("3 processes, 4 components, no problems"), std::string::npos) << good.out;
+  auto bad = exg("launch --check " + std::string(EXG_SOURCE_DIR) + "/bringup/talker_demo.yaml rate_hz:=5000");
+  EXPECT_EQ(bad.rc, 1);
+  EXPECT_NE(bad.out.find("talker_demo.yaml:16:"), std::string::npos) << bad.out;
+  EXPECT_NE(bad.out.find("parameter 'rate_hz' = 5000 is out of range [0.1, 1000]"), std::string::npos) << bad.out;
+  EXPECT_NE(bad.out.find("error: " + std::string(EXG_SOURCE_DIR) + "/bringup/talker_demo.yaml: 2 problems"),
+            std::string::npos)
+      << bad.out;
+}
+
 }  // namespace

@@ -30,5 +30,21 @@ TEST(Graph, SeesTopicsTypesAndQos) {
   EXPECT_TRUE(found);
 }
 
+TEST(Graph, SettlesOnceDiscoveryGoesQuiet) {
+  dds::Participant other("exg/other");
+  dds::Writer<exg::msg::Chatter> w(other, "exg/graph_test/settle", dds::QosProfile::state);
+  dds::Participant me("exg/observer");
+  Graph g(me);
+  ASSERT_TRUE(g.settle(std::chrono::seconds(10)));
+  EXPECT_TRUE(g.topics().count("exg/graph_test/settle")) << "settled before the writer was known";
+}
+
+TEST(Graph, AnEmptyDomainDoesNotSettle) {
+  dds::Participant alone("exg/observer", 231);  // a domain no other test uses (demo_test uses 230)
+  Graph g(alone);
+  EXPECT_FALSE(g.settle(std::chrono::milliseconds(300)));
+  EXPECT_TRUE(g.participants().empty());
+}
+
 }  // namespace
 }  // namespace exg::graph

@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "runtime/container/container.hpp"
+#include "runtime/launch/check.hpp"
 #include "runtime/launch/launch_file.hpp"
 #include "runtime/launch/respawn_backoff.hpp"
 #include "runtime/launch/supervisor.hpp"
@@ -126,7 +127,7 @@ TEST_F(LaunchFiles, EveryKindOfInvalidFile) {
                            "launch:\n  - container:\n      name: x\n      components: [{type: a::B, state: on}]\n")),
             "bad_state.yaml:4:40: state must be one of: unconfigured, inactive, active");
   EXPECT_EQ(error_of(write("dup.yaml", "launch:\n  - container: {name: x}\n  - container: {name: x}\n")),
-            "dup.yaml:3:23: a process named 'x' exists already (dup.yaml:2)");
+            "dup.yaml:3:23: a process named 'x' exists already (dup.yaml:2:16)");
   EXPECT_EQ(error_of(write("arg_needed.yaml", "launch:\n  - arg: {name: robot}\n")),
             "arg_needed.yaml:2:10: arg 'robot' has no default and was not given (pass robot:=VALUE)");
   EXPECT_EQ(error_of(write("ok.yaml", "launch: []\n"), {{"nope", "1"}}),
@@ -145,6 +146,40 @@ TEST_F(LaunchFiles, ComponentsCarryWhereTheyAreDeclared) {
   const auto spec = container::parse_specs(YAML::Load(argv.back())).front();
   EXPECT_EQ(spec.origin, file + ":5:11");
   EXPECT_EQ(spec.param_origins.at("rate_hz"), file + ":6:29");
+}
+
+TEST_F(LaunchFiles, CheckFindsEveryProblemWithoutStartingAProcess) {
+  const std::string file = write("bad.yaml",
+                                 "launch:\n"
+                                 "  - container:\n"
+                                 "      name: a\n"
+                                 "      components:\n"
+                                 "        - {type: demo::Talker, params: {rate_hz: 5000, txt: hi}}\n"
+                                 "        - {type: demo::Talkr}\n"
+                                 "        - {type: demo::Listener, remaps: {input: 'exg/a b'}}\n"
+                                 "  - container:\n"
+                                 "      name: b\n"
+                                 "      components:\n"
+                                 "        - {type: demo::Talker, params: {rate_hz: fast}}\n"
+                                 "  - executable: {name: c, cmd: no_such_program_here}\n");
+  const auto problems = check_launch(parse_launch_file(file));
+  ASSERT_EQ(problems.size(), 7u) << ::testing::PrintToString(problems);
+  EXPECT_EQ(problems[0], file + ":5:50: parameter 'rate_hz' = 5000 is out of range [0.1, 1000]");
+  EXPECT_EQ(problems[1], file + ":5:61: demo::Talker has no parameter 'txt' (it has: rate_hz, text)");
+  EXPECT_EQ(problems[2].rfind(file + ":6:11: unknown component type 'demo::Talkr'", 0), 0u) << problems[2];
+  EXPECT_EQ(problems[3].rfind(file + ":7:11: remap 'input' -> 'exg/a b'", 0), 0u) << problems[3];
+  EXPECT_EQ(problems[4], file + ":11:11: a component named 'talker' is declared already (" + file +
+                             ":5:11); `exg lifecycle` would reach only one of them");
+  EXPECT_EQ(problems[5].rfind(file + ":11:", 0), 0u) << problems[5];
+  EXPECT_NE(problems[5].find("rate_hz"), std::string::npos) << problems[5];
+  EXPECT_EQ(problems[6], file + ":12:17: cmd 'no_such_program_here' is not an executable on PATH");
+}
+
+TEST_F(LaunchFiles, CheckPassesTheShippedLaunchFiles) {
+  for (const char* f : {"talker_demo.yaml", "sim.yaml", "demo.yaml", "learned.yaml", "eval.yaml"}) {
+    const auto problems = check_launch(parse_launch_file(std::string(EXG_SOURCE_DIR) + "/bringup/" + f));
+    EXPECT_TRUE(problems.empty()) << f << ": " << ::testing::PrintToString(problems);
+  }
 }
 
 TEST(LaunchArgs, Overrides) {

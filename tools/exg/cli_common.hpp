@@ -20,6 +20,19 @@ struct CliError : std::runtime_error {
 
 std::shared_ptr<dds::Participant> participant();
 
+// Waits until discovery has settled (at most `limit`) and returns the graph.
+// @throws CliError("no participants on domain N ...") when nothing else is on the domain.
+std::unique_ptr<graph::Graph> settled_graph(std::chrono::milliseconds limit);
+
+// Checks that every subcommand named on the command line exists before CLI11 parses
+// it: "exg topic lsit" says what it is and which commands there are (CLI11 would say
+// only that a subcommand is required). @throws CliError.
+void check_subcommands(const CLI::App& app, int argc, char** argv);
+
+// Option checks that say what they want in words ("must be 0 or more, got -1").
+CLI::Validator non_negative();
+CLI::Validator positive();
+
 // Waits for discovery and returns the type name published or subscribed on `topic`.
 // @throws CliError when the topic is unknown or is not an exgrasp type.
 const msg::TypeInfo& topic_type(graph::Graph& g, const std::string& topic, std::chrono::milliseconds wait);

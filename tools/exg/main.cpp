@@ -6,6 +6,8 @@
 #include <iostream>
 #include <vector>
 
+#include <dds/version.h>
+#include <mujoco/mujoco.h>
 #include <spdlog/spdlog.h>
 
 #include "runtime/dds/error.hpp"
@@ -33,6 +35,9 @@ int main(int argc, char** argv) {
   CLI::App app{"exg: inspect and drive a running exgrasp system over DDS.\n"
                "The DDS domain is EXG_DOMAIN (default 0); CYCLONEDDS_URI defaults to bringup/cyclonedds.xml."};
   app.require_subcommand(1);
+  const int mj = mj_version();  // 222 for 2.2.2
+  app.set_version_flag("--version", "exg " EXG_VERSION " (Cyclone DDS " DDS_VERSION ", MuJoCo " + std::to_string(mj / 100) +
+                                        "." + std::to_string(mj / 10 % 10) + "." + std::to_string(mj % 10) + ")\n");
   exg::cli::add_topic_commands(app);
   exg::cli::add_system_commands(app);
   exg::cli::add_sim_commands(app);
@@ -41,6 +46,7 @@ int main(int argc, char** argv) {
   app.add_subcommand("train", "train reposer_learned's TD3 policy (exg_train; see exg train --help)");
   spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
   try {
+    exg::cli::check_subcommands(app, argc, argv);
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);

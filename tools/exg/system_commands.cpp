@@ -4,6 +4,7 @@
 #include "runtime/component/lifecycle.hpp"
 #include "runtime/container/plugin_loader.hpp"
 #include "runtime/dds/service.hpp"
+#include "runtime/launch/check.hpp"
 #include "runtime/launch/launch_file.hpp"
 #include "runtime/launch/supervisor.hpp"
 #include "tools/exg/cli_common.hpp"
@@ -21,6 +22,7 @@ struct Options {
   double timeout_s = 5.0;
   double wait_s = 1.5;
   bool print_only = false;
+  bool check_only = false;
 };
 
 milliseconds timeout_of(const Options& o) { return milliseconds(static_cast<int64_t>(o.timeout_s * 1000)); }
@@ -42,11 +44,10 @@ std::pair<std::string, std::string> split_assign(const std::string& s, const cha
 // Names X of every "exg/X/<service>" that something serves: containers are found
 // by list_components, components by change_state.
 std::vector<std::string> discover_servers(const std::string& service, const Options& o) {
-  graph::Graph g(*participant());
-  g.wait(milliseconds(static_cast<int64_t>(o.wait_s * 1000)));
+  const auto graph = settled_graph(milliseconds(static_cast<int64_t>(o.wait_s * 1000)));
   std::vector<std::string> out;
   const std::string suffix = "/" + service + "/request";
-  for (const auto& [name, t] : g.topics())
+  for (const auto& [name, t] : graph->topics())
     if (name.size() > suffix.size() + 4 && name.rfind("exg/", 0) == 0 && name.ends_with(suffix) && !t.readers.empty())
       out.push_back(name.substr(4, name.size() - suffix.size() - 4));
   return out;
@@ -66,7 +67,7 @@ void add_component(CLI::App& app, std::shared_ptr<Options> o) {
   });
   auto* list = c->add_subcommand("list", "components in every running container (or in one)");
   list->add_option("container", o->container, "container name");
-  list->add_option("--timeout", o->timeout_s, "seconds to wait for each reply")->capture_default_str();
+  list->add_option("--timeout", o->timeout_s, "seconds to wait for each reply")->capture_default_str()->check(positive());
   list->callback([o] {
     auto containers = o->container.empty() ? discover_servers("list_components", *o) : std::vector<std::string>{o->container};
     for (const auto& name : containers) {
@@ -83,7 +84,7 @@ void add_component(CLI::App& app, std::shared_ptr<Options> o) {
   load->add_option("--namespace", o->ns, "namespace");
   load->add_option("-p,--param", o->params, "parameter as name:=value (repeatable)");
   load->add_option("-r,--remap", o->remaps, "topic remap as from:=to (repeatable)");
-  load->add_option("--timeout", o->timeout_s, "seconds to wait for the reply")->capture_default_str();
+  load->add_option("--timeout", o->timeout_s, "seconds to wait for the reply")->capture_default_str()->check(positive());
   load->callback([o] {
     LoadComponentRequest req;
     req.type = o->type;
@@ -122,7 +123,7 @@ void add_lifecycle(CLI::App& app, std::shared_ptr<Options> o) {
   l->require_subcommand(1);
   auto* get = l->add_subcommand("get", "current state of a component");
   get->add_option("name", o->name, "full component name")->required();
-  get->add_option("--timeout", o->timeout_s, "seconds to wait for the reply")->capture_default_str();
+  get->add_option("--timeout", o->timeout_s, "seconds to wait for the reply")->capture_default_str()->check(positive());
   get->callback([o] {
     auto rep = call<GetStateRequest, GetStateReply>("exg/" + o->name + "/get_state", {}, *o);
     std::cout << component::to_string(rep.state) << "\n";
@@ -132,7 +133,7 @@ void add_lifecycle(CLI::App& app, std::shared_ptr<Options> o) {
   set->add_option("transition", o->transition, "transition")
       ->required()
       ->check(CLI::IsMember({"configure", "cleanup", "activate", "deactivate", "shutdown"}));
-  set->add_option("--timeout", o->timeout_s, "seconds to wait for the reply")->capture_default_str();
+  set->add_option("--timeout", o->timeout_s, "seconds to wait for the reply")->capture_default_str()->check(positive());
   set->callback([o] {
     ChangeStateRequest req;
     req.transition = *component::transition_from_string(o->transition);
@@ -144,6 +145,7 @@ void add_lifecycle(CLI::App& app, std::shared_ptr<Options> o) {
     std::cout << o->transition << ": " << rep.outcome << ", now " << component::to_string(rep.state) << "\n";
   });
   auto* list = l->add_subcommand("list", "every component in the domain with its state");
+  list->add_option("--timeout", o->timeout_s, "seconds to wait for each reply")->capture_default_str()->check(positive());
   list->callback([o] {
     for (const auto& name : discover_servers("change_state", *o)) {
       std::string state;
@@ -155,15 +157,19 @@ void add_lifecycle(CLI::App& app, std::shared_ptr<Options> o) {
       std::cout << name << ": " << state << "\n";
     }
   });
-  auto* swap = l->add_subcommand("swap", "replace the active component FROM by TO (through the lifecycle manager)");
+  auto* swap = l->add_subcommand(
+      "swap",
+      "replace the active component FROM by TO through the lifecycle manager: TO must appear and configure before FROM "
+      "is touched, and on any failure FROM is active again and this exits 1 with the reason");
   swap->add_option("from", o->from, "component to deactivate")->required();
   swap->add_option("to", o->to, "component to activate instead")->required();
   swap->add_option("--manager", o->manager, "lifecycle manager name")->capture_default_str();
-  swap->add_option("--timeout", o->timeout_s, "seconds to wait for the reply")->capture_default_str();
+  swap->add_option("--timeout", o->timeout_s, "seconds to wait for the reply")->capture_default_str()->check(positive());
   swap->callback([o] {
     SwapRequest req;
     req.from = o->from;
     req.to = o->to;
+    req.timeout_s = o->timeout_s;
     call<SwapRequest, SwapReply>("exg/" + o->manager + "/swap", req, *o);
     std::cout << "swapped: " << o->from << " -> " << o->to << "\n";
   });
@@ -175,6 +181,7 @@ void add_param(CLI::App& app, std::shared_ptr<Options> o) {
   auto* get = p->add_subcommand("get", "value of a parameter");
   get->add_option("name", o->name, "full component name")->required();
   get->add_option("param", o->param, "parameter name")->required();
+  get->add_option("--timeout", o->timeout_s, "seconds to wait for the reply")->capture_default_str()->check(positive());
   get->callback([o] {
     GetParameterRequest req;
     req.name = o->param;
@@ -184,6 +191,7 @@ void add_param(CLI::App& app, std::shared_ptr<Options> o) {
   set->add_option("name", o->name, "full component name")->required();
   set->add_option("param", o->param, "parameter name")->required();
   set->add_option("value", o->value, "value as YAML")->required();
+  set->add_option("--timeout", o->timeout_s, "seconds to wait for the reply")->capture_default_str()->check(positive());
   set->callback([o] {
     SetParameterRequest req;
     req.name = o->param;
@@ -192,6 +200,7 @@ void add_param(CLI::App& app, std::shared_ptr<Options> o) {
   });
   auto* list = p->add_subcommand("list", "every parameter with its type, default, range and description");
   list->add_option("name", o->name, "full component name")->required();
+  list->add_option("--timeout", o->timeout_s, "seconds to wait for the reply")->capture_default_str()->check(positive());
   list->callback([o] {
     for (const auto& pi :
          call<ListParametersRequest, ListParametersReply>("exg/" + o->name + "/list_parameters", {}, *o).params)
@@ -203,13 +212,29 @@ void add_launch(CLI::App& app, std::shared_ptr<Options> o) {
   auto* l = app.add_subcommand("launch", "run a launch file: exg launch FILE [name:=value ...]");
   l->add_option("file", o->file, "launch file (YAML)")->required();
   l->add_option("args", o->args, "arg overrides, name:=value");
-  l->add_flag("--print", o->print_only, "print the processes it would start, and exit");
+  l->add_flag("--check", o->check_only,
+              "check the file without starting anything: component types against the plugins on disk, parameters "
+              "against their declarations, duplicate names, remaps, commands on PATH; problems as file:line:col");
+  l->add_flag("--print", o->print_only, "check as --check does, print the processes it would start, and exit");
   l->callback([o] {
     launch::LaunchDescription d;
     try {
       d = launch::parse_launch_file(o->file, launch::parse_arg_overrides(o->args));
     } catch (const launch::LaunchError& e) {
       throw CliError(e.what());
+    }
+    if (o->check_only || o->print_only) {
+      const auto problems = launch::check_launch(d);
+      for (const auto& p : problems) std::cerr << p << "\n";
+      if (!problems.empty())
+        throw CliError(o->file + ": " + std::to_string(problems.size()) + (problems.size() == 1 ? " problem" : " problems"));
+      if (o->check_only) {
+        std::size_t components = 0;
+        for (const auto& p : d.processes) components += p.components.size();
+        std::cout << o->file << ": " << d.processes.size() << " processes, " << components
+                  << " components, no problems\n";
+        return;
+      }
     }
     if (o->print_only) {
       for (const auto& p : d.processes) {

@@ -36,9 +36,8 @@ struct TopicOptions {
 milliseconds wait_of(const TopicOptions& o) { return milliseconds(static_cast<int64_t>(o.wait_s * 1000)); }
 
 void list(const TopicOptions& o) {
-  graph::Graph g(*participant());
-  g.wait(wait_of(o));
-  for (const auto& [name, t] : g.topics()) {
+  const auto graph = settled_graph(wait_of(o));
+  for (const auto& [name, t] : graph->topics()) {
     const bool service = name.ends_with("/request") || name.ends_with("/reply");
     if (service && !o.all) continue;
     if (o.verbose) {
@@ -60,9 +59,7 @@ void print_endpoint(const graph::EndpointInfo& e) {
 }
 
 void info(const TopicOptions& o) {
-  graph::Graph g(*participant());
-  g.wait(wait_of(o));
-  auto topics = g.topics();
+  auto topics = settled_graph(wait_of(o))->topics();
   auto it = topics.find(o.topic);
   if (it == topics.end()) throw CliError("topic '" + o.topic + "' not found (see `exg topic list`)");
   const auto& t = it->second;
@@ -191,6 +188,18 @@ void pub(const TopicOptions& o) {
   }
   const auto profile = dds::qos_profile_from_string(o.qos);
   if (!profile) throw CliError("--qos must be sensor, state or command");
+  {
+    // A topic has one type: publishing another would make a second topic of the same
+    // name that no reader of the first ever matches.
+    graph::Graph g(*participant());
+    g.settle(wait_of(o));
+    const auto topics = g.topics();
+    if (auto it = topics.find(o.topic); it != topics.end() && !it->second.types.empty() &&
+                                        std::find(it->second.types.begin(), it->second.types.end(), o.type) ==
+                                            it->second.types.end())
+      throw CliError("topic '" + o.topic + "' has type " + it->second.types.front() + ", not " + o.type +
+                     " (see `exg topic info " + o.topic + "`)");
+  }
   dds::Qos qos(*profile);
   const dds_entity_t topic = participant()->topic(o.topic, type->descriptor);
   const dds_entity_t writer =
@@ -225,7 +234,9 @@ void add_topic_commands(CLI::App& app) {
   auto* topic = app.add_subcommand("topic", "list, inspect, echo, measure and publish topics");
   topic->require_subcommand(1);
   auto wait_opt = [&](CLI::App* c) {
-    c->add_option("--wait", o->wait_s, "seconds to wait for discovery")->capture_default_str();
+    c->add_option("--wait", o->wait_s, "most seconds to wait for discovery to settle")
+        ->capture_default_str()
+        ->check(non_negative());
   };
 
   auto* l = topic->add_subcommand("list", "topics seen by discovery (also of non-exgrasp DDS processes)");
@@ -241,9 +252,10 @@ void add_topic_commands(CLI::App& app) {
 
   auto* e = topic->add_subcommand("echo", "print messages of a topic as YAML");
   e->add_option("topic", o->topic, "topic name")->required();
-  e->add_option("-n,--count", o->count, "exit after this many messages (0: run until Ctrl-C)");
+  e->add_option("-n,--count", o->count, "exit after this many messages (0: run until Ctrl-C)")
+      ->check(non_negative());
   e->add_flag("--full", o->full, "print long arrays whole");
-  e->add_option("--duration", o->duration_s, "stop after this many seconds (0: no limit)");
+  e->add_option("--duration", o->duration_s, "stop after this many seconds (0: no limit)")->check(non_negative());
   wait_opt(e);
   e->callback([o] { echo(*o); });
 
@@ -252,7 +264,8 @@ void add_topic_commands(CLI::App& app) {
                                                          : "publishing rate of a topic over a window of messages");
     m->add_option("topic", o->topic, "topic name")->required();
     m->add_option("-w,--window", o->window, "messages in the window")->capture_default_str()->check(CLI::Range(2, 100000));
-    m->add_option("--duration", o->duration_s, "stop after this many seconds (0: run until Ctrl-C)");
+    m->add_option("--duration", o->duration_s, "stop after this many seconds (0: run until Ctrl-C)")
+        ->check(non_negative());
     wait_opt(m);
     m->callback([o, bw] { measure(*o, bw); });
   }
@@ -262,10 +275,15 @@ void add_topic_commands(CLI::App& app) {
   p->add_option("type", o->type, "message type, e.g. exg::msg::Chatter")->required();
   p->add_option("value", o->value, "message as YAML, e.g. '{text: hi, count: 3}' (missing fields are zero)")
       ->default_val("{}");
-  p->add_option("-r,--rate", o->rate_hz, "messages per second (with --times)");
-  p->add_option("-t,--times", o->times, "how many messages (0: until Ctrl-C)")->capture_default_str();
+  p->add_option("-r,--rate", o->rate_hz, "messages per second (with --times; 0: as fast as it can)")
+      ->check(non_negative());
+  p->add_option("-t,--times", o->times, "how many messages (0: until Ctrl-C)")
+      ->capture_default_str()
+      ->check(non_negative());
   p->add_option("--qos", o->qos, "sensor, state or command")->capture_default_str();
-  p->add_option("--wait", o->wait_s, "seconds to wait for a subscriber before the first message")->capture_default_str();
+  p->add_option("--wait", o->wait_s, "seconds to wait for a subscriber before the first message")
+      ->capture_default_str()
+      ->check(non_negative());
   p->callback([o] { pub(*o); });
 }
 
