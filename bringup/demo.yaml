@@ -5,6 +5,7 @@
 launch:
   - arg: {name: respawn, default: "true", description: restart a process that dies}
   - arg: {name: heartbeat_timeout, default: "2.0", description: seconds without a heartbeat before a component is lost}
+  - arg: {name: watchdog_timeout, default: "10.0", description: seconds without a heartbeat before the manager kills a stalled process so that it is respawned (0 never)}
   - arg: {name: respawn_timeout, default: "30.0", description: seconds the manager waits for a lost component to come back}
   - arg: {name: reposer_rollouts, default: "96", description: model rollouts per reposer_mpc decision}
   - arg: {name: depth_sensor, default: "$(dirname)/params/depth_sensor.yaml", description: the cameras' sensor model (params/depth_perfect.yaml for perfect depth)}
@@ -17,5 +18,6 @@ launch:
   - include:
       file: $(dirname)/system.yaml
       args: {reposer: reposer_mpc, respawn: $(var respawn), heartbeat_timeout: $(var heartbeat_timeout),
+             watchdog_timeout: $(var watchdog_timeout),
              respawn_timeout: $(var respawn_timeout), service_timeout: $(var service_timeout),
              depth_sensor: $(var depth_sensor)}

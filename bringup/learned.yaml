@@ -7,6 +7,7 @@ launch:
   - arg: {name: point_temperature, default: "0.0", description: "0: the best-scored point first; T > 0: points drawn from softmax(Q / T)"}
   - arg: {name: respawn, default: "true", description: restart a process that dies}
   - arg: {name: heartbeat_timeout, default: "2.0", description: seconds without a heartbeat before a component is lost}
+  - arg: {name: watchdog_timeout, default: "10.0", description: seconds without a heartbeat before the manager kills a stalled process so that it is respawned (0 never)}
   - arg: {name: respawn_timeout, default: "30.0", description: seconds the manager waits for a lost component to come back}
   - arg: {name: depth_sensor, default: "$(dirname)/params/depth_sensor.yaml", description: the cameras' sensor model (params/depth_perfect.yaml for perfect depth)}
   - arg: {name: service_timeout, default: "30.0", description: seconds the executive waits for any other component's answer}
@@ -18,5 +19,6 @@ launch:
   - include:
       file: $(dirname)/system.yaml
       args: {reposer: reposer_learned, respawn: $(var respawn), heartbeat_timeout: $(var heartbeat_timeout),
+             watchdog_timeout: $(var watchdog_timeout),
              respawn_timeout: $(var respawn_timeout), service_timeout: $(var service_timeout),
              depth_sensor: $(var depth_sensor)}

@@ -7,6 +7,7 @@ launch:
   - arg: {name: reposer, description: the reposer component the lifecycle manager brings up with the rest}
   - arg: {name: respawn, default: "true", description: restart a process that dies}
   - arg: {name: heartbeat_timeout, default: "2.0", description: seconds without a heartbeat before a component is lost}
+  - arg: {name: watchdog_timeout, default: "10.0", description: seconds without a heartbeat before the manager kills a stalled process so that it is respawned (0 never)}
   - arg: {name: respawn_timeout, default: "30.0", description: seconds the manager waits for a lost component to come back}
   - arg: {name: depth_sensor, default: "$(dirname)/params/depth_sensor.yaml", description: the cameras' sensor model (params/depth_perfect.yaml for perfect depth)}
   - arg: {name: service_timeout, default: "30.0", description: seconds the executive waits for any other component's answer}
@@ -50,4 +51,5 @@ launch:
           params:
             components: [sim, perception, grasping, pose_reasoner, motion, $(var reposer), executive]
             heartbeat_timeout_s: $(var heartbeat_timeout)
+            watchdog_timeout_s: $(var watchdog_timeout)
             respawn_timeout_s: $(var respawn_timeout)

@@ -2,12 +2,21 @@
 // (configure, activate in order) and down (reverse), watches their heartbeats,
 // restores a respawned component to the state it had, and swaps which component
 // serves a role: a swap is a transaction (the new component must appear and configure
-// before the old one is touched, and any failure leaves the old one active again). Events go out on exg/<name>/events; swaps are served on
+// before the old one is touched, and any failure leaves the old one active again).
+// What it restores is the component's real state, not the manager's plan: it follows
+// every component's transition events, whoever asked (`exg lifecycle set`, a
+// swap), and its parameter events, and a respawned component gets its runtime
+// parameter values back before it is brought to that state. Events go out on exg/<name>/events; swaps are served on
 // exg/<name>/swap. All DDS calls to managed components happen on one worker
 // thread, so the manager's own services stay responsive while it waits.
+#include <csignal>
 #include <deque>
+#include <fstream>
 #include <future>
 #include <optional>
+#include <set>
+
+#include <unistd.h>
 
 #include "components/lifecycle_manager/liveliness.hpp"
 #include "runtime/component/registry.hpp"
@@ -20,6 +29,7 @@ using component::State;
 using component::Transition;
 using ChangeStateClient = dds::Client<ChangeStateRequest, ChangeStateReply>;
 using GetStateClient = dds::Client<GetStateRequest, GetStateReply>;
+using SetParameterClient = dds::Client<SetParameterRequest, SetParameterReply>;
 
 class LifecycleManager : public component::Component {
  public:
@@ -27,6 +37,11 @@ class LifecycleManager : public component::Component {
     params().declare("components", std::vector<std::string>{}, "full names of the managed components, in bring-up order");
     params().declare("autostart", true, "configure and activate the components when the manager activates");
     params().declare("heartbeat_timeout_s", 1.0, "a component is lost after this long without a heartbeat", 0.1, 60.0);
+    params().declare("watchdog_timeout_s", 10.0,
+                     "kill (SIGKILL) a component's process, on this host, after this long without a heartbeat, so "
+                     "that its launcher respawns it and a stall recovers as a crash does (systemd's WatchdogSec); 0: "
+                     "never",
+                     0.0, 3600.0);
     params().declare("respawn_timeout_s", 30.0, "how long to wait for a lost component to come back", 0.0, 3600.0);
     params().declare("service_timeout_s", 5.0, "timeout of each lifecycle call to a component", 0.1, 600.0);
     params().declare("startup_timeout_s", 30.0, "how long to wait at bring-up for a component to appear", 0.1, 3600.0);
@@ -44,7 +59,9 @@ class LifecycleManager : public component::Component {
     tracker_ = std::make_unique<LivelinessTracker>(ms("heartbeat_timeout_s"));
     for (const auto& c : managed_) watch(c);
     heartbeats_ = std::make_unique<dds::Reader<Heartbeat>>(participant(), "exg/heartbeat", dds::QosProfile::sensor, 64);
-    events_ = make_writer<ManagerEvent>("events", dds::QosProfile::command);
+    // Kept for late joiners: a watcher whose reader matches after an event was
+    // written (this manager was just respawned) still hears of the loss.
+    events_ = make_writer<ManagerEvent>("events", dds::QosProfile::state, 64);
     swap_ = make_service<SwapRequest, SwapReply>("swap", [this](const SwapRequest& req) { return on_swap(req); });
     return CallbackReturn::SUCCESS;
   }
@@ -75,6 +92,9 @@ class LifecycleManager : public component::Component {
     heartbeats_.reset();
     clients_.clear();
     state_clients_.clear();
+    param_clients_.clear();
+    transition_events_.clear();
+    parameter_events_.clear();
     return CallbackReturn::SUCCESS;
   }
 
@@ -98,6 +118,11 @@ class LifecycleManager : public component::Component {
     if (!clients_.count(c)) {
       clients_[c] = std::make_unique<ChangeStateClient>(participant(), "exg/" + c + "/change_state");
       state_clients_[c] = std::make_unique<GetStateClient>(participant(), "exg/" + c + "/get_state");
+      param_clients_[c] = std::make_unique<SetParameterClient>(participant(), "exg/" + c + "/set_parameter");
+      transition_events_[c] = std::make_unique<dds::Reader<TransitionEvent>>(
+          participant(), "exg/" + c + "/transition_event", dds::QosProfile::state, 16);
+      parameter_events_[c] = std::make_unique<dds::Reader<ParameterEvent>>(
+          participant(), "exg/" + c + "/parameter_event", dds::QosProfile::state, 64);
     }
   }
 
@@ -146,6 +171,7 @@ class LifecycleManager : public component::Component {
       for (Transition t : component::path(now, goal)) {
         ChangeStateRequest req;
         req.transition = t;
+        req.requester = full_name();
         ChangeStateReply rep;
         bool late = false;
         try {
@@ -276,6 +302,80 @@ class LifecycleManager : public component::Component {
     return "swap failed and was rolled back (" + after + "): " + why;
   }
 
+  static bool stable(State s) {
+    return s == State::UNCONFIGURED || s == State::INACTIVE || s == State::ACTIVE || s == State::FINALIZED;
+  }
+
+  // Someone else changed a component's state (`exg lifecycle set`, a script): that is
+  // the state to restore it to from now on. The manager's own transitions and a
+  // container's (loading a respawned process) are not anyone's wish to follow.
+  void follow_events() {
+    for (auto& [c, reader] : transition_events_) {
+      for (const TransitionEvent& e : reader->take()) {
+        if (e.requester == full_name() || e.requester.rfind("container ", 0) == 0) continue;
+        const uint64_t known = tracker_->incarnation(c);
+        if (e.outcome != "SUCCESS" || !stable(e.goal_state) || (known != 0 && e.incarnation != known)) continue;
+        if (!desired_.count(c) || desired_[c] != e.goal_state)
+          log().info("following '{}' to {} ({} by {})", c, component::to_string(e.goal_state),
+                     component::to_string(e.transition), e.requester);
+        desired_[c] = e.goal_state;
+      }
+    }
+    for (auto& [c, reader] : parameter_events_)
+      for (const ParameterEvent& e : reader->take()) overrides_[c][e.name] = e.value;
+  }
+
+  // Gives a respawned component the values set at runtime in its earlier life.
+  void restore_parameters(const std::string& c) {
+    follow_events();  // a change made just before the loss
+    const auto it = overrides_.find(c);
+    if (it == overrides_.end()) return;
+    if (!param_clients_.at(c)->wait_for_server(ms("service_timeout_s"))) return;  // drive() reports it
+    for (const auto& [name, value] : it->second) {
+      SetParameterRequest req;
+      req.name = name;
+      req.value = value;
+      try {
+        const auto rep = param_clients_.at(c)->call(req, ms("service_timeout_s"));
+        if (rep.status.ok) log().info("restored parameter {} of '{}' to {}", name, c, value);
+        else log().error("could not restore parameter {} of '{}' to {}: {}", name, c, value, rep.status.message);
+      } catch (const std::exception& e) {
+        log().error("could not restore parameter {} of '{}' to {}: {}", name, c, value, e.what());
+      }
+    }
+  }
+
+  // The watchdog: a process whose heartbeat stopped but which has not exited (stopped,
+  // deadlocked, swapping) is killed, so the launcher respawns it and the respawn is
+  // restored like any other. Only processes of this host that are exgrasp containers.
+  void kill_stalled(Clock::time_point now) {
+    const double limit = param<double>("watchdog_timeout_s");
+    if (limit <= 0) return;
+    char host[256] = {};
+    gethostname(host, sizeof host - 1);
+    for (auto& [c, last] : last_heartbeat_) {
+      const auto& [hb, at] = last;
+      if (now - at < std::chrono::duration<double>(limit) || killed_.count(hb.incarnation)) continue;
+      killed_.insert(hb.incarnation);
+      const pid_t pid = static_cast<pid_t>(hb.pid);
+      std::ifstream cmdline("/proc/" + std::to_string(pid) + "/cmdline");
+      std::string argv0;
+      std::getline(cmdline, argv0, '\0');
+      if (hb.host == host && argv0.empty()) continue;  // it exited: the launcher respawns it or not
+      if (hb.host != host || pid == getpid() || !argv0.ends_with("exg_container")) {
+        log().warn("component '{}' silent for {:.1f} s; its process (pid {} on {}) is not a container of this host: "
+                   "left to whoever runs it", c, limit, pid, hb.host);
+        continue;
+      }
+      log().error("component '{}' silent for {:.1f} s but its process (pid {}) is still there: killing it so that it "
+                  "is respawned", c, limit, pid);
+      if (kill(pid, SIGKILL) == 0)
+        event(c, ManagerEventKind::KILLED_STALLED, "no heartbeat for " + seconds_text(std::chrono::milliseconds(
+                                                        static_cast<int64_t>(limit * 1000))) + "; killed pid " +
+                                                        std::to_string(pid));
+    }
+  }
+
   void work() {
     std::map<std::string, Clock::time_point> lost_since;
     while (!stop_) {
@@ -285,7 +385,9 @@ class LifecycleManager : public component::Component {
         auto c = tracker_->on_heartbeat(hb.component, hb.incarnation, hb.state, now);
         changes.insert(changes.end(), c.begin(), c.end());
         if (tracker_->watched(hb.component) && !lost_since.count(hb.component)) current_[hb.component] = hb.state;
+        if (tracker_->watched(hb.component)) last_heartbeat_[hb.component] = {hb, now};
       }
+      follow_events();
       auto lost = tracker_->check(now);
       changes.insert(changes.end(), lost.begin(), lost.end());
       for (const auto& ch : changes) {
@@ -311,6 +413,7 @@ class LifecycleManager : public component::Component {
                        component::to_string(ch.state), component::to_string(goal));
             const std::string c = ch.component;
             enqueue([this, c, goal] {
+              restore_parameters(c);
               if (drive(c, goal, ms("service_timeout_s")))
                 event(c, ManagerEventKind::RESTORED, "back to " + std::string(component::to_string(goal)));
             });
@@ -318,6 +421,7 @@ class LifecycleManager : public component::Component {
           }
         }
       }
+      kill_stalled(now);
       for (auto it = lost_since.begin(); it != lost_since.end();) {
         if (now - it->second > ms("respawn_timeout_s")) {
           log().error("component '{}' did not come back within {:.1f} s", it->first, param<double>("respawn_timeout_s"));
@@ -346,9 +450,15 @@ class LifecycleManager : public component::Component {
 
   std::vector<std::string> managed_;
   std::string failure_;  // why the last drive() failed; worker only
+  std::map<std::string, std::pair<Heartbeat, Clock::time_point>> last_heartbeat_;  // with when it came
+  std::set<uint64_t> killed_;  // incarnations the watchdog killed (once each)
   std::unique_ptr<LivelinessTracker> tracker_;
   std::map<std::string, std::unique_ptr<ChangeStateClient>> clients_;
   std::map<std::string, std::unique_ptr<GetStateClient>> state_clients_;
+  std::map<std::string, std::unique_ptr<SetParameterClient>> param_clients_;
+  std::map<std::string, std::unique_ptr<dds::Reader<TransitionEvent>>> transition_events_;
+  std::map<std::string, std::unique_ptr<dds::Reader<ParameterEvent>>> parameter_events_;
+  std::map<std::string, std::map<std::string, std::string>> overrides_;  // component -> parameter -> YAML value
   std::map<std::string, State> desired_;
   std::map<std::string, State> current_;  // only touched by the worker (and on_shutdown after it stopped)
   std::unique_ptr<dds::Reader<Heartbeat>> heartbeats_;

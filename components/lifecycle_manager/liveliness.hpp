@@ -39,6 +39,11 @@ class LivelinessTracker {
 
   bool alive(const std::string& component) const;
   bool ever_seen(const std::string& component) const;
+  // The process incarnation its heartbeats last came from; 0 before the first.
+  uint64_t incarnation(const std::string& component) const {
+    const auto it = entries_.find(component);
+    return it == entries_.end() ? 0 : it->second.incarnation;
+  }
   // Last reported state; UNKNOWN before the first heartbeat.
   component::State state(const std::string& component) const;
 

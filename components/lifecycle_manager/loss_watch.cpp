@@ -1,6 +1,9 @@
 #include "components/lifecycle_manager/loss_watch.hpp"
 
 #include <thread>
+#include <tuple>
+
+#include "runtime/component/component.hpp"
 
 namespace exg::lifecycle_manager {
 
@@ -8,12 +11,14 @@ using msg::ManagerEventKind;
 
 LossWatch::LossWatch(dds::Participant& pp, const std::string& manager, const std::string& ignore)
     : ignore_(ignore),
+      since_(component::now_msg_time()),
       events_(std::make_unique<dds::Reader<msg::ManagerEvent>>(pp, "exg/" + manager + "/events",
-                                                                dds::QosProfile::command, 256)) {}
+                                                                dds::QosProfile::state, 256)) {}
 
 void LossWatch::poll() {
   for (const auto& e : events_->take()) {
     if (e.component == ignore_) continue;
+    if (std::tie(e.stamp.sec, e.stamp.nanosec) < std::tie(since_.sec, since_.nanosec)) continue;
     switch (e.kind) {
       case ManagerEventKind::LOST:
         ++losses_;

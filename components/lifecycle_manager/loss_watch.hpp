@@ -2,6 +2,10 @@
 // components are lost right now: a component is lost from the manager's LOST event
 // until its RESTORED event. Used by whoever calls managed components and must not
 // wait out a timeout on one that died (the executive, exg eval). Polling, one thread.
+// The events are kept for late joiners, so a watcher also hears what a just-respawned
+// manager said before the watcher's reader matched it; events from before the watch
+// began are history, not news, and are left out (this compares the manager's clock
+// with ours: one host, or hosts whose clocks are synchronised).
 #pragma once
 #include <chrono>
 #include <cstdint>
@@ -57,6 +61,7 @@ class LossWatch {
 
  private:
   std::string ignore_;
+  msg::Time since_;
   std::unique_ptr<dds::Reader<msg::ManagerEvent>> events_;
   uint64_t losses_ = 0;
   std::map<std::string, uint64_t> losses_of_;

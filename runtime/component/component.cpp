@@ -56,8 +56,14 @@ std::string Component::resolve(const std::string& topic) const {
 void Component::start() {
   auto& pp = *participant_;
   state_writer_ = std::make_unique<dds::Writer<LifecycleState>>(pp, resolve("state"), dds::QosProfile::state);
+  // Transient-local with a history: a manager that joins late (respawned) still
+  // learns what changed while it was away.
+  transition_events_ =
+      std::make_unique<dds::Writer<TransitionEvent>>(pp, resolve("transition_event"), dds::QosProfile::state, 16);
+  parameter_events_ =
+      std::make_unique<dds::Writer<ParameterEvent>>(pp, resolve("parameter_event"), dds::QosProfile::state, 64);
   change_state_ = make_service<ChangeStateRequest, ChangeStateReply>("change_state", [this](const auto& req) {
-    const TransitionResult r = run_transition(req.transition);
+    const TransitionResult r = run_transition(req.transition, req.requester.empty() ? "unknown" : req.requester);
     ChangeStateReply rep;
     rep.status.ok = r.accepted && r.outcome == CallbackReturn::SUCCESS;
     rep.status.message = r.message;
@@ -85,7 +91,14 @@ void Component::start() {
       throw ParamError("parameter '" + req.name + "': '" + req.value + "' is not valid YAML: " + e.msg);
     }
     params_.set(req.name, value);
+    set_at_runtime_.insert(req.name);
     logger_->info("parameter {} set to {}", req.name, to_yaml(params_.value(req.name)));
+    try {
+      parameter_events_->write(ParameterEvent{now_msg_time(), full_name_, incarnation_, req.name,
+                                              to_yaml(params_.value(req.name))});
+    } catch (const std::exception& e) {
+      logger_->warn("publishing parameter event: {}", e.what());
+    }
     SetParameterReply rep;
     rep.param = describe(req.name);
     rep.status.ok = true;
@@ -119,6 +132,9 @@ void Component::heartbeat_loop() {
   hb.component = full_name_;
   hb.pid = getpid();
   hb.incarnation = incarnation_;
+  char host[256] = {};
+  gethostname(host, sizeof host - 1);
+  hb.host = host;
   std::unique_lock lock(heartbeat_mutex_);
   while (!heartbeat_stop_) {
     hb.state = state();
@@ -132,11 +148,11 @@ void Component::heartbeat_loop() {
   }
 }
 
-TransitionResult Component::transition(Transition t) {
-  if (executor_.in_executor_thread()) return run_transition(t);
+TransitionResult Component::transition(Transition t, const std::string& requester) {
+  if (executor_.in_executor_thread()) return run_transition(t, requester);
   auto done = std::make_shared<std::promise<TransitionResult>>();
   auto result = done->get_future();
-  executor_.post([this, t, done] { done->set_value(run_transition(t)); });
+  executor_.post([this, t, requester, done] { done->set_value(run_transition(t, requester)); });
   return result.get();
 }
 
@@ -155,7 +171,17 @@ CallbackReturn Component::dispatch(std::optional<Transition> t) {
         // A bad value is the user's mistake, not the component's: FAILURE, with
         // the message naming the parameter and its range.
         try {
-          params_.set_all(options_.params);
+          // A value set at runtime before this first configure is newer than the
+          // launch file's (the lifecycle manager restores them so after a respawn).
+          // (A yaml-cpp Node is a reference: build the filtered copy apart.)
+          if (options_.params && options_.params.IsMap()) {
+            YAML::Node launch_values(YAML::NodeType::Map);
+            for (const auto& kv : options_.params)
+              if (!set_at_runtime_.count(kv.first.as<std::string>())) launch_values[kv.first.as<std::string>()] = kv.second;
+            params_.set_all(launch_values);
+          } else {
+            params_.set_all(options_.params);
+          }
         } catch (const ParamError& e) {
           failure_message_ = e.what();
           return CallbackReturn::FAILURE;
@@ -171,8 +197,9 @@ CallbackReturn Component::dispatch(std::optional<Transition> t) {
   return CallbackReturn::ERROR;
 }
 
-TransitionResult Component::run_transition(Transition t) {
+TransitionResult Component::run_transition(Transition t, const std::string& requester) {
   failure_message_.clear();
+  const State start = machine_.state();
   TransitionResult r = machine_.trigger(t, [&](std::optional<Transition> which) {
     state_ = machine_.state();
     publish_state();
@@ -184,6 +211,14 @@ TransitionResult Component::run_transition(Transition t) {
   if (!r.accepted) logger_->warn("{}", r.message);
   else if (r.outcome == CallbackReturn::SUCCESS) logger_->info("{} -> {}", to_string(t), to_string(r.state));
   else logger_->error("{} {}: {} (now {})", to_string(t), to_string(r.outcome), r.message, to_string(r.state));
+  if (transition_events_) {
+    try {
+      transition_events_->write(TransitionEvent{now_msg_time(), full_name_, incarnation_, t, start, r.state,
+                                                r.accepted ? std::string(to_string(r.outcome)) : "REJECTED", requester});
+    } catch (const std::exception& e) {
+      logger_->warn("publishing transition event: {}", e.what());
+    }
+  }
   return r;
 }
 

@@ -1,6 +1,8 @@
 // The Component base: a ROS 2 style managed node on DDS.
 //
-// A component publishes its lifecycle state on exg/<name>/state, serves
+// A component publishes its lifecycle state on exg/<name>/state, each transition
+// on exg/<name>/transition_event and each runtime parameter change on
+// exg/<name>/parameter_event (both kept for late joiners), serves
 // exg/<name>/{change_state,get_state,get_parameter,set_parameter,list_parameters},
 // sends a heartbeat on exg/heartbeat from its own thread (liveliness of the
 // process, even while a callback is busy), and publishes its log on exg/log.
@@ -18,6 +20,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <string>
 #include <thread>
 
@@ -62,7 +65,8 @@ class Component {
   void stop();
 
   // Performs a lifecycle transition on the executor thread and waits for it.
-  TransitionResult transition(Transition t);
+  // `requester` is who asked, as its transition event says.
+  TransitionResult transition(Transition t, const std::string& requester = "host");
 
   const std::string& full_name() const { return full_name_; }
   const std::string& type() const { return options_.type; }
@@ -116,7 +120,7 @@ class Component {
   dds::Participant& participant() { return *participant_; }
 
  private:
-  TransitionResult run_transition(Transition t);  // on the executor thread
+  TransitionResult run_transition(Transition t, const std::string& requester);  // on the executor thread
   CallbackReturn dispatch(std::optional<Transition> t);
   void publish_state();
   void heartbeat_loop();
@@ -128,6 +132,7 @@ class Component {
   std::shared_ptr<spdlog::logger> logger_;
   Parameters params_;
   bool overrides_applied_ = false;
+  std::set<std::string> set_at_runtime_;  // these keep their value over the launch's at the first configure
   std::string failure_message_;  // set by a callback that fails with a reason
   LifecycleStateMachine machine_;
   std::atomic<State> state_{State::UNCONFIGURED};
@@ -135,6 +140,8 @@ class Component {
 
   dds::Executor executor_;
   std::unique_ptr<dds::Writer<exg::msg::LifecycleState>> state_writer_;
+  std::unique_ptr<dds::Writer<exg::msg::TransitionEvent>> transition_events_;
+  std::unique_ptr<dds::Writer<exg::msg::ParameterEvent>> parameter_events_;
   std::unique_ptr<dds::Service<exg::msg::ChangeStateRequest, exg::msg::ChangeStateReply>> change_state_;
   std::unique_ptr<dds::Service<exg::msg::GetStateRequest, exg::msg::GetStateReply>> get_state_;
   std::unique_ptr<dds::Service<exg::msg::GetParameterRequest, exg::msg::GetParameterReply>> get_param_;

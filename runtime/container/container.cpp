@@ -154,7 +154,7 @@ std::string Container::load_here(const ComponentSpec& spec) {
   c->check_overrides();  // now rather than at configure, while we know where they came from
   c->start();
   for (auto t : component::path(State::UNCONFIGURED, spec.initial_state)) {
-    const auto r = c->transition(t);
+    const auto r = c->transition(t, "container " + name_);
     if (r.state == State::FINALIZED || !r.accepted || r.outcome != component::CallbackReturn::SUCCESS)
       throw std::runtime_error("component '" + full + "' failed to " + std::string(component::to_string(t)) + ": " +
                                r.message);
@@ -180,7 +180,7 @@ void Container::unload(const std::string& full_name) {
     c = std::move(*it);
     components_.erase(it);
   }
-  if (c->state() != State::FINALIZED) c->transition(component::Transition::SHUTDOWN);
+  if (c->state() != State::FINALIZED) c->transition(component::Transition::SHUTDOWN, "container " + name_);
   c->stop();
   spdlog::info("[{}] unloaded '{}'", name_, full_name);
 }
@@ -203,8 +203,8 @@ void Container::shutdown_all() {
     }
     const State s = c->state();
     // Deactivate first so an active component releases what it holds, as ROS 2 does.
-    if (s == State::ACTIVE) c->transition(component::Transition::DEACTIVATE);
-    if (c->state() != State::FINALIZED) c->transition(component::Transition::SHUTDOWN);
+    if (s == State::ACTIVE) c->transition(component::Transition::DEACTIVATE, "container " + name_);
+    if (c->state() != State::FINALIZED) c->transition(component::Transition::SHUTDOWN, "container " + name_);
     c->stop();
   }
 }

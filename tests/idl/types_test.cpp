@@ -89,7 +89,7 @@ std::string decode_error(const std::string& yaml) {
 
 TEST(Types, YamlErrorsSayWhereAndWhat) {
   EXPECT_EQ(decode_error("{transition: ACTIVATE, colour: red}"),
-            "line 1, column 24: unknown field 'colour' in exg::msg::ChangeStateRequest (fields: id, transition)");
+            "line 1, column 24: unknown field 'colour' in exg::msg::ChangeStateRequest (fields: id, transition, requester)");
   EXPECT_EQ(decode_error("transition: EXPLODE"),
             "line 1, column 13: 'EXPLODE' is not a exg::msg::Transition (one of: CONFIGURE, CLEANUP, ACTIVATE, "
             "DEACTIVATE, SHUTDOWN)");

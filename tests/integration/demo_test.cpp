@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <csignal>
+#include <map>
+#include <set>
 #include <cstdio>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -136,6 +138,52 @@ TEST_F(Demo, ASwapThatCannotHappenLeavesTheOldComponentActive) {
   EXPECT_EQ(swap.rc, 0) << swap.out;
   EXPECT_EQ(exg("lifecycle get talker_alt").out, "active\n");
   EXPECT_EQ(exg("lifecycle get talker").out, "inactive\n");
+}
+
+// The manager restores what the components really were, whoever changed it: a state
+// set from the CLI, a swap followed by sets, and parameters set at runtime all come
+// back after kill -9 of both containers.
+TEST_F(Demo, RespawnRestoresTheRealStateAndRuntimeParameters) {
+  ASSERT_TRUE(eventually([] { return exg("lifecycle get listener --timeout 1").out == "active\n"; }, 30s));
+  ASSERT_TRUE(eventually([] { return exg("lifecycle get talker --timeout 1").out == "active\n"; }, 10s));
+  exg::dds::Participant pp("demo_test");
+  exg::dds::Reader<ManagerEvent> events(pp, "exg/lifecycle_manager/events", exg::dds::QosProfile::command, 0);
+  exg::dds::Reader<Heartbeat> heartbeats(pp, "exg/heartbeat", exg::dds::QosProfile::sensor, 32);
+
+  ASSERT_EQ(exg("lifecycle swap talker talker_alt").rc, 0);
+  ASSERT_EQ(exg("lifecycle set talker_alt deactivate").rc, 0);
+  ASSERT_EQ(exg("lifecycle set talker activate").rc, 0);
+  ASSERT_EQ(exg("lifecycle set listener deactivate").rc, 0);
+  ASSERT_EQ(exg("param set talker text salut").rc, 0);
+  ASSERT_EQ(exg("param set listener log_every 7").rc, 0);
+
+  std::map<std::string, int64_t> pid;
+  ASSERT_TRUE(eventually([&] {
+    for (const auto& hb : heartbeats.take()) pid[hb.component] = hb.pid;
+    return pid.count("talker") && pid.count("listener");
+  }, 5s));
+  ASSERT_EQ(kill(static_cast<pid_t>(pid["talker"]), SIGKILL), 0);
+  ASSERT_EQ(kill(static_cast<pid_t>(pid["listener"]), SIGKILL), 0);
+
+  std::set<std::string> restored;
+  ASSERT_TRUE(eventually([&] {
+    for (const auto& e : events.take())
+      if (e.kind == ManagerEventKind::RESTORED) restored.insert(e.component);
+    return restored.count("talker") && restored.count("talker_alt") && restored.count("listener");
+  }, 30s)) << ::testing::PrintToString(restored);
+  EXPECT_EQ(exg("lifecycle get talker").out, "active\n");
+  EXPECT_EQ(exg("lifecycle get talker_alt").out, "inactive\n");
+  EXPECT_EQ(exg("lifecycle get listener").out, "inactive\n");
+  EXPECT_NE(exg("param get talker text").out.find("text: salut "), std::string::npos);
+  EXPECT_NE(exg("param get listener log_every").out.find("log_every: 7 "), std::string::npos);
+  // New processes, not the old ones resumed.
+  std::map<std::string, int64_t> now;
+  ASSERT_TRUE(eventually([&] {
+    for (const auto& hb : heartbeats.take()) now[hb.component] = hb.pid;
+    return now.count("talker") && now.count("listener");
+  }, 5s));
+  EXPECT_NE(now["talker"], pid["talker"]);
+  EXPECT_NE(now["listener"], pid["listener"]);
 }
 
 TEST_F(Demo, PublishingAnotherTypeOnATopicIsRefused) {

@@ -146,6 +146,33 @@ TEST(Faults, ResumedAfterSigkillGivesTheUninterruptedResults) {
   for (const auto& j : b) EXPECT_EQ(outcome(j), by_seed[j["seed"]]) << "seed " << j["seed"];
 }
 
+TEST(Faults, AStalledComponentIsKilledByTheWatchdogAndItsEpisodeRetried) {
+  constexpr int kEpisodes = 4;
+  EvalRun eval("watchdog", kEpisodes, EXG_SOURCE_DIR "/tests/integration/watchdog.yaml");
+  ASSERT_TRUE(eventually([&] { return eval.count() >= 1; }, 60s)) << eval.output();
+  const pid_t stalled = eval.container("perception_container");
+  ASSERT_GT(stalled, 0);
+  ASSERT_EQ(kill(stalled, SIGSTOP), 0);
+  // Never resumed: the watchdog kills it and the launcher starts another.
+  EXPECT_TRUE(eventually([&] {
+    const pid_t now = eval.container("perception_container");
+    return now > 0 && now != stalled;
+  }, 30s)) << eval.output();
+  ASSERT_EQ(eval.proc->wait(), 0) << eval.output();
+  const auto got = lines(eval.out);
+  expect_each_seed_once(got, kEpisodes);
+  bool recorded = false;
+  for (const auto& j : got) {  // as after a crash: the episode retried, none failed by the stall
+    const std::string why = j["failure_reason"];
+    EXPECT_TRUE(why != "component_lost" && why.find("_timeout") == std::string::npos &&
+                why.find("_unavailable") == std::string::npos)
+        << "seed " << j["seed"] << ": " << why << " " << j["failure_detail"];
+    for (const auto& i : j["interruptions"])
+      recorded = recorded || i["detail"].get<std::string>().find("perception (") != std::string::npos;
+  }
+  EXPECT_TRUE(recorded) << "no line records perception's loss\n" << eval.output();
+}
+
 TEST(Faults, StalledComponentFailsEpisodesByNameAndNothingHangs) {
   // The executive waits 2 s for any answer; the manager takes 60 s to call anyone lost.
   constexpr int kEpisodes = 10;

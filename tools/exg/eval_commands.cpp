@@ -35,6 +35,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "components/lifecycle_manager/heartbeat_watch.hpp"
 #include "components/lifecycle_manager/loss_watch.hpp"
 #include "components/sim/depth_sensor.hpp"
 #include "runtime/dds/executor.hpp"
@@ -47,6 +48,10 @@ extern char** environ;
 
 namespace exg::cli {
 namespace {
+
+// The executive is lost to exg eval after this long without its heartbeat (sent
+// every 100 ms from its own thread, so silence is a dead or stopped process).
+constexpr std::chrono::milliseconds kExecutiveSilence{3000};
 
 // Starts `argv` with `env` in its own process group (a Ctrl-C at the terminal reaches
 // exg eval only, which finishes the episode in flight, writes its line and then stops
@@ -366,6 +371,9 @@ void run_job(int job, const std::vector<uint64_t>& seeds, const EvalOptions& o, 
   // to see: a loss of it since `executive_losses` means the system is not whole.
   lifecycle_manager::LossWatch watch(pp);
   uint64_t executive_losses = 0;
+  // And its heartbeat, watched here too: a manager respawned as the executive dies may
+  // report the loss before our reader matches the new manager's writer.
+  lifecycle_manager::HeartbeatWatch executive_beat(pp, "executive", kExecutiveSilence);
   // Up means the executive is active (a lifecycle manager may still be bringing it up).
   dds::Client<msg::GetStateRequest, msg::GetStateReply> state(pp, "exg/executive/get_state");
   auto wait_up = [&](const std::string& why) {
@@ -373,6 +381,7 @@ void run_job(int job, const std::vector<uint64_t>& seeds, const EvalOptions& o, 
       try {
         if (state.call({}, seconds(2)).state == msg::LifecycleStateId::ACTIVE && watch.lost().count("executive") == 0) {
           executive_losses = watch.losses("executive");
+          executive_beat.reset();
           return;
         }
       } catch (const dds::ServiceError&) {
@@ -381,7 +390,7 @@ void run_job(int job, const std::vector<uint64_t>& seeds, const EvalOptions& o, 
     }
     throw CliError("job " + std::to_string(job) + ": " + why + " within 60 s (see " + log + ")");
   };
-  const auto executive_lost = [&] { return watch.losses("executive") != executive_losses; };
+  const auto executive_lost = [&] { return watch.losses("executive") != executive_losses || executive_beat.lost(); };
   wait_up("the system did not come up");
   // The first job whose system is up says what ran, before any job writes a result.
   if (!provenance_written) {
@@ -405,7 +414,9 @@ void run_job(int job, const std::vector<uint64_t>& seeds, const EvalOptions& o, 
       } catch (const dds::ServiceError& e) {
         if (e.kind() != dds::ServiceError::Kind::abandoned) throw;
         lost_executive.push_back(
-            {{"reason", "component_lost"}, {"stage", "run_episode"}, {"detail", watch.last_loss("executive")}});
+            {{"reason", "component_lost"},
+             {"stage", "run_episode"},
+             {"detail", watch.losses("executive") != executive_losses ? watch.last_loss("executive") : executive_beat.why()}});
         if (attempt == 1) {  // lost twice: the seed's line says so
           rep.result.seed = seed;
           rep.result.reposer = o.reposer;

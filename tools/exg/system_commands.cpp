@@ -1,6 +1,8 @@
 // exg component|lifecycle|param|launch
 #include <iostream>
 
+#include <unistd.h>
+
 #include "runtime/component/lifecycle.hpp"
 #include "runtime/container/plugin_loader.hpp"
 #include "runtime/dds/service.hpp"
@@ -137,6 +139,7 @@ void add_lifecycle(CLI::App& app, std::shared_ptr<Options> o) {
   set->callback([o] {
     ChangeStateRequest req;
     req.transition = *component::transition_from_string(o->transition);
+    req.requester = "exg lifecycle set (pid " + std::to_string(getpid()) + ")";
     dds::Client<ChangeStateRequest, ChangeStateReply> client(*participant(), "exg/" + o->name + "/change_state");
     auto rep = client.call(req, timeout_of(*o));
     if (!rep.status.ok)
