@@ -10,6 +10,10 @@ class Talker : public exg::component::Component {
   explicit Talker(const exg::component::ComponentOptions& options) : Component(options) {
     params().declare("rate_hz", 10.0, "messages per second while active", 0.1, 1000.0);
     params().declare("text", std::string("hello"), "text of every message");
+    live("rate_hz", [this] {
+      if (state() == exg::component::State::ACTIVE) start_timer();
+    });
+    live("text");  // read for every message
   }
 
  protected:
@@ -18,12 +22,12 @@ class Talker : public exg::component::Component {
     return CallbackReturn::SUCCESS;
   }
   CallbackReturn on_activate() override {
-    const auto period = std::chrono::duration<double>(1.0 / param<double>("rate_hz"));
-    timer_ = executor().add_timer(std::chrono::duration_cast<std::chrono::nanoseconds>(period), [this] { speak(); });
+    start_timer();
     return CallbackReturn::SUCCESS;
   }
   CallbackReturn on_deactivate() override {
     executor().remove(timer_);
+    timer_ = 0;
     return CallbackReturn::SUCCESS;
   }
   CallbackReturn on_cleanup() override {
@@ -31,12 +35,19 @@ class Talker : public exg::component::Component {
     return CallbackReturn::SUCCESS;
   }
   CallbackReturn on_shutdown() override {
-    if (state() == exg::component::State::SHUTTING_DOWN) executor().remove(timer_);
+    if (timer_) executor().remove(timer_);
+    timer_ = 0;
     writer_.reset();
     return CallbackReturn::SUCCESS;
   }
 
  private:
+  // (Re)starts the timer at the current rate_hz.
+  void start_timer() {
+    if (timer_) executor().remove(timer_);
+    const auto period = std::chrono::duration<double>(1.0 / param<double>("rate_hz"));
+    timer_ = executor().add_timer(std::chrono::duration_cast<std::chrono::nanoseconds>(period), [this] { speak(); });
+  }
   void speak() {
     exg::msg::Chatter msg;
     msg.header.stamp = exg::component::now_msg_time();

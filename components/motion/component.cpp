@@ -41,6 +41,7 @@ class Motion : public component::Component {
                      1.0, 1e7);
     params().declare("timeout_s", 60.0, "safety net: wall-clock limit per free-space motion (a plan it stops depends on the load)", 0.01, 600.0);
     params().declare("padding_m", 0.005, "safety margin around the robot's collision shapes", 0.0, 0.05);
+    for (const char* each_request : {"planner", "max_iterations", "timeout_s"}) live(each_request);
   }
 
  protected:

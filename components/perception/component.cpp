@@ -30,6 +30,10 @@ class Perception : public component::Component {
     p.declare("depth_sensor_file", std::string(EXG_SOURCE_DIR "/bringup/params/depth_sensor.yaml"),
               "the cameras' sensor model, which the margins follow (the sim's file)");
     p.declare("estimate_on_topic", true, "estimate every cloud that arrives on the points topic");
+    live("estimate_on_topic");  // read for every cloud
+    for (const char* threshold :
+         {"wall_margin_m", "floor_margin_m", "cluster_tolerance_m", "min_cluster_points", "max_points"})
+      live(threshold, [this] { read_thresholds(); });
   }
 
  protected:
@@ -41,11 +45,7 @@ class Perception : public component::Component {
     params_.bin.center_x = c[0], params_.bin.center_y = c[1];
     params_.bin.inner_half_x = h[0], params_.bin.inner_half_y = h[1];
     params_.bin.floor_z = param<double>("bin_floor_z");
-    params_.wall_margin_m = param<double>("wall_margin_m");
-    params_.floor_margin_m = param<double>("floor_margin_m");
-    params_.cluster_tolerance_m = param<double>("cluster_tolerance_m");
-    params_.min_cluster_points = param<int>("min_cluster_points");
-    params_.max_points = static_cast<std::size_t>(param<int64_t>("max_points"));
+    read_thresholds();
     const sim::DepthSensorModel sensor = sim::load_depth_sensor(param<std::string>("depth_sensor_file"));
     axial_noise_at_1m_m_ = sensor.enabled ? sensor.axial_noise_at_1m_m : 0.0;
     object_ = make_writer<msg::ObjectEstimate>("object", dds::QosProfile::state);
@@ -91,6 +91,15 @@ class Perception : public component::Component {
   }
 
  private:
+  // The thresholds a cloud is estimated with (live: the next cloud uses new values).
+  void read_thresholds() {
+    params_.wall_margin_m = param<double>("wall_margin_m");
+    params_.floor_margin_m = param<double>("floor_margin_m");
+    params_.cluster_tolerance_m = param<double>("cluster_tolerance_m");
+    params_.min_cluster_points = param<int>("min_cluster_points");
+    params_.max_points = static_cast<std::size_t>(param<int64_t>("max_points"));
+  }
+
   msg::ObjectEstimate estimate(const PointCloud& cloud) {
     PerceptionParams p = params_;
     std::vector<Eigen::Vector3d> origins;

@@ -41,6 +41,8 @@ class ReposerLearned : public component::Component {
     p.declare("point_temperature", 0.0,
               "0: points in order of Q (argmax first, HACMan's rule at evaluation); T > 0: in the order of a draw "
               "without replacement from softmax(Q / T), as the policy explored in training", 0.0, 10.0);
+    // Read for every decision: a new budget applies to the next one.
+    for (const char* each_decision : {"max_checks", "plan_iterations", "seed", "point_temperature"}) live(each_decision);
   }
 
  protected:

@@ -37,6 +37,10 @@ class ReposerMpc : public component::Component {
     p.declare("graspable_bonus_m", 0.25,
               "goal flow a push earns by leaving the box where a grasp fits (0: goal flow alone)", 0.0, 10.0);
     p.declare("seed", int64_t{1}, "random seed of the sampler (mixed with each request's rng_seed)", 0.0, 1e15);
+    // Read for every decision: a new budget or sampler setting applies to the next one.
+    for (const char* each_decision : {"rollouts", "time_budget_s", "threads", "samples", "elites", "horizon", "min_push_m",
+                                      "max_push_m", "graspable_bonus_m", "seed", "timestep_s"})
+      live(each_decision);
   }
 
  protected:

@@ -83,27 +83,8 @@ void Component::start() {
     rep.status.ok = true;
     return rep;
   });
-  set_param_ = make_service<SetParameterRequest, SetParameterReply>("set_parameter", [this](const auto& req) {
-    YAML::Node value;
-    try {
-      value = YAML::Load(req.value);
-    } catch (const YAML::Exception& e) {
-      throw ParamError("parameter '" + req.name + "': '" + req.value + "' is not valid YAML: " + e.msg);
-    }
-    params_.set(req.name, value);
-    set_at_runtime_.insert(req.name);
-    logger_->info("parameter {} set to {}", req.name, to_yaml(params_.value(req.name)));
-    try {
-      parameter_events_->write(ParameterEvent{now_msg_time(), full_name_, incarnation_, req.name,
-                                              to_yaml(params_.value(req.name))});
-    } catch (const std::exception& e) {
-      logger_->warn("publishing parameter event: {}", e.what());
-    }
-    SetParameterReply rep;
-    rep.param = describe(req.name);
-    rep.status.ok = true;
-    return rep;
-  });
+  set_param_ = make_service<SetParameterRequest, SetParameterReply>(
+      "set_parameter", [this](const SetParameterRequest& req) { return set_parameter(req); });
   list_params_ = make_service<ListParametersRequest, ListParametersReply>("list_parameters", [this](const auto&) {
     ListParametersReply rep;
     for (const auto& n : params_.names()) rep.params.push_back(describe(n));
@@ -115,6 +96,60 @@ void Component::start() {
 
   heartbeat_writer_ = std::make_unique<dds::Writer<Heartbeat>>(pp, "exg/heartbeat", dds::QosProfile::sensor);
   heartbeat_thread_ = std::thread([this] { heartbeat_loop(); });
+}
+
+void Component::live(const std::string& name, std::function<void()> on_change) {
+  params_.set_apply(name, ParamApply::LIVE);
+  if (on_change) on_change_[name] = std::move(on_change);
+}
+
+SetParameterReply Component::set_parameter(const SetParameterRequest& req) {
+  YAML::Node value;
+  try {
+    value = YAML::Load(req.value);
+  } catch (const YAML::Exception& e) {
+    throw ParamError("parameter '" + req.name + "': '" + req.value + "' is not valid YAML: " + e.msg);
+  }
+  const ParamDecl& decl = params_.decl(req.name);
+  parse_param(decl, value);  // a bad value is refused whatever else holds
+  const State s = state();
+  const bool configured = s == State::INACTIVE || s == State::ACTIVE;
+  SetParameterReply rep;
+  if (decl.apply == ParamApply::READ_ONLY) throw ParamError("parameter '" + req.name + "' is read-only", req.name);
+  if (decl.apply == ParamApply::AT_CONFIGURE && configured) {
+    if (!req.at_configure)
+      throw ParamError("parameter '" + req.name + "' takes effect at configure and '" + full_name_ + "' is " +
+                           std::string(to_string(s)) +
+                           ": setting it now would change nothing (--at-configure stores it for the next configure)",
+                       req.name);
+    pending_[req.name] = value;
+    logger_->info("parameter {} = {} stored for the next configure", req.name, to_yaml(parse_param(decl, value)));
+  } else {
+    const ParamValue before = params_.value(req.name);
+    params_.set(req.name, value);
+    if (auto cb = on_change_.find(req.name); cb != on_change_.end()) {
+      try {
+        cb->second();
+      } catch (const std::exception& e) {
+        params_.set(req.name, YAML::Load(to_yaml(before)));
+        throw ParamError("parameter '" + req.name + "' could not be applied: " + e.what() + " (kept " + to_yaml(before) +
+                             ")",
+                         req.name);
+      }
+    }
+    pending_.erase(req.name);
+    logger_->info("parameter {} set to {}", req.name, to_yaml(params_.value(req.name)));
+  }
+  set_at_runtime_.insert(req.name);
+  try {
+    parameter_events_->write(ParameterEvent{now_msg_time(), full_name_, incarnation_, req.name,
+                                            to_yaml(parse_param(decl, value))});
+  } catch (const std::exception& e) {
+    logger_->warn("publishing parameter event: {}", e.what());
+  }
+  rep.param = describe(req.name);
+  rep.status.ok = true;
+  return rep;
 }
 
 void Component::stop() {
@@ -188,6 +223,13 @@ CallbackReturn Component::dispatch(std::optional<Transition> t) {
         }
         overrides_applied_ = true;
       }
+      try {
+        for (const auto& [name, value] : pending_) params_.set(name, value);
+      } catch (const ParamError& e) {
+        failure_message_ = e.what();
+        return CallbackReturn::FAILURE;
+      }
+      pending_.clear();
       return on_configure();
     case Transition::CLEANUP: return on_cleanup();
     case Transition::ACTIVATE: return on_activate();
@@ -244,6 +286,8 @@ ParameterInfo Component::describe(const std::string& name) const {
   info.default_value = to_yaml(d.default_value);
   info.range = d.range();
   info.description = d.description;
+  info.applies = to_string(d.apply);
+  if (auto it = pending_.find(name); it != pending_.end()) info.pending = to_yaml(parse_param(d, it->second));
   return info;
 }
 

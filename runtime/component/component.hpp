@@ -19,6 +19,7 @@
 #include <condition_variable>
 #include <map>
 #include <memory>
+#include <functional>
 #include <mutex>
 #include <set>
 #include <string>
@@ -109,6 +110,13 @@ class Component {
     return std::make_unique<dds::Service<Req, Rep>>(*participant_, executor_, resolve(name), std::move(h));
   }
 
+  // Declares that `name` takes effect at once when set (read where it is used, or
+  // applied by `on_change`, which runs on the executor thread after the new value is
+  // stored; if it throws, the old value is put back and the setter told why).
+  void live(const std::string& name, std::function<void()> on_change = {});
+  // Declares that `name` cannot be set after launch.
+  void read_only(const std::string& name) { params_.set_apply(name, ParamApply::READ_ONLY); }
+
   // Makes the current transition's FAILURE carry `why` (shown by `exg lifecycle set`).
   CallbackReturn fail(const std::string& why) {
     failure_message_ = why;
@@ -133,6 +141,9 @@ class Component {
   Parameters params_;
   bool overrides_applied_ = false;
   std::set<std::string> set_at_runtime_;  // these keep their value over the launch's at the first configure
+  std::map<std::string, std::function<void()>> on_change_;  // live parameters' callbacks
+  std::map<std::string, YAML::Node> pending_;  // set --at-configure: applied at the next configure
+  exg::msg::SetParameterReply set_parameter(const exg::msg::SetParameterRequest& req);
   std::string failure_message_;  // set by a callback that fails with a reason
   LifecycleStateMachine machine_;
   std::atomic<State> state_{State::UNCONFIGURED};

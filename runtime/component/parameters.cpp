@@ -43,6 +43,20 @@ void check_range(const ParamDecl& d, double x, const std::string& shown) {
 
 }  // namespace
 
+std::string to_string(ParamApply a) {
+  switch (a) {
+    case ParamApply::AT_CONFIGURE: return "at configure";
+    case ParamApply::LIVE: return "live";
+    case ParamApply::READ_ONLY: return "read-only";
+  }
+  return "?";
+}
+
+void Parameters::set_apply(const std::string& name, ParamApply apply) {
+  decl(name);  // throws for an unknown name
+  decls_.at(name).apply = apply;
+}
+
 std::string to_string(ParamType t) {
   switch (t) {
     case ParamType::BOOL: return "bool";

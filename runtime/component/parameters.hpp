@@ -19,6 +19,13 @@ using ParamValue = std::variant<bool, int64_t, double, std::string, std::vector<
 
 enum class ParamType { BOOL, INT, DOUBLE, STRING, DOUBLE_ARRAY, STRING_ARRAY };
 
+// When a new value takes effect (as rcl's parameter descriptors say): read by the
+// component at configure (the default: a value set while it is configured would change
+// nothing, so it is refused or stored for the next configure), read where it is used
+// or applied by a callback at once (live), or never changed after launch (read-only).
+enum class ParamApply { AT_CONFIGURE, LIVE, READ_ONLY };
+std::string to_string(ParamApply a);  // "at configure", "live", "read-only"
+
 struct ParamDecl {
   std::string name;
   ParamValue default_value;
@@ -26,6 +33,7 @@ struct ParamDecl {
   std::optional<double> min;  // inclusive; for numbers and the elements of number arrays
   std::optional<double> max;
   std::vector<std::string> choices;  // for strings: the allowed values, empty for any
+  ParamApply apply = ParamApply::AT_CONFIGURE;
 
   ParamType type() const { return static_cast<ParamType>(default_value.index()); }
   std::string range() const;  // "[0.1, 1000]", "one of: a, b", or ""
@@ -81,6 +89,8 @@ class Parameters {
   // @throws ParamError when `name` is not declared.
   const ParamValue& value(const std::string& name) const;
   const ParamDecl& decl(const std::string& name) const;
+  // @throws ParamError when `name` is not declared.
+  void set_apply(const std::string& name, ParamApply apply);
   bool has(const std::string& name) const { return decls_.count(name) != 0; }
   std::vector<std::string> names() const;  // declaration order
 

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <csignal>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <set>
 #include <cstdio>
@@ -184,6 +186,54 @@ TEST_F(Demo, RespawnRestoresTheRealStateAndRuntimeParameters) {
   }, 5s));
   EXPECT_NE(now["talker"], pid["talker"]);
   EXPECT_NE(now["listener"], pid["listener"]);
+}
+
+TEST_F(Demo, ParametersTakeEffectWhenTheySay) {
+  ASSERT_TRUE(eventually([] { return exg("lifecycle get talker --timeout 1").out == "active\n"; }, 30s));
+  // Live: the running talker speeds up at once (launched at 20 Hz).
+  auto fast = exg("param set talker rate_hz 50");
+  ASSERT_EQ(fast.rc, 0) << fast.out;
+  EXPECT_NE(fast.out.find("rate_hz: 50  # double, default 10, [0.1, 1000], live"), std::string::npos) << fast.out;
+  auto hz = exg("topic hz exg/chatter --duration 3 --window 40");
+  const auto at = hz.out.rfind("average rate: ");
+  ASSERT_NE(at, std::string::npos) << hz.out;
+  EXPECT_GT(std::stod(hz.out.substr(at + 14)), 35.0) << hz.out;
+  // Read at configure, on an active component: refused, with the reason.
+  auto late = exg("param set lifecycle_manager heartbeat_timeout_s 2");
+  EXPECT_EQ(late.rc, 1);
+  EXPECT_NE(late.out.find("takes effect at configure and 'lifecycle_manager' is active"), std::string::npos) << late.out;
+  auto stored = exg("param set lifecycle_manager heartbeat_timeout_s 2 --at-configure");
+  EXPECT_EQ(stored.rc, 0) << stored.out;
+  EXPECT_NE(stored.out.find("(2 at the next configure)"), std::string::npos) << stored.out;
+  auto describe = exg("param describe talker rate_hz");
+  EXPECT_NE(describe.out.find("  takes effect: live\n"), std::string::npos) << describe.out;
+  // dump -> load round trip: a changed file sets what differs, and only that.
+  auto dump = exg("param dump talker");
+  EXPECT_NE(dump.out.find("rate_hz: 50\ntext: hello\n"), std::string::npos) << dump.out;
+  const std::string file = std::filesystem::temp_directory_path() / ("exg_demo_params_" + std::to_string(getpid()));
+  std::ofstream(file) << "rate_hz: 50\ntext: ciao\n";
+  auto load = exg("param load talker " + file);
+  EXPECT_EQ(load.rc, 0) << load.out;
+  EXPECT_EQ(load.out.find("rate_hz"), std::string::npos) << "unchanged, not set again: " << load.out;
+  EXPECT_NE(exg("param get talker text").out.find("text: ciao "), std::string::npos);
+  std::filesystem::remove(file);
+}
+
+TEST_F(Demo, TheCommandsARos2UserReachesFor) {
+  ASSERT_TRUE(eventually([] { return exg("lifecycle get listener --timeout 1").out == "active\n"; }, 30s));
+  EXPECT_EQ(exg("topic type exg/chatter").out, "exg::msg::Chatter\n");
+  EXPECT_EQ(exg("topic find exg::msg::Chatter").out, "exg/chatter\nexg/listener/heard\n");
+  auto once = exg("topic echo exg/chatter --once");
+  EXPECT_EQ(once.rc, 0);
+  EXPECT_NE(once.out.find("text: hello\n"), std::string::npos) << once.out;
+  auto list = exg("interface list");
+  EXPECT_NE(list.out.find("exg::msg::Chatter\n"), std::string::npos);
+  auto show = exg("interface show exg::msg::Chatter");
+  EXPECT_NE(show.out.find("@appendable struct Chatter {\n  Header header;"), std::string::npos) << show.out;
+  auto doctor = exg("doctor");
+  EXPECT_EQ(doctor.rc, 0) << doctor.out;
+  EXPECT_NE(doctor.out.find("components: 4\n"), std::string::npos) << doctor.out;
+  EXPECT_NE(doctor.out.find("no problems\n"), std::string::npos) << doctor.out;
 }
 
 TEST_F(Demo, PublishingAnotherTypeOnATopicIsRefused) {

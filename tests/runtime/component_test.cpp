@@ -106,18 +106,83 @@ TEST(Component, ParameterServices) {
   auto probe = make_probe("probe_s");
   dds::Participant pp("client");
   dds::Client<SetParameterRequest, SetParameterReply> set(pp, "exg/probe_s/set_parameter");
-  auto rep = set.call(SetParameterRequest{{}, "gain", "1.5"}, 5s);
+  auto rep = set.call(SetParameterRequest{{}, "gain", "1.5", false}, 5s);
   EXPECT_TRUE(rep.status.ok);
   EXPECT_EQ(rep.param.value, "1.5");
   EXPECT_EQ(rep.param.range, "[0, 2]");
   EXPECT_DOUBLE_EQ(probe->params().get<double>("gain"), 1.5);
-  rep = set.call(SetParameterRequest{{}, "gain", "3"}, 5s);
+  rep = set.call(SetParameterRequest{{}, "gain", "3", false}, 5s);
   EXPECT_FALSE(rep.status.ok);
   EXPECT_EQ(rep.status.message, "parameter 'gain' = 3 is out of range [0, 2]");
   dds::Client<ListParametersRequest, ListParametersReply> list(pp, "exg/probe_s/list_parameters");
   auto all = list.call({}, 5s);
   ASSERT_EQ(all.params.size(), 2u);
   EXPECT_EQ(all.params[0].description, "a gain");
+}
+
+// A component with a parameter of each kind: read at configure, live, read-only.
+class Tunable : public Component {
+ public:
+  explicit Tunable(const ComponentOptions& o) : Component(o) {
+    params().declare("gain", 1.0, "read at configure", 0.0, 2.0);
+    params().declare("rate", 1.0, "applied at once", 0.0, 100.0);
+    params().declare("model", std::string("m1"), "fixed at launch");
+    live("rate", [this] {
+      if (param<double>("rate") == 13) throw std::runtime_error("unlucky");
+      ++rate_changes;
+    });
+    read_only("model");
+  }
+  std::atomic<int> rate_changes{0};
+  double configured_gain = 0;
+
+ protected:
+  CallbackReturn on_configure() override {
+    configured_gain = param<double>("gain");
+    return CallbackReturn::SUCCESS;
+  }
+};
+
+TEST(Component, ParametersSayWhenTheyTakeEffect) {
+  ComponentOptions o;
+  o.type = "test::Tunable";
+  o.name = "tunable";
+  o.participant = std::make_shared<dds::Participant>("component_test");
+  Tunable t(o);
+  t.start();
+  ASSERT_EQ(change("tunable", Transition::CONFIGURE).state, LifecycleStateId::INACTIVE);
+  ASSERT_EQ(change("tunable", Transition::ACTIVATE).state, LifecycleStateId::ACTIVE);
+  dds::Participant pp("client");
+  dds::Client<SetParameterRequest, SetParameterReply> set(pp, "exg/tunable/set_parameter");
+
+  // Read at configure: refused while configured, unless stored for the next configure.
+  auto rep = set.call(SetParameterRequest{{}, "gain", "1.5", false}, 5s);
+  EXPECT_FALSE(rep.status.ok);
+  EXPECT_EQ(rep.status.message,
+            "parameter 'gain' takes effect at configure and 'tunable' is active: setting it now would change nothing "
+            "(--at-configure stores it for the next configure)");
+  rep = set.call(SetParameterRequest{{}, "gain", "1.5", true}, 5s);
+  ASSERT_TRUE(rep.status.ok) << rep.status.message;
+  EXPECT_EQ(rep.param.applies, "at configure");
+  EXPECT_EQ(rep.param.value, "1") << "not yet";
+  EXPECT_EQ(rep.param.pending, "1.5");
+  for (auto tr : {Transition::DEACTIVATE, Transition::CLEANUP, Transition::CONFIGURE}) change("tunable", tr);
+  EXPECT_DOUBLE_EQ(t.configured_gain, 1.5);
+
+  // Live: applied at once through the callback; a value the callback refuses is undone.
+  rep = set.call(SetParameterRequest{{}, "rate", "5", false}, 5s);
+  ASSERT_TRUE(rep.status.ok) << rep.status.message;
+  EXPECT_EQ(rep.param.applies, "live");
+  EXPECT_EQ(t.rate_changes, 1);
+  rep = set.call(SetParameterRequest{{}, "rate", "13", false}, 5s);
+  EXPECT_FALSE(rep.status.ok);
+  EXPECT_EQ(rep.status.message, "parameter 'rate' could not be applied: unlucky (kept 5)");
+  EXPECT_DOUBLE_EQ(t.params().get<double>("rate"), 5);
+
+  rep = set.call(SetParameterRequest{{}, "model", "m2", false}, 5s);
+  EXPECT_FALSE(rep.status.ok);
+  EXPECT_EQ(rep.status.message, "parameter 'model' is read-only");
+  t.stop();
 }
 
 TEST(Component, HeartbeatsCarryStateAndIncarnation) {

@@ -25,6 +25,7 @@ struct Options {
   double wait_s = 1.5;
   bool print_only = false;
   bool check_only = false;
+  bool at_configure = false;
 };
 
 milliseconds timeout_of(const Options& o) { return milliseconds(static_cast<int64_t>(o.timeout_s * 1000)); }
@@ -58,7 +59,8 @@ std::vector<std::string> discover_servers(const std::string& service, const Opti
 void print_param(const ParameterInfo& p) {
   static const char* types[] = {"bool", "int", "double", "string", "double[]", "string[]"};
   std::cout << p.name << ": " << p.value << "  # " << types[static_cast<int>(p.type)] << ", default " << p.default_value
-            << (p.range.empty() ? "" : ", " + p.range) << " — " << p.description << "\n";
+            << (p.range.empty() ? "" : ", " + p.range) << ", " << p.applies
+            << (p.pending.empty() ? "" : " (" + p.pending + " at the next configure)") << " — " << p.description << "\n";
 }
 
 void add_component(CLI::App& app, std::shared_ptr<Options> o) {
@@ -190,15 +192,20 @@ void add_param(CLI::App& app, std::shared_ptr<Options> o) {
     req.name = o->param;
     print_param(call<GetParameterRequest, GetParameterReply>("exg/" + o->name + "/get_parameter", req, *o).param);
   });
-  auto* set = p->add_subcommand("set", "set a parameter (checked against its type and range)");
+  auto* set = p->add_subcommand("set",
+                                "set a parameter, checked against its type and range: a live one applies at once; one "
+                                "read at configure is refused on a configured component (see --at-configure)");
   set->add_option("name", o->name, "full component name")->required();
   set->add_option("param", o->param, "parameter name")->required();
   set->add_option("value", o->value, "value as YAML")->required();
+  set->add_flag("--at-configure", o->at_configure,
+                "for a parameter read at configure, on a configured component: store the value for the next configure");
   set->add_option("--timeout", o->timeout_s, "seconds to wait for the reply")->capture_default_str()->check(positive());
   set->callback([o] {
     SetParameterRequest req;
     req.name = o->param;
     req.value = o->value;
+    req.at_configure = o->at_configure;
     print_param(call<SetParameterRequest, SetParameterReply>("exg/" + o->name + "/set_parameter", req, *o).param);
   });
   auto* list = p->add_subcommand("list", "every parameter with its type, default, range and description");
@@ -208,6 +215,70 @@ void add_param(CLI::App& app, std::shared_ptr<Options> o) {
     for (const auto& pi :
          call<ListParametersRequest, ListParametersReply>("exg/" + o->name + "/list_parameters", {}, *o).params)
       print_param(pi);
+  });
+  auto* describe = p->add_subcommand("describe", "a parameter's descriptor: type, range, when it takes effect");
+  describe->add_option("name", o->name, "full component name")->required();
+  describe->add_option("param", o->param, "parameter name")->required();
+  describe->add_option("--timeout", o->timeout_s, "seconds to wait for the reply")->capture_default_str()->check(positive());
+  describe->callback([o] {
+    static const char* types[] = {"bool", "int", "double", "string", "double[]", "string[]"};
+    GetParameterRequest req;
+    req.name = o->param;
+    const auto pi = call<GetParameterRequest, GetParameterReply>("exg/" + o->name + "/get_parameter", req, *o).param;
+    std::cout << "parameter: " << pi.name << "\n  type: " << types[static_cast<int>(pi.type)] << "\n  value: " << pi.value
+              << "\n  default: " << pi.default_value << "\n  range: " << (pi.range.empty() ? "any" : pi.range)
+              << "\n  takes effect: " << pi.applies << (pi.pending.empty() ? "" : "\n  pending: " + pi.pending)
+              << "\n  description: " << pi.description << "\n";
+  });
+  auto* dump = p->add_subcommand("dump", "every parameter's value as YAML, a file `param load` and params_file read");
+  dump->add_option("name", o->name, "full component name")->required();
+  dump->add_option("--timeout", o->timeout_s, "seconds to wait for the reply")->capture_default_str()->check(positive());
+  dump->callback([o] {
+    std::cout << "# exg param dump " << o->name << "\n";
+    for (const auto& pi :
+         call<ListParametersRequest, ListParametersReply>("exg/" + o->name + "/list_parameters", {}, *o).params)
+      std::cout << pi.name << ": " << pi.value << "\n";
+  });
+  auto* load = p->add_subcommand("load", "set every parameter a YAML file gives (as `param dump` writes it)");
+  load->add_option("name", o->name, "full component name")->required();
+  load->add_option("file", o->file, "YAML map of name: value")->required()->check(CLI::ExistingFile);
+  load->add_flag("--at-configure", o->at_configure, "as for `param set`");
+  load->add_option("--timeout", o->timeout_s, "seconds to wait for each reply")->capture_default_str()->check(positive());
+  load->callback([o] {
+    YAML::Node file;
+    try {
+      file = YAML::LoadFile(o->file);
+    } catch (const YAML::Exception& e) {
+      throw CliError(o->file + ": " + e.what());
+    }
+    if (!file.IsMap()) throw CliError(o->file + ": expected a map of parameter: value");
+    // Unchanged values are skipped: a dumped file sets only what differs, and a
+    // parameter read at configure that is not changed is not refused.
+    std::map<std::string, std::string> now;
+    for (const auto& pi :
+         call<ListParametersRequest, ListParametersReply>("exg/" + o->name + "/list_parameters", {}, *o).params)
+      now[pi.name] = pi.value;
+    int failed = 0;
+    for (const auto& kv : file) {
+      YAML::Emitter e;
+      e << YAML::Flow << kv.second;
+      SetParameterRequest req;
+      req.name = kv.first.as<std::string>();
+      req.value = e.c_str();
+      req.at_configure = o->at_configure;
+      if (auto it = now.find(req.name); it != now.end()) {
+        YAML::Emitter current;
+        current << YAML::Flow << YAML::Load(it->second);
+        if (req.value == current.c_str()) continue;
+      }
+      try {
+        print_param(call<SetParameterRequest, SetParameterReply>("exg/" + o->name + "/set_parameter", req, *o).param);
+      } catch (const CliError& err) {
+        std::cerr << "error: " << err.what() << "\n";
+        ++failed;
+      }
+    }
+    if (failed) throw CliError(std::to_string(failed) + " of the file's parameters were not set");
   });
 }
 

@@ -3,6 +3,9 @@
 #include <cmath>
 #include <deque>
 #include <iostream>
+#include <filesystem>
+#include <fstream>
+#include <regex>
 #include <thread>
 
 #include <dds/ddsi/ddsi_serdata.h>
@@ -31,6 +34,7 @@ struct TopicOptions {
   double rate_hz = 0;
   int times = 1;
   std::string qos = "command";
+  bool once = false;
 };
 
 milliseconds wait_of(const TopicOptions& o) { return milliseconds(static_cast<int64_t>(o.wait_s * 1000)); }
@@ -49,6 +53,26 @@ void list(const TopicOptions& o) {
       std::cout << name << "\n";
     }
   }
+}
+
+// `exg topic type TOPIC`: the type(s) discovery announces for it.
+void type_of(const TopicOptions& o) {
+  const auto topics = settled_graph(wait_of(o))->topics();
+  const auto it = topics.find(o.topic);
+  if (it == topics.end()) throw CliError("topic '" + o.topic + "' not found (see `exg topic list`)");
+  for (const auto& t : it->second.types) std::cout << t << "\n";
+}
+
+// `exg topic find TYPE`: every topic of that type.
+void find(const TopicOptions& o) {
+  int found = 0;
+  for (const auto& [name, t] : settled_graph(wait_of(o))->topics())
+    if (std::find(t.types.begin(), t.types.end(), o.type) != t.types.end()) {
+      std::cout << name << "\n";
+      ++found;
+    }
+  if (!found && !msg::find_type(o.type))
+    throw CliError("no topic has type '" + o.type + "', and it is not an exgrasp type (see `exg interface list`)");
 }
 
 void print_endpoint(const graph::EndpointInfo& e) {
@@ -227,6 +251,25 @@ void pub(const TopicOptions& o) {
   dds_delete(writer);
 }
 
+// The IDL text of `type` ("exg::msg::Chatter") from idl/.
+void show_interface(const std::string& type) {
+  const msg::TypeInfo* info = msg::find_type(type);
+  if (!info) throw CliError("unknown type '" + type + "' (see `exg interface list`)");
+  const std::string name = type.substr(type.rfind("::") + 2);
+  const std::regex block("(@[a-z]+\\s+)?(struct|enum)\\s+" + name + "\\s*\\{[^}]*\\};");
+  for (const auto& file : std::filesystem::directory_iterator(EXG_SOURCE_DIR "/idl")) {
+    if (file.path().extension() != ".idl") continue;
+    std::ifstream in(file.path());
+    const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    std::smatch m;
+    if (std::regex_search(text, m, block)) {
+      std::cout << "// " << file.path().filename().string() << "\n" << m.str() << "\n";
+      break;
+    }
+  }
+  std::cout << "(exg topic pub takes it as YAML; a missing field is zero)\n";
+}
+
 }  // namespace
 
 void add_topic_commands(CLI::App& app) {
@@ -254,10 +297,24 @@ void add_topic_commands(CLI::App& app) {
   e->add_option("topic", o->topic, "topic name")->required();
   e->add_option("-n,--count", o->count, "exit after this many messages (0: run until Ctrl-C)")
       ->check(non_negative());
+  e->add_flag("--once", o->once, "print one message and exit (--count 1)");
   e->add_flag("--full", o->full, "print long arrays whole");
   e->add_option("--duration", o->duration_s, "stop after this many seconds (0: no limit)")->check(non_negative());
   wait_opt(e);
-  e->callback([o] { echo(*o); });
+  e->callback([o] {
+    if (o->once) o->count = 1;
+    echo(*o);
+  });
+
+  auto* ty = topic->add_subcommand("type", "the type of a topic, as discovery announces it");
+  ty->add_option("topic", o->topic, "topic name")->required();
+  wait_opt(ty);
+  ty->callback([o] { type_of(*o); });
+
+  auto* f = topic->add_subcommand("find", "topics of a type");
+  f->add_option("type", o->type, "type name, e.g. exg::msg::Chatter")->required();
+  wait_opt(f);
+  f->callback([o] { find(*o); });
 
   for (const bool bw : {false, true}) {
     auto* m = topic->add_subcommand(bw ? "bw" : "hz", bw ? "bandwidth of a topic over a window of messages"
@@ -281,10 +338,24 @@ void add_topic_commands(CLI::App& app) {
       ->capture_default_str()
       ->check(non_negative());
   p->add_option("--qos", o->qos, "sensor, state or command")->capture_default_str();
+  p->add_flag("--once", o->once, "publish one message and exit (--times 1)");
   p->add_option("--wait", o->wait_s, "seconds to wait for a subscriber before the first message")
       ->capture_default_str()
       ->check(non_negative());
-  p->callback([o] { pub(*o); });
+  p->callback([o] {
+    if (o->once) o->times = 1;
+    pub(*o);
+  });
+
+  // exg interface list|show: the message types of idl/.
+  auto* itf = app.add_subcommand("interface", "the message types exgrasp's topics and services carry (idl/)");
+  itf->require_subcommand(1);
+  itf->add_subcommand("list", "every type in idl/")->callback([] {
+    for (const auto& t : msg::all_types()) std::cout << t.name << "\n";
+  });
+  auto* show = itf->add_subcommand("show", "a type's IDL definition");
+  show->add_option("type", o->type, "type name, e.g. exg::msg::Chatter")->required();
+  show->callback([o] { show_interface(o->type); });
 }
 
 }  // namespace exg::cli
