@@ -14,6 +14,10 @@
     </General>
     <Discovery>
       <ParticipantIndex>auto</ParticipantIndex>
+      <!-- Topics are announced in discovery too (DCPSTopic), so that `exg topic hz|bw`
+           can make a reader for a type exgrasp does not know (ddsperf's) from the
+           type information its writer announces. -->
+      <EnableTopicDiscoveryEndpoints>true</EnableTopicDiscoveryEndpoints>
       <MaxAutoParticipantIndex>60</MaxAutoParticipantIndex>
       <!-- A process that dies without leaving (SIGKILL, a crash) stays matched
            until its lease runs out, and reliable writers to its readers block until

@@ -61,9 +61,13 @@ TEST_F(Demo, EchoSwapKillRestore) {
   EXPECT_EQ(bad_param.out, "error: parameter 'rate_hz' = 5000 is out of range [0.1, 1000]\n");
 
   // A DDS process exgrasp did not write shows up in discovery.
-  const std::string perf = "ddsperf -i " + std::string(std::getenv("EXG_DOMAIN")) + " -D 4 pub >/dev/null 2>&1 &";
+  const std::string perf = "ddsperf -i " + std::string(std::getenv("EXG_DOMAIN")) + " -D 10 pub >/dev/null 2>&1 &";
   ASSERT_EQ(std::system(perf.c_str()), 0);
   EXPECT_TRUE(eventually([] { return exg("topic list").out.find("DDSPerfRDataKS\n") != std::string::npos; }, 10s));
+  // Its rate, though exgrasp does not know its type: hz needs no type.
+  auto foreign = exg("topic hz DDSPerfRDataKS --duration 2");
+  EXPECT_EQ(foreign.rc, 0) << foreign.out;
+  EXPECT_NE(foreign.out.find("average rate: "), std::string::npos) << foreign.out;
 
   auto hz = exg("topic hz exg/chatter --duration 2.5");
   EXPECT_NE(hz.out.find("average rate: "), std::string::npos) << hz.out;
@@ -230,6 +234,16 @@ TEST_F(Demo, TheCommandsARos2UserReachesFor) {
   EXPECT_NE(list.out.find("exg::msg::Chatter\n"), std::string::npos);
   auto show = exg("interface show exg::msg::Chatter");
   EXPECT_NE(show.out.find("@appendable struct Chatter {\n  Header header;"), std::string::npos) << show.out;
+  EXPECT_EQ(exg("node list").out, "lifecycle_manager\nlistener\ntalker\ntalker_alt\n");
+  auto node = exg("node info talker");
+  EXPECT_NE(node.out.find("talker\n  state: active\n"), std::string::npos) << node.out;
+  EXPECT_NE(node.out.find("    exg/talker/change_state\n"), std::string::npos) << node.out;
+  auto services = exg("service list");
+  EXPECT_NE(services.out.find("exg/talker/get_state [exg::msg::GetState]\n"), std::string::npos) << services.out;
+  EXPECT_EQ(exg("service type exg/talker/get_state").out, "exg::msg::GetState\n");
+  auto called = exg("service call exg/talker/get_parameter '{name: text}'");
+  EXPECT_EQ(called.rc, 0) << called.out;
+  EXPECT_NE(called.out.find("  value: hello\n"), std::string::npos) << called.out;
   auto doctor = exg("doctor");
   EXPECT_EQ(doctor.rc, 0) << doctor.out;
   EXPECT_NE(doctor.out.find("components: 4\n"), std::string::npos) << doctor.out;

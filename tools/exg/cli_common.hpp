@@ -56,5 +56,6 @@ void add_sim_commands(CLI::App& app);
 void add_eval_commands(CLI::App& app);
 void add_report_commands(CLI::App& app);
 void add_doctor_command(CLI::App& app);
+void add_service_commands(CLI::App& app);
 
 }  // namespace exg::cli

@@ -180,6 +180,39 @@ void add_lifecycle(CLI::App& app, std::shared_ptr<Options> o) {
   });
 }
 
+// exg node list|info: the components (ROS 2's nodes) in the domain.
+void add_node(CLI::App& app, std::shared_ptr<Options> o) {
+  auto* n = app.add_subcommand("node", "components (as ROS 2 calls them, nodes) in the domain");
+  n->require_subcommand(1);
+  n->add_subcommand("list", "every component, by full name")->callback([o] {
+    for (const auto& name : discover_servers("change_state", *o)) std::cout << name << "\n";
+  });
+  auto* info = n->add_subcommand("info", "a component's type, state, topics and services");
+  info->add_option("name", o->name, "full component name")->required();
+  info->add_option("--timeout", o->timeout_s, "seconds to wait for each reply")->capture_default_str()->check(positive());
+  info->callback([o] {
+    const auto graph = settled_graph(milliseconds(static_cast<int64_t>(o->wait_s * 1000)));
+    const auto topics = graph->topics();
+    const std::string own = "exg/" + o->name + "/";
+    if (!topics.count(own + "change_state/request"))
+      throw CliError("no component '" + o->name + "' (see `exg node list`)");
+    const auto state = call<GetStateRequest, GetStateReply>(own + "get_state", {}, *o).state;
+    std::string type;
+    if (auto t = topics.find(own + "state"); t != topics.end() && !t->second.writers.empty())
+      type = t->second.writers.front().participant_name;
+    std::cout << o->name << "\n  state: " << component::to_string(state) << "\n  process: " << type << "\n";
+    // Its own names (exg/<name>/...): services (request topics it reads) and topics.
+    std::cout << "  services:\n";
+    for (const auto& [name, t] : topics)
+      if (name.rfind(own, 0) == 0 && name.ends_with("/request") && !t.readers.empty())
+        std::cout << "    " << name.substr(0, name.size() - 8) << "\n";
+    std::cout << "  topics:\n";
+    for (const auto& [name, t] : topics)
+      if (name.rfind(own, 0) == 0 && !name.ends_with("/request") && !name.ends_with("/reply"))
+        std::cout << "    " << name << " [" << (t.types.empty() ? "?" : t.types.front()) << "]\n";
+  });
+}
+
 void add_param(CLI::App& app, std::shared_ptr<Options> o) {
   auto* p = app.add_subcommand("param", "declared parameters of a component");
   p->require_subcommand(1);
@@ -329,6 +362,7 @@ void add_system_commands(CLI::App& app) {
   auto o = std::make_shared<Options>();
   add_component(app, o);
   add_lifecycle(app, o);
+  add_node(app, o);
   add_param(app, o);
   add_launch(app, o);
 }

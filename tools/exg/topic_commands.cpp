@@ -95,17 +95,57 @@ void info(const TopicOptions& o) {
   for (const auto& e : t.readers) print_endpoint(e);
 }
 
-// A reader on `topic` that matches every discovered writer.
+// The topic of a type exgrasp does not know (ddsperf's, another program's), made from
+// the type information its writer announced in discovery: Cyclone resolves the type
+// with XTypes type lookup. Only serialized samples can be taken from it (hz, bw).
+dds_entity_t foreign_topic(const std::string& name, milliseconds wait) {
+  const dds_entity_t pubs = dds::check(
+      dds_create_reader(participant()->handle(), DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr),
+      "creating DCPSPublication reader");
+  dds_entity_t topic = 0;
+  std::string why = "no writer of it announced its type information";
+  for (const auto deadline = steady_clock::now() + wait; !topic && steady_clock::now() < deadline;) {
+    void* samples[16] = {};
+    dds_sample_info_t infos[16];
+    const dds_return_t n = dds_read(pubs, samples, infos, 16, 16);
+    for (dds_return_t i = 0; i < n && !topic; ++i) {
+      auto* ep = static_cast<dds_builtintopic_endpoint_t*>(samples[i]);
+      if (!infos[i].valid_data || !ep->topic_name || name != ep->topic_name) continue;
+      const dds_typeinfo_t* ti = nullptr;
+      if (dds_builtintopic_get_endpoint_type_info(ep, &ti) != DDS_RETCODE_OK || !ti) continue;
+      const dds_entity_t t = dds_find_topic(DDS_FIND_SCOPE_GLOBAL, participant()->handle(), name.c_str(), ti,
+                                            duration_cast<nanoseconds>(wait).count());
+      if (t > 0) topic = t;
+      else why = std::string("its type could not be resolved: ") + dds_strretcode(t);
+    }
+    if (n > 0) dds_return_loan(pubs, samples, n);
+    if (!topic) std::this_thread::sleep_for(milliseconds(50));
+  }
+  dds_delete(pubs);
+  if (!topic) throw CliError("topic '" + name + "' is of a type exgrasp does not know, and " + why);
+  return topic;
+}
+
+// A reader on `topic` that matches every discovered writer. `typed`: it must be an
+// exgrasp type (samples are decoded); otherwise any type discovery can resolve.
 struct RawReader {
   dds_entity_t reader = 0;
   dds_entity_t waitset = 0;
-  const msg::TypeInfo* type = nullptr;
+  const msg::TypeInfo* type = nullptr;  // nullptr for a foreign type
 
-  RawReader(const TopicOptions& o, int depth) {
+  RawReader(const TopicOptions& o, int depth, bool typed = true) {
     graph::Graph g(*participant());
-    type = &topic_type(g, o.topic, wait_of(o));
+    dds_entity_t topic = 0;
+    try {
+      type = &topic_type(g, o.topic, wait_of(o));
+      topic = participant()->topic(o.topic, type->descriptor);
+    } catch (const CliError&) {
+      const auto topics = g.topics();
+      const auto it = topics.find(o.topic);
+      if (typed || it == topics.end() || it->second.types.empty()) throw;
+      topic = foreign_topic(o.topic, std::max(wait_of(o), milliseconds(3000)));
+    }
     dds_qos_t* q = matching_reader_qos(g, o.topic, depth);
-    const dds_entity_t topic = participant()->topic(o.topic, type->descriptor);
     reader = dds::check(dds_create_reader(participant()->handle(), topic, q, nullptr), "creating reader on " + o.topic);
     dds_delete_qos(q);
     waitset = dds::check(dds_create_waitset(participant()->handle()), "creating waitset");
@@ -146,7 +186,7 @@ void echo(const TopicOptions& o) {
 // Shared by hz and bw: arrival times and serialized sizes over a sliding window.
 void measure(const TopicOptions& o, bool bandwidth) {
   install_interrupt_handler();
-  RawReader r(o, 1000);
+  RawReader r(o, 1000, /*typed=*/false);  // sizes and times need no type
   std::deque<std::pair<steady_clock::time_point, uint32_t>> window;
   const auto start = steady_clock::now();
   auto next_report = start + seconds(1);
