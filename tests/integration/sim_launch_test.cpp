@@ -14,8 +14,11 @@ TEST(SimLaunch, PublishesClouds) {
   std::string state;
   for (int i = 0; i < 60 && state != "active\n"; ++i) state = exg("lifecycle get sim --timeout 1");
   ASSERT_EQ(state, "active\n");
-  const auto hz = exg("topic hz exg/sim/points --duration 3");
-  EXPECT_NE(hz.find("average rate: "), std::string::npos) << hz;
+  // Two clouds, waited for rather than counted in a fixed window: a sensed capture
+  // under the sanitizers on a loaded machine takes over a second.
+  const auto clouds = exg::testing::run_exg("topic echo exg/sim/points --count 2 --duration 60");
+  EXPECT_EQ(clouds.first, 0) << clouds.second.substr(0, 2000);
+  EXPECT_NE(clouds.second.find("camera_origins:"), std::string::npos) << clouds.second.substr(0, 2000);
   const auto info = exg("topic info exg/sim/ground_truth");
   EXPECT_NE(info.find("transient_local"), std::string::npos) << info;
   // No decision-making component reads the truth: the topic has no subscriber at all.
