@@ -230,6 +230,9 @@ TEST_F(Demo, TheCommandsARos2UserReachesFor) {
   auto once = exg("topic echo exg/chatter --once");
   EXPECT_EQ(once.rc, 0);
   EXPECT_NE(once.out.find("text: hello\n"), std::string::npos) << once.out;
+  auto delay = exg("topic delay exg/chatter --duration 2");
+  EXPECT_EQ(delay.rc, 0) << delay.out;
+  EXPECT_NE(delay.out.find("average delay: "), std::string::npos) << delay.out;
   auto list = exg("interface list");
   EXPECT_NE(list.out.find("exg::msg::Chatter\n"), std::string::npos);
   auto show = exg("interface show exg::msg::Chatter");

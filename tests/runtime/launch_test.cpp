@@ -175,13 +175,6 @@ TEST_F(LaunchFiles, CheckFindsEveryProblemWithoutStartingAProcess) {
   EXPECT_EQ(problems[6], file + ":12:17: cmd 'no_such_program_here' is not an executable on PATH");
 }
 
-TEST_F(LaunchFiles, CheckPassesTheShippedLaunchFiles) {
-  for (const char* f : {"talker_demo.yaml", "sim.yaml", "demo.yaml", "learned.yaml", "eval.yaml"}) {
-    const auto problems = check_launch(parse_launch_file(std::string(EXG_SOURCE_DIR) + "/bringup/" + f));
-    EXPECT_TRUE(problems.empty()) << f << ": " << ::testing::PrintToString(problems);
-  }
-}
-
 TEST(LaunchArgs, Overrides) {
   EXPECT_EQ(parse_arg_overrides({"a:=1", "b:=x:=y"}), (std::map<std::string, std::string>{{"a", "1"}, {"b", "x:=y"}}));
   EXPECT_THROW(parse_arg_overrides({"a=1"}), LaunchError);

@@ -183,6 +183,50 @@ void echo(const TopicOptions& o) {
                                                    std::to_string(o.count) + " messages");
 }
 
+// `exg topic delay`: arrival time less header.stamp, over a sliding window (as
+// ros2 topic delay). Needs a type with a header; the clocks of writer and reader are
+// compared, so across hosts they must be synchronised.
+void delay(const TopicOptions& o) {
+  install_interrupt_handler();
+  RawReader r(o, 1000);
+  std::deque<double> window;
+  const auto start = steady_clock::now();
+  auto next_report = start + seconds(1);
+  while (!interrupted()) {
+    void* samples[16] = {};
+    dds_sample_info_t infos[16];
+    const dds_return_t n = dds::check(dds_take(r.reader, samples, infos, 16, 16), "taking samples");
+    const auto now = system_clock::now().time_since_epoch();
+    for (dds_return_t i = 0; i < n; ++i) {
+      if (!infos[i].valid_data) continue;
+      const YAML::Node stamp = r.type->to_yaml(samples[i])["header"]["stamp"];
+      if (!stamp) {
+        dds_return_loan(r.reader, samples, n);
+        throw CliError("topic '" + o.topic + "' has type " + r.type->name + ", which has no header.stamp to measure from");
+      }
+      const double sent = stamp["sec"].as<double>() + stamp["nanosec"].as<double>() * 1e-9;
+      window.push_back(duration<double>(now).count() - sent);
+    }
+    if (n > 0) dds_return_loan(r.reader, samples, n);
+    while (window.size() > static_cast<std::size_t>(o.window)) window.pop_front();
+    if (steady_clock::now() >= next_report) {
+      next_report += seconds(1);
+      if (window.empty()) {
+        std::cout << "no new messages" << std::endl;
+      } else {
+        double sum = 0;
+        for (double d : window) sum += d;
+        std::printf("average delay: %.3f s\n\tmin: %.3fs max: %.3fs window: %zu\n", sum / window.size(),
+                    *std::min_element(window.begin(), window.end()), *std::max_element(window.begin(), window.end()),
+                    window.size());
+        std::fflush(stdout);
+      }
+    }
+    if (o.duration_s > 0 && steady_clock::now() - start >= duration<double>(o.duration_s)) return;
+    r.wait(milliseconds(20));
+  }
+}
+
 // Shared by hz and bw: arrival times and serialized sizes over a sliding window.
 void measure(const TopicOptions& o, bool bandwidth) {
   install_interrupt_handler();
@@ -366,6 +410,13 @@ void add_topic_commands(CLI::App& app) {
     wait_opt(m);
     m->callback([o, bw] { measure(*o, bw); });
   }
+
+  auto* d = topic->add_subcommand("delay", "delay from a message's header.stamp to its arrival, over a window");
+  d->add_option("topic", o->topic, "topic name")->required();
+  d->add_option("-w,--window", o->window, "messages in the window")->capture_default_str()->check(CLI::Range(1, 100000));
+  d->add_option("--duration", o->duration_s, "stop after this many seconds (0: run until Ctrl-C)")->check(non_negative());
+  wait_opt(d);
+  d->callback([o] { delay(*o); });
 
   auto* p = topic->add_subcommand("pub", "publish a message given as YAML");
   p->add_option("topic", o->topic, "topic name")->required();
