@@ -6,8 +6,8 @@
 // What it restores is the component's real state, not the manager's plan: it follows
 // every component's transition events, whoever asked (`exg lifecycle set`, a
 // swap), and its parameter events, and a respawned component gets its runtime
-// parameter values back before it is brought to that state. Events go out on exg/<name>/events; swaps are served on
-// exg/<name>/swap. All DDS calls to managed components happen on one worker
+// parameter values back before it is brought to that state. Events go out on
+// exg/<name>/events; swaps are served on exg/<name>/swap. All DDS calls to managed components happen on one worker
 // thread, so the manager's own services stay responsive while it waits.
 #include <csignal>
 #include <deque>
@@ -221,7 +221,7 @@ class LifecycleManager : public component::Component {
     while (std::chrono::steady_clock::now() < deadline && !stop_) {
       try {
         const State s = state_clients_.at(c)->call({}, ms("service_timeout_s")).state;
-        if (s == State::UNCONFIGURED || s == State::INACTIVE || s == State::ACTIVE || s == State::FINALIZED) return s;
+        if (stable(s)) return s;
       } catch (const dds::ServiceError&) {
       }
     }
@@ -349,10 +349,8 @@ class LifecycleManager : public component::Component {
   // deadlocked, swapping) is killed, so the launcher respawns it and the respawn is
   // restored like any other. Only processes of this host that are exgrasp containers.
   void kill_stalled(Clock::time_point now) {
-    const double limit = param<double>("watchdog_timeout_s");
-    if (limit <= 0) return;
-    char host[256] = {};
-    gethostname(host, sizeof host - 1);
+    const auto limit = ms("watchdog_timeout_s");
+    if (limit <= std::chrono::milliseconds(0)) return;
     for (auto& [c, last] : last_heartbeat_) {
       const auto& [hb, at] = last;
       if (now - at < std::chrono::duration<double>(limit) || killed_.count(hb.incarnation)) continue;
@@ -361,18 +359,17 @@ class LifecycleManager : public component::Component {
       std::ifstream cmdline("/proc/" + std::to_string(pid) + "/cmdline");
       std::string argv0;
       std::getline(cmdline, argv0, '\0');
-      if (hb.host == host && argv0.empty()) continue;  // it exited: the launcher respawns it or not
-      if (hb.host != host || pid == getpid() || !argv0.ends_with("exg_container")) {
-        log().warn("component '{}' silent for {:.1f} s; its process (pid {} on {}) is not a container of this host: "
-                   "left to whoever runs it", c, limit, pid, hb.host);
+      if (hb.host == host_ && argv0.empty()) continue;  // it exited: the launcher respawns it or not
+      if (hb.host != host_ || pid == getpid() || !argv0.ends_with("exg_container")) {
+        log().warn("component '{}' silent for {}; its process (pid {} on {}) is not a container of this host: "
+                   "left to whoever runs it", c, seconds_text(limit), pid, hb.host);
         continue;
       }
-      log().error("component '{}' silent for {:.1f} s but its process (pid {}) is still there: killing it so that it "
-                  "is respawned", c, limit, pid);
+      log().error("component '{}' silent for {} but its process (pid {}) is still there: killing it so that it "
+                  "is respawned", c, seconds_text(limit), pid);
       if (kill(pid, SIGKILL) == 0)
-        event(c, ManagerEventKind::KILLED_STALLED, "no heartbeat for " + seconds_text(std::chrono::milliseconds(
-                                                        static_cast<int64_t>(limit * 1000))) + "; killed pid " +
-                                                        std::to_string(pid));
+        event(c, ManagerEventKind::KILLED_STALLED,
+              "no heartbeat for " + seconds_text(limit) + "; killed pid " + std::to_string(pid));
     }
   }
 
@@ -452,6 +449,11 @@ class LifecycleManager : public component::Component {
   std::string failure_;  // why the last drive() failed; worker only
   std::map<std::string, std::pair<Heartbeat, Clock::time_point>> last_heartbeat_;  // with when it came
   std::set<uint64_t> killed_;  // incarnations the watchdog killed (once each)
+  const std::string host_ = [] {  // as components put it in their heartbeats
+    char h[256] = {};
+    gethostname(h, sizeof h - 1);
+    return std::string(h);
+  }();
   std::unique_ptr<LivelinessTracker> tracker_;
   std::map<std::string, std::unique_ptr<ChangeStateClient>> clients_;
   std::map<std::string, std::unique_ptr<GetStateClient>> state_clients_;

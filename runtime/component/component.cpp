@@ -111,10 +111,9 @@ SetParameterReply Component::set_parameter(const SetParameterRequest& req) {
     throw ParamError("parameter '" + req.name + "': '" + req.value + "' is not valid YAML: " + e.msg);
   }
   const ParamDecl& decl = params_.decl(req.name);
-  parse_param(decl, value);  // a bad value is refused whatever else holds
+  const std::string parsed = to_yaml(parse_param(decl, value));  // a bad value is refused whatever else holds
   const State s = state();
   const bool configured = s == State::INACTIVE || s == State::ACTIVE;
-  SetParameterReply rep;
   if (decl.apply == ParamApply::READ_ONLY) throw ParamError("parameter '" + req.name + "' is read-only", req.name);
   if (decl.apply == ParamApply::AT_CONFIGURE && configured) {
     if (!req.at_configure)
@@ -123,7 +122,7 @@ SetParameterReply Component::set_parameter(const SetParameterRequest& req) {
                            ": setting it now would change nothing (--at-configure stores it for the next configure)",
                        req.name);
     pending_[req.name] = value;
-    logger_->info("parameter {} = {} stored for the next configure", req.name, to_yaml(parse_param(decl, value)));
+    logger_->info("parameter {} = {} stored for the next configure", req.name, parsed);
   } else {
     const ParamValue before = params_.value(req.name);
     params_.set(req.name, value);
@@ -138,15 +137,15 @@ SetParameterReply Component::set_parameter(const SetParameterRequest& req) {
       }
     }
     pending_.erase(req.name);
-    logger_->info("parameter {} set to {}", req.name, to_yaml(params_.value(req.name)));
+    logger_->info("parameter {} set to {}", req.name, parsed);
   }
   set_at_runtime_.insert(req.name);
   try {
-    parameter_events_->write(ParameterEvent{now_msg_time(), full_name_, incarnation_, req.name,
-                                            to_yaml(parse_param(decl, value))});
+    parameter_events_->write(ParameterEvent{now_msg_time(), full_name_, incarnation_, req.name, parsed});
   } catch (const std::exception& e) {
     logger_->warn("publishing parameter event: {}", e.what());
   }
+  SetParameterReply rep;
   rep.param = describe(req.name);
   rep.status.ok = true;
   return rep;

@@ -83,7 +83,8 @@ void Supervisor::reap(int& first_error) {
     for (auto& c : children_) {
       if (c.pid != pid || !c.running) continue;
       c.running = false;
-      const bool failed = !(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+      const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 1;  // what run() returns for it
+      const bool failed = code != 0;
       const auto ran = std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - c.started_at);
       const auto wait = c.spec.respawn ? c.backoff.on_exit(ran) : std::nullopt;
       if (wait) {
@@ -92,14 +93,14 @@ void Supervisor::reap(int& first_error) {
                      describe_status(status), ran.count() / 1e3, wait->count() / 1e3);
       } else if (c.spec.respawn) {
         c.done = true;
-        if (first_error == 0) first_error = WIFEXITED(status) && WEXITSTATUS(status) != 0 ? WEXITSTATUS(status) : 1;
+        if (first_error == 0) first_error = failed ? code : 1;  // given up on: an error even if it exited 0
         spdlog::error("[launch] {} (pid {}) {}; it died {} times in a row within {:.1f} s of starting: not respawning "
                       "it again (respawn_max_failures)",
                       c.spec.name, pid, describe_status(status), c.backoff.failures(),
                       c.backoff.limits().window.count() / 1e3);
       } else {
         c.done = true;
-        if (failed && first_error == 0) first_error = WIFEXITED(status) ? WEXITSTATUS(status) : 1;
+        if (failed && first_error == 0) first_error = code;
         spdlog::log(failed ? spdlog::level::warn : spdlog::level::info, "[launch] {} (pid {}) {}", c.spec.name, pid,
                     describe_status(status));
       }

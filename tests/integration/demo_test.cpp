@@ -163,11 +163,15 @@ TEST_F(Demo, RespawnRestoresTheRealStateAndRuntimeParameters) {
   ASSERT_EQ(exg("param set talker text salut").rc, 0);
   ASSERT_EQ(exg("param set listener log_every 7").rc, 0);
 
+  // The pid of the latest heartbeat of each component, once talker and listener sent one.
+  const auto heartbeat_pids = [&](std::map<std::string, int64_t>& pids) {
+    return eventually([&] {
+      for (const auto& hb : heartbeats.take()) pids[hb.component] = hb.pid;
+      return pids.count("talker") && pids.count("listener");
+    }, 5s);
+  };
   std::map<std::string, int64_t> pid;
-  ASSERT_TRUE(eventually([&] {
-    for (const auto& hb : heartbeats.take()) pid[hb.component] = hb.pid;
-    return pid.count("talker") && pid.count("listener");
-  }, 5s));
+  ASSERT_TRUE(heartbeat_pids(pid));
   ASSERT_EQ(kill(static_cast<pid_t>(pid["talker"]), SIGKILL), 0);
   ASSERT_EQ(kill(static_cast<pid_t>(pid["listener"]), SIGKILL), 0);
 
@@ -184,10 +188,7 @@ TEST_F(Demo, RespawnRestoresTheRealStateAndRuntimeParameters) {
   EXPECT_NE(exg("param get listener log_every").out.find("log_every: 7 "), std::string::npos);
   // New processes, not the old ones resumed.
   std::map<std::string, int64_t> now;
-  ASSERT_TRUE(eventually([&] {
-    for (const auto& hb : heartbeats.take()) now[hb.component] = hb.pid;
-    return now.count("talker") && now.count("listener");
-  }, 5s));
+  ASSERT_TRUE(heartbeat_pids(now));
   EXPECT_NE(now["talker"], pid["talker"]);
   EXPECT_NE(now["listener"], pid["listener"]);
 }

@@ -29,6 +29,12 @@ struct Options {
 };
 
 milliseconds timeout_of(const Options& o) { return milliseconds(static_cast<int64_t>(o.timeout_s * 1000)); }
+milliseconds wait_of(const Options& o) { return milliseconds(static_cast<int64_t>(o.wait_s * 1000)); }
+
+// --timeout on a command that calls services.
+void add_timeout(CLI::App* c, Options& o, const char* what = "seconds to wait for the reply") {
+  c->add_option("--timeout", o.timeout_s, what)->capture_default_str()->check(positive());
+}
 
 template <class Req, class Rep>
 Rep call(const std::string& service, Req req, const Options& o) {
@@ -47,7 +53,7 @@ std::pair<std::string, std::string> split_assign(const std::string& s, const cha
 // Names X of every "exg/X/<service>" that something serves: containers are found
 // by list_components, components by change_state.
 std::vector<std::string> discover_servers(const std::string& service, const Options& o) {
-  const auto graph = settled_graph(milliseconds(static_cast<int64_t>(o.wait_s * 1000)));
+  const auto graph = settled_graph(wait_of(o));
   std::vector<std::string> out;
   const std::string suffix = "/" + service + "/request";
   for (const auto& [name, t] : graph->topics())
@@ -56,9 +62,15 @@ std::vector<std::string> discover_servers(const std::string& service, const Opti
   return out;
 }
 
+// ParameterType has ParamType's order (Component::describe casts one to the other).
+std::string type_name(ParameterType t) { return component::to_string(static_cast<component::ParamType>(t)); }
+
+std::vector<ParameterInfo> list_params(const Options& o) {
+  return call<ListParametersRequest, ListParametersReply>("exg/" + o.name + "/list_parameters", {}, o).params;
+}
+
 void print_param(const ParameterInfo& p) {
-  static const char* types[] = {"bool", "int", "double", "string", "double[]", "string[]"};
-  std::cout << p.name << ": " << p.value << "  # " << types[static_cast<int>(p.type)] << ", default " << p.default_value
+  std::cout << p.name << ": " << p.value << "  # " << type_name(p.type) << ", default " << p.default_value
             << (p.range.empty() ? "" : ", " + p.range) << ", " << p.applies
             << (p.pending.empty() ? "" : " (" + p.pending + " at the next configure)") << " — " << p.description << "\n";
 }
@@ -71,7 +83,7 @@ void add_component(CLI::App& app, std::shared_ptr<Options> o) {
   });
   auto* list = c->add_subcommand("list", "components in every running container (or in one)");
   list->add_option("container", o->container, "container name");
-  list->add_option("--timeout", o->timeout_s, "seconds to wait for each reply")->capture_default_str()->check(positive());
+  add_timeout(list, *o, "seconds to wait for each reply");
   list->callback([o] {
     auto containers = o->container.empty() ? discover_servers("list_components", *o) : std::vector<std::string>{o->container};
     for (const auto& name : containers) {
@@ -88,7 +100,7 @@ void add_component(CLI::App& app, std::shared_ptr<Options> o) {
   load->add_option("--namespace", o->ns, "namespace");
   load->add_option("-p,--param", o->params, "parameter as name:=value (repeatable)");
   load->add_option("-r,--remap", o->remaps, "topic remap as from:=to (repeatable)");
-  load->add_option("--timeout", o->timeout_s, "seconds to wait for the reply")->capture_default_str()->check(positive());
+  add_timeout(load, *o);
   load->callback([o] {
     LoadComponentRequest req;
     req.type = o->type;
@@ -127,7 +139,7 @@ void add_lifecycle(CLI::App& app, std::shared_ptr<Options> o) {
   l->require_subcommand(1);
   auto* get = l->add_subcommand("get", "current state of a component");
   get->add_option("name", o->name, "full component name")->required();
-  get->add_option("--timeout", o->timeout_s, "seconds to wait for the reply")->capture_default_str()->check(positive());
+  add_timeout(get, *o);
   get->callback([o] {
     auto rep = call<GetStateRequest, GetStateReply>("exg/" + o->name + "/get_state", {}, *o);
     std::cout << component::to_string(rep.state) << "\n";
@@ -137,7 +149,7 @@ void add_lifecycle(CLI::App& app, std::shared_ptr<Options> o) {
   set->add_option("transition", o->transition, "transition")
       ->required()
       ->check(CLI::IsMember({"configure", "cleanup", "activate", "deactivate", "shutdown"}));
-  set->add_option("--timeout", o->timeout_s, "seconds to wait for the reply")->capture_default_str()->check(positive());
+  add_timeout(set, *o);
   set->callback([o] {
     ChangeStateRequest req;
     req.transition = *component::transition_from_string(o->transition);
@@ -150,7 +162,7 @@ void add_lifecycle(CLI::App& app, std::shared_ptr<Options> o) {
     std::cout << o->transition << ": " << rep.outcome << ", now " << component::to_string(rep.state) << "\n";
   });
   auto* list = l->add_subcommand("list", "every component in the domain with its state");
-  list->add_option("--timeout", o->timeout_s, "seconds to wait for each reply")->capture_default_str()->check(positive());
+  add_timeout(list, *o, "seconds to wait for each reply");
   list->callback([o] {
     for (const auto& name : discover_servers("change_state", *o)) {
       std::string state;
@@ -169,7 +181,7 @@ void add_lifecycle(CLI::App& app, std::shared_ptr<Options> o) {
   swap->add_option("from", o->from, "component to deactivate")->required();
   swap->add_option("to", o->to, "component to activate instead")->required();
   swap->add_option("--manager", o->manager, "lifecycle manager name")->capture_default_str();
-  swap->add_option("--timeout", o->timeout_s, "seconds to wait for the reply")->capture_default_str()->check(positive());
+  add_timeout(swap, *o);
   swap->callback([o] {
     SwapRequest req;
     req.from = o->from;
@@ -187,20 +199,19 @@ void add_node(CLI::App& app, std::shared_ptr<Options> o) {
   n->add_subcommand("list", "every component, by full name")->callback([o] {
     for (const auto& name : discover_servers("change_state", *o)) std::cout << name << "\n";
   });
-  auto* info = n->add_subcommand("info", "a component's type, state, topics and services");
+  auto* info = n->add_subcommand("info", "a component's state, process, services and topics");
   info->add_option("name", o->name, "full component name")->required();
-  info->add_option("--timeout", o->timeout_s, "seconds to wait for each reply")->capture_default_str()->check(positive());
+  add_timeout(info, *o, "seconds to wait for each reply");
   info->callback([o] {
-    const auto graph = settled_graph(milliseconds(static_cast<int64_t>(o->wait_s * 1000)));
-    const auto topics = graph->topics();
+    const auto topics = settled_graph(wait_of(*o))->topics();
     const std::string own = "exg/" + o->name + "/";
     if (!topics.count(own + "change_state/request"))
       throw CliError("no component '" + o->name + "' (see `exg node list`)");
     const auto state = call<GetStateRequest, GetStateReply>(own + "get_state", {}, *o).state;
-    std::string type;
+    std::string process;  // the participant of the container that hosts it
     if (auto t = topics.find(own + "state"); t != topics.end() && !t->second.writers.empty())
-      type = t->second.writers.front().participant_name;
-    std::cout << o->name << "\n  state: " << component::to_string(state) << "\n  process: " << type << "\n";
+      process = t->second.writers.front().participant_name;
+    std::cout << o->name << "\n  state: " << component::to_string(state) << "\n  process: " << process << "\n";
     // Its own names (exg/<name>/...): services (request topics it reads) and topics.
     std::cout << "  services:\n";
     for (const auto& [name, t] : topics)
@@ -219,7 +230,7 @@ void add_param(CLI::App& app, std::shared_ptr<Options> o) {
   auto* get = p->add_subcommand("get", "value of a parameter");
   get->add_option("name", o->name, "full component name")->required();
   get->add_option("param", o->param, "parameter name")->required();
-  get->add_option("--timeout", o->timeout_s, "seconds to wait for the reply")->capture_default_str()->check(positive());
+  add_timeout(get, *o);
   get->callback([o] {
     GetParameterRequest req;
     req.name = o->param;
@@ -233,7 +244,7 @@ void add_param(CLI::App& app, std::shared_ptr<Options> o) {
   set->add_option("value", o->value, "value as YAML")->required();
   set->add_flag("--at-configure", o->at_configure,
                 "for a parameter read at configure, on a configured component: store the value for the next configure");
-  set->add_option("--timeout", o->timeout_s, "seconds to wait for the reply")->capture_default_str()->check(positive());
+  add_timeout(set, *o);
   set->callback([o] {
     SetParameterRequest req;
     req.name = o->param;
@@ -243,40 +254,35 @@ void add_param(CLI::App& app, std::shared_ptr<Options> o) {
   });
   auto* list = p->add_subcommand("list", "every parameter with its type, default, range and description");
   list->add_option("name", o->name, "full component name")->required();
-  list->add_option("--timeout", o->timeout_s, "seconds to wait for the reply")->capture_default_str()->check(positive());
+  add_timeout(list, *o);
   list->callback([o] {
-    for (const auto& pi :
-         call<ListParametersRequest, ListParametersReply>("exg/" + o->name + "/list_parameters", {}, *o).params)
-      print_param(pi);
+    for (const auto& pi : list_params(*o)) print_param(pi);
   });
   auto* describe = p->add_subcommand("describe", "a parameter's descriptor: type, range, when it takes effect");
   describe->add_option("name", o->name, "full component name")->required();
   describe->add_option("param", o->param, "parameter name")->required();
-  describe->add_option("--timeout", o->timeout_s, "seconds to wait for the reply")->capture_default_str()->check(positive());
+  add_timeout(describe, *o);
   describe->callback([o] {
-    static const char* types[] = {"bool", "int", "double", "string", "double[]", "string[]"};
     GetParameterRequest req;
     req.name = o->param;
     const auto pi = call<GetParameterRequest, GetParameterReply>("exg/" + o->name + "/get_parameter", req, *o).param;
-    std::cout << "parameter: " << pi.name << "\n  type: " << types[static_cast<int>(pi.type)] << "\n  value: " << pi.value
+    std::cout << "parameter: " << pi.name << "\n  type: " << type_name(pi.type) << "\n  value: " << pi.value
               << "\n  default: " << pi.default_value << "\n  range: " << (pi.range.empty() ? "any" : pi.range)
               << "\n  takes effect: " << pi.applies << (pi.pending.empty() ? "" : "\n  pending: " + pi.pending)
               << "\n  description: " << pi.description << "\n";
   });
   auto* dump = p->add_subcommand("dump", "every parameter's value as YAML, a file `param load` and params_file read");
   dump->add_option("name", o->name, "full component name")->required();
-  dump->add_option("--timeout", o->timeout_s, "seconds to wait for the reply")->capture_default_str()->check(positive());
+  add_timeout(dump, *o);
   dump->callback([o] {
     std::cout << "# exg param dump " << o->name << "\n";
-    for (const auto& pi :
-         call<ListParametersRequest, ListParametersReply>("exg/" + o->name + "/list_parameters", {}, *o).params)
-      std::cout << pi.name << ": " << pi.value << "\n";
+    for (const auto& pi : list_params(*o)) std::cout << pi.name << ": " << pi.value << "\n";
   });
   auto* load = p->add_subcommand("load", "set every parameter a YAML file gives (as `param dump` writes it)");
   load->add_option("name", o->name, "full component name")->required();
   load->add_option("file", o->file, "YAML map of name: value")->required()->check(CLI::ExistingFile);
   load->add_flag("--at-configure", o->at_configure, "as for `param set`");
-  load->add_option("--timeout", o->timeout_s, "seconds to wait for each reply")->capture_default_str()->check(positive());
+  add_timeout(load, *o, "seconds to wait for each reply");
   load->callback([o] {
     YAML::Node file;
     try {
@@ -288,9 +294,7 @@ void add_param(CLI::App& app, std::shared_ptr<Options> o) {
     // Unchanged values are skipped: a dumped file sets only what differs, and a
     // parameter read at configure that is not changed is not refused.
     std::map<std::string, std::string> now;
-    for (const auto& pi :
-         call<ListParametersRequest, ListParametersReply>("exg/" + o->name + "/list_parameters", {}, *o).params)
-      now[pi.name] = pi.value;
+    for (const auto& pi : list_params(*o)) now[pi.name] = pi.value;
     int failed = 0;
     for (const auto& kv : file) {
       YAML::Emitter e;

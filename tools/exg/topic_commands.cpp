@@ -296,6 +296,8 @@ void pub(const TopicOptions& o) {
   }
   const auto profile = dds::qos_profile_from_string(o.qos);
   if (!profile) throw CliError("--qos must be sensor, state or command");
+  // One wait for discovery, for the type check below and the first subscriber after.
+  const auto until = steady_clock::now() + wait_of(o);
   {
     // A topic has one type: publishing another would make a second topic of the same
     // name that no reader of the first ever matches.
@@ -313,7 +315,6 @@ void pub(const TopicOptions& o) {
   const dds_entity_t writer =
       dds::check(dds_create_writer(participant()->handle(), topic, qos.get(), nullptr), "creating writer");
   // Give discovery a moment so the first message is not lost to readers not yet matched.
-  const auto until = steady_clock::now() + milliseconds(static_cast<int64_t>(o.wait_s * 1000));
   dds_publication_matched_status_t st{};
   while (steady_clock::now() < until) {
     dds_get_publication_matched_status(writer, &st);
