@@ -76,7 +76,7 @@ TEST_F(Demo, EchoSwapKillRestore) {
   exg::dds::Participant pp("demo_test");
   exg::dds::Reader<ManagerEvent> events(pp, "exg/lifecycle_manager/events", exg::dds::QosProfile::command, 0);
   exg::dds::Reader<Heartbeat> heartbeats(pp, "exg/heartbeat", exg::dds::QosProfile::sensor, 32);
-  std::this_thread::sleep_for(500ms);
+  ASSERT_TRUE(eventually([&] { return events.matched() > 0 && heartbeats.matched() > 0; }, 10s));
 
   // Swap the active talker at runtime; the listener keeps going.
   auto swap = exg("lifecycle swap talker talker_alt");

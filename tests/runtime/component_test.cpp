@@ -204,7 +204,9 @@ TEST(Component, LogLinesArePublished) {
   dds::Participant pp("reader");
   dds::Reader<LogRecord> logs(pp, "exg/log", dds::QosProfile::sensor, 64);
   auto probe = make_probe("probe_l");
-  std::this_thread::sleep_for(200ms);  // discovery, so the line is not sent to nobody
+  // Discovery first, so the line is not sent to nobody: the probe's log writer matched.
+  for (int i = 0; i < 500 && logs.matched() == 0; ++i) std::this_thread::sleep_for(10ms);
+  ASSERT_GT(logs.matched(), 0u);
   change("probe_l", Transition::CONFIGURE);
   bool seen = false;
   for (int i = 0; i < 300 && !seen; ++i, std::this_thread::sleep_for(10ms))
