@@ -4,6 +4,7 @@
 # `make demo` runs seeded episodes on it with exg eval and writes the report.
 launch:
   - arg: {name: respawn, default: "true", description: restart a process that dies}
+  - arg: {name: respawn_window, default: "10.0", description: seconds a process must run to count as started well (five deaths in a row each sooner and it is not started again)}
   - arg: {name: heartbeat_timeout, default: "2.0", description: seconds without a heartbeat before a component is lost}
   - arg: {name: watchdog_timeout, default: "10.0", description: seconds without a heartbeat before the manager kills a stalled process so that it is respawned (0 never)}
   - arg: {name: respawn_timeout, default: "30.0", description: seconds the manager waits for a lost component to come back}
@@ -13,11 +14,12 @@ launch:
   - container:
       name: reposer_mpc_container
       respawn: $(var respawn)
+      respawn_window: $(var respawn_window)
       components:
         - {type: reposer_mpc::ReposerMpc, name: reposer_mpc, params: {rollouts: $(var reposer_rollouts)}}
   - include:
       file: $(dirname)/system.yaml
-      args: {reposer: reposer_mpc, respawn: $(var respawn), heartbeat_timeout: $(var heartbeat_timeout),
+      args: {reposer: reposer_mpc, respawn: $(var respawn), respawn_window: $(var respawn_window), heartbeat_timeout: $(var heartbeat_timeout),
              watchdog_timeout: $(var watchdog_timeout),
              respawn_timeout: $(var respawn_timeout), service_timeout: $(var service_timeout),
              depth_sensor: $(var depth_sensor)}

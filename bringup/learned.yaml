@@ -6,6 +6,7 @@ launch:
   - arg: {name: checkpoint, default: "$(dirname)/../models/policies/learned.pt", description: the policy reposer_learned loads}
   - arg: {name: point_temperature, default: "0.0", description: "0: the best-scored point first; T > 0: points drawn from softmax(Q / T)"}
   - arg: {name: respawn, default: "true", description: restart a process that dies}
+  - arg: {name: respawn_window, default: "10.0", description: seconds a process must run to count as started well (five deaths in a row each sooner and it is not started again)}
   - arg: {name: heartbeat_timeout, default: "2.0", description: seconds without a heartbeat before a component is lost}
   - arg: {name: watchdog_timeout, default: "10.0", description: seconds without a heartbeat before the manager kills a stalled process so that it is respawned (0 never)}
   - arg: {name: respawn_timeout, default: "30.0", description: seconds the manager waits for a lost component to come back}
@@ -14,11 +15,12 @@ launch:
   - container:
       name: reposer_learned_container
       respawn: $(var respawn)
+      respawn_window: $(var respawn_window)
       components:
         - {type: reposer_learned::ReposerLearned, name: reposer_learned, params: {checkpoint: $(var checkpoint), point_temperature: $(var point_temperature)}}
   - include:
       file: $(dirname)/system.yaml
-      args: {reposer: reposer_learned, respawn: $(var respawn), heartbeat_timeout: $(var heartbeat_timeout),
+      args: {reposer: reposer_learned, respawn: $(var respawn), respawn_window: $(var respawn_window), heartbeat_timeout: $(var heartbeat_timeout),
              watchdog_timeout: $(var watchdog_timeout),
              respawn_timeout: $(var respawn_timeout), service_timeout: $(var service_timeout),
              depth_sensor: $(var depth_sensor)}

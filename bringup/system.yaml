@@ -6,6 +6,7 @@
 launch:
   - arg: {name: reposer, description: the reposer component the lifecycle manager brings up with the rest}
   - arg: {name: respawn, default: "true", description: restart a process that dies}
+  - arg: {name: respawn_window, default: "10.0", description: seconds a process must run to count as started well (five deaths in a row each sooner and it is not started again)}
   - arg: {name: heartbeat_timeout, default: "2.0", description: seconds without a heartbeat before a component is lost}
   - arg: {name: watchdog_timeout, default: "10.0", description: seconds without a heartbeat before the manager kills a stalled process so that it is respawned (0 never)}
   - arg: {name: respawn_timeout, default: "30.0", description: seconds the manager waits for a lost component to come back}
@@ -14,36 +15,43 @@ launch:
   - container:
       name: sim_container
       respawn: $(var respawn)
+      respawn_window: $(var respawn_window)
       components:
         - {type: sim::Sim, name: sim, params: {publish_rate_hz: 0, depth_sensor_file: $(var depth_sensor)}}
   - container:
       name: perception_container
       respawn: $(var respawn)
+      respawn_window: $(var respawn_window)
       components:
         - {type: perception::Perception, name: perception, params: {estimate_on_topic: false, depth_sensor_file: $(var depth_sensor)}}
   - container:
       name: grasping_container
       respawn: $(var respawn)
+      respawn_window: $(var respawn_window)
       components:
         - {type: grasping::Grasping, name: grasping}
   - container:
       name: pose_reasoner_container
       respawn: $(var respawn)
+      respawn_window: $(var respawn_window)
       components:
         - {type: pose_reasoner::PoseReasoner, name: pose_reasoner}
   - container:
       name: motion_container
       respawn: $(var respawn)
+      respawn_window: $(var respawn_window)
       components:
         - {type: motion::Motion, name: motion}
   - container:
       name: executive_container
       respawn: $(var respawn)
+      respawn_window: $(var respawn_window)
       components:
         - {type: executive::Executive, name: executive, params: {service_timeout_s: $(var service_timeout)}}
   - container:
       name: manager_container
       respawn: $(var respawn)
+      respawn_window: $(var respawn_window)
       components:
         - type: lifecycle_manager::LifecycleManager
           name: lifecycle_manager

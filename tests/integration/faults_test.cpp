@@ -7,7 +7,9 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <algorithm>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <set>
 
@@ -122,6 +124,51 @@ TEST(Faults, EveryProcessKilledMidEpisodeIsRestoredAndTheEpisodeRetried) {
       EXPECT_NE(i["stage"].get<std::string>(), "") << j.dump();
     }
   }
+}
+
+// The manager and then the executive, back to back, 20 times: the run that once
+// waited its full 600 s because the respawned manager's LOST event went unheard.
+// Even rounds kill the executive while no manager runs, odd ones the moment a new
+// manager has started. After each, an episode must be recorded within the
+// executive's heartbeat timeout (3 s in exg eval) plus the restore.
+TEST(Faults, TheManagerAndThenTheExecutiveKilledTwentyTimesLoseNoEpisode) {
+  constexpr int kRounds = 20;
+  constexpr auto kRecorded = 30s;  // 3 s of silence, two respawns, a configure, one episode
+  // More episodes than the rounds can use (one takes under a second): stopped below.
+  EvalRun eval("twice", 1000, EXG_SOURCE_DIR "/tests/integration/kill_loop.yaml");
+  ASSERT_TRUE(eventually([&] { return eval.count() >= 1; }, 60s)) << eval.output();
+  std::vector<double> seconds;  // kill to recorded episode, round by round
+  for (int round = 0; round < kRounds; ++round) {
+    const pid_t manager = eval.container("manager_container");
+    ASSERT_GT(manager, 0) << "round " << round << "\n" << eval.output();
+    ASSERT_EQ(kill(manager, SIGKILL), 0);
+    if (round % 2 == 1) {
+      ASSERT_TRUE(eventually([&] { return eval.container("manager_container") > 0 && eval.container("manager_container") != manager; },
+                             10s)) << "round " << round << ": the manager was not respawned\n" << eval.output();
+    }
+    const pid_t executive = eval.container("executive_container");
+    ASSERT_GT(executive, 0) << "round " << round;
+    ASSERT_EQ(kill(executive, SIGKILL), 0);
+    const auto killed = std::chrono::steady_clock::now();
+    const std::size_t before = eval.count();  // from here on, only a restored executive adds one
+    ASSERT_TRUE(eventually([&] { return eval.count() > before; }, kRecorded))
+        << "round " << round << ": no episode recorded " << kRecorded.count() << " s after the kills\n" << eval.output();
+    seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - killed).count());
+  }
+  std::sort(seconds.begin(), seconds.end());
+  std::cout << "kill to recorded episode over " << kRounds << " rounds: median " << seconds[kRounds / 2] << " s, slowest "
+            << seconds.back() << " s\n";
+  ASSERT_EQ(eval.proc->stop(), 0) << eval.output();  // as Ctrl-C: the episode in flight is finished first
+  const auto got = lines(eval.out);
+  expect_each_seed_once(got, static_cast<int>(got.size()));
+  int interrupted = 0;
+  for (const auto& j : got) {  // retried, never failed by a kill
+    EXPECT_NE(j["failure_reason"], "component_lost") << j.dump();
+    for (const auto& i : j["interruptions"])
+      interrupted += i["detail"].get<std::string>().find("executive") != std::string::npos;
+  }
+  // A kill between two episodes interrupts none; most land in one.
+  EXPECT_GE(interrupted, kRounds / 2) << eval.output();
 }
 
 TEST(Faults, ResumedAfterSigkillGivesTheUninterruptedResults) {
