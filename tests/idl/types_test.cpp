@@ -6,6 +6,7 @@
 #include "exg/msg/yaml.hpp"
 #include "runtime/dds/reader.hpp"
 #include "runtime/dds/writer.hpp"
+#include "tests/support/wait.hpp"
 
 namespace {
 
@@ -60,13 +61,9 @@ TEST(Types, ThroughDds) {
   exg::dds::Writer<ListComponentsReply> w(pp, "exg/test/types", exg::dds::QosProfile::state);
   exg::dds::Reader<ListComponentsReply> r(pp, "exg/test/types", exg::dds::QosProfile::state);
   w.write(sample());
-  std::vector<ListComponentsReply> got;
-  for (int i = 0; i < 200 && got.empty(); ++i) {
-    got = r.take();
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  ASSERT_EQ(got.size(), 1u);
-  EXPECT_EQ(got[0], sample());
+  const auto got = exg::testing::first_sample(r, std::chrono::seconds(2));
+  ASSERT_TRUE(got);
+  EXPECT_EQ(*got, sample());
 }
 
 TEST(Types, YamlRoundTripWithEnumNames) {
@@ -109,11 +106,10 @@ TEST(Types, RegistryWritesYamlThatTypedReadersReceive) {
   exg::dds::Reader<Chatter> r(pp, "exg/test/yaml_pub", exg::dds::QosProfile::state);
   exg::dds::Writer<Chatter> w(pp, "exg/test/yaml_pub", exg::dds::QosProfile::state);
   EXPECT_EQ(find_type("exg::msg::Chatter")->write_yaml(w.handle(), YAML::Load("{count: 3, text: hey}")), DDS_RETCODE_OK);
-  std::vector<Chatter> got;
-  for (int i = 0; i < 200 && got.empty(); ++i, std::this_thread::sleep_for(std::chrono::milliseconds(10))) got = r.take();
-  ASSERT_EQ(got.size(), 1u);
-  EXPECT_EQ(got[0].count, 3u);
-  EXPECT_EQ(got[0].text, "hey");
+  const auto got = exg::testing::first_sample(r, std::chrono::seconds(2));
+  ASSERT_TRUE(got);
+  EXPECT_EQ(got->count, 3u);
+  EXPECT_EQ(got->text, "hey");
   EXPECT_THROW(find_type("exg::msg::Chatter")->write_yaml(w.handle(), YAML::Load("{cont: 3}")), std::runtime_error);
 }
 

@@ -13,6 +13,8 @@
 #include <vector>
 #include <sys/wait.h>
 
+#include "tests/support/wait.hpp"
+
 extern char** environ;
 
 namespace exg::testing {
@@ -26,17 +28,6 @@ inline std::pair<int, std::string> run_exg(const std::string& args) {
   while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
   const int status = pclose(p);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
-// True once `p()` holds, polling every 100 ms; false after `limit`.
-template <class Pred>
-bool eventually(Pred p, std::chrono::milliseconds limit) {
-  const auto deadline = std::chrono::steady_clock::now() + limit;
-  while (!p()) {
-    if (std::chrono::steady_clock::now() > deadline) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
-  return true;
 }
 
 // `exg ARGS...` in the background (output to `log` when given), stopped with SIGINT

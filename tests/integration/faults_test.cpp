@@ -15,6 +15,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "exg/msg/types.hpp"
+#include "runtime/dds/reader.hpp"
 #include "tests/integration/exg_cli.hpp"
 
 namespace {
@@ -67,8 +69,21 @@ struct EvalRun {
   // The process of the system's container `name`, or 0.
   pid_t container(const std::string& name) const { return find_descendant(proc->pid(), "--name " + name + " "); }
 
+  // Waits until the sim has reset for an episode that has no line yet: the next
+  // one is under way (the evaluator's topic, read here as exg eval reads it).
+  bool next_episode_begun(std::chrono::milliseconds limit) {
+    std::set<uint64_t> recorded;
+    for (const auto& j : lines(out)) recorded.insert(j["seed"].get<uint64_t>());
+    return exg::testing::first_sample(
+               truth, [&](const exg::msg::GroundTruth& g) { return g.sample_index == 0 && !recorded.count(g.seed); },
+               limit)
+        .has_value();
+  }
+
   std::string out, log;
   std::unique_ptr<Background> proc;
+  exg::dds::Participant pp{"faults_test", std::stoi(domain_base())};  // the job's domain
+  exg::dds::Reader<exg::msg::GroundTruth> truth{pp, "exg/sim/ground_truth", exg::dds::QosProfile::state, 256};
 };
 
 // Every line once, seeds 0..n-1 in some order.
@@ -92,10 +107,10 @@ TEST(Faults, EveryProcessKilledMidEpisodeIsRestoredAndTheEpisodeRetried) {
       {"motion_container", "motion"},     {"reposer_mpc_container", "reposer_mpc"},
       {"manager_container", ""},          {"executive_container", "executive"}};
   for (const auto& [container, component] : victims) {
-    // Mid-episode: a moment after a line lands, the next episode is under way.
+    // Mid-episode: once a line has landed, as the next episode begins.
     const std::size_t before = eval.count();
     ASSERT_TRUE(eventually([&] { return eval.count() > before; }, 60s)) << eval.output();
-    std::this_thread::sleep_for(150ms);
+    ASSERT_TRUE(eval.next_episode_begun(30s)) << eval.output();
     const pid_t pid = eval.container(container);
     ASSERT_GT(pid, 0) << container;
     ASSERT_EQ(kill(pid, SIGKILL), 0);
@@ -179,7 +194,7 @@ TEST(Faults, ResumedAfterSigkillGivesTheUninterruptedResults) {
   {
     EvalRun cut("cut", kEpisodes);
     ASSERT_TRUE(eventually([&] { return cut.count() >= 3; }, 60s)) << cut.output();
-    std::this_thread::sleep_for(150ms);  // mid-episode
+    ASSERT_TRUE(cut.next_episode_begun(30s)) << cut.output();  // mid-episode
     cut.proc->signal_and_wait(SIGKILL);
   }
   EXPECT_LT(lines(temp("cut.jsonl")).size(), std::size_t{kEpisodes});

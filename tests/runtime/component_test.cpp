@@ -4,6 +4,7 @@
 #include <atomic>
 
 #include "runtime/component/component.hpp"
+#include "tests/support/wait.hpp"
 
 namespace exg::component {
 namespace {
@@ -69,11 +70,10 @@ TEST(Component, LifecycleOverDds) {
   // The state topic (transient local) tells a late reader the current state.
   dds::Participant pp("reader");
   dds::Reader<LifecycleState> states(pp, "exg/probe_a/state", dds::QosProfile::state);
-  std::vector<LifecycleState> got;
-  for (int i = 0; i < 300 && got.empty(); ++i, std::this_thread::sleep_for(10ms)) got = states.take();
-  ASSERT_FALSE(got.empty());
-  EXPECT_EQ(got.back().state, LifecycleStateId::ACTIVE);
-  EXPECT_EQ(got.back().type, "test::Probe");
+  const auto got = exg::testing::first_sample(states, 3s);
+  ASSERT_TRUE(got);
+  EXPECT_EQ(got->state, LifecycleStateId::ACTIVE);
+  EXPECT_EQ(got->type, "test::Probe");
 }
 
 TEST(Component, OutcomesOverDds) {
@@ -190,12 +190,11 @@ TEST(Component, HeartbeatsCarryStateAndIncarnation) {
   dds::Participant pp("reader");
   dds::Reader<Heartbeat> hb(pp, "exg/heartbeat", dds::QosProfile::sensor, 16);
   std::vector<Heartbeat> got;
-  for (int i = 0; i < 300; ++i, std::this_thread::sleep_for(10ms)) {
+  ASSERT_TRUE(exg::testing::eventually([&] {
     for (auto& h : hb.take())
       if (h.component == "probe_h") got.push_back(h);
-    if (got.size() >= 2) break;
-  }
-  ASSERT_GE(got.size(), 2u);
+    return got.size() >= 2;
+  }, 3s));
   EXPECT_EQ(got[0].incarnation, got[1].incarnation);
   EXPECT_EQ(got[0].pid, getpid());
 }
@@ -205,13 +204,10 @@ TEST(Component, LogLinesArePublished) {
   dds::Reader<LogRecord> logs(pp, "exg/log", dds::QosProfile::sensor, 64);
   auto probe = make_probe("probe_l");
   // Discovery first, so the line is not sent to nobody: the probe's log writer matched.
-  for (int i = 0; i < 500 && logs.matched() == 0; ++i) std::this_thread::sleep_for(10ms);
-  ASSERT_GT(logs.matched(), 0u);
+  ASSERT_TRUE(exg::testing::eventually([&] { return logs.matched() > 0; }, 5s));
   change("probe_l", Transition::CONFIGURE);
-  bool seen = false;
-  for (int i = 0; i < 300 && !seen; ++i, std::this_thread::sleep_for(10ms))
-    for (const auto& r : logs.take()) seen = seen || (r.component == "probe_l" && r.message == "configure -> inactive");
-  EXPECT_TRUE(seen);
+  EXPECT_TRUE(exg::testing::first_sample(
+      logs, [](const LogRecord& r) { return r.component == "probe_l" && r.message == "configure -> inactive"; }, 3s));
 }
 
 TEST(Component, TopicResolutionAndRemaps) {

@@ -6,6 +6,7 @@
 
 #include "runtime/dds/error.hpp"
 #include "runtime/dds/service.hpp"
+#include "tests/support/wait.hpp"
 
 namespace exg::dds {
 namespace {
@@ -15,14 +16,10 @@ using exg::msg::Chatter;
 using exg::msg::GetStateReply;
 using exg::msg::GetStateRequest;
 
+// Each condition here comes within milliseconds; 5 s is for a loaded machine.
 template <class Pred>
-bool eventually(Pred p, std::chrono::milliseconds limit = 5s) {
-  const auto deadline = std::chrono::steady_clock::now() + limit;
-  while (!p()) {
-    if (std::chrono::steady_clock::now() > deadline) return false;
-    std::this_thread::sleep_for(5ms);
-  }
-  return true;
+bool eventually(Pred p) {
+  return exg::testing::eventually(p, 5s, 5ms);
 }
 
 TEST(Dds, ReaderCallbackRunsOnTheExecutorThread) {
@@ -89,7 +86,10 @@ TEST(Dds, TimersAndPostedWork) {
   EXPECT_TRUE(eventually([&] { return ticks >= 3; }));
   ex.remove(id);
   const int after = ticks;
-  std::this_thread::sleep_for(50ms);
+  // A second timer of the same period ticks five times: the removed one would have too.
+  std::atomic<int> witness{0};
+  ex.add_timer(10ms, [&] { ++witness; });
+  EXPECT_TRUE(eventually([&] { return witness >= 5; }));
   EXPECT_EQ(ticks, after) << "no tick after remove()";
   std::promise<bool> ran;
   ex.post([&] { ran.set_value(ex.in_executor_thread()); });

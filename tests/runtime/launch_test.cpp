@@ -11,6 +11,7 @@
 #include "runtime/launch/launch_file.hpp"
 #include "runtime/launch/respawn_backoff.hpp"
 #include "runtime/launch/supervisor.hpp"
+#include "tests/support/wait.hpp"
 
 namespace exg::launch {
 namespace {
@@ -180,38 +181,43 @@ TEST(LaunchArgs, Overrides) {
   EXPECT_THROW(parse_arg_overrides({"a=1"}), LaunchError);
 }
 
+// How many lines of `file` are `line`.
+int count_lines(const fs::path& file, const std::string& line) {
+  std::ifstream in(file);
+  int n = 0;
+  for (std::string l; std::getline(in, l);) n += l == line;
+  return n;
+}
+
 TEST(Supervisor, RespawnsAndStopsInReverseOrder) {
   const auto log = fs::temp_directory_path() / ("exg_supervisor_" + std::to_string(getpid()));
   fs::remove(log);
   // "first" exits at once and is respawned; "second" runs until terminated, and
-  // records its SIGTERM. SIGTERM reaches the supervisor itself after 1.5 s.
+  // records its SIGTERM. SIGTERM reaches the supervisor itself once "first" has
+  // started three times and "second" is ready for it.
   std::vector<ProcessSpec> ps(2);
   ps[0].name = "first";
   ps[0].argv = {"sh", "-c", "echo start >> " + log.string()};
   ps[0].respawn = true;
   ps[0].respawn_delay_s = 0.2;
   ps[1].name = "second";
-  ps[1].argv = {"sh", "-c", "trap 'echo term >> " + log.string() + "; exit 0' TERM; while true; do sleep 0.05; done"};
-  std::thread stopper([] {
+  ps[1].argv = {"sh", "-c", "trap 'echo term >> " + log.string() + "; exit 0' TERM; echo ready >> " + log.string() +
+                               "; while true; do sleep 0.05; done"};
+  std::thread stopper([&] {
     // The signal is for the supervisor's thread: this one must not take it (the
     // kernel hands a process's signal to any thread that does not block it).
     sigset_t mine;
     sigemptyset(&mine);
     sigaddset(&mine, SIGTERM);
     pthread_sigmask(SIG_BLOCK, &mine, nullptr);
-    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    exg::testing::eventually([&] { return count_lines(log, "start") >= 3 && count_lines(log, "ready") == 1; },
+                             std::chrono::seconds(10));
     kill(getpid(), SIGTERM);
   });
   EXPECT_EQ(Supervisor(ps, std::chrono::milliseconds(2000)).run(), 0);
   stopper.join();
-  std::ifstream in(log);
-  int starts = 0, terms = 0;
-  for (std::string line; std::getline(in, line);) {
-    starts += line == "start";
-    terms += line == "term";
-  }
-  EXPECT_GE(starts, 3) << "respawned";
-  EXPECT_EQ(terms, 1) << "terminated gracefully";
+  EXPECT_GE(count_lines(log, "start"), 3) << "respawned";
+  EXPECT_EQ(count_lines(log, "term"), 1) << "terminated gracefully";
   fs::remove(log);
 }
 

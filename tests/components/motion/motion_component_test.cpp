@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "runtime/container/container.hpp"
+#include "tests/support/wait.hpp"
 
 namespace {
 
@@ -78,8 +79,7 @@ TEST_F(MotionComponent, PushPlannedByMotionAndExecutedBySimMovesTheBox) {
   GroundTruth t;
   for (uint64_t seed = 1; seed < 40 && t.placement != "open"; ++seed) {
     ASSERT_TRUE(reset.call(ResetRequest{{}, seed}, 30s).status.ok);
-    for (int i = 0; i < 300 && t.seed != seed; ++i, std::this_thread::sleep_for(10ms))
-      for (auto& g : truth.take()) t = g;
+    t = exg::testing::first_sample(truth, [&](const GroundTruth& g) { return g.seed == seed; }, 3s).value_or(GroundTruth{});
     ASSERT_EQ(t.seed, seed);
   }
   ASSERT_EQ(t.placement, "open");
@@ -106,6 +106,7 @@ TEST_F(MotionComponent, PushPlannedByMotionAndExecutedBySimMovesTheBox) {
   r.push = {{cx, cy, t.box_pose.position.z}, {nx, ny, 0}, {-nx * 0.06, -ny * 0.06, 0}, 0, 0};
   const auto plan = plan_.call(r, 60s);
   ASSERT_TRUE(plan.status.ok) << plan.status.message;
+  exg::msg::Time end{};  // the sim time the last command ended
   for (const auto& seg : plan.segments) {
     ExecuteRequest ex{};
     if (seg.is_gripper) {
@@ -118,12 +119,13 @@ TEST_F(MotionComponent, PushPlannedByMotionAndExecutedBySimMovesTheBox) {
     ex.push.max_force = 100;
     const auto done = execute.call(ex, 60s);
     ASSERT_TRUE(done.status.ok) << seg.label << ": " << done.status.message;
+    end = done.final_state.header.stamp;
   }
-  GroundTruth after = t;
-  for (int i = 0; i < 100; ++i, std::this_thread::sleep_for(10ms))
-    for (auto& g : truth.take()) after = g;
-  const double moved = -(after.box_pose.position.x - t.box_pose.position.x) * nx -
-                       (after.box_pose.position.y - t.box_pose.position.y) * ny;
+  // The truth the sim published as the last command ended.
+  const auto after = exg::testing::first_sample(truth, [&](const GroundTruth& g) { return g.header.stamp == end; }, 3s);
+  ASSERT_TRUE(after);
+  const double moved = -(after->box_pose.position.x - t.box_pose.position.x) * nx -
+                       (after->box_pose.position.y - t.box_pose.position.y) * ny;
   EXPECT_GT(moved, 0.02) << "the box moved along the push";
 }
 

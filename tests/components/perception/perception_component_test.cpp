@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "runtime/container/container.hpp"
+#include "tests/support/wait.hpp"
 
 namespace {
 
@@ -33,9 +34,9 @@ TEST(PerceptionComponent, EstimatesTheBoxFromTheSimsCloudAndSurvivesBadInput) {
   req.cloud = cloud;
   auto rep = perceive.call(req, 30s);
   ASSERT_TRUE(rep.status.ok) << rep.status.message;
-  GroundTruth t;
-  for (int i = 0; i < 300 && t.seed != 4; ++i, std::this_thread::sleep_for(10ms))
-    for (auto& g : truth.take()) t = g;
+  const GroundTruth t =
+      exg::testing::first_sample(truth, [](const GroundTruth& g) { return g.seed == 4; }, 3s).value_or(GroundTruth{});
+  ASSERT_EQ(t.seed, 4u);
   std::array<double, 3> fit{rep.object.box_size.x, rep.object.box_size.y, rep.object.box_size.z};
   std::array<double, 3> real{t.box_size.x, t.box_size.y, t.box_size.z};
   std::sort(fit.begin(), fit.end());

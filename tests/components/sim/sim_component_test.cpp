@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "runtime/container/container.hpp"
+#include "tests/support/wait.hpp"
 
 namespace {
 
@@ -28,10 +29,9 @@ class SimComponent : public ::testing::Test {
 };
 exg::container::Container* SimComponent::container_ = nullptr;
 
-GroundTruth latest_truth(exg::dds::Reader<GroundTruth>& r) {
-  std::vector<GroundTruth> got;
-  for (int i = 0; i < 300 && got.empty(); ++i, std::this_thread::sleep_for(10ms)) got = r.take();
-  return got.empty() ? GroundTruth{} : got.back();
+// The ground truth the sim published at its reset to `seed` (empty if none came).
+GroundTruth truth_of(exg::dds::Reader<GroundTruth>& r, uint64_t seed) {
+  return exg::testing::first_sample(r, [&](const GroundTruth& g) { return g.seed == seed; }, 3s).value_or(GroundTruth{});
 }
 
 TEST_F(SimComponent, ResetIsDeterministicAndTruthOnlyOnItsTopic) {
@@ -39,11 +39,11 @@ TEST_F(SimComponent, ResetIsDeterministicAndTruthOnlyOnItsTopic) {
   auto rep = reset_.call(ResetRequest{{}, 42}, 30s);
   ASSERT_TRUE(rep.status.ok) << rep.status.message;
   EXPECT_EQ(rep.seed, 42u);
-  const auto a = latest_truth(truth);
+  const auto a = truth_of(truth, 42);
   reset_.call(ResetRequest{{}, 43}, 30s);
-  latest_truth(truth);
+  EXPECT_EQ(truth_of(truth, 43).seed, 43u);
   reset_.call(ResetRequest{{}, 42}, 30s);
-  const auto b = latest_truth(truth);
+  const auto b = truth_of(truth, 42);
   EXPECT_EQ(a.seed, 42u);
   EXPECT_EQ(a.box_pose, b.box_pose) << "bit for bit";
   EXPECT_EQ(a.box_size, b.box_size);
