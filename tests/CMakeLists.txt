@@ -85,3 +85,7 @@ add_dependencies(learned_swap_test exg exg_train exg_container exg_sim exg_perce
 add_test(NAME reposer_learned_plugin_is_runtime_only
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/symbols.sh $<TARGET_FILE:exg_reposer_learned>
     "ReposerLearned" "TrainEnv|Trainer|exg::sim::")
+
+# Every reposer against one contract (last, so that adding it moved no other test's domain).
+exg_add_test(reposer_contract_test SOURCES components/reposing/reposer_contract_test.cpp
+  LIBS exg_reposer_mpc_lib exg_reposer_policy_lib exg_pose_reasoner_lib exg_sim_lib exg_perception_lib TIMEOUT 300)

@@ -1,24 +1,18 @@
 // reposer_mpc::ReposerMpc — re-posing by planning through a physics model of its
-// own. While active it serves exg/reposer/propose (the service every reposer
-// serves, so the lifecycle manager can swap them): perception's object, the goal
-// pose and the arm's joints in, the push to make out. It never reads the ground
-// truth; mass and friction are nominal parameters.
+// own (mpc_reposer.hpp), served as every reposer is (reposing::ReposerComponent):
+// perception's object, the goal pose and the arm's joints in, the push to make out.
+// It never reads the ground truth; mass and friction are nominal parameters.
 #include <yaml-cpp/yaml.h>
 
-#include "components/reposer_mpc/reachability.hpp"
-#include "exg/msg/eigen.hpp"
+#include "components/reposer_mpc/mpc_reposer.hpp"
+#include "components/reposing/reposer_component.hpp"
 #include "runtime/component/registry.hpp"
-#include "components/reposing/seeds.hpp"
-#include "exg/msg/validate.hpp"
 
 namespace exg::reposer_mpc {
 
-using namespace exg::msg;
-using component::CallbackReturn;
-
-class ReposerMpc : public component::Component {
+class ReposerMpc : public reposing::ReposerComponent<MpcReposer> {
  public:
-  explicit ReposerMpc(const component::ComponentOptions& o) : Component(o) {
+  explicit ReposerMpc(const component::ComponentOptions& o) : ReposerComponent(o, "mpc") {
     auto& p = params();
     p.declare("scene", std::string(EXG_SOURCE_DIR "/models/scene.xml"), "MJCF of the static scene");
     p.declare("gripper_file", std::string(EXG_SOURCE_DIR "/bringup/params/gripper.yaml"), "the gripper's facts");
@@ -44,59 +38,25 @@ class ReposerMpc : public component::Component {
   }
 
  protected:
-  CallbackReturn on_configure() override {
+  std::unique_ptr<MpcReposer> make_reposer() override {
+    NominalPhysics physics;
     try {
       const YAML::Node g = YAML::LoadFile(param<std::string>("gripper_file"));
-      physics_.pad_friction = g["pad_friction"].as<double>(physics_.pad_friction);
+      physics.pad_friction = g["pad_friction"].as<double>(physics.pad_friction);
     } catch (const YAML::Exception& e) {
-      return fail("gripper_file: " + std::string(e.what()));
+      throw std::runtime_error("gripper_file: " + std::string(e.what()));
     }
-    if (param<double>("min_push_m") > param<double>("max_push_m")) return fail("min_push_m must not exceed max_push_m");
-    statics_ = planners::load_scene_statics(param<std::string>("scene"));
-    models_ = std::make_unique<grasping::GraspModels>();
-    grasp_world_ = std::make_unique<planners::CollisionWorld>(param<std::string>("scene"));
-    hand_ = models_->hand.at(Eigen::Isometry3d::Identity(), 0.0);
-    physics_.density = param<double>("density");
-    physics_.friction = param<double>("friction");
-    return CallbackReturn::SUCCESS;
+    physics.density = param<double>("density");
+    physics.friction = param<double>("friction");
+    check_push_range();
+    return std::make_unique<MpcReposer>(param<std::string>("scene"), physics);
   }
-  // Only the active reposer answers: the service exists while active.
-  CallbackReturn on_activate() override {
-    service_ = make_service<ProposeRequest, ProposeReply>("exg/reposer/propose",
-                                                          [this](const ProposeRequest& r) { return propose(r); });
-    return CallbackReturn::SUCCESS;
-  }
-  CallbackReturn on_deactivate() override {
-    service_.reset();
-    return CallbackReturn::SUCCESS;
-  }
-  CallbackReturn on_cleanup() override {
-    service_.reset();
-    models_.reset();
-    grasp_world_.reset();
-    return CallbackReturn::SUCCESS;
-  }
-  CallbackReturn on_shutdown() override { return on_cleanup(); }
 
- private:
-  ProposeReply propose(const ProposeRequest& r) {
-    msg::require_propose(r);
-    ObjectView view;
-    view.pose = from_msg(r.object.box_pose);
-    view.size = from_msg(r.object.box_size);
-    if (!view.pose.matrix().allFinite() || !view.size.allFinite() || view.size.minCoeff() <= 0)
-      throw std::invalid_argument("the object's box must have a finite pose and a positive size");
-    view.surface = r.object.completed;
-    view.surface_normals = r.object.completed_normals;
-    view.floor_z = r.object.floor_z;
-    const Eigen::Isometry3d goal = from_msg(r.goal_pose);
-    if (!goal.matrix().allFinite()) throw std::invalid_argument("the goal pose is not finite");
-
-    MpcParams p;
+  void apply_live_parameters(MpcReposer& r) override {
+    check_push_range();  // both live: a change to either may cross the other
+    MpcParams& p = r.params;
     p.max_rollouts = param<int>("rollouts");
     p.time_budget_s = param<double>("time_budget_s");
-    if (p.max_rollouts <= 0 && p.time_budget_s <= 0)
-      throw std::invalid_argument("rollouts and time_budget_s are both 0: a decision needs one of them");
     p.threads = param<int>("threads");
     p.samples = param<int>("samples");
     p.elites = param<int>("elites");
@@ -104,44 +64,15 @@ class ReposerMpc : public component::Component {
     p.min_push_m = param<double>("min_push_m");
     p.max_push_m = param<double>("max_push_m");
     p.graspable_bonus_m = param<double>("graspable_bonus_m");
-    p.seed = reposing::mix_seed(static_cast<uint64_t>(param<int64_t>("seed")), r.rng_seed);
-    p.rollout.speed_mps = r.push_speed;  // the push as the executive will carry it out
-    const InternalModel model(statics_, hand_, view.size, physics_, param<double>("timestep_s"));
-
-    models_->world.set_object({view.pose, view.size});
-    planners::Joints start;
-    std::copy(r.joints.begin(), r.joints.end(), start.begin());
-    ReachOptions reach;
-    reach.standoff_m = r.push_standoff;
-    reach.speed_mps = p.rollout.speed_mps;
-    const Decision d = decide(model, view, goal, push_plan_check(models_->robot, models_->world, start, reach), p,
-                              hand_clear_check(models_->hand, models_->world, reach.standoff_m),
-                              p.graspable_bonus_m > 0 ? grasp_check(models_->hand, *grasp_world_, view.size) : nullptr);
-
-    ProposeReply rep;
-    rep.status.ok = true;
-    rep.found = d.found;
-    rep.status.message = d.why_not;
-    rep.reposer = "mpc";
-    rep.component = full_name();
-    rep.action = ReposeAction{to_msg(d.action.contact), to_msg(d.action.normal), to_msg(d.action.motion)};
-    rep.goal_flow_now = d.goal_flow_now;
-    rep.predicted_goal_flow = d.predicted_goal_flow;
-    rep.rollouts = static_cast<uint32_t>(d.rollouts);
-    rep.decision_time = d.seconds;
-    log().info("step {}: goal flow {:.3f} m -> {:.3f} m predicted{} ({} rollouts, {} graspable, {} iterations, {:.2f} s){}",
-               r.step, d.goal_flow_now, d.predicted_goal_flow, d.predicted_graspable ? ", graspable" : "", d.rollouts,
-               d.graspable_ends, d.iterations, d.seconds,
-               d.found ? "" : ", none: " + d.why_not);
-    return rep;
+    p.seed = static_cast<uint64_t>(param<int64_t>("seed"));
+    r.timestep_s = param<double>("timestep_s");
   }
 
-  NominalPhysics physics_;
-  std::vector<StaticGeom> statics_;
-  std::unique_ptr<grasping::GraspModels> models_;
-  std::unique_ptr<planners::CollisionWorld> grasp_world_;  // the grasp check moves its object
-  std::vector<planners::PlacedShape> hand_;
-  std::unique_ptr<dds::Service<ProposeRequest, ProposeReply>> service_;
+ private:
+  void check_push_range() {
+    if (param<double>("min_push_m") > param<double>("max_push_m"))
+      throw std::invalid_argument("min_push_m must not exceed max_push_m");
+  }
 };
 
 }  // namespace exg::reposer_mpc

@@ -12,6 +12,7 @@
 #include <Eigen/Geometry>
 #include <mujoco/mujoco.h>
 
+#include "components/reposing/reposer.hpp"
 #include "planners/collision_world.hpp"
 #include "planners/scene_statics.hpp"
 
@@ -27,12 +28,8 @@ struct NominalPhysics {
   double pusher_stiffness = 1200;
 };
 
-// One push in the HACMan action space, world frame.
-struct PushAction {
-  Eigen::Vector3d contact = Eigen::Vector3d::Zero();  // on the object's surface
-  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // outward there
-  Eigen::Vector3d motion = Eigen::Vector3d::Zero();   // m
-};
+// One push in the HACMan action space, world frame: what every reposer proposes.
+using PushAction = reposing::Push;
 
 struct RolloutOptions {
   double speed_mps = 0.05;    // along the push, as executed

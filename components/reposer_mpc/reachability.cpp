@@ -1,5 +1,6 @@
 #include "components/reposer_mpc/reachability.hpp"
 
+#include <algorithm>
 #include <memory>
 
 #include "components/pose_reasoner/pose_reasoner.hpp"
@@ -36,6 +37,19 @@ ClearCheck hand_clear_check(const grasping::HandModel& hand, const planners::Col
     end.translation() += a.motion;
     return !world.check_shapes(hand.at(end, 0.0), false).collides;
   };
+}
+
+PushChecks push_checks(grasping::GraspModels& models, const reposing::ReposeProblem& problem,
+                       const planners::PlannerOptions& planner) {
+  models.world.set_object({problem.X_WB, problem.box_size});
+  planners::Joints start;
+  std::copy(problem.joints.begin(), problem.joints.end(), start.begin());
+  ReachOptions reach;
+  reach.standoff_m = problem.push_standoff_m;
+  reach.speed_mps = problem.push_speed_mps;
+  reach.planner = planner;
+  return {hand_clear_check(models.hand, models.world, reach.standoff_m),
+          push_plan_check(models.robot, models.world, start, reach)};
 }
 
 GraspCheck grasp_check(const grasping::HandModel& hand, planners::CollisionWorld& world, const Eigen::Vector3d& size,

@@ -4,6 +4,7 @@
 #pragma once
 #include "components/grasping/antipodal.hpp"
 #include "components/reposer_mpc/mpc.hpp"
+#include "components/reposing/reposer.hpp"
 #include "planners/primitives.hpp"
 
 namespace exg::reposer_mpc {
@@ -24,6 +25,16 @@ ReachCheck push_plan_check(planners::RobotModel& robot, const planners::Collisio
 // the end of the push, clear of the scene.
 ClearCheck hand_clear_check(const grasping::HandModel& hand, const planners::CollisionWorld& world,
                             double standoff_m);
+
+// The two checks of one decision's pushes, set up from `problem`: the fitted box made
+// `models`' object, the arm starting at the problem's joints, the problem's standoff
+// and speed. Both refer to `models`.
+struct PushChecks {
+  ClearCheck clear;
+  ReachCheck reachable;
+};
+PushChecks push_checks(grasping::GraspModels& models, const reposing::ReposeProblem& problem,
+                       const planners::PlannerOptions& planner = ReachOptions{}.planner);
 
 // Whether a grasp fits the box (of `size`) resting at a pose: the pose reasoner's test
 // of a candidate pose, the antipodal sampler on the box's own surface with the hand

@@ -145,7 +145,9 @@ TEST(TrainEnv, AnEpisodeEndsAsASuccessWhereAGraspFits) {
       // The same push as a step: judged by the grasp check where the box came to rest.
       ASSERT_TRUE(env.reset(seed));
       const StepResult r = env.step(t.point, t.motion);
-      if (r.graspable) EXPECT_TRUE(r.success && r.done);
+      if (r.graspable) {
+        EXPECT_TRUE(r.success && r.done);
+      }
       grasping::GraspModels models;
       planners::CollisionWorld world(env.params().scene);
       const Eigen::Vector3d size(env.episode().size[0], env.episode().size[1], env.episode().size[2]);

@@ -1,0 +1,45 @@
+// reposer_learned as a reposing::Reposer: the trained policy scores every object
+// point (its first critic's Q of the actor's motion there); the best points in turn
+// are checked (or, with a point temperature, points in the order of a draw from
+// softmax(Q/T)) as reposer_mpc checks its candidates (the hand clear of the scene,
+// then the arm's very plan), and the first that passes is the push. No DDS; torch
+// stays inside td3.cpp.
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "components/grasping/antipodal.hpp"
+#include "components/reposer_learned/observation.hpp"
+#include "components/reposer_learned/policy.hpp"
+#include "components/reposing/reposer.hpp"
+
+namespace exg::reposer_learned {
+
+class Td3;
+
+struct LearnedSettings {
+  int max_checks = 12;            // best-scored points whose push is checked for reachability
+  int plan_iterations = 400;      // planner iterations of each reachability check
+  uint64_t seed = 1;              // of the observation's point draw (mixed with each problem's rng_seed)
+  double point_temperature = 0;   // 0: points in order of Q (HACMan's rule at evaluation); T > 0: softmax(Q / T) draw
+};
+
+class LearnedReposer : public reposing::Reposer {
+ public:
+  // @throws std::runtime_error when the checkpoint or the scene cannot be loaded.
+  LearnedReposer(const std::string& checkpoint, const std::string& scene_xml);
+  ~LearnedReposer() override;
+
+  LearnedSettings settings;  // read at each decision
+
+  reposing::ReposeProposal propose(const reposing::ReposeProblem& problem) override;
+
+ private:
+  std::unique_ptr<Td3> policy_;
+  PolicySettings policy_settings_;
+  ScenePoints scene_;
+  grasping::GraspModels models_;
+};
+
+}  // namespace exg::reposer_learned

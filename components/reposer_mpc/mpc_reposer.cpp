@@ -1,0 +1,48 @@
+#include "components/reposer_mpc/mpc_reposer.hpp"
+
+#include <stdexcept>
+
+#include <spdlog/fmt/fmt.h>
+
+#include "components/reposer_mpc/reachability.hpp"
+#include "components/reposing/seeds.hpp"
+
+namespace exg::reposer_mpc {
+
+MpcReposer::MpcReposer(const std::string& scene_xml, const NominalPhysics& physics)
+    : physics_(physics),
+      statics_(planners::load_scene_statics(scene_xml)),
+      grasp_world_(scene_xml),
+      hand_(models_.hand.at(Eigen::Isometry3d::Identity(), 0.0)) {}
+
+reposing::ReposeProposal MpcReposer::propose(const reposing::ReposeProblem& problem) {
+  reposing::require_valid(problem);
+  MpcParams p = params;
+  if (p.max_rollouts <= 0 && p.time_budget_s <= 0)
+    throw std::invalid_argument("rollouts and time_budget_s are both 0: a decision needs one of them");
+  p.seed = reposing::mix_seed(params.seed, problem.rng_seed);
+  p.rollout.speed_mps = problem.push_speed_mps;  // the push as the executive will carry it out
+  ObjectView view;
+  view.pose = problem.X_WB;
+  view.size = problem.box_size;
+  view.surface = problem.surface;
+  view.surface_normals = problem.surface_normals;
+  view.floor_z = problem.floor_z;
+  const InternalModel model(statics_, hand_, view.size, physics_, timestep_s);
+  const PushChecks checks = push_checks(models_, problem);
+  const Decision d = decide(model, view, problem.X_WG, checks.reachable, p, checks.clear,
+                            p.graspable_bonus_m > 0 ? grasp_check(models_.hand, grasp_world_, view.size) : nullptr);
+  reposing::ReposeProposal out;
+  out.found = d.found;
+  out.push = d.action;
+  out.why_not = d.why_not;
+  out.goal_flow_now = d.goal_flow_now;
+  out.predicted_goal_flow = d.predicted_goal_flow;
+  out.candidates = d.rollouts;
+  out.summary = fmt::format("goal flow {:.3f} m -> {:.3f} m predicted{} ({} rollouts, {} graspable, {} iterations)",
+                            d.goal_flow_now, d.predicted_goal_flow, d.predicted_graspable ? ", graspable" : "",
+                            d.rollouts, d.graspable_ends, d.iterations);
+  return out;
+}
+
+}  // namespace exg::reposer_mpc

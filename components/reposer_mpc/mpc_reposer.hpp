@@ -1,0 +1,35 @@
+// reposer_mpc as a reposing::Reposer: the scene, the hand and the nominal physics
+// loaded once, then a decision (mpc.hpp's decide) per problem, checked by the arm's
+// very plan (reachability.hpp). No DDS.
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "components/grasping/antipodal.hpp"
+#include "components/reposer_mpc/mpc.hpp"
+#include "components/reposing/reposer.hpp"
+
+namespace exg::reposer_mpc {
+
+class MpcReposer : public reposing::Reposer {
+ public:
+  // @throws std::runtime_error when the scene cannot be loaded.
+  MpcReposer(const std::string& scene_xml, const NominalPhysics& physics);
+
+  // Read at each decision; `params.seed` is mixed with each problem's rng_seed and the
+  // rollouts push at the problem's speed.
+  MpcParams params;
+  double timestep_s = 0.002;  // the model's physics step
+
+  reposing::ReposeProposal propose(const reposing::ReposeProblem& problem) override;
+
+ private:
+  NominalPhysics physics_;
+  std::vector<StaticGeom> statics_;
+  grasping::GraspModels models_;
+  planners::CollisionWorld grasp_world_;  // the grasp check's own: it moves its object
+  std::vector<planners::PlacedShape> hand_;
+};
+
+}  // namespace exg::reposer_mpc

@@ -1,0 +1,154 @@
+// Every reposer held to one contract (the OMPL habit: one interface, one test suite,
+// many planners). On a real render of a sampled episode, seen through perception and
+// given the pose reasoner's goal, a reposer proposes a push on the box that the hand
+// can start; the same problem gives the same proposal; a box beyond the arm's reach
+// gets no push and a reason; a malformed problem is refused. A new reposer joins by
+// adding a line to kReposers.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <memory>
+
+#include "components/grasping/antipodal.hpp"
+#include "components/perception/perception.hpp"
+#include "components/pose_reasoner/pose_reasoner.hpp"
+#include "components/reposer_learned/learned_reposer.hpp"
+#include "components/reposer_mpc/mpc_reposer.hpp"
+#include "components/reposer_mpc/reachability.hpp"
+#include "components/sim/cameras.hpp"
+#include "components/sim/cloud.hpp"
+#include "components/sim/world.hpp"
+
+namespace exg::reposing {
+namespace {
+
+const std::string kScene = EXG_SOURCE_DIR "/models/scene.xml";
+
+struct NamedReposer {
+  std::string name;
+  std::function<std::unique_ptr<Reposer>()> make;
+};
+
+const NamedReposer kReposers[] = {
+    {"mpc",
+     [] {
+       auto r = std::make_unique<reposer_mpc::MpcReposer>(kScene, reposer_mpc::NominalPhysics{});
+       r->params.max_rollouts = 48;  // a quick decision; the contract does not depend on the budget
+       return std::unique_ptr<Reposer>(std::move(r));
+     }},
+    {"learned",
+     [] {
+       return std::unique_ptr<Reposer>(
+           std::make_unique<reposer_learned::LearnedReposer>(EXG_SOURCE_DIR "/models/policies/learned.pt", kScene));
+     }},
+};
+
+// Episode `seed` as the executive would ask about it: perception's box and surface
+// from the three cameras, the pose reasoner's goal, the arm at home.
+ReposeProblem observe(uint64_t seed) {
+  sim::World world(kScene, {});
+  sim::DepthCameras cams(world.model(), 640, 480);
+  world.reset(sim::sample_episode(seed));
+  const auto obj = perception::estimate_object(sim::fuse_cloud(cams.render(world.data()), {}).xyz);
+  grasping::GraspModels models;
+  const auto goal = pose_reasoner::reason_goal(obj.box_pose, obj.box_size, models.robot, models.world, models.hand);
+  EXPECT_TRUE(goal.found);
+  ReposeProblem p;
+  p.X_WB = obj.box_pose;
+  p.box_size = obj.box_size;
+  p.surface = obj.completed;
+  p.surface_normals = obj.completed_normals;
+  p.floor_z = obj.floor_z;
+  p.X_WG = goal.goal.pose;
+  std::copy(sim::kHomeJoints.begin(), sim::kHomeJoints.end(), p.joints.begin());
+  p.push_speed_mps = 0.08;
+  p.push_standoff_m = 0.05;
+  p.rng_seed = seed;
+  return p;
+}
+
+const ReposeProblem& problem() {
+  static const ReposeProblem p = observe(3);
+  return p;
+}
+
+// How far `x` lies outside the box (negative: inside, by that much from the nearest face).
+double outside_box(const ReposeProblem& p, const Eigen::Vector3d& x) {
+  const Eigen::Vector3d local = p.X_WB.inverse() * x;
+  return (local.cwiseAbs() - p.box_size / 2).maxCoeff();
+}
+
+class Contract : public ::testing::TestWithParam<NamedReposer> {
+ protected:
+  static std::unique_ptr<Reposer>& reposer_of(const std::string& name) {
+    static std::map<std::string, std::unique_ptr<Reposer>> made;
+    return made[name];
+  }
+  Reposer& reposer() {
+    auto& r = reposer_of(GetParam().name);
+    if (!r) r = GetParam().make();
+    return *r;
+  }
+};
+
+TEST_P(Contract, ProposesAPushOnTheBoxThatTheHandCanStart) {
+  const ReposeProposal p = reposer().propose(problem());
+  ASSERT_TRUE(p.found) << p.why_not;
+  EXPECT_NEAR(outside_box(problem(), p.push.contact), 0.0, 0.015) << "on the fitted box's surface";
+  EXPECT_NEAR(p.push.normal.norm(), 1.0, 1e-6);
+  EXPECT_GT(p.push.motion.norm(), 0.0);
+  EXPECT_LE(p.push.motion.norm(), 0.3);
+  EXPECT_TRUE(std::isfinite(p.goal_flow_now) && p.goal_flow_now > 0) << p.goal_flow_now;
+  EXPECT_GT(p.candidates, 0);
+  EXPECT_FALSE(p.summary.empty());
+  // The hand alone is clear of the scene before, at and after the push.
+  grasping::GraspModels models;
+  EXPECT_TRUE(reposer_mpc::push_checks(models, problem()).clear(p.push));
+}
+
+TEST_P(Contract, TheSameProblemGivesTheSameProposal) {
+  const ReposeProposal a = reposer().propose(problem()), b = reposer().propose(problem());
+  EXPECT_EQ(a.found, b.found);
+  EXPECT_EQ(a.push.contact, b.push.contact);
+  EXPECT_EQ(a.push.normal, b.push.normal);
+  EXPECT_EQ(a.push.motion, b.push.motion);
+  EXPECT_EQ(a.why_not, b.why_not);
+  EXPECT_EQ(a.candidates, b.candidates);
+}
+
+TEST_P(Contract, ABoxBeyondTheArmsReachGetsNoPushAndAReason) {
+  ReposeProblem far = problem();
+  const Eigen::Vector3d away(1.5, 0, 0);  // past the table's end, beyond the arm's 0.85 m
+  far.X_WB.pretranslate(away);
+  far.X_WG.pretranslate(away);
+  for (std::size_t i = 0; i < far.surface.size(); i += 3) far.surface[i] += static_cast<float>(away.x());
+  const ReposeProposal p = reposer().propose(far);
+  std::printf("%s, 1.5 m away: %s\n", GetParam().name.c_str(), p.why_not.c_str());
+  EXPECT_FALSE(p.found);
+  EXPECT_FALSE(p.why_not.empty());
+}
+
+TEST_P(Contract, AMalformedProblemIsRefused) {
+  const std::vector<std::pair<std::string, std::function<void(ReposeProblem&)>>> wrongs{
+      {"no normals", [](ReposeProblem& p) { p.surface_normals.clear(); }},
+      {"no surface", [](ReposeProblem& p) { p.surface.clear(), p.surface_normals.clear(); }},
+      {"a flat box", [](ReposeProblem& p) { p.box_size.z() = 0; }},
+      {"a pose not finite", [](ReposeProblem& p) { p.X_WB.translation().x() = NAN; }},
+      {"a goal not finite", [](ReposeProblem& p) { p.X_WG.translation().y() = INFINITY; }},
+      {"joints not finite", [](ReposeProblem& p) { p.joints[2] = NAN; }},
+      {"no push speed", [](ReposeProblem& p) { p.push_speed_mps = 0; }},
+  };
+  for (const auto& [what, wrong] : wrongs) {
+    ReposeProblem p = problem();
+    wrong(p);
+    EXPECT_THROW(reposer().propose(p), std::invalid_argument) << what;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryReposer, Contract, ::testing::ValuesIn(kReposers),
+                         [](const ::testing::TestParamInfo<NamedReposer>& i) { return i.param.name; });
+
+}  // namespace
+}  // namespace exg::reposing
