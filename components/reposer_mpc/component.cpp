@@ -32,9 +32,12 @@ class ReposerMpc : public reposing::ReposerComponent<MpcReposer> {
               "goal flow a push earns by leaving the box where a grasp fits (0: goal flow alone)", 0.0, 10.0);
     p.declare("seed", int64_t{1}, "random seed of the sampler (mixed with each request's rng_seed)", 0.0, 1e15);
     // Read for every decision: a new budget or sampler setting applies to the next one.
-    for (const char* each_decision : {"rollouts", "time_budget_s", "threads", "samples", "elites", "horizon", "min_push_m",
-                                      "max_push_m", "graspable_bonus_m", "seed", "timestep_s"})
+    for (const char* each_decision : {"rollouts", "time_budget_s", "threads", "samples", "elites", "horizon",
+                                      "graspable_bonus_m", "seed", "timestep_s"})
       live(each_decision);
+    // A value that would cross the other is refused when set (and the old one kept).
+    live("min_push_m", [this] { check_push_range(); });
+    live("max_push_m", [this] { check_push_range(); });
   }
 
  protected:
@@ -53,7 +56,6 @@ class ReposerMpc : public reposing::ReposerComponent<MpcReposer> {
   }
 
   void apply_live_parameters(MpcReposer& r) override {
-    check_push_range();  // both live: a change to either may cross the other
     MpcParams& p = r.params;
     p.max_rollouts = param<int>("rollouts");
     p.time_budget_s = param<double>("time_budget_s");

@@ -21,8 +21,7 @@ ReposeProblem to_problem(const msg::ProposeRequest& r) {
   p.push_speed_mps = r.push_speed;
   p.push_standoff_m = r.push_standoff;
   p.rng_seed = r.rng_seed;
-  require_valid(p);
-  return p;
+  return p;  // the reposer's propose() holds it to require_valid
 }
 
 msg::ProposeReply to_reply(const ReposeProposal& p, const std::string& kind, const std::string& component,

@@ -16,7 +16,7 @@
 namespace exg::reposing {
 
 // The request as a problem, and a proposal as the reply. @throws std::invalid_argument
-// for a request the message checks (exg/msg/validate.hpp) or require_valid refuse.
+// for a request the message checks refuse (exg/msg/validate.hpp's require_propose).
 ReposeProblem to_problem(const msg::ProposeRequest& request);
 msg::ProposeReply to_reply(const ReposeProposal& proposal, const std::string& kind, const std::string& component,
                            double decision_s);

@@ -88,8 +88,9 @@ TEST(Dds, TimersAndPostedWork) {
   const int after = ticks;
   // A second timer of the same period ticks five times: the removed one would have too.
   std::atomic<int> witness{0};
-  ex.add_timer(10ms, [&] { ++witness; });
+  const auto witness_id = ex.add_timer(10ms, [&] { ++witness; });
   EXPECT_TRUE(eventually([&] { return witness >= 5; }));
+  ex.remove(witness_id);  // before `witness` goes out of scope
   EXPECT_EQ(ticks, after) << "no tick after remove()";
   std::promise<bool> ran;
   ex.post([&] { ran.set_value(ex.in_executor_thread()); });

@@ -74,12 +74,6 @@ const ReposeProblem& problem() {
   return p;
 }
 
-// How far `x` lies outside the box (negative: inside, by that much from the nearest face).
-double outside_box(const ReposeProblem& p, const Eigen::Vector3d& x) {
-  const Eigen::Vector3d local = p.X_WB.inverse() * x;
-  return (local.cwiseAbs() - p.box_size / 2).maxCoeff();
-}
-
 class Contract : public ::testing::TestWithParam<NamedReposer> {
  protected:
   static std::unique_ptr<Reposer>& reposer_of(const std::string& name) {
@@ -96,7 +90,8 @@ class Contract : public ::testing::TestWithParam<NamedReposer> {
 TEST_P(Contract, ProposesAPushOnTheBoxThatTheHandCanStart) {
   const ReposeProposal p = reposer().propose(problem());
   ASSERT_TRUE(p.found) << p.why_not;
-  EXPECT_NEAR(outside_box(problem(), p.push.contact), 0.0, 0.015) << "on the fitted box's surface";
+  EXPECT_NEAR(perception::box_surface_distance(problem().X_WB, problem().box_size, p.push.contact), 0.0, 0.015)
+      << "on the fitted box's surface";
   EXPECT_NEAR(p.push.normal.norm(), 1.0, 1e-6);
   EXPECT_GT(p.push.motion.norm(), 0.0);
   EXPECT_LE(p.push.motion.norm(), 0.3);
