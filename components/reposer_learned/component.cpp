@@ -30,13 +30,7 @@ class ReposerLearned : public reposing::ReposerComponent<LearnedReposer> {
 
  protected:
   std::unique_ptr<LearnedReposer> make_reposer() override {
-    std::unique_ptr<LearnedReposer> r;
-    try {
-      r = std::make_unique<LearnedReposer>(param<std::string>("checkpoint"), param<std::string>("scene"));
-    } catch (const std::exception& e) {
-      throw std::runtime_error(std::string(e.what()) +
-                               " (train a policy with `exg train`; models/policies/README.md says how)");
-    }
+    auto r = std::make_unique<LearnedReposer>(param<std::string>("checkpoint"), param<std::string>("scene"));
     Td3::set_threads(param<int>("threads"));
     return r;
   }

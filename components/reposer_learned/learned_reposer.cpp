@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numeric>
 #include <random>
+#include <stdexcept>
 
 #include <spdlog/fmt/fmt.h>
 
@@ -13,8 +14,21 @@
 
 namespace exg::reposer_learned {
 
+namespace {
+
+std::unique_ptr<Td3> load_policy(const std::string& checkpoint) {
+  try {
+    return Td3::load(checkpoint);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(std::string(e.what()) +
+                             " (train a policy with `exg train`; models/policies/README.md says how)");
+  }
+}
+
+}  // namespace
+
 LearnedReposer::LearnedReposer(const std::string& checkpoint, const std::string& scene_xml)
-    : policy_(Td3::load(checkpoint)),
+    : policy_(load_policy(checkpoint)),
       policy_settings_(policy_settings(policy_->metadata())),
       scene_(sample_scene_points(planners::load_scene_statics(scene_xml))) {}
 

@@ -23,8 +23,10 @@ bool eventually(Pred p, std::chrono::milliseconds limit,
   return true;
 }
 
-// The first sample `reader` takes for which `p(sample)` holds (the ones before it are
-// taken and dropped), or nullopt after `limit`. `Reader` is a dds::Reader<T>.
+// The first sample `reader` takes for which `p(sample)` holds, or nullopt after
+// `limit`. Every sample taken on the way is dropped, those that came with the match
+// in one take() too: a test that needs them reads the reader itself.
+// `Reader` is a dds::Reader<T>.
 template <class Reader, class Pred>
 auto first_sample(Reader& reader, Pred p, std::chrono::milliseconds limit)
     -> std::optional<typename decltype(reader.take())::value_type> {

@@ -16,6 +16,7 @@
 #include "components/sim/cameras.hpp"
 #include "components/sim/cloud.hpp"
 #include "components/sim/world.hpp"
+#include "tests/support/observe.hpp"
 #include "tests/support/sim_plan.hpp"
 
 namespace exg::reposer_mpc {
@@ -41,21 +42,9 @@ struct Seen {
 };
 
 Seen observe(uint64_t seed) {
-  sim::World world(kScene, {});
-  sim::DepthCameras cams(world.model(), 640, 480);
-  world.reset(sim::sample_episode(seed));
-  const auto obj = perception::estimate_object(sim::fuse_cloud(cams.render(world.data()), {}).xyz);
-  Seen s;
-  s.view.pose = obj.box_pose;
-  s.view.size = obj.box_size;
-  s.view.surface = obj.completed;
-  s.view.surface_normals = obj.completed_normals;
-  s.view.floor_z = obj.floor_z;
-  auto& f = fixture();
-  const auto d = pose_reasoner::reason_goal(obj.box_pose, obj.box_size, f.models.robot, f.models.world, f.models.hand);
+  const auto [obj, d] = testing::observe_episode(seed, fixture().models);
   EXPECT_TRUE(d.found);
-  s.goal = d.goal.pose;
-  return s;
+  return {{obj.box_pose, obj.box_size, obj.completed, obj.completed_normals, obj.floor_z}, d.goal.pose};
 }
 
 TEST(InternalModel, APushSlidesTheBoxAlong) {

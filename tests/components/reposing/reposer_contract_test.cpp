@@ -11,15 +11,10 @@
 #include <functional>
 #include <memory>
 
-#include "components/grasping/antipodal.hpp"
-#include "components/perception/perception.hpp"
-#include "components/pose_reasoner/pose_reasoner.hpp"
 #include "components/reposer_learned/learned_reposer.hpp"
 #include "components/reposer_mpc/mpc_reposer.hpp"
 #include "components/reposer_mpc/reachability.hpp"
-#include "components/sim/cameras.hpp"
-#include "components/sim/cloud.hpp"
-#include "components/sim/world.hpp"
+#include "tests/support/observe.hpp"
 
 namespace exg::reposing {
 namespace {
@@ -48,12 +43,8 @@ const NamedReposer kReposers[] = {
 // Episode `seed` as the executive would ask about it: perception's box and surface
 // from the three cameras, the pose reasoner's goal, the arm at home.
 ReposeProblem observe(uint64_t seed) {
-  sim::World world(kScene, {});
-  sim::DepthCameras cams(world.model(), 640, 480);
-  world.reset(sim::sample_episode(seed));
-  const auto obj = perception::estimate_object(sim::fuse_cloud(cams.render(world.data()), {}).xyz);
   grasping::GraspModels models;
-  const auto goal = pose_reasoner::reason_goal(obj.box_pose, obj.box_size, models.robot, models.world, models.hand);
+  const auto [obj, goal] = testing::observe_episode(seed, models);
   EXPECT_TRUE(goal.found);
   ReposeProblem p;
   p.X_WB = obj.box_pose;
