@@ -64,7 +64,7 @@ exg_add_test(reposer_swap_test SOURCES integration/reposer_swap_test.cpp LIBS ex
 add_dependencies(reposer_swap_test exg exg_container exg_sim exg_perception exg_grasping exg_pose_reasoner exg_motion
   exg_reposer_mpc exg_executive exg_lifecycle_manager)
 exg_add_test(goal_flow_test SOURCES components/reposing/goal_flow_test.cpp LIBS exg_reposing_lib)
-exg_add_test(faults_test SOURCES integration/faults_test.cpp LIBS exg_dds nlohmann_json::nlohmann_json TIMEOUT 900)
+exg_add_test(faults_test SOURCES integration/faults_test.cpp LIBS exg_dds nlohmann_json::nlohmann_json TIMEOUT 1500)
 add_dependencies(faults_test exg exg_container exg_sim exg_perception exg_grasping exg_pose_reasoner exg_motion
   exg_reposer_mpc exg_executive exg_lifecycle_manager)
 exg_add_test(bad_input_test SOURCES integration/bad_input_test.cpp LIBS exg_dds TIMEOUT 300)

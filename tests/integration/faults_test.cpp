@@ -106,10 +106,13 @@ TEST(Faults, EveryProcessKilledMidEpisodeIsRestoredAndTheEpisodeRetried) {
       {"grasping_container", "grasping"}, {"pose_reasoner_container", "pose_reasoner"},
       {"motion_container", "motion"},     {"reposer_mpc_container", "reposer_mpc"},
       {"manager_container", ""},          {"executive_container", "executive"}};
+  // An episode of ten re-posing steps takes about a minute under ASan; a retried one
+  // that long again, after its restore.
+  constexpr auto kEpisodeLimit = 180s;
   for (const auto& [container, component] : victims) {
     // Mid-episode: once a line has landed, as the next episode begins.
     const std::size_t before = eval.count();
-    ASSERT_TRUE(eventually([&] { return eval.count() > before; }, 60s)) << eval.output();
+    ASSERT_TRUE(eventually([&] { return eval.count() > before; }, kEpisodeLimit)) << eval.output();
     ASSERT_TRUE(eval.next_episode_begun(30s)) << eval.output();
     const pid_t pid = eval.container(container);
     ASSERT_GT(pid, 0) << container;
@@ -124,7 +127,7 @@ TEST(Faults, EveryProcessKilledMidEpisodeIsRestoredAndTheEpisodeRetried) {
         for (const auto& i : j["interruptions"])
           if (i["detail"].get<std::string>().find(component + " (") != std::string::npos) return true;
       return false;
-    }, 60s)) << container << " killed; no line records its loss\n" << eval.output();
+    }, kEpisodeLimit)) << container << " killed; no line records its loss\n" << eval.output();
   }
   ASSERT_EQ(eval.proc->wait(), 0) << eval.output();
   const auto got = lines(eval.out);
