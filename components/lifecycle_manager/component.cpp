@@ -449,11 +449,7 @@ class LifecycleManager : public component::Component {
   std::string failure_;  // why the last drive() failed; worker only
   std::map<std::string, std::pair<Heartbeat, Clock::time_point>> last_heartbeat_;  // with when it came
   std::set<uint64_t> killed_;  // incarnations the watchdog killed (once each)
-  const std::string host_ = [] {  // as components put it in their heartbeats
-    char h[256] = {};
-    gethostname(h, sizeof h - 1);
-    return std::string(h);
-  }();
+  const std::string host_ = component::host_name();  // as components put it in their heartbeats
   std::unique_ptr<LivelinessTracker> tracker_;
   std::map<std::string, std::unique_ptr<ChangeStateClient>> clients_;
   std::map<std::string, std::unique_ptr<GetStateClient>> state_clients_;

@@ -22,12 +22,7 @@ reposing::ReposeProposal MpcReposer::propose(const reposing::ReposeProblem& prob
     throw std::invalid_argument("rollouts and time_budget_s are both 0: a decision needs one of them");
   p.seed = reposing::mix_seed(params.seed, problem.rng_seed);
   p.rollout.speed_mps = problem.push_speed_mps;  // the push as the executive will carry it out
-  ObjectView view;
-  view.pose = problem.X_WB;
-  view.size = problem.box_size;
-  view.surface = problem.surface;
-  view.surface_normals = problem.surface_normals;
-  view.floor_z = problem.floor_z;
+  const ObjectView view{problem.X_WB, problem.box_size, problem.surface, problem.surface_normals, problem.floor_z};
   const InternalModel model(statics_, hand_, view.size, physics_, timestep_s);
   const PushChecks checks = push_checks(models_, problem);
   const Decision d = decide(model, view, problem.X_WG, checks.reachable, p, checks.clear,

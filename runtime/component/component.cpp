@@ -161,14 +161,18 @@ void Component::stop() {
   executor_.stop();
 }
 
+std::string host_name() {
+  char host[256] = {};
+  gethostname(host, sizeof host - 1);
+  return host;
+}
+
 void Component::heartbeat_loop() {
   Heartbeat hb;
   hb.component = full_name_;
   hb.pid = getpid();
   hb.incarnation = incarnation_;
-  char host[256] = {};
-  gethostname(host, sizeof host - 1);
-  hb.host = host;
+  hb.host = host_name();
   std::unique_lock lock(heartbeat_mutex_);
   while (!heartbeat_stop_) {
     hb.state = state();

@@ -167,5 +167,7 @@ class Component {
 };
 
 exg::msg::Time now_msg_time();
+// This machine's name, as every heartbeat carries it (Heartbeat.host).
+std::string host_name();
 
 }  // namespace exg::component
