@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
   const uint64_t first = std::stoull(seeds.substr(0, colon)), end = std::stoull(seeds.substr(colon + 1));
 
   const sim::DepthSensorModel noisy = sim::load_depth_sensor(sensor_file), perfect{.enabled = false};
-  sim::World world(EXG_SOURCE_DIR "/models/scene.xml", {});
+  sim::World world(EXG_SOURCE_DIR "/models/scene.xml");
   sim::DepthCameras cameras(world.model(), 640, 480);
   Summary by_model[2];
   for (uint64_t seed = first; seed < end; ++seed) {

@@ -25,7 +25,7 @@ constexpr int kDefaultSize = 0;  // the benchmark argument meaning "the sim's de
 struct Scenes {
   std::vector<std::vector<sim::CameraImage>> images;
   Scenes() {
-    sim::World world(EXG_SOURCE_DIR "/models/scene.xml", {});
+    sim::World world(EXG_SOURCE_DIR "/models/scene.xml");
     sim::DepthCameras cams(world.model(), 640, 480);
     for (int s = 0; s < kEpisodes; ++s) {
       world.reset(sim::sample_episode(static_cast<uint64_t>(s)));

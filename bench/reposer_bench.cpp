@@ -38,7 +38,7 @@ reposer_mpc::ObjectView view_of(const perception::ObjectEstimate& o) {
 // down onto the top of a box, and sideways into a box lying against a wall, through
 // the same plans the pushes use. The internal model's hand servos should match.
 int stiffness(grasping::GraspModels& models) {
-  sim::World world(kScene, {});
+  sim::World world(kScene);
   const auto spec = sim::sample_episode(3);  // against the +y wall
   for (const bool down : {true, false}) {
     for (double depth : {0.005, 0.01, 0.02, 0.04, 0.07, 0.1, 0.15}) {
@@ -82,7 +82,7 @@ int main(int argc, char** argv) {
   grasping::GraspModels models;
   const auto statics = planners::load_scene_statics(kScene);
   const auto hand = models.hand.at(Eigen::Isometry3d::Identity(), 0.0);
-  sim::World world(kScene, {});
+  sim::World world(kScene);
   sim::DepthCameras cams(world.model(), 640, 480);
   auto observe = [&] { return perception::estimate_object(sim::fuse_cloud(cams.render(world.data()), {}).xyz); };
   auto truth = [&] {

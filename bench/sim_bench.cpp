@@ -25,7 +25,7 @@ const std::string kScene = EXG_SOURCE_DIR "/models/scene.xml";
 // holding torques the sim computed last (the arm stays put, the box rests on the
 // floor: the contacts of the component's run).
 void BM_bare_mj_step(benchmark::State& state) {
-  sim::World world(kScene, {});
+  sim::World world(kScene);
   world.reset(sim::sample_episode(1));
   const mjModel* m = world.model();
   const int steps = static_cast<int>(kSimSeconds / m->opt.timestep);
@@ -56,7 +56,7 @@ void BM_sim_component(benchmark::State& state) {
   p.time_from_start = kSimSeconds;
   p.positions = {0.4, -0.5, 0.2, -2.0, 0.1, 1.6, 0.6};
   req.trajectory.points = {p};
-  const double timestep = sim::World(kScene, {}).timestep();
+  const double timestep = sim::World(kScene).timestep();
   double steps = 0;
   for (auto _ : state) {
     state.PauseTiming();
@@ -69,7 +69,7 @@ void BM_sim_component(benchmark::State& state) {
 }
 
 void BM_render_camera(benchmark::State& state) {
-  sim::World world(kScene, {});
+  sim::World world(kScene);
   world.reset(sim::sample_episode(1));
   sim::DepthCameras cams(world.model(), 640, 480);
   std::size_t n = 0;
@@ -78,7 +78,7 @@ void BM_render_camera(benchmark::State& state) {
 }
 
 void BM_fuse_cloud(benchmark::State& state) {
-  sim::World world(kScene, {});
+  sim::World world(kScene);
   world.reset(sim::sample_episode(1));
   sim::DepthCameras cams(world.model(), 640, 480);
   const auto images = cams.render(world.data());
@@ -90,7 +90,7 @@ void BM_fuse_cloud(benchmark::State& state) {
 // The same cameras through the default depth sensor model: the pixel effects, the
 // fixture registration of each camera, and the fusion of a larger cloud.
 void BM_sense_and_fuse(benchmark::State& state) {
-  sim::World world(kScene, {});
+  sim::World world(kScene);
   world.reset(sim::sample_episode(1));
   sim::DepthCameras cams(world.model(), 640, 480);
   const auto images = cams.render(world.data());

@@ -158,18 +158,19 @@ JointPath plan_joint_path(RobotModel& robot, const CollisionWorld& world, const 
     return finish(PlanStatus::INVALID_REQUEST, "unknown planner '" + o.planner + "' (known: " + known + ")");
   }
   std::string what;
+  const double fingers = o.finger_width_m.value_or(robot.gripper().stroke_m);
   // An arm that pressed on something reads a hair past its limits; plan from the limit.
   Joints from = start;
   constexpr double kLimitSlack = 0.02;  // rad
   for (int i = 0; i < kDof; ++i)
     if (from[i] < robot.lower()[i] && from[i] > robot.lower()[i] - kLimitSlack) from[i] = robot.lower()[i];
     else if (from[i] > robot.upper()[i] && from[i] < robot.upper()[i] + kLimitSlack) from[i] = robot.upper()[i];
-  if (!state_valid(robot, world, from, o.finger_width_m, o.allowed, &what))
+  if (!state_valid(robot, world, from, fingers, o.allowed, &what))
     return finish(PlanStatus::START_IN_COLLISION, "start: " + what);
-  if (!state_valid(robot, world, goal, o.finger_width_m, o.allowed, &what))
+  if (!state_valid(robot, world, goal, fingers, o.allowed, &what))
     return finish(PlanStatus::GOAL_IN_COLLISION, "goal: " + what);
   // The straight line is often free; no need for a planner then.
-  if (motion_valid(robot, world, from, goal, o.finger_width_m, o.allowed, o.check_resolution_rad)) {
+  if (motion_valid(robot, world, from, goal, fingers, o.allowed, o.check_resolution_rad)) {
     out.waypoints = {from, goal};
     return finish(PlanStatus::SUCCESS, "");
   }
@@ -199,8 +200,8 @@ JointPath plan_joint_path(RobotModel& robot, const CollisionWorld& world, const 
     return std::make_shared<SeededSampler>(sp, ++*samplers);
   });
   og::SimpleSetup ss(space);
-  ss.setStateValidityChecker([&](const ob::State* s) {
-    return state_valid(robot, world, to_joints(s), o.finger_width_m, o.allowed, nullptr);
+  ss.setStateValidityChecker([&, fingers](const ob::State* s) {
+    return state_valid(robot, world, to_joints(s), fingers, o.allowed, nullptr);
   });
   // OMPL's resolution is a fraction of the space's extent; make it our joint step.
   ss.getSpaceInformation()->setStateValidityCheckingResolution(o.check_resolution_rad / space->getMaximumExtent());

@@ -2,6 +2,7 @@
 // collision plus joint limits, checked densely along every motion; paths are
 // shortcut and then timed within the Panda's velocity and acceleration limits.
 #pragma once
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,7 +27,7 @@ struct PlannerOptions {
   int simplify_iterations = 40;        // checks of the path simplifier's termination condition
   double timeout_s = 60.0;             // a safety net only: a plan it stops depends on the load
   double check_resolution_rad = 0.01;  // longest joint step between collision checks
-  double finger_width_m = 0.08;        // fingers as they are during the motion
+  std::optional<double> finger_width_m;  // fingers as they are during the motion; unset: fully open
   Allowed allowed = Allowed::nothing;
   uint64_t seed = 1;                   // IK restarts and, mixed with start and goal, every OMPL sampler
 };

@@ -7,9 +7,6 @@ namespace exg::planners {
 
 namespace {
 
-// Geometry of the closed hand used as a pusher (models/panda.xml): pad faces are
-// 1 cm in front of the TCP axis, fingertips 9 mm below the TCP.
-constexpr double kPadHalfThickness = 0.01;
 constexpr double kContactTolerance = 0.08;  // rad, for segments that press on the object
 
 using Clock = std::chrono::steady_clock;
@@ -110,12 +107,12 @@ Eigen::Isometry3d downward_tcp(const Eigen::Vector3d& position, const Eigen::Vec
   if (x.norm() < 1e-6) x = Eigen::Vector3d::UnitX();
   x.normalize();
   const Eigen::Vector3d z(0, 0, -1);
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear().col(0) = x;
-  T.linear().col(1) = z.cross(x);
-  T.linear().col(2) = z;
-  T.translation() = position;
-  return T;
+  Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();
+  X_WT.linear().col(0) = x;
+  X_WT.linear().col(1) = z.cross(x);
+  X_WT.linear().col(2) = z;
+  X_WT.translation() = position;
+  return X_WT;
 }
 
 Eigen::Isometry3d push_contact_tcp(const Eigen::Vector3d& contact, const Eigen::Vector3d& motion) {
@@ -123,7 +120,8 @@ Eigen::Isometry3d push_contact_tcp(const Eigen::Vector3d& contact, const Eigen::
   // A vertical push has no horizontal heading: any pad orientation will do.
   if (heading.norm() < 1e-6) heading = Eigen::Vector3d::UnitX();
   heading.normalize();
-  Eigen::Vector3d at = contact - kPadHalfThickness * heading;
+  // The closed hand pushes with a pad's outer face, half a pad's width in front of the TCP axis.
+  Eigen::Vector3d at = contact - default_gripper().pad_width_m / 2 * heading;
   at.z() = std::max(contact.z(), kLowestPushTcpZ);
   return downward_tcp(at, heading);
 }
@@ -137,14 +135,14 @@ Plan plan_push(RobotModel& robot, const CollisionWorld& world, const Joints& sta
     return done(PlanStatus::INVALID_REQUEST, "push needs a finite contact point, a non-zero normal and a non-zero motion");
   if (r.motion.norm() > 0.5) return done(PlanStatus::INVALID_REQUEST, "push motion longer than 0.5 m");
   // The closed hand pushes with its pad faces: x axis along the horizontal push.
-  const Eigen::Isometry3d contact_tcp = push_contact_tcp(r.contact, r.motion);
-  Eigen::Isometry3d pre = contact_tcp;
-  pre.translation() += r.standoff_m * r.normal.normalized();
-  Eigen::Isometry3d end = contact_tcp;
-  end.translation() += r.motion;
+  const Eigen::Isometry3d X_WT_contact = push_contact_tcp(r.contact, r.motion);
+  Eigen::Isometry3d X_WT_pre = X_WT_contact;
+  X_WT_pre.translation() += r.standoff_m * r.normal.normalized();
+  Eigen::Isometry3d X_WT_end = X_WT_contact;
+  X_WT_end.translation() += r.motion;
   constexpr double kClosed = 0.0;
 
-  const Goal g = solve_goal(robot, world, pre, start, kClosed, Allowed::nothing, options.seed);
+  const Goal g = solve_goal(robot, world, X_WT_pre, start, kClosed, Allowed::nothing, options.seed);
   if (g.status != PlanStatus::SUCCESS) return done(g.status, "pre-contact pose: " + g.message);
   PlannerOptions free = options;
   free.finger_width_m = kClosed;
@@ -155,7 +153,7 @@ Plan plan_push(RobotModel& robot, const CollisionWorld& world, const Joints& sta
   plan.segments.push_back({Segment::Kind::trajectory, "approach", time_parameterize(path.waypoints), 0});
 
   Segment to_contact{Segment::Kind::trajectory, "move to contact", {}, 0};
-  const Goal c = straight_line(robot, world, g.q, contact_tcp, kClosed, Allowed::fingertips_on_object, r.speed_mps, {},
+  const Goal c = straight_line(robot, world, g.q, X_WT_contact, kClosed, Allowed::fingertips_on_object, r.speed_mps, {},
                                to_contact);
   if (c.status != PlanStatus::SUCCESS) return done(c.status, c.message);
   to_contact.goal_tolerance_rad = kContactTolerance;
@@ -163,16 +161,16 @@ Plan plan_push(RobotModel& robot, const CollisionWorld& world, const Joints& sta
   // The push moves the object, so where it was says nothing about the hand from here
   // on: the push and the retreat are checked against the scene alone.
   Segment push{Segment::Kind::trajectory, "push", {}, 0};
-  const Goal p = straight_line(robot, world, c.q, end, kClosed, Allowed::object_ignored, r.speed_mps, {}, push);
+  const Goal p = straight_line(robot, world, c.q, X_WT_end, kClosed, Allowed::object_ignored, r.speed_mps, {}, push);
   if (p.status != PlanStatus::SUCCESS) return done(p.status, p.message);
   push.goal_tolerance_rad = kContactTolerance;
   plan.segments.push_back(std::move(push));
   if (r.retreat_m > 0) {
     // Up and off the object.
-    Eigen::Isometry3d away = end;
-    away.translation().z() += r.retreat_m;
+    Eigen::Isometry3d X_WT_away = X_WT_end;
+    X_WT_away.translation().z() += r.retreat_m;
     Segment retreat{Segment::Kind::trajectory, "retreat", {}, 0};
-    const Goal a = straight_line(robot, world, p.q, away, kClosed, Allowed::object_ignored, r.speed_mps, {}, retreat);
+    const Goal a = straight_line(robot, world, p.q, X_WT_away, kClosed, Allowed::object_ignored, r.speed_mps, {}, retreat);
     if (a.status != PlanStatus::SUCCESS) return done(a.status, a.message);
     retreat.goal_tolerance_rad = kContactTolerance;
     plan.segments.push_back(std::move(retreat));
@@ -185,15 +183,17 @@ Plan plan_grasp(RobotModel& robot, const CollisionWorld& world, const Joints& st
   const auto t0 = Clock::now();
   Plan plan;
   auto done = [&](PlanStatus s, std::string msg) { return finish(plan, s, std::move(msg), t0); };
-  if (!r.tcp.matrix().allFinite() || !(r.opening_m > 0 && r.opening_m <= 0.08) || !(r.approach_m >= 0) ||
+  if (!r.tcp.matrix().allFinite() || !(r.opening_m > 0 && r.opening_m <= robot.gripper().stroke_m) || !(r.approach_m >= 0) ||
       !(r.lift_m >= 0))
-    return done(PlanStatus::INVALID_REQUEST, "grasp needs a finite pose, an opening in (0, 0.08] m and non-negative distances");
-  Eigen::Isometry3d pre = r.tcp;
-  pre.translation() -= r.approach_m * r.tcp.linear().col(2);
-  Eigen::Isometry3d lifted = r.tcp;
-  lifted.translation().z() += r.lift_m;
+    return done(PlanStatus::INVALID_REQUEST, "grasp needs a finite pose, an opening in (0, " +
+                                                 std::to_string(robot.gripper().stroke_m) +
+                                                 "] m (the stroke) and non-negative distances");
+  Eigen::Isometry3d X_WT_pre = r.tcp;
+  X_WT_pre.translation() -= r.approach_m * r.tcp.linear().col(2);
+  Eigen::Isometry3d X_WT_lifted = r.tcp;
+  X_WT_lifted.translation().z() += r.lift_m;
 
-  const Goal g = solve_goal(robot, world, pre, start, r.opening_m, Allowed::nothing, options.seed);
+  const Goal g = solve_goal(robot, world, X_WT_pre, start, r.opening_m, Allowed::nothing, options.seed);
   if (g.status != PlanStatus::SUCCESS) return done(g.status, "pre-grasp pose: " + g.message);
   PlannerOptions free = options;
   free.finger_width_m = r.opening_m;
@@ -211,7 +211,7 @@ Plan plan_grasp(RobotModel& robot, const CollisionWorld& world, const Joints& st
   plan.segments.push_back(std::move(approach));
   plan.segments.push_back({Segment::Kind::gripper, "close", {}, 0.0});
   Segment lift{Segment::Kind::trajectory, "lift", {}, 0};
-  const Goal l = straight_line(robot, world, a.q, lifted, 0.0, Allowed::object_ignored, r.speed_mps, {}, lift);
+  const Goal l = straight_line(robot, world, a.q, X_WT_lifted, 0.0, Allowed::object_ignored, r.speed_mps, {}, lift);
   if (l.status != PlanStatus::SUCCESS) return done(l.status, l.message);
   lift.goal_tolerance_rad = kContactTolerance;  // the load sags the arm a little
   plan.segments.push_back(std::move(lift));

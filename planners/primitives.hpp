@@ -40,7 +40,7 @@ struct PushRequest {
 
 struct GraspRequest {
   Eigen::Isometry3d tcp = Eigen::Isometry3d::Identity();  // TCP pose at the grasp; its z axis approaches
-  double opening_m = 0.08;    // finger opening before closing
+  double opening_m = 0;       // finger opening before closing, in (0, the stroke]
   double approach_m = 0.10;   // pre-grasp distance back along the approach axis
   double lift_m = 0.15;       // straight up after closing
   double speed_mps = 0.05;

@@ -18,7 +18,8 @@ Eigen::Isometry3d pose_of(const mjtNum* pos, const mjtNum* mat) {
 
 }  // namespace
 
-RobotModel::RobotModel(const std::string& robot_xml) {
+RobotModel::RobotModel(const std::string& robot_xml, const GripperFacts& gripper) : gripper_(gripper) {
+  require_valid(gripper);
   char error[1024] = "";
   m_ = mj_loadXML(robot_xml.c_str(), nullptr, error, sizeof error);
   if (!m_) throw std::runtime_error("cannot load " + robot_xml + ": " + error);

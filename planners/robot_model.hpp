@@ -12,6 +12,8 @@
 #include <Eigen/Geometry>
 #include <mujoco/mujoco.h>
 
+#include "planners/gripper_facts.hpp"
+
 namespace exg::planners {
 
 constexpr int kDof = 7;
@@ -42,7 +44,7 @@ class RobotModel {
  public:
   // @throws std::runtime_error with MuJoCo's message, or when the MJCF lacks the
   //         Panda's joints, fingers or TCP site.
-  explicit RobotModel(const std::string& robot_xml);
+  explicit RobotModel(const std::string& robot_xml, const GripperFacts& gripper = default_gripper());
   ~RobotModel();
   RobotModel(const RobotModel&) = delete;
   RobotModel& operator=(const RobotModel&) = delete;
@@ -53,7 +55,9 @@ class RobotModel {
 
   // Sets the configuration (finger opening in m, both fingers together) and computes
   // every body's and geom's pose. Queries below refer to the last call.
-  void set(const Joints& q, double finger_width_m = 0.08);
+  void set(const Joints& q, double finger_width_m);
+  void set(const Joints& q) { set(q, gripper_.stroke_m); }  // fingers fully open
+  const GripperFacts& gripper() const { return gripper_; }
   Eigen::Isometry3d tcp() const;  // tool centre point, in the robot base frame
   Eigen::Isometry3d geom_pose(int geom) const;
   // 6 x 7 Jacobian of the TCP: linear rows first, then angular, in the base frame.
@@ -76,6 +80,7 @@ class RobotModel {
  private:
   bool solve_from(const Eigen::Isometry3d& target, Joints& q, const IkOptions& o);
 
+  GripperFacts gripper_;
   mjModel* m_ = nullptr;
   mjData* d_ = nullptr;
   std::array<int, kDof> qpos_{}, dof_{};

@@ -89,3 +89,5 @@ add_test(NAME reposer_learned_plugin_is_runtime_only
 # Every reposer against one contract (last, so that adding it moved no other test's domain).
 exg_add_test(reposer_contract_test SOURCES components/reposing/reposer_contract_test.cpp
   LIBS exg_reposer_mpc_lib exg_reposer_policy_lib exg_pose_reasoner_lib exg_sim_lib exg_perception_lib TIMEOUT 300)
+exg_add_test(facts_test SOURCES facts/facts_test.cpp LIBS exg_reposer_learned_lib exg_sim_lib exg_episode_machine_lib)
+exg_add_test(episode_machine_test SOURCES components/executive/episode_machine_test.cpp LIBS exg_episode_machine_lib)

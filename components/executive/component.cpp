@@ -17,9 +17,11 @@ class Executive : public component::Component {
     params().declare("plan_timeout_s", 120.0, "timeout of a motion plan (motion's own safety net is 60 s)", 0.1, 600.0);
     params().declare("max_grasp_attempts", int64_t{10}, "best grasps tried in turn when planning fails", 1.0, 100.0);
     params().declare("hold_s", 1.0, "the arm holds the lifted object still this long before judging the grasp", 0.0, 30.0);
-    params().declare("min_grasp_width_m", 0.01, "fingers closer than this after closing hold nothing", 0.0, 0.08);
+    params().declare("gripper_file", std::string(planners::kGripperFile), "the gripper's facts");
+    params().declare("min_grasp_width_m", 0.01, "fingers closer than this after closing hold nothing (below the stroke)",
+                     0.0, 1.0);
     params().declare("max_width_drift_m", 0.005, "the finger width may change this much through lift and hold", 0.0,
-                     0.08);
+                     1.0);
     params().declare("max_steps", int64_t{10}, "re-posing steps when the request does not say", 0.0, 100.0);
     params().declare("propose_timeout_s", 60.0, "timeout of a reposer's decision", 0.1, 600.0);
     params().declare("push_speed_mps", 0.08, "hand speed along a push", 0.005, 0.5);
@@ -32,6 +34,7 @@ class Executive : public component::Component {
 
  protected:
   CallbackReturn on_configure() override {
+    gripper_ = planners::load_gripper_facts(param<std::string>("gripper_file"));
     runner_ = std::make_unique<EpisodeRunner>(participant(), param<std::string>("manager"), full_name());
     service_ = make_service<RunEpisodeRequest, RunEpisodeReply>("run_episode", [this](const RunEpisodeRequest& r) {
       if (state() != component::State::ACTIVE) throw std::runtime_error("executive is not active");
@@ -39,6 +42,10 @@ class Executive : public component::Component {
         throw std::invalid_argument("reposer must be a kind name such as mpc, learned or none (got '" + r.reposer + "')");
       if (r.max_steps < 0 || r.max_steps > 100) throw std::invalid_argument("max_steps must be in [0, 100]");
       EpisodeOptions o;
+      o.gripper = gripper_;
+      if (param<double>("min_grasp_width_m") >= gripper_.stroke_m)
+        throw std::invalid_argument("min_grasp_width_m must be below the gripper's stroke (" +
+                                    std::to_string(gripper_.stroke_m) + " m)");
       o.service_timeout = std::chrono::milliseconds(static_cast<int64_t>(1000 * param<double>("service_timeout_s")));
       o.plan_timeout = std::chrono::milliseconds(static_cast<int64_t>(1000 * param<double>("plan_timeout_s")));
       o.max_grasp_attempts = param<int>("max_grasp_attempts");
@@ -69,6 +76,7 @@ class Executive : public component::Component {
   CallbackReturn on_shutdown() override { return on_cleanup(); }
 
  private:
+  planners::GripperFacts gripper_{};
   std::unique_ptr<EpisodeRunner> runner_;
   std::unique_ptr<dds::Service<RunEpisodeRequest, RunEpisodeReply>> service_;
 };

@@ -1,11 +1,6 @@
-// One episode as an explicit state machine over the system's services:
-//   reset -> capture -> perceive -> certify -> reason
-//   -> { detect grasps -> [plan grasp -> execute -> hold -> done]
-//        propose (reposer) -> plan push -> execute push -> capture -> perceive } x steps
-// Every stage is timed and has a timeout; the first failing stage names the
-// episode's failure reason. With reposer "none" there are no re-posing steps: the
-// episode grasps at once, the baseline. Otherwise the active reposer (the one
-// serving exg/reposer/propose) proposes each push.
+// The episode machine (episode_machine.hpp) over DDS: each of its calls is a service
+// call with its timeout, abandoned as soon as the lifecycle manager reports a
+// component lost.
 //
 // A component that the lifecycle manager reports lost cuts the attempt short: the
 // call in flight is abandoned, the episode waits for the manager to restore the
@@ -14,29 +9,17 @@
 // ends it with reason component_lost.
 #pragma once
 #include <chrono>
+#include <memory>
 #include <string>
 
-#include "components/executive/grasp_judgement.hpp"
+#include "components/executive/episode_machine.hpp"
 #include "components/lifecycle_manager/loss_watch.hpp"
 #include "exg/msg/types.hpp"
 #include "runtime/dds/service.hpp"
 
 namespace exg::executive {
 
-struct EpisodeOptions {
-  std::chrono::milliseconds service_timeout{30000};
-  std::chrono::milliseconds plan_timeout{120000};
-  std::chrono::milliseconds propose_timeout{60000};
-  int max_grasp_attempts = 10;  // best grasps tried in turn when planning fails
-  double hold_s = 1.0;          // the arm holds the lifted object still this long
-  GraspJudgement grasp_judgement;  // how the finger width says the object is held
-  int max_steps = 10;           // re-posing steps
-  double push_speed_mps = 0.08;
-  double push_standoff_m = 0.05;
-  std::chrono::milliseconds restore_timeout{60000};  // for a lost component to be restored
-};
-
-class EpisodeRunner {
+class EpisodeRunner : private EpisodeSystem {
  public:
   // `manager`: the lifecycle manager whose events say which components are lost
   // (empty: none; a lost component is then noticed only by a call's timeout).
@@ -49,12 +32,43 @@ class EpisodeRunner {
 
  private:
   msg::EpisodeResult attempt(uint64_t seed, const std::string& reposer, const EpisodeOptions& options);
-  // A call that gives up as soon as a component is lost during the attempt.
-  template <class Req, class Rep>
-  Rep call(dds::Client<Req, Rep>& client, Req req, std::chrono::milliseconds timeout) {
-    return client.call(std::move(req), timeout, abandon_);
+
+  msg::ResetReply reset(const msg::ResetRequest& r) override { return call(reset_, r, timeouts_.service_timeout); }
+  msg::CaptureReply capture(const msg::CaptureRequest& r) override {
+    return call(capture_, r, timeouts_.service_timeout);
+  }
+  msg::PerceiveReply perceive(const msg::PerceiveRequest& r) override {
+    return call(perceive_, r, timeouts_.service_timeout);
+  }
+  msg::DetectPlanarReply certify(const msg::DetectPlanarRequest& r) override {
+    return call(planar_, r, timeouts_.service_timeout);
+  }
+  msg::ReasonReply reason(const msg::ReasonRequest& r) override { return call(reason_, r, timeouts_.service_timeout); }
+  msg::Detect6DofReply detect_grasps(const msg::Detect6DofRequest& r) override {
+    return call(grasps_, r, timeouts_.service_timeout);
+  }
+  msg::ProposeReply propose(const msg::ProposeRequest& r) override {
+    return call(propose_, r, timeouts_.propose_timeout);
+  }
+  msg::PlanReply plan(const msg::PlanRequest& r) override { return call(plan_, r, timeouts_.plan_timeout); }
+  msg::ExecuteReply execute(const msg::ExecuteRequest& r) override {
+    return call(execute_, r, timeouts_.service_timeout);
   }
 
+  // A call that gives up as soon as a component is lost during the attempt; its
+  // failures as the machine knows them.
+  template <class Req, class Rep>
+  Rep call(dds::Client<Req, Rep>& client, const Req& req, std::chrono::milliseconds timeout) {
+    try {
+      return client.call(req, timeout, abandon_);
+    } catch (const dds::ServiceError& e) {
+      using Kind = dds::ServiceError::Kind;
+      if (e.kind() == Kind::abandoned) throw CallFailed(CallFailed::Why::component_lost, watch_->last_loss());
+      throw CallFailed(e.kind() == Kind::timeout ? CallFailed::Why::timeout : CallFailed::Why::unavailable, e.what());
+    }
+  }
+
+  EpisodeOptions timeouts_;  // the episode's, for the calls
   std::unique_ptr<lifecycle_manager::LossWatch> watch_;
   dds::Client<msg::ResetRequest, msg::ResetReply>::Abandon abandon_;
   dds::Client<msg::ResetRequest, msg::ResetReply> reset_;

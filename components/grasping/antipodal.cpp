@@ -5,6 +5,8 @@
 #include <random>
 #include <stdexcept>
 
+#include "planners/scene_facts.hpp"
+
 namespace exg::grasping {
 
 namespace {
@@ -60,8 +62,8 @@ class NormalGroups {
 
 HandModel::HandModel(planners::RobotModel& robot) : robot_(robot) {}
 
-GraspModels::GraspModels()
-    : robot(EXG_SOURCE_DIR "/models/panda.xml"), world(EXG_SOURCE_DIR "/models/scene.xml"), hand(robot) {}
+GraspModels::GraspModels(const planners::GripperFacts& gripper)
+    : robot(planners::kRobotFile, gripper), world(planners::kSceneFile), hand(robot) {}
 
 std::vector<planners::PlacedShape> HandModel::at(const Eigen::Isometry3d& tcp, double width) const {
   if (width != cached_width_) {
@@ -120,7 +122,7 @@ AntipodalContacts antipodal_contacts(const std::vector<float>& xyz, const std::v
       if (!(c > best_cos || (c == best_cos && best != n && j < best))) return;
       const Eigen::Vector3d d = P(j) - pi;
       const double t = d.dot(-ni);
-      if (t < 0.005 || t > p.stroke_m) return;
+      if (t < 0.005 || t > p.gripper.stroke_m) return;
       if ((d + t * ni).squaredNorm() > ray_radius_sq) return;
       best = j, best_cos = c;
     });
@@ -129,7 +131,7 @@ AntipodalContacts antipodal_contacts(const std::vector<float>& xyz, const std::v
     const Eigen::Vector3d axis = (pj - pi).normalized();  // closing line, from i to j
     const double c1 = ni.dot(-axis), c2 = unit_normals[best].dot(axis);
     if (c1 < cos_cone || c2 < cos_cone) continue;  // friction cones at both contacts
-    if ((pj - pi).norm() > p.stroke_m - 0.004) continue;
+    if ((pj - pi).norm() > p.gripper.stroke_m - 0.004) continue;
     out.pairs.push_back({pi, pj, axis.unitOrthogonal(), std::min(c1, c2)});
   }
   return out;
@@ -161,7 +163,7 @@ std::vector<Grasp6D> grasps_at(const AntipodalContacts& contacts, const Eigen::I
       g.tcp.linear().col(1) = axis;
       g.tcp.linear().col(2) = z;
       g.tcp.linear().col(0) = axis.cross(z);
-      g.tcp.translation() = mid + p.pad_centre_above_tcp_m * z;
+      g.tcp.translation() = mid + p.gripper.pad_centre_above_tcp_m * z;
       g.width = width;
       g.antipodality = c.antipodality;
       g.approach = up;
@@ -174,7 +176,7 @@ std::vector<Grasp6D> grasps_at(const AntipodalContacts& contacts, const Eigen::I
   std::vector<Grasp6D> out;
   for (const Grasp6D& g : scored) {
     if (p.max_grasps > 0 && static_cast<int>(out.size()) >= p.max_grasps) break;
-    if (!world.check_shapes(hand.at(g.tcp, std::min(p.stroke_m, g.width + 0.02)), true).collides) out.push_back(g);
+    if (!world.check_shapes(hand.at(g.tcp, std::min(p.gripper.stroke_m, g.width + 0.02)), true).collides) out.push_back(g);
   }
   return out;
 }

@@ -33,16 +33,15 @@ class HandModel {
 // The robot, the static scene and the hand, from models/ (one source of truth), as
 // the grasp sampler and the pose reasoner need them.
 struct GraspModels {
-  GraspModels();
+  explicit GraspModels(const planners::GripperFacts& gripper = planners::default_gripper());
   planners::RobotModel robot;
   planners::CollisionWorld world;
   HandModel hand;  // refers to `robot`
 };
 
 struct AntipodalParams {
-  double stroke_m = 0.08;
+  planners::GripperFacts gripper = planners::default_gripper();  // contacts meet the pads' middle
   double friction = 0.5;
-  double pad_centre_above_tcp_m = 0.018;  // contacts meet the pads' middle (models/panda.xml)
   int samples = 300;                      // first contacts drawn
   int approaches = 8;                     // approach directions tried around each closing axis
   double ray_radius_m = 0.004;            // how close to the closing line a second contact must be

@@ -1,8 +1,6 @@
 // grasping::Grasping — grasp detection over DDS. Serves exg/grasping/detect_planar
 // (the planar baseline that certifies an episode starts ungraspable) and
 // exg/grasping/detect_6dof (the antipodal sampler), both on perception's estimate.
-#include <yaml-cpp/yaml.h>
-
 #include "components/grasping/antipodal.hpp"
 #include "exg/msg/eigen.hpp"
 #include "components/grasping/planar.hpp"
@@ -17,7 +15,7 @@ using component::CallbackReturn;
 class Grasping : public component::Component {
  public:
   explicit Grasping(const component::ComponentOptions& o) : Component(o) {
-    params().declare("gripper_file", std::string(EXG_SOURCE_DIR "/bringup/params/gripper.yaml"), "the gripper's facts");
+    params().declare("gripper_file", std::string(planners::kGripperFile), "the gripper's facts");
     params().declare("friction", 0.5, "friction coefficient of the friction-cone test", 0.0, 5.0);
     params().declare("depth_m", 0.02, "planar grasps: fingertips this far below the local top", 0.0, 0.1);
     params().declare("centres", int64_t{150}, "planar grasps: candidate centres", 1.0, 100000.0);
@@ -29,9 +27,8 @@ class Grasping : public component::Component {
   CallbackReturn on_configure() override {
     planar_ = PlanarParams{};
     try {
-      const YAML::Node g = YAML::LoadFile(param<std::string>("gripper_file"));
-      planar_.gripper.stroke_m = g["stroke_m"].as<double>(planar_.gripper.stroke_m);
-    } catch (const YAML::Exception& e) {
+      planar_.gripper = planners::load_gripper_facts(param<std::string>("gripper_file"));
+    } catch (const std::exception& e) {
       return fail("gripper_file: " + std::string(e.what()));
     }
     planar_.friction = param<double>("friction");
@@ -48,9 +45,9 @@ class Grasping : public component::Component {
       rep.status.ok = true;
       return rep;
     });
-    models_ = std::make_unique<GraspModels>();
+    models_ = std::make_unique<GraspModels>(planar_.gripper);
     antipodal_ = AntipodalParams{};
-    antipodal_.stroke_m = planar_.gripper.stroke_m;
+    antipodal_.gripper = planar_.gripper;
     antipodal_.friction = planar_.friction;
     antipodal_.samples = param<int>("samples");
     six_dof_ = make_service<Detect6DofRequest, Detect6DofReply>("detect_6dof", [this](const Detect6DofRequest& r) {

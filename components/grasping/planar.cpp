@@ -17,7 +17,7 @@ std::vector<PlanarGrasp> detect_planar_grasps(const std::vector<float>& xyz, con
   auto P = [&](std::size_t i) { return Eigen::Vector3d(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]); };
   auto N = [&](std::size_t i) { return Eigen::Vector3d(normals[3 * i], normals[3 * i + 1], normals[3 * i + 2]); };
   const double cos_cone = std::cos(std::atan(p.friction));
-  const double half_w = p.gripper.finger_width_m / 2;
+  const double half_w = p.gripper.pad_width_m / 2;
   std::mt19937_64 rng(p.seed);
 
   for (int c = 0; c < p.centres; ++c) {
@@ -52,7 +52,7 @@ std::vector<PlanarGrasp> detect_planar_grasps(const std::vector<float>& xyz, con
       bool blocked = false;
       for (const auto& [s, i] : slab) {
         if (P(i).z() < tip_z) continue;
-        if ((s < lo && s > lo - p.gripper.finger_thickness_m) || (s > hi && s < hi + p.gripper.finger_thickness_m)) {
+        if ((s < lo && s > lo - p.gripper.pad_thickness_m) || (s > hi && s < hi + p.gripper.pad_thickness_m)) {
           blocked = true;
           break;
         }

@@ -10,17 +10,12 @@
 
 #include <Eigen/Core>
 
+#include "planners/gripper_facts.hpp"
+
 namespace exg::grasping {
 
-struct GripperGeometry {  // from bringup/params/gripper.yaml and models/panda.xml
-  double stroke_m = 0.08;
-  double finger_width_m = 0.02;      // pad extent across the closing direction
-  double finger_thickness_m = 0.016; // pad extent along the closing direction
-  double finger_length_m = 0.054;
-};
-
 struct PlanarParams {
-  GripperGeometry gripper;
+  planners::GripperFacts gripper = planners::default_gripper();
   double friction = 0.5;             // mu of the friction-cone test
   double depth_m = 0.02;             // how far below the local top the fingertips go
   double table_clearance_m = 0.004;  // fingertips at least this far above the support plane

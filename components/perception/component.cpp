@@ -19,9 +19,7 @@ class Perception : public component::Component {
  public:
   explicit Perception(const component::ComponentOptions& o) : Component(o) {
     auto& p = params();
-    p.declare("bin_center", std::vector<double>{0.5, 0.0}, "x, y of the bin's centre (m)");
-    p.declare("bin_inner_half_size", std::vector<double>{0.215, 0.26}, "half the bin's inside along x, y (m)", 0.0, 2.0);
-    p.declare("bin_floor_z", 0.01, "nominal height of the bin floor (m)", -1.0, 2.0);
+    p.declare("scene", std::string(planners::kSceneFile), "MJCF of the scene, whose bin perception crops to");
     p.declare("wall_margin_m", 0.003, "points this close to a wall are wall", 0.0, 0.05);
     p.declare("floor_margin_m", 0.002, "points this close to the floor are floor", 0.0, 0.05);
     p.declare("cluster_tolerance_m", 0.012, "Euclidean clustering distance", 0.001, 0.1);
@@ -38,13 +36,8 @@ class Perception : public component::Component {
 
  protected:
   CallbackReturn on_configure() override {
-    const auto c = param<std::vector<double>>("bin_center");
-    const auto h = param<std::vector<double>>("bin_inner_half_size");
-    if (c.size() != 2 || h.size() != 2) return fail("bin_center and bin_inner_half_size take two numbers each");
     params_ = PerceptionParams{};
-    params_.bin.center_x = c[0], params_.bin.center_y = c[1];
-    params_.bin.inner_half_x = h[0], params_.bin.inner_half_y = h[1];
-    params_.bin.floor_z = param<double>("bin_floor_z");
+    params_.bin = planners::load_scene_facts(param<std::string>("scene")).bin;
     read_thresholds();
     const sim::DepthSensorModel sensor = sim::load_depth_sensor(param<std::string>("depth_sensor_file"));
     axial_noise_at_1m_m_ = sensor.enabled ? sensor.axial_noise_at_1m_m : 0.0;

@@ -96,7 +96,7 @@ double median(std::vector<double> v) {
 }  // namespace
 
 double depth_sigma_at_bin(double axial_noise_at_1m_m, const std::vector<Eigen::Vector3d>& camera_origins,
-                          const BinGeometry& bin) {
+                          const planners::BinInside& bin) {
   const Eigen::Vector3d centre(bin.center_x, bin.center_y, bin.floor_z);
   double farthest = 0;
   for (const auto& o : camera_origins) farthest = std::max(farthest, (o - centre).norm());
@@ -270,7 +270,7 @@ ObjectEstimate estimate_object(const std::vector<float>& xyz, const PerceptionPa
   if (xyz.size() / 3 > p.max_points)
     throw PerceptionError("the cloud has " + std::to_string(xyz.size() / 3) + " points, more than the limit of " +
                           std::to_string(p.max_points));
-  const BinGeometry& b = p.bin;
+  const planners::BinInside& b = p.bin;
   auto inside = pcl::make_shared<Cloud>();
   std::size_t finite = 0;
   for (std::size_t i = 0; i + 2 < xyz.size(); i += 3) {
@@ -278,7 +278,7 @@ ObjectEstimate estimate_object(const std::vector<float>& xyz, const PerceptionPa
     if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) continue;
     ++finite;
     // Just inside the walls: their outer faces and tops are not the bin's inside.
-    if (std::abs(x - b.center_x) > b.inner_half_x + 0.004 || std::abs(y - b.center_y) > b.inner_half_y + 0.004) continue;
+    if (std::abs(x - b.center_x) > b.half_x + 0.004 || std::abs(y - b.center_y) > b.half_y + 0.004) continue;
     if (z < b.floor_z - 0.02 || z > b.floor_z + p.max_height_m) continue;
     inside->push_back(pcl::PointXYZ(x, y, z));
   }
@@ -295,8 +295,8 @@ ObjectEstimate estimate_object(const std::vector<float>& xyz, const PerceptionPa
     if (plane_along(near, Eigen::Vector3f::UnitZ(), true, widened(0.0015, 1.5, p), n, off).size() > 100)
       floor_z = n.z() > 0 ? off : -off;
   }
-  double wall[4] = {b.center_x + b.inner_half_x, b.center_x - b.inner_half_x, b.center_y + b.inner_half_y,
-                    b.center_y - b.inner_half_y};
+  double wall[4] = {b.center_x + b.half_x, b.center_x - b.half_x, b.center_y + b.half_y,
+                    b.center_y - b.half_y};
   for (int w = 0; w < 4; ++w) {
     const int axis = w < 2 ? 0 : 1;
     auto near = pcl::make_shared<Cloud>();

@@ -12,17 +12,12 @@
 
 #include <Eigen/Geometry>
 
+#include "planners/scene_facts.hpp"
+
 namespace exg::perception {
 
-struct BinGeometry {  // nominal, from models/scene.xml
-  double center_x = 0.5, center_y = 0.0;
-  double inner_half_x = 0.215, inner_half_y = 0.26;
-  double floor_z = 0.01;
-  double wall_top_z = 0.107;
-};
-
 struct PerceptionParams {
-  BinGeometry bin;
+  planners::BinInside bin = planners::default_scene().bin;  // nominal: RANSAC refines the floor and walls
   double wall_margin_m = 0.003;      // points this close to a wall's inner face are wall
   double floor_margin_m = 0.002;     // ... or to the floor plane (the sim's depth is exact; raise for real sensors)
   double max_height_m = 0.35;        // above the floor; the hand above the bin is ignored
@@ -41,7 +36,7 @@ struct PerceptionParams {
 // The axial noise at the bin of cameras at `camera_origins` whose sigma is
 // `axial_noise_at_1m_m` * z^2: that of the farthest camera, the noisiest.
 double depth_sigma_at_bin(double axial_noise_at_1m_m, const std::vector<Eigen::Vector3d>& camera_origins,
-                          const BinGeometry& bin);
+                          const planners::BinInside& bin);
 
 struct ObjectEstimate {
   std::vector<float> visible;          // xyz of the object's observed points

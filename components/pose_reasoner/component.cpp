@@ -17,12 +17,16 @@ class PoseReasoner : public component::Component {
     params().declare("yaw_samples", int64_t{4}, "yaws tried per resting face, over a half turn", 1.0, 90.0);
     params().declare("grasps_checked", int64_t{12}, "best grasps tried for reachability per pose", 1.0, 1000.0);
     params().declare("friction", 0.5, "friction coefficient of the antipodal test", 0.0, 5.0);
+    params().declare("gripper_file", std::string(planners::kGripperFile), "the gripper's facts");
+    params().declare("scene", std::string(planners::kSceneFile), "MJCF of the scene, whose bin the goal stays in");
   }
 
  protected:
   CallbackReturn on_configure() override {
-    models_ = std::make_unique<grasping::GraspModels>();
     params_ = ReasonerParams{};
+    params_.sampler.gripper = planners::load_gripper_facts(param<std::string>("gripper_file"));
+    params_.bin = planners::load_scene_facts(param<std::string>("scene")).bin;
+    models_ = std::make_unique<grasping::GraspModels>(params_.sampler.gripper);
     params_.yaw_samples = param<int>("yaw_samples");
     params_.grasps_checked = param<int>("grasps_checked");
     params_.sampler.friction = param<double>("friction");

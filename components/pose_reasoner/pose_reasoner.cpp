@@ -38,10 +38,10 @@ grasping::AntipodalContacts box_contacts(const Eigen::Vector3d& size, const gras
   return grasping::antipodal_contacts(xyz, normals, sampler);
 }
 
-GoalDecision reason_goal(const Eigen::Isometry3d& box_pose, const Eigen::Vector3d& size, planners::RobotModel& robot,
+GoalDecision reason_goal(const Eigen::Isometry3d& X_WB, const Eigen::Vector3d& size, planners::RobotModel& robot,
                          planners::CollisionWorld& world, const grasping::HandModel& hand, const ReasonerParams& p) {
   GoalDecision out;
-  const Eigen::Matrix3d R0 = box_pose.linear();
+  const Eigen::Matrix3d R_WB = X_WB.linear();
   grasping::AntipodalParams sampler = p.sampler;
   sampler.max_grasps = p.grasps_checked;  // only those are tried for reachability
   const auto contacts = box_contacts(size, sampler);
@@ -49,21 +49,21 @@ GoalDecision reason_goal(const Eigen::Isometry3d& box_pose, const Eigen::Vector3
   for (int axis = 0; axis < 3; ++axis) {
     for (const int sign : {-1, 1}) {
       // Rotate the box so its face (axis, sign) points down, the least rotation that does.
-      const Eigen::Vector3d n = R0.col(axis) * sign;
+      const Eigen::Vector3d n = R_WB.col(axis) * sign;
       const Eigen::Quaterniond tilt = Eigen::Quaterniond::FromTwoVectors(n, Eigen::Vector3d(0, 0, -1));
       const double height = size[axis];
       for (int k = 0; k < p.yaw_samples; ++k) {
         const double yaw = M_PI * k / p.yaw_samples;
         CandidatePose c;
         c.face = face_name(axis, sign);
-        const Eigen::Matrix3d R = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * tilt.toRotationMatrix() * R0;
+        const Eigen::Matrix3d R_WC = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * tilt.toRotationMatrix() * R_WB;
         // Footprint at this orientation; keep the box where it is, moved inside the bin if needed.
         Eigen::Vector3d ext = Eigen::Vector3d::Zero();
-        for (int j = 0; j < 3; ++j) ext += (R.col(j) * size[j] / 2).cwiseAbs();
-        Eigen::Vector3d centre = box_pose.translation();
+        for (int j = 0; j < 3; ++j) ext += (R_WC.col(j) * size[j] / 2).cwiseAbs();
+        Eigen::Vector3d centre = X_WB.translation();
         const double room_x = p.bin.half_x - ext.x(), room_y = p.bin.half_y - ext.y();
-        c.pose.linear() = R;
-        c.rotation_rad = rotation_between(R, R0);
+        c.pose.linear() = R_WC;
+        c.rotation_rad = rotation_between(R_WC, R_WB);
         if (room_x < 0 || room_y < 0) {
           c.rejected = "does not fit in the bin at this yaw";
           out.candidates.push_back(c);
@@ -98,7 +98,7 @@ GoalDecision reason_goal(const Eigen::Isometry3d& box_pose, const Eigen::Vector3
         for (std::size_t g = 0; g < grasps.size() && static_cast<int>(g) < p.grasps_checked; ++g) {
           const auto q = robot.inverse(grasps[g].tcp, planners::RobotModel::kHome);
           if (!q) continue;
-          robot.set(*q, std::min(p.sampler.stroke_m, grasps[g].width + 0.02));
+          robot.set(*q, std::min(p.sampler.gripper.stroke_m, grasps[g].width + 0.02));
           if (world.check(robot, planners::Allowed::fingertips_on_object).collides) {
             ++colliding;
             continue;

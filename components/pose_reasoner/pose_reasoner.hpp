@@ -13,15 +13,12 @@
 #include "components/grasping/antipodal.hpp"
 #include "planners/collision_world.hpp"
 #include "planners/robot_model.hpp"
+#include "planners/scene_facts.hpp"
 
 namespace exg::pose_reasoner {
 
-struct BinInside {  // nominal, from models/scene.xml
-  double center_x = 0.5, center_y = 0.0, half_x = 0.215, half_y = 0.26, floor_z = 0.01;
-};
-
 struct ReasonerParams {
-  BinInside bin;
+  planners::BinInside bin = planners::default_scene().bin;
   int yaw_samples = 4;          // per resting face, over a half turn (boxes are symmetric)
   int grasps_checked = 12;      // best sampled grasps tried for reachability per pose
   double tie_margin = 0.1;      // scores within this fraction count as tied
@@ -51,8 +48,8 @@ struct GoalDecision {
 // weighed (grasping::grasps_at).
 grasping::AntipodalContacts box_contacts(const Eigen::Vector3d& size, const grasping::AntipodalParams& sampler);
 
-// `box_pose` and `box_size` are perception's fitted box (the completed object).
-GoalDecision reason_goal(const Eigen::Isometry3d& box_pose, const Eigen::Vector3d& box_size,
+// X_WB (the box in the world) and `box_size` are perception's fitted box (the completed object).
+GoalDecision reason_goal(const Eigen::Isometry3d& X_WB, const Eigen::Vector3d& box_size,
                          planners::RobotModel& robot, planners::CollisionWorld& world,
                          const grasping::HandModel& hand, const ReasonerParams& params = {});
 

@@ -7,6 +7,7 @@
 #include <mujoco/mujoco.h>
 
 #include "components/reposing/goal_flow.hpp"
+#include "planners/scene_facts.hpp"
 
 namespace exg::reposer_learned {
 
@@ -51,6 +52,8 @@ std::vector<std::size_t> draw(std::size_t n, int count, std::mt19937_64& rng) {
 }  // namespace
 
 ScenePoints sample_scene_points(const std::vector<planners::StaticGeom>& statics, const SceneSampling& s) {
+  const planners::BinInside bin = planners::scene_facts(statics).bin;
+  const Eigen::Vector2d centre(bin.center_x, bin.center_y);
   ScenePoints out;
   std::mt19937_64 rng(s.seed);
   std::uniform_real_distribution<double> unit(-1, 1);
@@ -60,7 +63,7 @@ ScenePoints sample_scene_points(const std::vector<planners::StaticGeom>& statics
       const auto count = static_cast<int>(f.area() * s.density);
       for (int i = 0; i < count; ++i) {
         const Eigen::Vector3d p = f.center + unit(rng) * f.u + unit(rng) * f.v;
-        if (((p.head<2>() - s.center).array().abs() > s.half.array()).any()) continue;
+        if (((p.head<2>() - centre).array().abs() > s.half.array()).any()) continue;
         const bool buried = std::any_of(statics.begin(), statics.end(), [&](const planners::StaticGeom& other) {
           return &other != &g && other.type == mjGEOM_BOX && inside_box(other, p, 1e-4);
         });

@@ -45,8 +45,7 @@ struct ScenePoints {
 };
 struct SceneSampling {
   double density = 40000;                              // points per square metre
-  Eigen::Vector2d center = Eigen::Vector2d(0.5, 0.0);  // where the bin is (models/scene.xml) ...
-  Eigen::Vector2d half = Eigen::Vector2d(0.4, 0.45);   // ... and how far around it to sample
+  Eigen::Vector2d half = Eigen::Vector2d(0.4, 0.45);   // how far around the bin's centre to sample
   uint64_t seed = 7;
 };
 // Points over the faces of the scene's box geoms within the sampled region, but not

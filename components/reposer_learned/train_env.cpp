@@ -11,29 +11,36 @@ namespace exg::reposer_learned {
 TrainEnv::TrainEnv(const EnvParams& params)
     : params_(params),
       statics_(planners::load_scene_statics(params.scene)),
+      bin_(planners::scene_facts(statics_).bin),
       scene_(sample_scene_points(statics_)),
+      models_(params.gripper),
       hand_(models_.hand.at(Eigen::Isometry3d::Identity(), 0.0)),
       grasp_world_(std::make_unique<planners::CollisionWorld>(params.scene)) {}
 
 TrainEnv::~TrainEnv() = default;
 
 bool TrainEnv::reset(uint64_t seed) {
-  spec_ = sim::sample_episode(seed, params_.ranges);
+  spec_ = sim::sample_episode(seed, params_.ranges, bin_);
   rng_.seed(seed);
   size_ = Eigen::Vector3d(spec_.size[0], spec_.size[1], spec_.size[2]);
   Eigen::Isometry3d start = Eigen::Isometry3d::Identity();
   start.translation() = Eigen::Vector3d(spec_.position[0], spec_.position[1], spec_.position[2]);
   start.linear() = Eigen::AngleAxisd(spec_.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   models_.world.set_object({start, size_});
-  const auto decision = pose_reasoner::reason_goal(start, size_, models_.robot, models_.world, models_.hand);
+  pose_reasoner::ReasonerParams reasoner;
+  reasoner.bin = bin_;
+  reasoner.sampler.gripper = params_.gripper;
+  const auto decision = pose_reasoner::reason_goal(start, size_, models_.robot, models_.world, models_.hand, reasoner);
   if (!decision.found) return false;
   goal_ = decision.goal.pose;
-  graspable_ = params_.end_when_graspable ? reposer_mpc::grasp_check(models_.hand, *grasp_world_, size_) : nullptr;
+  graspable_ = params_.end_when_graspable
+                   ? reposer_mpc::grasp_check(models_.hand, *grasp_world_, size_, reasoner.sampler)
+                   : nullptr;
 
   reposer_mpc::NominalPhysics physics;  // the episode's own: the training sim is randomised like the benchmark
   physics.density = spec_.density;
   physics.friction = spec_.friction;
-  physics.pad_friction = params_.pad_friction;
+  physics.pad_friction = params_.gripper.pad_friction;
   data_.reset();
   model_ = std::make_unique<reposer_mpc::InternalModel>(statics_, hand_, size_, physics, params_.timestep_s);
   data_ = std::make_unique<reposer_mpc::InternalModel::Data>(*model_);
@@ -55,10 +62,9 @@ void TrainEnv::observe() { obs_ = observation_at(pose_); }
 bool TrainEnv::on_floor(const Eigen::Isometry3d& pose) const {
   double low = pose.translation().z();
   for (int i = 0; i < 3; ++i) low -= std::abs(pose.linear()(2, i)) * size_(i) / 2;
-  const sim::BinGeometry bin;
-  const Eigen::Vector2d from_center = pose.translation().head<2>() - Eigen::Vector2d(bin.center_x, bin.center_y);
-  return std::abs(low - bin.floor_z) < 0.015 && std::abs(from_center.x()) < bin.inner_half_x &&
-         std::abs(from_center.y()) < bin.inner_half_y;
+  const Eigen::Vector2d from_center = pose.translation().head<2>() - Eigen::Vector2d(bin_.center_x, bin_.center_y);
+  return std::abs(low - bin_.floor_z) < 0.015 && std::abs(from_center.x()) < bin_.half_x &&
+         std::abs(from_center.y()) < bin_.half_y;
 }
 
 int TrainEnv::nearest_point(const Eigen::Vector3d& contact) const {
@@ -77,7 +83,7 @@ std::optional<std::pair<int, std::array<float, 3>>> TrainEnv::demonstration(repo
   reposer_mpc::ObjectView view;
   view.pose = pose_;
   view.size = size_;
-  view.floor_z = sim::BinGeometry{}.floor_z;
+  view.floor_z = bin_.floor_z;
   for (int i = 0; i < obs_.object_points; ++i) {
     const auto k = static_cast<std::size_t>(i);
     for (int j = 0; j < 3; ++j) {

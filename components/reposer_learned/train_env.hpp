@@ -23,12 +23,14 @@
 #include "components/reposer_mpc/internal_model.hpp"
 #include "components/reposer_mpc/mpc.hpp"
 #include "components/sim/episode.hpp"
+#include "planners/gripper_facts.hpp"
+#include "planners/scene_facts.hpp"
 
 namespace exg::reposer_learned {
 
 struct EnvParams {
-  std::string scene = EXG_SOURCE_DIR "/models/scene.xml";
-  double pad_friction = 1.5;          // bringup/params/gripper.yaml
+  std::string scene = planners::kSceneFile;
+  planners::GripperFacts gripper = planners::default_gripper();
   sim::EpisodeRanges ranges;          // the benchmark's boxes and physics
   ObservationParams observation;
   ActionScale scale;
@@ -111,6 +113,7 @@ class TrainEnv {
 
   EnvParams params_;
   std::vector<planners::StaticGeom> statics_;
+  planners::BinInside bin_;
   ScenePoints scene_;
   grasping::GraspModels models_;
   std::vector<planners::PlacedShape> hand_;

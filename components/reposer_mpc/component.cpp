@@ -2,7 +2,6 @@
 // own (mpc_reposer.hpp), served as every reposer is (reposing::ReposerComponent):
 // perception's object, the goal pose and the arm's joints in, the push to make out.
 // It never reads the ground truth; mass and friction are nominal parameters.
-#include <yaml-cpp/yaml.h>
 
 #include "components/reposer_mpc/mpc_reposer.hpp"
 #include "components/reposing/reposer_component.hpp"
@@ -15,7 +14,7 @@ class ReposerMpc : public reposing::ReposerComponent<MpcReposer> {
   explicit ReposerMpc(const component::ComponentOptions& o) : ReposerComponent(o, "mpc") {
     auto& p = params();
     p.declare("scene", std::string(EXG_SOURCE_DIR "/models/scene.xml"), "MJCF of the static scene");
-    p.declare("gripper_file", std::string(EXG_SOURCE_DIR "/bringup/params/gripper.yaml"), "the gripper's facts");
+    p.declare("gripper_file", std::string(planners::kGripperFile), "the gripper's facts");
     p.declare("rollouts", int64_t{96}, "model rollouts per decision (0: the time budget alone)", 0.0, 1e6);
     p.declare("time_budget_s", 0.0,
               "wall-clock limit per decision (0: none; a decision then repeats exactly, whatever the load)", 0.0, 60.0);
@@ -43,16 +42,12 @@ class ReposerMpc : public reposing::ReposerComponent<MpcReposer> {
  protected:
   std::unique_ptr<MpcReposer> make_reposer() override {
     NominalPhysics physics;
-    try {
-      const YAML::Node g = YAML::LoadFile(param<std::string>("gripper_file"));
-      physics.pad_friction = g["pad_friction"].as<double>(physics.pad_friction);
-    } catch (const YAML::Exception& e) {
-      throw std::runtime_error("gripper_file: " + std::string(e.what()));
-    }
+    const planners::GripperFacts gripper = planners::load_gripper_facts(param<std::string>("gripper_file"));
+    physics.pad_friction = gripper.pad_friction;
     physics.density = param<double>("density");
     physics.friction = param<double>("friction");
     check_push_range();
-    return std::make_unique<MpcReposer>(param<std::string>("scene"), physics);
+    return std::make_unique<MpcReposer>(param<std::string>("scene"), physics, gripper);
   }
 
   void apply_live_parameters(MpcReposer& r) override {

@@ -14,6 +14,7 @@
 
 #include "components/reposing/reposer.hpp"
 #include "planners/collision_world.hpp"
+#include "planners/gripper_facts.hpp"
 #include "planners/scene_statics.hpp"
 
 namespace exg::reposer_mpc {
@@ -22,7 +23,7 @@ namespace exg::reposer_mpc {
 struct NominalPhysics {
   double density = 110;            // kg/m^3, the middle of the sim's range
   double friction = 0.55;          // table and bin sliding friction
-  double pad_friction = 1.5;       // the finger pads (bringup/params/gripper.yaml)
+  double pad_friction = planners::default_gripper().pad_friction;  // the finger pads
   // N/m of the servos that move the hand: the arm presses about this hard past a contact
   // (`exg_bench_reposer stiffness`: 48 N at 4 cm into a box held by a wall).
   double pusher_stiffness = 1200;

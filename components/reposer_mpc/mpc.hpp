@@ -14,6 +14,7 @@
 
 #include "components/reposer_mpc/internal_model.hpp"
 #include "components/reposing/goal_flow.hpp"
+#include "planners/scene_facts.hpp"
 
 namespace exg::reposer_mpc {
 
@@ -52,7 +53,7 @@ struct ObjectView {
   Eigen::Vector3d size = Eigen::Vector3d::Zero();
   std::vector<float> surface;          // completed surface points, world, x y z ...
   std::vector<float> surface_normals;  // their outward normals
-  double floor_z = 0.01;               // the support plane it rests on
+  double floor_z = planners::default_scene().bin.floor_z;  // the support plane it rests on (perception measures it)
 };
 
 // Empty when the arm can carry out `action`'s approach, contact and push, else why not.

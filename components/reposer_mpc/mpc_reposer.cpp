@@ -9,9 +9,11 @@
 
 namespace exg::reposer_mpc {
 
-MpcReposer::MpcReposer(const std::string& scene_xml, const NominalPhysics& physics)
+MpcReposer::MpcReposer(const std::string& scene_xml, const NominalPhysics& physics,
+                       const planners::GripperFacts& gripper)
     : physics_(physics),
       statics_(planners::load_scene_statics(scene_xml)),
+      models_(gripper),
       grasp_world_(scene_xml),
       hand_(models_.hand.at(Eigen::Isometry3d::Identity(), 0.0)) {}
 

@@ -14,8 +14,10 @@ namespace exg::reposer_mpc {
 
 class MpcReposer : public reposing::Reposer {
  public:
+  // The hand in `models_` is `gripper`'s; the model's pads have `physics.pad_friction`.
   // @throws std::runtime_error when the scene cannot be loaded.
-  MpcReposer(const std::string& scene_xml, const NominalPhysics& physics);
+  MpcReposer(const std::string& scene_xml, const NominalPhysics& physics,
+             const planners::GripperFacts& gripper = planners::default_gripper());
 
   // Read at each decision; `params.seed` is mixed with each problem's rng_seed and the
   // rollouts push at the problem's speed.

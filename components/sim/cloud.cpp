@@ -24,10 +24,10 @@ using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 // the pairing repeats with a narrowing gate. A wall is only paired from the side
 // whose face the camera can see: its other face is a wall's thickness away.
 Eigen::Matrix4f fixture_registration(const Cloud& cloud, const std::array<double, 3>& camera, const CloudOptions& o) {
-  const BinGeometry& b = o.bin;
-  const double x_hi = b.center_x + b.inner_half_x, x_lo = b.center_x - b.inner_half_x;
-  const double y_hi = b.center_y + b.inner_half_y, y_lo = b.center_y - b.inner_half_y;
-  const double inset = 0.02, z_wall_lo = b.floor_z + inset, z_wall_hi = o.bin_wall_top_z - 0.01;
+  const planners::BinInside& b = o.bin;
+  const double x_hi = b.center_x + b.half_x, x_lo = b.center_x - b.half_x;
+  const double y_hi = b.center_y + b.half_y, y_lo = b.center_y - b.half_y;
+  const double inset = 0.02, z_wall_lo = b.floor_z + inset, z_wall_hi = o.bin.wall_top_z - 0.01;
   const std::size_t stride = std::max<std::size_t>(1, cloud.size() / 30000);
   Eigen::Matrix4f total = Eigen::Matrix4f::Identity();
   pcl::registration::TransformationEstimationPointToPlaneLLS<pcl::PointNormal, pcl::PointNormal, float> estimate;

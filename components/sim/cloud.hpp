@@ -20,8 +20,7 @@ struct CloudOptions {
   // Align each camera's points to the bin's known planes (point-to-plane ICP): for
   // cameras whose extrinsics are off by a few millimetres and a fraction of a degree.
   bool register_cameras = false;
-  BinGeometry bin;                              // where the fixture is
-  double bin_wall_top_z = 0.107;
+  planners::BinInside bin = planners::default_scene().bin;  // where the fixture is
   double register_gate_m = 0.015;               // a point this near a plane is on it (first pass)
 };
 

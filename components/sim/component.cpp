@@ -4,11 +4,11 @@
 // only: at each reset, every state_period_s of sim time while a command runs, and
 // after it, so the evaluator can judge a hold all the way through). The physics only advance while a command runs, as fast as the CPU allows
 // unless real_time is set.
-#include <yaml-cpp/yaml.h>
 
 #include "components/sim/cloud.hpp"
 #include "components/sim/commands.hpp"
 #include "components/sim/depth_noise.hpp"
+#include "planners/scene_facts.hpp"
 #include "runtime/component/registry.hpp"
 
 namespace exg::sim {
@@ -36,19 +36,6 @@ msg::RobotState to_msg(const RobotStateData& s) {
   return m;
 }
 
-GripperParams read_gripper(const std::string& path) {
-  YAML::Node n;
-  try {
-    n = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error("gripper parameter file " + path + ": " + e.what());
-  }
-  GripperParams g;
-  g.stroke_m = n["stroke_m"].as<double>(g.stroke_m);
-  g.grip_force_N = n["grip_force_N"].as<double>(g.grip_force_N);
-  g.pad_friction = n["pad_friction"].as<double>(g.pad_friction);
-  return g;
-}
 
 }  // namespace
 
@@ -56,8 +43,8 @@ class Sim : public component::Component {
  public:
   explicit Sim(const component::ComponentOptions& o) : Component(o) {
     auto& p = params();
-    p.declare("scene", std::string(EXG_SOURCE_DIR "/models/scene.xml"), "MJCF of the scene");
-    p.declare("gripper_file", std::string(EXG_SOURCE_DIR "/bringup/params/gripper.yaml"), "the gripper's facts");
+    p.declare("scene", std::string(planners::kSceneFile), "MJCF of the scene");
+    p.declare("gripper_file", std::string(planners::kGripperFile), "the gripper's facts");
     p.declare("camera_width", int64_t{640}, "pixels across each depth image", 16.0, 1280.0);
     p.declare("camera_height", int64_t{480}, "pixels down each depth image", 16.0, 960.0);
     p.declare("cameras", std::vector<std::string>{}, "cameras to render (empty: all of the scene's)");
@@ -90,10 +77,12 @@ class Sim : public component::Component {
     }
     ranges_.wall_probability = param<double>("wall_probability");
     sensor_ = load_depth_sensor(param<std::string>("depth_sensor_file"));
-    world_ = std::make_unique<World>(param<std::string>("scene"), read_gripper(param<std::string>("gripper_file")));
+    bin_ = planners::load_scene_facts(param<std::string>("scene")).bin;
+    world_ = std::make_unique<World>(param<std::string>("scene"),
+                                     planners::load_gripper_facts(param<std::string>("gripper_file")));
     cameras_ = std::make_unique<DepthCameras>(world_->model(), param<int>("camera_width"), param<int>("camera_height"),
                                               param<std::vector<std::string>>("cameras"));
-    world_->reset(sample_episode(0, ranges_), param<double>("settle_s"));
+    world_->reset(sample_episode(0, ranges_, bin_), param<double>("settle_s"));
     points_ = make_writer<PointCloud>("points", dds::QosProfile::sensor);
     state_ = make_writer<msg::RobotState>("robot_state", dds::QosProfile::sensor);
     clock_ = make_writer<SimClock>("clock", dds::QosProfile::sensor);
@@ -171,6 +160,7 @@ class Sim : public component::Component {
 
   PointCloud capture() {
     CloudOptions o;
+    o.bin = bin_;
     o.voxel_m = param<double>("voxel_m");
     o.register_cameras = sensor_.miscalibrated();
     const auto images = sense(cameras_->render(world_->data()), sensor_, world_->episode().seed, world_->time());
@@ -207,7 +197,7 @@ class Sim : public component::Component {
 
   ResetReply reset(const ResetRequest& r) {
     require_active();
-    world_->reset(sample_episode(r.seed, ranges_), param<double>("settle_s"));
+    world_->reset(sample_episode(r.seed, ranges_, bin_), param<double>("settle_s"));
     truth_index_ = 0;
     publish_state();
     publish_truth();
@@ -277,6 +267,7 @@ class Sim : public component::Component {
   }
 
   EpisodeRanges ranges_;
+  planners::BinInside bin_{};  // models/scene.xml's, where episodes are sampled
   DepthSensorModel sensor_;
   std::unique_ptr<World> world_;
   std::unique_ptr<DepthCameras> cameras_;

@@ -22,14 +22,14 @@ void check(Range r, const char* name) {
 
 }  // namespace
 
-EpisodeSpec sample_episode(uint64_t seed, const EpisodeRanges& ranges, const BinGeometry& bin) {
+EpisodeSpec sample_episode(uint64_t seed, const EpisodeRanges& ranges, const planners::BinInside& bin) {
   check(ranges.size_x, "size_x");
   check(ranges.size_y, "size_y");
   check(ranges.size_z, "size_z");
   check(ranges.density, "density");
   check(ranges.friction, "friction");
   // Yawed to 0 or 90 degrees, any box whose longer side fits the bin's shorter one fits.
-  if (std::max(ranges.size_x.hi, ranges.size_y.hi) / 2 + 0.005 > std::min(bin.inner_half_x, bin.inner_half_y))
+  if (std::max(ranges.size_x.hi, ranges.size_y.hi) / 2 + 0.005 > std::min(bin.half_x, bin.half_y))
     throw std::invalid_argument("the largest box does not fit in the bin");
 
   std::mt19937_64 rng(seed);
@@ -57,7 +57,7 @@ EpisodeSpec sample_episode(uint64_t seed, const EpisodeRanges& ranges, const Bin
     // Half extents of the yawed footprint along the world axes.
     const double ex = std::abs(std::cos(e.yaw)) * hx + std::abs(std::sin(e.yaw)) * hy;
     const double ey = std::abs(std::sin(e.yaw)) * hx + std::abs(std::cos(e.yaw)) * hy;
-    const double free_x = bin.inner_half_x - ex - kMargin, free_y = bin.inner_half_y - ey - kMargin;
+    const double free_x = bin.half_x - ex - kMargin, free_y = bin.half_y - ey - kMargin;
     if (free_x < 0 || free_y < 0) continue;  // this yaw does not fit: draw again
     e.position[0] = bin.center_x + uniform(rng, {-free_x, free_x});
     e.position[1] = bin.center_y + uniform(rng, {-free_y, free_y});
@@ -67,10 +67,10 @@ EpisodeSpec sample_episode(uint64_t seed, const EpisodeRanges& ranges, const Bin
       constexpr double kGap = 0.001;
       static const char* names[] = {"wall +x", "wall -x", "wall +y", "wall -y"};
       e.placement = names[wall];
-      if (wall == 0) e.position[0] = bin.center_x + bin.inner_half_x - ex - kGap;
-      if (wall == 1) e.position[0] = bin.center_x - bin.inner_half_x + ex + kGap;
-      if (wall == 2) e.position[1] = bin.center_y + bin.inner_half_y - ey - kGap;
-      if (wall == 3) e.position[1] = bin.center_y - bin.inner_half_y + ey + kGap;
+      if (wall == 0) e.position[0] = bin.center_x + bin.half_x - ex - kGap;
+      if (wall == 1) e.position[0] = bin.center_x - bin.half_x + ex + kGap;
+      if (wall == 2) e.position[1] = bin.center_y + bin.half_y - ey - kGap;
+      if (wall == 3) e.position[1] = bin.center_y - bin.half_y + ey + kGap;
     }
     e.position[2] = bin.floor_z + e.size[2] / 2 + 0.001;
     return e;

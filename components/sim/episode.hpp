@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <string>
 
+#include "planners/scene_facts.hpp"
+
 namespace exg::sim {
 
 struct Range {
@@ -22,15 +24,6 @@ struct EpisodeRanges {
   double wall_yaw_jitter = 0.15;   // rad, yaw noise of a box against a wall
 };
 
-// The bin's inside, in the world frame (models/scene.xml).
-struct BinGeometry {
-  double center_x = 0.5;
-  double center_y = 0.0;
-  double inner_half_x = 0.215;
-  double inner_half_y = 0.26;
-  double floor_z = 0.01;
-};
-
 struct EpisodeSpec {
   uint64_t seed = 0;
   double size[3]{};      // full edge lengths, m
@@ -43,6 +36,6 @@ struct EpisodeSpec {
 
 // @throws std::invalid_argument when a range is empty or inverted, or a box of the
 //         largest size cannot fit in the bin.
-EpisodeSpec sample_episode(uint64_t seed, const EpisodeRanges& ranges = {}, const BinGeometry& bin = {});
+EpisodeSpec sample_episode(uint64_t seed, const EpisodeRanges& ranges = {}, const planners::BinInside& bin = planners::default_scene().bin);
 
 }  // namespace exg::sim

@@ -27,7 +27,8 @@ constexpr double kKpFinger = 2000, kKdFinger = 8;
 
 }  // namespace
 
-World::World(const std::string& scene_xml, const GripperParams& gripper) : gripper_(gripper) {
+World::World(const std::string& scene_xml, const planners::GripperFacts& gripper) : gripper_(gripper) {
+  planners::require_valid(gripper);
   char error[1024] = "";
   m_ = mj_loadXML(scene_xml.c_str(), nullptr, error, sizeof error);
   if (!m_) throw std::runtime_error("cannot load " + scene_xml + ": " + error);

@@ -10,6 +10,7 @@
 #include <mujoco/mujoco.h>
 
 #include "components/sim/episode.hpp"
+#include "planners/gripper_facts.hpp"
 
 namespace exg::sim {
 
@@ -19,12 +20,6 @@ using JointVector = std::array<double, kArmDof>;
 // The Panda's "ready" pose: hand above the near half of the bin, pointing down.
 constexpr JointVector kHomeJoints{0.0, -0.7854, 0.0, -2.3562, 0.0, 1.5708, 0.7854};
 
-// Facts about the gripper, from bringup/params/gripper.yaml (one source of truth).
-struct GripperParams {
-  double stroke_m = 0.08;     // full opening; each finger travels stroke / 2
-  double grip_force_N = 40;   // force limit of each finger
-  double pad_friction = 1.5;  // sliding friction of the finger pads
-};
 
 struct RobotStateData {
   double time = 0;
@@ -45,8 +40,9 @@ struct BoxTruth {
 
 class World {
  public:
-  // Loads the scene. @throws std::runtime_error with MuJoCo's message.
-  World(const std::string& scene_xml, const GripperParams& gripper);
+  // Loads the scene with `gripper`'s stroke, grip force and pad friction.
+  // @throws std::runtime_error with MuJoCo's message; std::invalid_argument for bad facts.
+  explicit World(const std::string& scene_xml, const planners::GripperFacts& gripper = planners::default_gripper());
   ~World();
   World(const World&) = delete;
   World& operator=(const World&) = delete;
@@ -77,7 +73,7 @@ class World {
   const mjModel* model() const { return m_; }
   const mjData* data() const { return d_; }
   const EpisodeSpec& episode() const { return episode_; }
-  const GripperParams& gripper() const { return gripper_; }
+  const planners::GripperFacts& gripper() const { return gripper_; }
   JointVector lower_limits() const;
   JointVector upper_limits() const;
   static constexpr std::array<double, kArmDof> kTorqueLimits{87, 87, 87, 87, 12, 12, 12};
@@ -88,7 +84,7 @@ class World {
 
   mjModel* m_ = nullptr;
   mjData* d_ = nullptr;
-  GripperParams gripper_;
+  planners::GripperFacts gripper_;
   EpisodeSpec episode_;
   std::array<int, kArmDof> qpos_adr_{}, dof_adr_{};
   int finger_qpos_[2]{}, finger_dof_[2]{};

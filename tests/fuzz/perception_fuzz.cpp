@@ -32,8 +32,8 @@ bool finite(const std::vector<float>& v) {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const exg::perception::PerceptionParams params;
   const auto& bin = params.bin;
-  const double lo[3] = {bin.center_x - bin.inner_half_x - 0.05, bin.center_y - bin.inner_half_y - 0.05, 0.0};
-  const double hi[3] = {bin.center_x + bin.inner_half_x + 0.05, bin.center_y + bin.inner_half_y + 0.05, 0.3};
+  const double lo[3] = {bin.center_x - bin.half_x - 0.05, bin.center_y - bin.half_y - 0.05, 0.0};
+  const double hi[3] = {bin.center_x + bin.half_x + 0.05, bin.center_y + bin.half_y + 0.05, 0.3};
   std::vector<float> xyz;
   for (std::size_t i = 0; i + 6 <= size; i += 6)
     for (int k = 0; k < 3; ++k) {

@@ -83,7 +83,7 @@ TEST(Planner, TheSameRequestGivesTheSamePathWhateverCameBefore) {
   std::vector<JointPath> first;
   for (int k = 0; k < 300 && queries.size() < 4; ++k) {
     const Joints a = random_valid(robot, world, rng), b = random_valid(robot, world, rng);
-    if (motion_valid(robot, world, a, b, o.finger_width_m, Allowed::nothing, o.check_resolution_rad)) continue;
+    if (motion_valid(robot, world, a, b, robot.gripper().stroke_m, Allowed::nothing, o.check_resolution_rad)) continue;
     queries.push_back({a, b});
     first.push_back(plan_joint_path(robot, world, a, b, o));
   }
@@ -133,7 +133,7 @@ TEST(Planner, RandomPathsInTheBinSceneStayCollisionFree) {
     ++planned;
     for (std::size_t i = 1; i < path.waypoints.size(); ++i) {
       std::string what;
-      EXPECT_TRUE(motion_valid(robot, bare, path.waypoints[i - 1], path.waypoints[i], o.finger_width_m,
+      EXPECT_TRUE(motion_valid(robot, bare, path.waypoints[i - 1], path.waypoints[i], robot.gripper().stroke_m,
                                Allowed::nothing, 0.002, &what))
           << what;
     }
@@ -220,7 +220,7 @@ TEST(Primitives, BadRequestsAreTyped) {
 }
 
 TEST(Primitives, PlannedPushExecutedInTheSimMovesTheBox) {
-  sim::World w(kScene, {});
+  sim::World w(kScene);
   sim::EpisodeSpec e = sim::sample_episode(5);
   e.size[0] = 0.15, e.size[1] = 0.12, e.size[2] = 0.05, e.yaw = 0;
   e.position[0] = 0.5, e.position[1] = 0.0, e.position[2] = 0.036;

@@ -20,7 +20,7 @@ struct Observed {
 
 // `models` are the robot, scene and hand the pose reasoner checks its goal with.
 inline Observed observe_episode(uint64_t seed, grasping::GraspModels& models) {
-  sim::World world(EXG_SOURCE_DIR "/models/scene.xml", {});
+  sim::World world(EXG_SOURCE_DIR "/models/scene.xml");
   sim::DepthCameras cams(world.model(), 640, 480);
   world.reset(sim::sample_episode(seed));
   Observed o;

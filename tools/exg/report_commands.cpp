@@ -240,7 +240,7 @@ void report(const ReportOptions& o) {
 
   // Start frames of the first few episodes, rendered again from their seeds.
   h << "<h2>Rollouts</h2>";
-  sim::World world(EXG_SOURCE_DIR "/models/scene.xml", {});
+  sim::World world(EXG_SOURCE_DIR "/models/scene.xml");
   sim::DepthCameras cams(world.model(), 640, 480, {"cam_front"});
   for (int k = 0; k < o.frames && k < static_cast<int>(rows.size()); ++k) {
     const auto seed = rows[k]["seed"].get<uint64_t>();

@@ -5,6 +5,8 @@
 #include "components/sim/cloud.hpp"
 #include "components/sim/depth_noise.hpp"
 #include "components/sim/world.hpp"
+#include "planners/gripper_facts.hpp"
+#include "planners/scene_facts.hpp"
 #include "tools/exg/cli_common.hpp"
 
 namespace exg::cli {
@@ -37,7 +39,7 @@ sim::CameraImage side_by_side(const sim::CameraImage& perfect, const sim::Camera
 }
 
 void snapshot(const SnapshotOptions& o) {
-  sim::World world(EXG_SOURCE_DIR "/models/scene.xml", sim::GripperParams{});
+  sim::World world(planners::kSceneFile, planners::default_gripper());
   const auto episode = sim::sample_episode(o.seed);
   world.reset(episode);
   sim::DepthCameras cameras(world.model(), o.width, o.height);

@@ -8,32 +8,12 @@
 #include "components/perception/perception.hpp"
 #include "components/sim/cloud.hpp"
 #include "components/sim/world.hpp"
+#include "tests/support/box_points.hpp"
 
 namespace exg::grasping {
 namespace {
 
-// The visible faces (top and four sides) of an axis-aligned box on the floor.
-void box_faces(const Eigen::Vector3d& centre, const Eigen::Vector3d& size, std::vector<float>& xyz,
-               std::vector<float>& normals) {
-  const double step = 0.004;
-  for (int axis = 0; axis < 3; ++axis) {
-    for (const double sgn : {-1.0, 1.0}) {
-      if (axis == 2 && sgn < 0) continue;  // bottom, on the floor
-      const int a = (axis + 1) % 3, b = (axis + 2) % 3;
-      for (double u = -size[a] / 2; u <= size[a] / 2; u += step) {
-        for (double v = -size[b] / 2; v <= size[b] / 2; v += step) {
-          Eigen::Vector3d p = centre, nrm = Eigen::Vector3d::Zero();
-          p[axis] += sgn * size[axis] / 2;
-          p[a] += u;
-          p[b] += v;
-          nrm[axis] = sgn;
-          xyz.insert(xyz.end(), {float(p.x()), float(p.y()), float(p.z())});
-          normals.insert(normals.end(), {float(nrm.x()), float(nrm.y()), float(nrm.z())});
-        }
-      }
-    }
-  }
-}
+using exg::testing::box_faces;
 
 TEST(Planar, NoGraspOnAFlatBoxWiderThanTheStroke) {
   std::vector<float> xyz, normals;
@@ -53,7 +33,7 @@ TEST(Planar, GraspsABoxStandingOnItsSide) {
 }
 
 TEST(Planar, NoGraspOnRenderedFlatBoxes) {
-  sim::World world(EXG_SOURCE_DIR "/models/scene.xml", {});
+  sim::World world(EXG_SOURCE_DIR "/models/scene.xml");
   sim::DepthCameras cams(world.model(), 640, 480);
   for (uint64_t seed = 0; seed < 12; ++seed) {
     world.reset(sim::sample_episode(seed));

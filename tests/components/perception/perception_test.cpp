@@ -60,7 +60,7 @@ TEST(Perception, BadCloudsAreNamed) {
 class Rendered : public ::testing::TestWithParam<uint64_t> {};
 
 TEST_P(Rendered, SegmentsAndFitsTheBox) {
-  sim::World world(EXG_SOURCE_DIR "/models/scene.xml", {});
+  sim::World world(EXG_SOURCE_DIR "/models/scene.xml");
   world.reset(sim::sample_episode(GetParam()));
   sim::DepthCameras cams(world.model(), 640, 480);
   const auto cloud = sim::fuse_cloud(cams.render(world.data()), {});
@@ -78,10 +78,10 @@ TEST_P(Rendered, SegmentsAndFitsTheBox) {
   // Points from the box: nearer its true surface (within 3 mm) than the floor or a wall.
   const PerceptionParams p;
   auto nearest_other = [&](const Eigen::Vector3d& q) {
-    const double walls = std::min({std::abs(q.x() - (p.bin.center_x + p.bin.inner_half_x)),
-                                   std::abs(q.x() - (p.bin.center_x - p.bin.inner_half_x)),
-                                   std::abs(q.y() - (p.bin.center_y + p.bin.inner_half_y)),
-                                   std::abs(q.y() - (p.bin.center_y - p.bin.inner_half_y))});
+    const double walls = std::min({std::abs(q.x() - (p.bin.center_x + p.bin.half_x)),
+                                   std::abs(q.x() - (p.bin.center_x - p.bin.half_x)),
+                                   std::abs(q.y() - (p.bin.center_y + p.bin.half_y)),
+                                   std::abs(q.y() - (p.bin.center_y - p.bin.half_y))});
     return std::min(walls, std::abs(q.z() - p.bin.floor_z));
   };
   auto key = [](const float* q) { return std::make_tuple(q[0], q[1], q[2]); };
@@ -105,7 +105,7 @@ INSTANTIATE_TEST_SUITE_P(Seeds, Rendered, ::testing::Range<uint64_t>(0, 8));
 // 90 % of seeds 0-19 (the box-fit bench, bench/box_fit_bench.cpp, finds 97.5 % of
 // seeds 0-199; of these twenty it misses none).
 TEST(Perception, NoisyScenesFitTheBoxWithinFiveMillimetresAndThreeDegrees) {
-  sim::World world(EXG_SOURCE_DIR "/models/scene.xml", {});
+  sim::World world(EXG_SOURCE_DIR "/models/scene.xml");
   sim::DepthCameras cams(world.model(), 640, 480);
   const sim::DepthSensorModel sensor = sim::load_depth_sensor(EXG_SOURCE_DIR "/bringup/params/depth_sensor.yaml");
   int within = 0;

@@ -177,7 +177,7 @@ TEST(Mpc, ChosenPushesTiltABoxAgainstAWallInTheSim) {
   const uint64_t kSeed = 0;  // a flat box against the +y wall
   const auto spec = sim::sample_episode(kSeed);
   ASSERT_NE(spec.placement, "open");  // a flat box against a wall
-  sim::World world(kScene, {});
+  sim::World world(kScene);
   sim::DepthCameras cams(world.model(), 640, 480);
   world.reset(spec);
   auto observe = [&] { return perception::estimate_object(sim::fuse_cloud(cams.render(world.data()), {}).xyz); };

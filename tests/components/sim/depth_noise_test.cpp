@@ -139,7 +139,7 @@ TEST(DepthSensorFile, TheShippedFileIsTheDefaultAndBadValuesAreNamed) {
 
 // A seeded scene, rendered once for the tests below.
 struct Scene {
-  World world{EXG_SOURCE_DIR "/models/scene.xml", {}};
+  World world{EXG_SOURCE_DIR "/models/scene.xml"};
   DepthCameras cameras{world.model(), 640, 480};
   std::vector<CameraImage> images;
   explicit Scene(uint64_t seed) {

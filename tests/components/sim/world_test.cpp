@@ -45,7 +45,7 @@ TEST(Episode, SameSeedSameEpisodeAndWithinRanges) {
 }
 
 TEST(World, ResetIsDeterministicBitForBit) {
-  World a(kScene, {}), b(kScene, {});
+  World a(kScene), b(kScene);
   a.reset(sample_episode(7));
   b.reset(sample_episode(7));
   const auto ta = a.box_truth(), tb = b.box_truth();
@@ -59,7 +59,7 @@ TEST(World, ResetIsDeterministicBitForBit) {
 }
 
 TEST(World, JointTrajectoryReachesItsGoal) {
-  World w(kScene, {});
+  World w(kScene);
   w.reset(sample_episode(3));
   TrajectoryPoint goal;
   goal.time_from_start = 2.0;
@@ -74,7 +74,7 @@ TEST(World, JointTrajectoryReachesItsGoal) {
 }
 
 TEST(World, BadCommandsGetClearErrors) {
-  World w(kScene, {});
+  World w(kScene);
   w.reset(sample_episode(3));
   TrajectoryPoint p;
   p.time_from_start = 1;
@@ -92,7 +92,7 @@ TEST(World, BadCommandsGetClearErrors) {
 }
 
 TEST(World, FusedCloudLiesOnTheTrueBoxSurface) {
-  World w(kScene, {});
+  World w(kScene);
   EpisodeSpec e = sample_episode(11);
   e.position[0] = 0.5, e.position[1] = 0.02, e.yaw = 0.4;  // in the open: no wall within 2 cm
   w.reset(e);
@@ -120,7 +120,7 @@ TEST(World, FusedCloudLiesOnTheTrueBoxSurface) {
 }
 
 TEST(World, PushMovesTheBoxInThePushedDirection) {
-  World w(kScene, {});
+  World w(kScene);
   EpisodeSpec e = sample_episode(5);
   e.size[0] = 0.15, e.size[1] = 0.12, e.size[2] = 0.05, e.yaw = 0;
   e.position[0] = 0.50, e.position[1] = 0.0, e.position[2] = 0.01 + 0.025 + 0.001;
@@ -145,7 +145,7 @@ TEST(World, PushMovesTheBoxInThePushedDirection) {
 }
 
 TEST(World, GripperClosesOnAThinBoxStandingOnItsSideAndLiftsIt) {
-  World w(kScene, {});
+  World w(kScene);
   EpisodeSpec e = sample_episode(2);
   e.size[0] = 0.12, e.size[1] = 0.04, e.size[2] = 0.10, e.yaw = 0, e.density = 150;
   e.position[0] = 0.45, e.position[1] = 0.0, e.position[2] = 0.01 + 0.05 + 0.001;
