@@ -65,10 +65,11 @@ HandModel::HandModel(planners::RobotModel& robot) : robot_(robot) {}
 GraspModels::GraspModels(const planners::GripperFacts& gripper)
     : robot(planners::kRobotFile, gripper), world(planners::kSceneFile), hand(robot) {}
 
-std::vector<planners::PlacedShape> HandModel::at(const Eigen::Isometry3d& tcp, double width) const {
+std::vector<planners::PlacedShape> HandModel::at(const Eigen::Isometry3d& X_WT, double width) const {
   if (width != cached_width_) {
+    // Each shape's pose in the TCP's frame (T), from the robot at home (base frame R).
     robot_.set(planners::RobotModel::kHome, width);
-    const Eigen::Isometry3d tcp_inv = robot_.tcp().inverse();
+    const Eigen::Isometry3d X_TR = robot_.tcp().inverse();
     const int hand = mj_name2id(robot_.model(), mjOBJ_BODY, "hand");
     relative_.clear();
     for (const auto& g : robot_.collision_geoms()) {
@@ -81,13 +82,13 @@ std::vector<planners::PlacedShape> HandModel::at(const Eigen::Isometry3d& tcp, d
       s.type = g.type;
       s.fingertip = g.fingertip;
       std::copy(g.size, g.size + 3, s.size);
-      s.pose = tcp_inv * robot_.geom_pose(g.geom);
+      s.pose = X_TR * robot_.geom_pose(g.geom);  // X_TS
       relative_.push_back(s);
     }
     cached_width_ = width;
   }
   std::vector<planners::PlacedShape> out = relative_;
-  for (auto& s : out) s.pose = tcp * s.pose;
+  for (auto& s : out) s.pose = X_WT * s.pose;  // X_WS = X_WT X_TS
   return out;
 }
 

@@ -19,8 +19,8 @@ namespace exg::grasping {
 class HandModel {
  public:
   explicit HandModel(planners::RobotModel& robot);
-  // Shapes of the hand with its TCP at `tcp` and fingers `width` apart.
-  std::vector<planners::PlacedShape> at(const Eigen::Isometry3d& tcp, double width) const;
+  // Shapes of the hand with its TCP at X_WT (in the world) and fingers `width` apart.
+  std::vector<planners::PlacedShape> at(const Eigen::Isometry3d& X_WT, double width) const;
 
  private:
   planners::RobotModel& robot_;

@@ -3,6 +3,7 @@
 // timed joint trajectories and gripper moves, or the typed failure and its reason.
 #include "exg/msg/eigen.hpp"
 #include "planners/primitives.hpp"
+#include "planners/scene_facts.hpp"
 #include "runtime/component/registry.hpp"
 #include "exg/msg/validate.hpp"
 
@@ -33,8 +34,9 @@ JointTrajectory to_msg(const std::vector<planners::TimedPoint>& pts, double goal
 class Motion : public component::Component {
  public:
   explicit Motion(const component::ComponentOptions& o) : Component(o) {
-    params().declare("robot", std::string(EXG_SOURCE_DIR "/models/panda.xml"), "MJCF of the arm and hand");
-    params().declare("scene", std::string(EXG_SOURCE_DIR "/models/scene.xml"), "MJCF of the static scene");
+    params().declare("robot", std::string(planners::kRobotFile), "MJCF of the arm and hand");
+    params().declare("scene", std::string(planners::kSceneFile), "MJCF of the static scene");
+    params().declare("gripper_file", std::string(planners::kGripperFile), "the gripper's facts (how wide it opens)");
     component::ParamDecl planner{"planner", std::string("RRTConnect"), "OMPL geometric planner (the KPIECE family and SBL do not repeat a plan exactly)", {}, {}, planners::planner_names()};
     params().declare(planner);
     params().declare("max_iterations", int64_t{4000}, "planner iterations per free-space motion (repeat on any load)",
@@ -46,7 +48,9 @@ class Motion : public component::Component {
 
  protected:
   CallbackReturn on_configure() override {
-    robot_ = std::make_unique<planners::RobotModel>(param<std::string>("robot"));
+    robot_ = std::make_unique<planners::RobotModel>(param<std::string>("robot"),
+                                                    planners::load_gripper_facts(param<std::string>("gripper_file"),
+                                                                                  param<std::string>("robot")));
     world_ = std::make_unique<planners::CollisionWorld>(param<std::string>("scene"), param<double>("padding_m"));
     service_ = make_service<PlanRequest, PlanReply>("plan", [this](const PlanRequest& r) { return plan(r); });
     return CallbackReturn::SUCCESS;

@@ -4,6 +4,7 @@
 // pose and the arm's joints in, the push to make out.
 #include "components/reposer_learned/learned_reposer.hpp"
 #include "components/reposer_learned/td3.hpp"
+#include "planners/scene_facts.hpp"
 #include "components/reposing/reposer_component.hpp"
 #include "runtime/component/registry.hpp"
 
@@ -15,7 +16,8 @@ class ReposerLearned : public reposing::ReposerComponent<LearnedReposer> {
     auto& p = params();
     p.declare("checkpoint", std::string(EXG_SOURCE_DIR "/models/policies/learned.pt"),
               "the trained policy (exg train's checkpoint.pt)");
-    p.declare("scene", std::string(EXG_SOURCE_DIR "/models/scene.xml"), "MJCF of the static scene");
+    p.declare("scene", std::string(planners::kSceneFile), "MJCF of the static scene");
+    p.declare("gripper_file", std::string(planners::kGripperFile), "the gripper's facts");
     p.declare("threads", int64_t{1}, "torch threads for the policy's forward pass", 1.0, 64.0);
     p.declare("max_checks", int64_t{12}, "best-scored points whose push is checked for reachability", 1.0, 1000.0);
     p.declare("plan_iterations", int64_t{400}, "planner iterations of each reachability check", 1.0, 1e6);
@@ -30,7 +32,8 @@ class ReposerLearned : public reposing::ReposerComponent<LearnedReposer> {
 
  protected:
   std::unique_ptr<LearnedReposer> make_reposer() override {
-    auto r = std::make_unique<LearnedReposer>(param<std::string>("checkpoint"), param<std::string>("scene"));
+    auto r = std::make_unique<LearnedReposer>(param<std::string>("checkpoint"), param<std::string>("scene"),
+                                              planners::load_gripper_facts(param<std::string>("gripper_file")));
     Td3::set_threads(param<int>("threads"));
     return r;
   }

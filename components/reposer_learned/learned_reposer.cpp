@@ -27,10 +27,12 @@ std::unique_ptr<Td3> load_policy(const std::string& checkpoint) {
 
 }  // namespace
 
-LearnedReposer::LearnedReposer(const std::string& checkpoint, const std::string& scene_xml)
+LearnedReposer::LearnedReposer(const std::string& checkpoint, const std::string& scene_xml,
+                               const planners::GripperFacts& gripper)
     : policy_(load_policy(checkpoint)),
       policy_settings_(policy_settings(policy_->metadata())),
-      scene_(sample_scene_points(planners::load_scene_statics(scene_xml))) {}
+      scene_(sample_scene_points(planners::load_scene_statics(scene_xml))),
+      models_(gripper) {}
 
 LearnedReposer::~LearnedReposer() = default;
 

@@ -27,8 +27,10 @@ struct LearnedSettings {
 
 class LearnedReposer : public reposing::Reposer {
  public:
+  // The reach checks move `gripper`'s hand.
   // @throws std::runtime_error when the checkpoint or the scene cannot be loaded.
-  LearnedReposer(const std::string& checkpoint, const std::string& scene_xml);
+  LearnedReposer(const std::string& checkpoint, const std::string& scene_xml,
+                 const planners::GripperFacts& gripper = planners::default_gripper());
   ~LearnedReposer() override;
 
   LearnedSettings settings;  // read at each decision

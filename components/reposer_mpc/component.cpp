@@ -5,6 +5,7 @@
 
 #include "components/reposer_mpc/mpc_reposer.hpp"
 #include "components/reposing/reposer_component.hpp"
+#include "planners/scene_facts.hpp"
 #include "runtime/component/registry.hpp"
 
 namespace exg::reposer_mpc {
@@ -13,7 +14,7 @@ class ReposerMpc : public reposing::ReposerComponent<MpcReposer> {
  public:
   explicit ReposerMpc(const component::ComponentOptions& o) : ReposerComponent(o, "mpc") {
     auto& p = params();
-    p.declare("scene", std::string(EXG_SOURCE_DIR "/models/scene.xml"), "MJCF of the static scene");
+    p.declare("scene", std::string(planners::kSceneFile), "MJCF of the static scene");
     p.declare("gripper_file", std::string(planners::kGripperFile), "the gripper's facts");
     p.declare("rollouts", int64_t{96}, "model rollouts per decision (0: the time budget alone)", 0.0, 1e6);
     p.declare("time_budget_s", 0.0,

@@ -43,20 +43,21 @@ Surface make_surface(const ObjectView& o, int max_points) {
   const std::size_t n = std::min(o.surface.size(), o.surface_normals.size()) / 3;
   if (n == 0 || max_points <= 0) return s;
   const std::size_t stride = std::max<std::size_t>(1, n / static_cast<std::size_t>(max_points));
-  const Eigen::Isometry3d to_local = o.pose.inverse();
+  const Eigen::Isometry3d X_BW = o.pose.inverse();  // the surface in the box's frame
   for (std::size_t i = 0; i < n; i += stride) {
-    const Eigen::Vector3d p(o.surface[3 * i], o.surface[3 * i + 1], o.surface[3 * i + 2]);
-    const Eigen::Vector3d nrm(o.surface_normals[3 * i], o.surface_normals[3 * i + 1], o.surface_normals[3 * i + 2]);
+    const Eigen::Vector3d p_W(o.surface[3 * i], o.surface[3 * i + 1], o.surface[3 * i + 2]);
+    const Eigen::Vector3d n_W(o.surface_normals[3 * i], o.surface_normals[3 * i + 1], o.surface_normals[3 * i + 2]);
     // The face on the floor cannot be touched.
-    if (!p.allFinite() || !nrm.allFinite() || nrm.norm() < 0.5 || nrm.normalized().z() < -0.5) continue;
-    s.point.push_back(to_local * p);
-    s.normal.push_back(to_local.linear() * nrm.normalized());
+    if (!p_W.allFinite() || !n_W.allFinite() || n_W.norm() < 0.5 || n_W.normalized().z() < -0.5) continue;
+    s.point.push_back(X_BW * p_W);
+    s.normal.push_back(X_BW.linear() * n_W.normalized());
   }
   return s;
 }
 
-PushAction to_world(const Surface& s, const LocalAction& a, const Eigen::Isometry3d& pose) {
-  return {pose * s.point[a.point], pose.linear() * s.normal[a.point], a.motion};
+// A push on the box's surface, from its frame to the world's with the box at X_WB.
+PushAction to_world(const Surface& s, const LocalAction& a, const Eigen::Isometry3d& X_WB) {
+  return {X_WB * s.point[a.point], X_WB.linear() * s.normal[a.point], a.motion};
 }
 
 class Sampler {

@@ -24,18 +24,18 @@ ReachCheck push_plan_check(planners::RobotModel& robot, const planners::Collisio
 ClearCheck hand_clear_check(const grasping::HandModel& hand, const planners::CollisionWorld& world,
                             double standoff_m) {
   return [&hand, &world, standoff_m](const PushAction& a) {
-    const Eigen::Isometry3d at = planners::push_contact_tcp(a.contact, a.motion);
-    Eigen::Isometry3d pre = at;
-    pre.translation() += standoff_m * a.normal.normalized();
-    if (world.check_shapes(hand.at(pre, 0.0), true).collides) return false;
-    std::vector<planners::PlacedShape> at_contact = hand.at(at, 0.0), above;
+    const Eigen::Isometry3d X_WT_contact = planners::push_contact_tcp(a.contact, a.motion);
+    Eigen::Isometry3d X_WT_pre = X_WT_contact;
+    X_WT_pre.translation() += standoff_m * a.normal.normalized();
+    if (world.check_shapes(hand.at(X_WT_pre, 0.0), true).collides) return false;
+    std::vector<planners::PlacedShape> at_contact = hand.at(X_WT_contact, 0.0), above;
     for (const auto& s : at_contact)
       if (!s.fingertip) above.push_back(s);
     if (world.check_shapes(at_contact, false).collides || world.check_shapes(above, true).collides) return false;
     // And at the end of the push, clear of the scene (the object has moved on by then).
-    Eigen::Isometry3d end = at;
-    end.translation() += a.motion;
-    return !world.check_shapes(hand.at(end, 0.0), false).collides;
+    Eigen::Isometry3d X_WT_end = X_WT_contact;
+    X_WT_end.translation() += a.motion;
+    return !world.check_shapes(hand.at(X_WT_end, 0.0), false).collides;
   };
 }
 

@@ -157,13 +157,33 @@ TEST(Dds, NoServerIsAClearError) {
   }
 }
 
+// A server that does not answer until released: a call to it can only time out or be
+// abandoned. Release, declared after the service, lets it go before the service is
+// destroyed, however the test ends.
+class Held {
+ public:
+  void wait() { released_.wait(); }
+  void release() { done_.set_value(); }
+
+ private:
+  std::promise<void> done_;
+  std::shared_future<void> released_ = done_.get_future().share();
+};
+struct Release {
+  explicit Release(Held& h) : held(h) {}
+  ~Release() { held.release(); }
+  Held& held;
+};
+
 TEST(Dds, SlowServerTimesOut) {
   Participant pp("dds_test");
   Executor ex(pp);
-  Service<GetStateRequest, GetStateReply> srv(pp, ex, "exg/test/slow", [](const GetStateRequest&) {
-    std::this_thread::sleep_for(1500ms);
+  Held held;  // the server answers only when the test is done with it
+  Service<GetStateRequest, GetStateReply> srv(pp, ex, "exg/test/slow", [&held](const GetStateRequest&) {
+    held.wait();
     return GetStateReply{};
   });
+  const Release release(held);
   ex.start();
   Client<GetStateRequest, GetStateReply> c(pp, "exg/test/slow");
   ASSERT_TRUE(c.wait_for_server(5s));
@@ -179,10 +199,12 @@ TEST(Dds, SlowServerTimesOut) {
 TEST(Dds, AbandonedCallReturnsBeforeItsTimeout) {
   Participant pp("dds_test");
   Executor ex(pp);
-  Service<GetStateRequest, GetStateReply> srv(pp, ex, "exg/test/stuck", [](const GetStateRequest&) {
-    std::this_thread::sleep_for(3s);
+  Held held;
+  Service<GetStateRequest, GetStateReply> srv(pp, ex, "exg/test/stuck", [&held](const GetStateRequest&) {
+    held.wait();
     return GetStateReply{};
   });
+  const Release release(held);
   ex.start();
   Client<GetStateRequest, GetStateReply> c(pp, "exg/test/stuck");
   ASSERT_TRUE(c.wait_for_server(5s));

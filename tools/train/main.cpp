@@ -15,6 +15,7 @@
 #include <CLI/CLI.hpp>
 
 #include "components/reposer_learned/trainer.hpp"
+#include "planners/gripper_facts.hpp"
 
 namespace {
 
@@ -189,7 +190,17 @@ int main(int argc, char** argv) {
                "gets no bonus for graspable ends)");
   app.add_option("--object-points", p.env.observation.object_points, "object points per observation")->capture_default_str();
   app.add_option("--background-points", p.env.observation.background_points, "background points per observation")->capture_default_str();
+  std::string gripper_file = exg::planners::kGripperFile;
+  app.add_option("--gripper-file", gripper_file, "the gripper's facts (stroke, grip force, pad friction)")
+      ->capture_default_str()
+      ->check(CLI::ExistingFile);
   CLI11_PARSE(app, argc, argv);
+  try {
+    p.env.gripper = exg::planners::load_gripper_facts(gripper_file);
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
   p.env.end_when_graspable = !goal_flow_only;
 
   if (!evaluate.empty()) {
