@@ -26,6 +26,8 @@
         <joint damping="0.5" armature="0.05"/>
       </default>
       <default class="finger">
+        <!-- The sim sets each finger's range (half the stroke) and the pads' friction from
+             bringup/params/gripper.yaml when it loads the model; these are the Panda's own. -->
         <joint type="slide" range="0 0.04" damping="5" armature="0.01"/>
         <geom type="box" rgba="0.15 0.15 0.15 1" friction="1.5 0.005 0.0001" condim="4" solref="0.004 1" solimp="0.95 0.99 0.001"/>
       </default>

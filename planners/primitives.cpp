@@ -3,6 +3,8 @@
 #include <chrono>
 #include <cmath>
 
+#include "planners/scene_facts.hpp"
+
 namespace exg::planners {
 
 namespace {
@@ -115,6 +117,16 @@ Eigen::Isometry3d downward_tcp(const Eigen::Vector3d& position, const Eigen::Vec
   return X_WT;
 }
 
+double lowest_push_tcp_z() {
+  static const double z = [] {
+    const GripperFacts& g = default_gripper();
+    const double fingertips_below_tcp = g.pad_length_m / 2 - g.pad_centre_above_tcp_m;
+    // To the micrometre, as the model files write their numbers: the sum leaves ulps.
+    return std::round((default_scene().bin.floor_z + fingertips_below_tcp + kPushFingertipClearanceM) * 1e6) / 1e6;
+  }();
+  return z;
+}
+
 Eigen::Isometry3d push_contact_tcp(const Eigen::Vector3d& contact, const Eigen::Vector3d& motion) {
   Eigen::Vector3d heading(motion.x(), motion.y(), 0);
   // A vertical push has no horizontal heading: any pad orientation will do.
@@ -122,7 +134,7 @@ Eigen::Isometry3d push_contact_tcp(const Eigen::Vector3d& contact, const Eigen::
   heading.normalize();
   // The closed hand pushes with a pad's outer face, half a pad's width in front of the TCP axis.
   Eigen::Vector3d at = contact - default_gripper().pad_width_m / 2 * heading;
-  at.z() = std::max(contact.z(), kLowestPushTcpZ);
+  at.z() = std::max(contact.z(), lowest_push_tcp_z());
   return downward_tcp(at, heading);
 }
 

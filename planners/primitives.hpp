@@ -59,9 +59,11 @@ Plan plan_grasp(RobotModel& robot, const CollisionWorld& world, const Joints& st
 // Pose of the TCP pointing straight down with its x axis along `heading` (horizontal).
 Eigen::Isometry3d downward_tcp(const Eigen::Vector3d& position, const Eigen::Vector3d& heading);
 
-// The lowest TCP height of a push: the fingertips (9 mm below the TCP) 6 mm above
-// the bin floor (z = 0.01).
-constexpr double kLowestPushTcpZ = 0.025;
+// How far above the bin's floor the fingertips of a pushing hand stay.
+constexpr double kPushFingertipClearanceM = 0.006;
+// The lowest TCP height of a push: the fingertips (below the TCP as models/panda.xml
+// has them) kPushFingertipClearanceM above the bin's floor (models/scene.xml).
+double lowest_push_tcp_z();
 
 // Where plan_push puts the TCP when the closed hand touches `contact` before pushing
 // along `motion`: pointing down, a pad face on the point, never below the bin floor.

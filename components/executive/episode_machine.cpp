@@ -174,6 +174,7 @@ EpisodeMachine::Next EpisodeMachine::detect_grasps() {
 
 EpisodeMachine::Next EpisodeMachine::plan_grasp() {
   grasp_plan_error_ = "every grasp there is lies where one slipped before";
+  plan_ = {};  // not the last push's
   int tried = 0;
   for (const GraspPose& g : grasps_) {
     if (tried >= o_.max_grasp_attempts) break;

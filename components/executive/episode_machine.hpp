@@ -1,9 +1,10 @@
 // One episode as a state machine over the system's services, without DDS:
 //
-//   reset -> capture -> perceive -> certify -> reason -> detect_grasps
+//   reset -> capture -> perceive -> certify -> reason (opens the gripper) -> detect_grasps
 //   detect_grasps -> plan_grasp -> execute_grasp -> hold -> done        (held)
 //                                                      hold -> return   (slipped: let go, look again)
 //   detect_grasps / plan_grasp -> propose -> plan_push -> execute_push -> return
+//   propose / plan_push -> detect_grasps                                (no action, no plan: the next step)
 //   return -> capture -> perceive -> detect_grasps                      (the next step)
 //
 // Each stage is one function that makes its calls and returns the next stage or a

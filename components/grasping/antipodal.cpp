@@ -5,8 +5,6 @@
 #include <random>
 #include <stdexcept>
 
-#include "planners/scene_facts.hpp"
-
 namespace exg::grasping {
 
 namespace {
@@ -62,8 +60,8 @@ class NormalGroups {
 
 HandModel::HandModel(planners::RobotModel& robot) : robot_(robot) {}
 
-GraspModels::GraspModels(const planners::GripperFacts& gripper)
-    : robot(planners::kRobotFile, gripper), world(planners::kSceneFile), hand(robot) {}
+GraspModels::GraspModels(const planners::GripperFacts& gripper, const std::string& scene_xml)
+    : robot(planners::kRobotFile, gripper), world(scene_xml), hand(robot) {}
 
 std::vector<planners::PlacedShape> HandModel::at(const Eigen::Isometry3d& X_WT, double width) const {
   if (width != cached_width_) {

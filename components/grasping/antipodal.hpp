@@ -11,6 +11,7 @@
 
 #include "planners/collision_world.hpp"
 #include "planners/robot_model.hpp"
+#include "planners/scene_facts.hpp"
 
 namespace exg::grasping {
 
@@ -33,7 +34,8 @@ class HandModel {
 // The robot, the static scene and the hand, from models/ (one source of truth), as
 // the grasp sampler and the pose reasoner need them.
 struct GraspModels {
-  explicit GraspModels(const planners::GripperFacts& gripper = planners::default_gripper());
+  explicit GraspModels(const planners::GripperFacts& gripper = planners::default_gripper(),
+                       const std::string& scene_xml = planners::kSceneFile);
   planners::RobotModel robot;
   planners::CollisionWorld world;
   HandModel hand;  // refers to `robot`

@@ -26,7 +26,7 @@ class PoseReasoner : public component::Component {
     params_ = ReasonerParams{};
     params_.sampler.gripper = planners::load_gripper_facts(param<std::string>("gripper_file"));
     params_.bin = planners::load_scene_facts(param<std::string>("scene")).bin;
-    models_ = std::make_unique<grasping::GraspModels>(params_.sampler.gripper);
+    models_ = std::make_unique<grasping::GraspModels>(params_.sampler.gripper, param<std::string>("scene"));
     params_.yaw_samples = param<int>("yaw_samples");
     params_.grasps_checked = param<int>("grasps_checked");
     params_.sampler.friction = param<double>("friction");

@@ -32,7 +32,7 @@ LearnedReposer::LearnedReposer(const std::string& checkpoint, const std::string&
     : policy_(load_policy(checkpoint)),
       policy_settings_(policy_settings(policy_->metadata())),
       scene_(sample_scene_points(planners::load_scene_statics(scene_xml))),
-      models_(gripper) {}
+      models_(gripper, scene_xml) {}
 
 LearnedReposer::~LearnedReposer() = default;
 

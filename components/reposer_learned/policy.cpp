@@ -41,7 +41,7 @@ reposer_mpc::PushAction push_of(const Observation& obs, int point, const std::ar
   // The fingertips cannot go through the floor: the push ends no lower than the lowest
   // TCP a push may have (as reposer_mpc keeps its pushes).
   const double start_z = planners::push_contact_tcp(a.contact, a.motion).translation().z();
-  a.motion.z() = std::max(a.motion.z(), planners::kLowestPushTcpZ - start_z);
+  a.motion.z() = std::max(a.motion.z(), planners::lowest_push_tcp_z() - start_z);
   return a;
 }
 

@@ -13,7 +13,7 @@ TrainEnv::TrainEnv(const EnvParams& params)
       statics_(planners::load_scene_statics(params.scene)),
       bin_(planners::scene_facts(statics_).bin),
       scene_(sample_scene_points(statics_)),
-      models_(params.gripper),
+      models_(params.gripper, params.scene),
       hand_(models_.hand.at(Eigen::Isometry3d::Identity(), 0.0)),
       grasp_world_(std::make_unique<planners::CollisionWorld>(params.scene)) {}
 

@@ -114,7 +114,7 @@ class Sampler {
   LocalAction above_floor(LocalAction a) const {
     const Eigen::Vector3d c = pose_ * s_.point[a.point];
     const double start_z = planners::push_contact_tcp(c, a.motion).translation().z();
-    a.motion.z() = std::max(a.motion.z(), planners::kLowestPushTcpZ - start_z);
+    a.motion.z() = std::max(a.motion.z(), planners::lowest_push_tcp_z() - start_z);
     return a;
   }
 

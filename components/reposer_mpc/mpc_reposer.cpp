@@ -13,7 +13,8 @@ MpcReposer::MpcReposer(const std::string& scene_xml, const NominalPhysics& physi
                        const planners::GripperFacts& gripper)
     : physics_(physics),
       statics_(planners::load_scene_statics(scene_xml)),
-      models_(gripper),
+      models_(gripper, scene_xml),
+      grasp_sampler_{.gripper = gripper},
       grasp_world_(scene_xml),
       hand_(models_.hand.at(Eigen::Isometry3d::Identity(), 0.0)) {}
 
@@ -28,7 +29,7 @@ reposing::ReposeProposal MpcReposer::propose(const reposing::ReposeProblem& prob
   const InternalModel model(statics_, hand_, view.size, physics_, timestep_s);
   const PushChecks checks = push_checks(models_, problem);
   const Decision d = decide(model, view, problem.X_WG, checks.reachable, p, checks.clear,
-                            p.graspable_bonus_m > 0 ? grasp_check(models_.hand, grasp_world_, view.size) : nullptr);
+                            p.graspable_bonus_m > 0 ? grasp_check(models_.hand, grasp_world_, view.size, grasp_sampler_) : nullptr);
   reposing::ReposeProposal out;
   out.found = d.found;
   out.push = d.action;

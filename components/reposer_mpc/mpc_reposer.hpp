@@ -30,6 +30,7 @@ class MpcReposer : public reposing::Reposer {
   NominalPhysics physics_;
   std::vector<StaticGeom> statics_;
   grasping::GraspModels models_;
+  grasping::AntipodalParams grasp_sampler_;  // of the graspable check: the gripper's stroke and pads
   planners::CollisionWorld grasp_world_;  // the grasp check's own: it moves its object
   std::vector<planners::PlacedShape> hand_;
 };

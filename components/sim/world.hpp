@@ -96,7 +96,7 @@ class World {
   enum class Mode { joints, tcp } mode_ = Mode::joints;
   JointVector q_ref_{}, qd_ref_{};
   double x_ref_[3]{}, quat_ref_[4]{1, 0, 0, 0};
-  double finger_ref_ = 0.04, finger_force_ = 40;
+  double finger_ref_ = 0, finger_force_ = 0;  // set from the gripper's facts at load
 };
 
 }  // namespace exg::sim

@@ -60,6 +60,8 @@ TEST(Facts, TheShippedGripperAndBinAreTheModelFiles) {
   EXPECT_EQ(b.half_y, 0.26);
   EXPECT_EQ(b.floor_z, 0.01);
   EXPECT_EQ(b.wall_top_z, 0.107);
+  // A pushing hand's fingertips (9 mm below the TCP) 6 mm above the floor.
+  EXPECT_EQ(planners::lowest_push_tcp_z(), 0.025);
 }
 
 TEST(Facts, ABadGripperFileSaysWhichKeyAndWhichFile) {

@@ -13,6 +13,7 @@
 
 #include "components/sim/cloud.hpp"
 #include "components/sim/world.hpp"
+#include "planners/scene_facts.hpp"
 #include "tools/exg/cli_common.hpp"
 #include "tools/exg/results.hpp"
 #include "tools/exg/stats.hpp"
@@ -240,7 +241,7 @@ void report(const ReportOptions& o) {
 
   // Start frames of the first few episodes, rendered again from their seeds.
   h << "<h2>Rollouts</h2>";
-  sim::World world(EXG_SOURCE_DIR "/models/scene.xml");
+  sim::World world(planners::kSceneFile);
   sim::DepthCameras cams(world.model(), 640, 480, {"cam_front"});
   for (int k = 0; k < o.frames && k < static_cast<int>(rows.size()); ++k) {
     const auto seed = rows[k]["seed"].get<uint64_t>();
