@@ -70,7 +70,8 @@ add_dependencies(faults_test exg exg_container exg_sim exg_perception exg_graspi
 exg_add_test(bad_input_test SOURCES integration/bad_input_test.cpp LIBS exg_dds TIMEOUT 300)
 add_dependencies(bad_input_test exg exg_container exg_sim exg_perception exg_grasping exg_pose_reasoner exg_motion
   exg_reposer_mpc exg_reposer_learned exg_executive)
-exg_add_test(td3_test SOURCES components/reposer_learned/td3_test.cpp LIBS exg_reposer_learned_lib TIMEOUT 300)
+# Under ASan it takes about 170 s on two quiet cores.
+exg_add_test(td3_test SOURCES components/reposer_learned/td3_test.cpp LIBS exg_reposer_learned_lib TIMEOUT 600)
 exg_add_test(replay_test SOURCES components/reposer_learned/replay_test.cpp LIBS exg_reposer_learned_lib TIMEOUT 60)
 exg_add_test(observation_test SOURCES components/reposer_learned/observation_test.cpp LIBS exg_reposer_learned_lib
   TIMEOUT 120)
