@@ -13,6 +13,7 @@ PACKAGES=(
   libbenchmark-dev iceoryx
   clang libclang-rt-14-dev
   libtorch-dev libopenblas0-pthread gnuplot-nox
+  libzstd-dev zlib1g-dev
 )
 
 missing=()
@@ -22,7 +23,24 @@ for p in "${PACKAGES[@]}"; do
   fi
 done
 
+# Test-only JavaScript: Foxglove's readers (tests/js/package-lock.json pins them),
+# which the recording and bridge tests run with node. Reinstalled when the lock changes.
+install_js() {
+  local js
+  js="$(dirname "$0")/../tests/js"
+  if [ -f "$js/node_modules/.package-lock.json" ] && [ "$js/node_modules/.package-lock.json" -nt "$js/package-lock.json" ]; then
+    return 0
+  fi
+  if ! command -v npm >/dev/null; then
+    echo "install-deps: npm not found: the tests that check recordings with Foxglove's readers need Node 20 and npm" >&2
+    exit 1
+  fi
+  echo "install-deps: installing Foxglove's readers for the tests (npm ci in tests/js)"
+  (cd "$js" && npm ci --no-audit --no-fund --loglevel=error)
+}
+
 if [ ${#missing[@]} -eq 0 ]; then
+  install_js
   exit 0
 fi
 
@@ -40,3 +58,4 @@ echo "install-deps: installing ${missing[*]}"
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
 $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+install_js

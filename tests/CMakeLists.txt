@@ -92,3 +92,5 @@ exg_add_test(reposer_contract_test SOURCES components/reposing/reposer_contract_
   LIBS exg_reposer_mpc_lib exg_reposer_policy_lib exg_pose_reasoner_lib exg_sim_lib exg_perception_lib TIMEOUT 300)
 exg_add_test(facts_test SOURCES facts/facts_test.cpp LIBS exg_reposer_learned_lib exg_sim_lib exg_episode_machine_lib)
 exg_add_test(episode_machine_test SOURCES components/executive/episode_machine_test.cpp LIBS exg_episode_machine_lib)
+exg_add_test(mcap_test SOURCES runtime/mcap_test.cpp LIBS exg_mcap)
+exg_add_test(bag_test SOURCES integration/bag_test.cpp LIBS exg_mcap nlohmann_json::nlohmann_json TIMEOUT 300)

@@ -75,4 +75,8 @@ class Graph {
 
 std::string to_string(const dds_guid_t& guid);
 
+// QoS for a reader that matches every writer of `topic` that `g` knows and gets their
+// history (keep last `depth`); the caller deletes it.
+dds_qos_t* matching_reader_qos(const Graph& g, const std::string& topic, int depth);
+
 }  // namespace exg::graph

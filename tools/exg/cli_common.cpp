@@ -132,24 +132,6 @@ const msg::TypeInfo& topic_type(graph::Graph& g, const std::string& topic, std::
   }
 }
 
-dds_qos_t* matching_reader_qos(graph::Graph& g, const std::string& topic, int depth) {
-  bool all_reliable = true, all_durable = true, any_writer = false;
-  auto topics = g.topics();  // a copy: the loop below must not outlive it
-  for (const auto& w : topics[topic].writers) {
-    any_writer = true;
-    all_reliable = all_reliable && w.qos.reliable();
-    all_durable = all_durable && w.qos.transient_local();
-  }
-  dds_qos_t* q = dds_create_qos();
-  // A reliable reader does not match a best-effort writer, nor a durable reader a
-  // volatile one: ask for the most every writer offers.
-  dds_qset_reliability(q, any_writer && all_reliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT,
-                       DDS_SECS(1));
-  dds_qset_durability(q, any_writer && all_durable ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
-  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, depth);
-  return q;
-}
-
 std::string to_text(const YAML::Node& n, std::size_t max_array) {
   YAML::Emitter e;
   e << shorten(n, max_array);

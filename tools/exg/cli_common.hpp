@@ -37,9 +37,6 @@ CLI::Validator positive();
 // @throws CliError when the topic is unknown or is not an exgrasp type.
 const msg::TypeInfo& topic_type(graph::Graph& g, const std::string& topic, std::chrono::milliseconds wait);
 
-// QoS for a reader that matches every writer of `topic` and gets their history.
-dds_qos_t* matching_reader_qos(graph::Graph& g, const std::string& topic, int depth);
-
 // YAML-like text; sequences longer than `max_array` are shortened (0: never).
 std::string to_text(const YAML::Node& n, std::size_t max_array);
 
@@ -57,5 +54,6 @@ void add_eval_commands(CLI::App& app);
 void add_report_commands(CLI::App& app);
 void add_doctor_command(CLI::App& app);
 void add_service_commands(CLI::App& app);
+void add_bag_commands(CLI::App& app);
 
 }  // namespace exg::cli

@@ -30,6 +30,7 @@
 #include <iostream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <thread>
 
@@ -38,6 +39,7 @@
 #include "components/lifecycle_manager/heartbeat_watch.hpp"
 #include "components/lifecycle_manager/loss_watch.hpp"
 #include "components/sim/depth_sensor.hpp"
+#include "runtime/bag/recorder.hpp"
 #include "runtime/dds/executor.hpp"
 #include "runtime/dds/service.hpp"
 #include "tools/exg/cli_common.hpp"
@@ -104,6 +106,7 @@ struct EvalOptions {
   std::string launch = EXG_SOURCE_DIR "/bringup/demo.yaml";  // lifecycle-managed, a process per component
   std::vector<std::string> launch_args;                      // name:=value, as exg launch takes them
   std::string memory;  // JSON lines: every process's RSS after each episode
+  std::string record_dir;  // one MCAP recording per episode here, when set
   std::string command;  // as typed, for the provenance
 };
 
@@ -401,13 +404,21 @@ void run_job(int job, const std::vector<uint64_t>& seeds, const EvalOptions& o, 
       out.flush();
     }
   }
+  // Recordings come from a participant of their own, so the eval's own requests are in them.
+  std::optional<dds::Participant> recorder_pp;
+  if (!o.record_dir.empty()) recorder_pp.emplace("exg/eval/recorder", std::stoi(domain));
   for (uint64_t seed : seeds) {
     if (interrupted()) break;
     msg::RunEpisodeReply rep;
+    const std::string recording_path = o.record_dir + "/episode_" + std::to_string(seed) + ".mcap";
+    std::optional<bag::BackgroundRecording> recording;
     json lost_executive = json::array();  // attempts cut short by the executive's own loss
     for (int attempt = 0;; ++attempt) {
       if (executive_lost()) wait_up("the executive was lost and not restored");  // between episodes
       truth.clear();  // what came before this attempt
+      recording.reset();  // a new attempt records afresh
+      if (recorder_pp)
+        recording.emplace(*recorder_pp, recording_path, [](const std::string& w) { std::cerr << "warning: " << w << "\n"; });
       try {
         rep = run.call(msg::RunEpisodeRequest{{}, seed, o.reposer, 0}, seconds(600), executive_lost);
         break;
@@ -437,10 +448,12 @@ void run_job(int job, const std::vector<uint64_t>& seeds, const EvalOptions& o, 
         truth.of(seed, rep.result.sim_end, started ? seconds(10) : milliseconds(500), incomplete);
     results::HoldVerdict hold = results::judge_hold(seen);
     if (!incomplete.empty()) hold = {false, 0, hold.max_height_m, "the ground truth is incomplete: " + incomplete};
+    recording.reset();  // closes the file
     const bool success = rep.result.certification == msg::Certification::UNGRASPABLE && hold.held &&
                          rep.result.failure_reason.empty();
     json line = to_json(rep.result, seen, hold, success);
     line["job"] = job;
+    if (recorder_pp) line["recording"] = recording_path;
     for (auto& i : lost_executive) line["interruptions"].push_back(i);
     {
       std::lock_guard lock(out_mutex);
@@ -494,6 +507,7 @@ void eval(const EvalOptions& o) {
   }
   std::filesystem::create_directories(std::filesystem::path(o.out).parent_path().empty()
                                           ? "." : std::filesystem::path(o.out).parent_path());
+  if (!o.record_dir.empty()) std::filesystem::create_directories(o.record_dir);
   std::ofstream out(o.out, std::ios::app);
   std::unique_ptr<std::ofstream> memory;
   if (!o.memory.empty()) memory = std::make_unique<std::ofstream>(o.memory, o.resume ? std::ios::app : std::ios::trunc);
@@ -537,6 +551,8 @@ void add_eval_commands(CLI::App& app) {
   e->add_option("--out", o->out, "results file (JSON lines)")->capture_default_str();
   e->add_flag("--resume", o->resume, "skip seeds already in the results file");
   e->add_option("--domain-base", o->domain_base, "DDS domain of job 0; job j uses base + j")->capture_default_str();
+  e->add_option("--record", o->record_dir,
+                "record every topic of each episode into DIR/episode_<seed>.mcap (exg bag info|play, Foxglove)");
   e->add_option("--memory", o->memory,
                 "also write every process's resident memory after each episode here (JSON lines)");
   e->add_option("--launch-arg", o->launch_args,

@@ -112,11 +112,14 @@ std::string flow_lines(const std::vector<json>& rows) {
   return s.str();
 }
 
-// One row per episode: what became of it and why, in seed order.
-std::string episode_table(std::vector<json> rows) {
+// One row per episode: what became of it and why, in seed order, and its recording
+// (exg eval --record) linked relative to the report in `report_dir`.
+std::string episode_table(std::vector<json> rows, const std::string& report_dir) {
   std::sort(rows.begin(), rows.end(), [](const json& a, const json& b) { return a["seed"] < b["seed"]; });
   std::ostringstream s;
-  s << "<table><tr><th>seed</th><th>outcome</th><th>reason</th><th>steps</th><th>decision time (s)</th></tr>";
+  const bool recorded = std::any_of(rows.begin(), rows.end(), [](const json& j) { return j.contains("recording"); });
+  s << "<table><tr><th>seed</th><th>outcome</th><th>reason</th><th>steps</th><th>decision time (s)</th>"
+    << (recorded ? "<th>recording</th>" : "") << "</tr>";
   for (const auto& j : rows) {
     double decide = 0;
     for (const auto& a : j["actions"]) decide += a.value("decision_s", 0.0);
@@ -126,7 +129,17 @@ std::string episode_table(std::vector<json> rows) {
     std::snprintf(t, sizeof t, "%.2f", decide);
     s << "<tr><td>" << j["seed"].get<uint64_t>() << "</td><td>" << html_escape(results::outcome_of(j)) << "</td><td>"
       << html_escape(why.size() > 160 ? why.substr(0, 160) + "..." : why) << "</td><td>" << j["actions"].size()
-      << "</td><td>" << t << "</td></tr>";
+      << "</td><td>" << t << "</td>";
+    if (recorded) {
+      s << "<td>";
+      if (j.contains("recording")) {
+        const fs::path file = j["recording"].get<std::string>();
+        const std::string link = fs::relative(fs::absolute(file), fs::absolute(report_dir)).string();
+        s << "<a href='" << html_escape(link) << "'>" << html_escape(file.filename().string()) << "</a>";
+      }
+      s << "</td>";
+    }
+    s << "</tr>";
   }
   s << "</table>";
   return s.str();
@@ -256,7 +269,7 @@ void report(const ReportOptions& o) {
       << html_escape(rows[k]["success"].get<bool>() ? "grasped" : rows[k].value("failure_reason", "")) << "</figcaption></figure>";
   }
   fs::remove_all(o.out + "/frames");
-  h << "<h2>Episodes</h2>" << episode_table(rows) << provenance_section(merged.provenance);
+  h << "<h2>Episodes</h2>" << episode_table(rows, o.out) << provenance_section(merged.provenance);
   h << "</body></html>\n";
   std::ofstream(o.out + "/index.html") << h.str();
   std::cout << "report: " << fs::absolute(o.out + "/index.html").string() << "\n";

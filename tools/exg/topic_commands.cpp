@@ -3,9 +3,6 @@
 #include <cmath>
 #include <deque>
 #include <iostream>
-#include <filesystem>
-#include <fstream>
-#include <regex>
 #include <thread>
 
 #include <dds/ddsi/ddsi_serdata.h>
@@ -145,7 +142,7 @@ struct RawReader {
       if (typed || it == topics.end() || it->second.types.empty()) throw;
       topic = foreign_topic(o.topic, std::max(wait_of(o), milliseconds(3000)));
     }
-    dds_qos_t* q = matching_reader_qos(g, o.topic, depth);
+    dds_qos_t* q = graph::matching_reader_qos(g, o.topic, depth);
     reader = dds::check(dds_create_reader(participant()->handle(), topic, q, nullptr), "creating reader on " + o.topic);
     dds_delete_qos(q);
     waitset = dds::check(dds_create_waitset(participant()->handle()), "creating waitset");
@@ -336,23 +333,11 @@ void pub(const TopicOptions& o) {
   dds_delete(writer);
 }
 
-// The IDL text of `type` ("exg::msg::Chatter") from idl/.
+// The IDL of `type` ("exg::msg::Chatter") with the types it uses, as idl/ defines them.
 void show_interface(const std::string& type) {
   const msg::TypeInfo* info = msg::find_type(type);
   if (!info) throw CliError("unknown type '" + type + "' (see `exg interface list`)");
-  const std::string name = type.substr(type.rfind("::") + 2);
-  const std::regex block("(@[a-z]+\\s+)?(struct|enum)\\s+" + name + "\\s*\\{[^}]*\\};");
-  for (const auto& file : std::filesystem::directory_iterator(EXG_SOURCE_DIR "/idl")) {
-    if (file.path().extension() != ".idl") continue;
-    std::ifstream in(file.path());
-    const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-    std::smatch m;
-    if (std::regex_search(text, m, block)) {
-      std::cout << "// " << file.path().filename().string() << "\n" << m.str() << "\n";
-      break;
-    }
-  }
-  std::cout << "(exg topic pub takes it as YAML; a missing field is zero)\n";
+  std::cout << info->idl << "(exg topic pub takes it as YAML; a missing field is zero)\n";
 }
 
 }  // namespace

@@ -16,6 +16,9 @@ namespace exg::msg {
 struct TypeInfo {
   std::string name;  // IDL scoped name, as DDS announces it: "exg::msg::Header"
   const dds_topic_descriptor_t* descriptor;
+  // The type's IDL with every type it uses, each in its modules: the schema text a
+  // recording's channel (encoding "omgidl") and the Foxglove bridge announce.
+  std::string idl;
   // C sample (as dds_take returns it) to YAML.
   std::function<YAML::Node(const void* c_sample)> to_yaml;
   // Decodes YAML and writes it with `writer`; throws std::runtime_error on bad YAML,
@@ -30,10 +33,10 @@ const std::vector<TypeInfo>& all_types();
 const TypeInfo* find_type(std::string_view name);
 
 template <class T>
-TypeInfo make_type_info() {
+TypeInfo make_type_info(std::string idl) {
   using Tr = Traits<T>;
   return TypeInfo{
-      Tr::type_name, Tr::descriptor(),
+      Tr::type_name, Tr::descriptor(), std::move(idl),
       [](const void* c) {
         T v;
         Tr::from_c(*static_cast<const typename Tr::C*>(c), v);

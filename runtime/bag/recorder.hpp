@@ -1,0 +1,92 @@
+// Records DDS topics into an MCAP file: each channel's schema is its type's IDL
+// (encoding "omgidl"), each message the CDR bytes as they came off the wire (encoding
+// "cdr", with their 4-byte encapsulation header, as rosbag2 and Foxglove expect). Topics
+// are subscribed to as discovery finds them; a topic of a type exgrasp does not know is
+// skipped with a warning (Cyclone 0.10 gives no IDL for a type it only discovered).
+#pragma once
+#include <atomic>
+#include <chrono>
+#include <functional>
+#include <map>
+#include <memory>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "runtime/bag/mcap_writer.hpp"
+#include "runtime/dds/participant.hpp"
+#include "runtime/graph/graph.hpp"
+
+namespace exg::bag {
+
+// The topic the simulator publishes the object's true state on: recorded on a channel
+// marked as ground truth (metadata ground_truth: "true"), for the evaluator's eyes only.
+inline constexpr const char* kGroundTruthTopic = "exg/sim/ground_truth";
+
+struct RecordOptions {
+  bool all = false;                 // every topic discovery finds
+  std::vector<std::string> topics;  // or these
+  int depth = 1000;                 // readers' history: samples that may wait to be written
+};
+
+class Recorder {
+ public:
+  // Writes to `out`; warnings (skipped topics) go to `warn`.
+  Recorder(dds::Participant& participant, McapWriter& out, RecordOptions options,
+           std::function<void(const std::string&)> warn);
+  ~Recorder();
+  Recorder(const Recorder&) = delete;
+  Recorder& operator=(const Recorder&) = delete;
+
+  // Subscribes to topics discovery found since the last call, waits up to `wait` for
+  // samples and writes every one that arrived. Returns the messages written.
+  std::size_t spin_once(std::chrono::milliseconds wait);
+  // True when every writer discovery knows on a recorded topic is matched: from then
+  // on nothing they write is missed.
+  bool matched() const;
+  // Topics being recorded, and requested topics not seen yet.
+  std::vector<std::string> recording() const;
+  std::vector<std::string> missing() const;
+
+ private:
+  struct Channel {
+    dds_entity_t reader = 0;
+    uint16_t id = 0;
+    uint32_t sequence = 0;
+  };
+  void subscribe_new_topics();
+  std::size_t write_available(Channel& channel);
+
+  dds::Participant& participant_;
+  McapWriter& out_;
+  RecordOptions options_;
+  std::function<void(const std::string&)> warn_;
+  graph::Graph graph_;
+  dds_entity_t waitset_ = 0;
+  std::map<std::string, Channel> channels_;  // by topic
+  std::map<std::string, uint16_t> schemas_;  // by type name
+  std::set<std::string> skipped_;
+  std::string buffer_;
+};
+
+// Every topic recorded into `path` on a thread of its own, from construction (which
+// returns once the topics already there are matched, or after `settle`) until
+// destruction (which closes the file). `exg eval --record` keeps one per episode.
+class BackgroundRecording {
+ public:
+  BackgroundRecording(dds::Participant& participant, const std::string& path,
+                      std::function<void(const std::string&)> warn,
+                      std::chrono::milliseconds settle = std::chrono::seconds(5));
+  ~BackgroundRecording();
+  BackgroundRecording(const BackgroundRecording&) = delete;
+  BackgroundRecording& operator=(const BackgroundRecording&) = delete;
+
+ private:
+  McapWriter file_;
+  Recorder recorder_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+}  // namespace exg::bag
