@@ -77,8 +77,9 @@ void record(const BagOptions& o) {
       break;
     }
     recorder.spin_once(milliseconds(100));
+    // Said once the new topics' writers are matched: from then on nothing is missed.
     const auto topics = recorder.recording();
-    if (topics.size() != known) {
+    if (topics.size() != known && recorder.matched()) {
       known = topics.size();
       if (tty) std::cerr << "\r\033[K";
       std::cerr << "recording " << known << " topic(s)" << std::endl;

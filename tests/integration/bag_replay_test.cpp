@@ -1,0 +1,75 @@
+// A recorded episode played back into perception alone reproduces its perception
+// results: the perceive requests of an `exg eval --record` episode (each with the
+// cloud the executive captured) are played into a system of one perception component,
+// and its replies are, byte for byte, the replies recorded in the episode.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "runtime/bag/mcap_reader.hpp"
+#include "tests/integration/exg_cli.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+using exg::testing::eventually;
+using exg::testing::run_exg;
+
+// The bytes of every message on `topic`, in file order.
+std::vector<std::string> messages_on(const std::string& file, const std::string& topic) {
+  exg::bag::McapReader r(file);
+  std::vector<std::string> out;
+  r.read([&](const exg::bag::McapMessage& m) {
+    if (r.channels().at(m.channel_id).topic == topic) out.emplace_back(m.data);
+    return true;
+  });
+  return out;
+}
+
+std::string text_of(const std::string& path) {
+  std::ifstream in(path);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TEST(BagReplay, PerceptionAloneRepliesToARecordedEpisodeAsItDidInIt) {
+  const std::string dir = std::filesystem::temp_directory_path() / ("exg_bag_replay_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string domain = std::getenv("EXG_DOMAIN") ? std::getenv("EXG_DOMAIN") : "0";
+
+  // One whole episode, recorded.
+  const auto [rc, out] = run_exg("eval --episodes 1 --seed 2 --reposer none --domain-base " + domain + " --record " +
+                                 dir + "/rec --out " + dir + "/results.jsonl");
+  ASSERT_EQ(rc, 0) << out;
+  const std::string episode = dir + "/rec/episode_2.mcap";
+  ASSERT_NE(text_of(dir + "/results.jsonl").find("\"recording\":\"" + episode + "\""), std::string::npos);
+  const auto requests = messages_on(episode, "exg/perception/perceive/request");
+  const auto replies = messages_on(episode, "exg/perception/perceive/reply");
+  ASSERT_GE(requests.size(), 1u);
+  ASSERT_EQ(replies.size(), requests.size());
+  EXPECT_GT(requests.front().size(), 100000u) << "a request carries the captured cloud";
+
+  // Perception alone, on a domain of its own.
+  setenv("EXG_DOMAIN", std::to_string(std::stoi(domain) + 70).c_str(), 1);
+  exg::testing::Launch perception(std::string(EXG_SOURCE_DIR) + "/tests/integration/perception_alone.yaml");
+  ASSERT_TRUE(eventually([] { return run_exg("lifecycle get perception --timeout 1").second == "active\n"; }, 60s));
+  const std::string replayed = dir + "/replayed.mcap";
+  const std::string record_log = dir + "/record.log";
+  exg::testing::Background recorder({"bag", "record", "exg/perception/perceive/reply", "-o", replayed}, record_log);
+  ASSERT_TRUE(eventually([&] { return text_of(record_log).find("recording 1 topic(s)") != std::string::npos; }, 30s))
+      << text_of(record_log);
+  const auto [play_rc, played] = run_exg("bag play " + episode + " --topics exg/perception/perceive/request --wait 20");
+  EXPECT_EQ(play_rc, 0) << played;
+  // A chunk reaches the file at least every second.
+  EXPECT_TRUE(eventually([&] { return messages_on(replayed, "exg/perception/perceive/reply").size() >= replies.size(); }, 60s));
+  recorder.stop();
+  setenv("EXG_DOMAIN", domain.c_str(), 1);
+
+  const auto again = messages_on(replayed, "exg/perception/perceive/reply");
+  ASSERT_EQ(again.size(), replies.size());
+  for (std::size_t i = 0; i < replies.size(); ++i) EXPECT_TRUE(again[i] == replies[i]) << "reply " << i << " differs";
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
