@@ -94,4 +94,4 @@ exg_add_test(facts_test SOURCES facts/facts_test.cpp LIBS exg_reposer_learned_li
 exg_add_test(episode_machine_test SOURCES components/executive/episode_machine_test.cpp LIBS exg_episode_machine_lib)
 exg_add_test(mcap_test SOURCES runtime/mcap_test.cpp LIBS exg_mcap)
 exg_add_test(bag_test SOURCES integration/bag_test.cpp LIBS exg_mcap nlohmann_json::nlohmann_json TIMEOUT 300)
-exg_add_test(bag_replay_test SOURCES integration/bag_replay_test.cpp LIBS exg_mcap TIMEOUT 300)
+exg_add_test(bag_replay_test SOURCES integration/bag_replay_test.cpp LIBS exg_mcap nlohmann_json::nlohmann_json TIMEOUT 300)

@@ -5,6 +5,7 @@ pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 find_package(ZLIB REQUIRED)
 
 add_library(exg_mcap SHARED mcap_writer.cpp mcap_reader.cpp)
+target_include_directories(exg_mcap PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(exg_mcap PRIVATE PkgConfig::ZSTD ZLIB::ZLIB exg_warnings)
 
 add_library(exg_bag SHARED recorder.cpp player.cpp)

@@ -10,6 +10,7 @@
 
 #include "runtime/bag/mcap_reader.hpp"
 #include "tests/integration/exg_cli.hpp"
+#include "tests/integration/foxglove_readers.hpp"
 
 namespace {
 
@@ -38,17 +39,30 @@ TEST(BagReplay, PerceptionAloneRepliesToARecordedEpisodeAsItDidInIt) {
   std::filesystem::create_directories(dir);
   const std::string domain = std::getenv("EXG_DOMAIN") ? std::getenv("EXG_DOMAIN") : "0";
 
-  // One whole episode, recorded.
-  const auto [rc, out] = run_exg("eval --episodes 1 --seed 2 --reposer none --domain-base " + domain + " --record " +
+  // One whole episode, recorded: reposer_mpc pushes seed 5's box and grasps it.
+  const auto [rc, out] = run_exg("eval --episodes 1 --seed 5 --reposer mpc --domain-base " + domain + " --record " +
                                  dir + "/rec --out " + dir + "/results.jsonl");
   ASSERT_EQ(rc, 0) << out;
-  const std::string episode = dir + "/rec/episode_2.mcap";
+  const std::string episode = dir + "/rec/episode_5.mcap";
   ASSERT_NE(text_of(dir + "/results.jsonl").find("\"recording\":\"" + episode + "\""), std::string::npos);
   const auto requests = messages_on(episode, "exg/perception/perceive/request");
   const auto replies = messages_on(episode, "exg/perception/perceive/reply");
   ASSERT_GE(requests.size(), 1u);
   ASSERT_EQ(replies.size(), requests.size());
   EXPECT_GT(requests.front().size(), 100000u) << "a request carries the captured cloud";
+
+  // Foxglove's readers read and decode every message of the whole episode.
+  const auto report = exg::testing::foxglove_report(episode);
+  EXPECT_TRUE(report["errors"].empty()) << report["errors"].dump(1);
+  EXPECT_TRUE(report["closed"]);
+  EXPECT_EQ(report["indexed"]["messages"], report["messages"]);
+  for (const auto& [topic, t] : report["topics"].items()) EXPECT_EQ(t["decoded"], t["count"]) << topic;
+  for (const char* topic : {"exg/sim/points", "exg/perception/object", "exg/sim/robot_state", "exg/sim/clock",
+                            "exg/motion/plan/reply", "exg/reposer/propose/reply", "exg/sim/execute/request",
+                            "exg/executive/run_episode/reply"})
+    EXPECT_GE(report["topics"][topic]["count"].get<int>(), 1) << topic;
+  EXPECT_EQ(report["topics"]["exg/sim/ground_truth"]["metadata"]["ground_truth"], "true");
+  EXPECT_EQ(report["topics"]["exg/sim/points"]["first"]["header"]["frame_id"], "world");
 
   // Perception alone, on a domain of its own.
   setenv("EXG_DOMAIN", std::to_string(std::stoi(domain) + 70).c_str(), 1);

@@ -12,30 +12,14 @@
 
 #include "runtime/bag/mcap_reader.hpp"
 #include "tests/integration/exg_cli.hpp"
+#include "tests/integration/foxglove_readers.hpp"
 
 namespace {
 
 using namespace std::chrono_literals;
 using exg::testing::eventually;
+using exg::testing::foxglove_report;
 using exg::testing::run_exg;
-
-// `node tests/js/check_mcap.mjs FILE`: Foxglove's readers' report on a recording.
-nlohmann::json foxglove_report(const std::string& file) {
-  const std::string js = std::string(EXG_SOURCE_DIR) + "/tests/js";
-  if (!std::filesystem::exists(js + "/node_modules/@mcap/core"))
-    throw std::runtime_error("Foxglove's readers are not installed in " + js + ": run scripts/install-deps.sh");
-  const std::string cmd = "node " + js + "/check_mcap.mjs '" + file + "' 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  pclose(p);
-  try {
-    return nlohmann::json::parse(out);
-  } catch (const nlohmann::json::exception&) {
-    throw std::runtime_error("check_mcap.mjs did not answer with JSON:\n" + out);
-  }
-}
 
 std::size_t messages_in(const std::string& file) {
   exg::bag::McapReader r(file);
@@ -72,7 +56,8 @@ TEST_F(Bag, ARecordingOfEveryTopicOpensInFoxglovesReaders) {
   EXPECT_EQ(chatter["decoded"], chatter["count"]);
   EXPECT_EQ(chatter["first"]["text"], "hello");
   EXPECT_EQ(chatter["first"]["sender"], "talker");
-  EXPECT_EQ(chatter["metadata"]["reliability"], "reliable");
+  EXPECT_EQ(chatter["metadata"]["reliability"], "best_effort") << "the talker writes with the sensor profile";
+  EXPECT_EQ(chatter["metadata"]["history"], "keep_last 1");
   EXPECT_GT(report["topics"].size(), 5u) << "heartbeats, lifecycle states, transition events, logs...";
   for (const auto& [topic, t] : report["topics"].items()) EXPECT_EQ(t["decoded"], t["count"]) << topic;
   // The indexed reader goes through the summary and the chunk indexes to every message.

@@ -237,7 +237,7 @@ TEST_F(Demo, TheCommandsARos2UserReachesFor) {
   auto list = exg("interface list");
   EXPECT_NE(list.out.find("exg::msg::Chatter\n"), std::string::npos);
   auto show = exg("interface show exg::msg::Chatter");
-  EXPECT_NE(show.out.find("@appendable struct Chatter {\n  Header header;"), std::string::npos) << show.out;
+  EXPECT_NE(show.out.find("@final struct Chatter {\n  Header header;"), std::string::npos) << show.out;
   EXPECT_EQ(exg("node list").out, "lifecycle_manager\nlistener\ntalker\ntalker_alt\n");
   auto node = exg("node info talker");
   EXPECT_NE(node.out.find("talker\n  state: active\n"), std::string::npos) << node.out;

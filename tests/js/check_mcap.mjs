@@ -97,4 +97,5 @@ if (report.closed) {
 }
 
 console.log(JSON.stringify(report, null, 1));
-process.exit(report.errors.length ? 1 : 0);
+// exitCode, not exit(): exit() may cut off stdout when it is a pipe.
+process.exitCode = report.errors.length ? 1 : 0;

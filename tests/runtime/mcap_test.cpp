@@ -126,7 +126,7 @@ TEST_P(Mcap, ADamagedChunkIsRefusedWithItsOffset) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Compression, Mcap, ::testing::Values("zstd", ""),
-                         [](const auto& info) { return info.param.empty() ? std::string("none") : info.param; });
+                         [](const auto& p) { return p.param.empty() ? std::string("none") : p.param; });
 
 TEST(McapReader, AFileThatIsNotMcapIsRefused) {
   const auto path = std::filesystem::temp_directory_path() / "exg_not_mcap.txt";
