@@ -90,7 +90,7 @@ bool McapReader::handle(uint8_t op, std::string_view content, uint64_t offset,
         m.publish_time = c.u64();
         m.data = c.rest();
         if (!channels_.count(m.channel_id))
-          throw std::runtime_error("a message on channel " + std::to_string(m.channel_id) + ", which was never defined");
+          throw mcap::FormatError("a message on channel " + std::to_string(m.channel_id) + ", which was never defined");
         return on_message(m);
       }
       case Op::Chunk: {
@@ -102,16 +102,20 @@ bool McapReader::handle(uint8_t op, std::string_view content, uint64_t offset,
         const std::string_view packed = c.take(c.u64());
         std::string records;
         if (compression == "zstd") {
+          // The size the chunk claims must be the frame's, before anything is allocated for it.
+          if (ZSTD_getFrameContentSize(packed.data(), packed.size()) != size)
+            throw mcap::FormatError("a zstd chunk whose size is not its frame's");
           records.resize(size);
           const std::size_t n = ZSTD_decompress(records.data(), records.size(), packed.data(), packed.size());
-          if (ZSTD_isError(n) || n != size) throw std::runtime_error("a zstd chunk that does not decompress");
+          if (ZSTD_isError(n) || n != size) throw mcap::FormatError("a zstd chunk that does not decompress");
         } else if (compression.empty()) {
+          if (packed.size() != size) throw mcap::FormatError("an uncompressed chunk whose size is not its records'");
           records = packed;
         } else {
-          throw std::runtime_error("a chunk compressed with '" + compression + "' (only zstd and none are read)");
+          throw mcap::FormatError("a chunk compressed with '" + compression + "' (only zstd and none are read)");
         }
         if (crc != 0 && crc != ::crc32(0, reinterpret_cast<const Bytef*>(records.data()), static_cast<uInt>(records.size())))
-          throw std::runtime_error("a chunk whose CRC does not match its records");
+          throw mcap::FormatError("a chunk whose CRC does not match its records");
         ++chunks_;
         ++compressions_[compression.empty() ? "none" : compression];
         Cursor inner(records);
@@ -126,9 +130,7 @@ bool McapReader::handle(uint8_t op, std::string_view content, uint64_t offset,
         break;  // indexes, statistics, attachments, metadata: not needed to read front to back
     }
   } catch (const mcap::FormatError& e) {
-    throw std::runtime_error(where() + e.what());
-  } catch (const std::runtime_error& e) {
-    if (std::string_view(e.what()).starts_with("'")) throw;
+    // The file's fault, said with where it is; what on_message throws passes untouched.
     throw std::runtime_error(where() + e.what());
   }
   return true;

@@ -48,14 +48,22 @@ McapWriter::~McapWriter() {
   }
 }
 
+void McapWriter::check_open() const {
+  if (!file_) throw std::logic_error("McapWriter used after close");
+  if (failed_) throw std::runtime_error("the recording cannot be written to any more (an earlier write failed)");
+}
+
 void McapWriter::put(std::string_view bytes) {
-  if (std::fwrite(bytes.data(), 1, bytes.size(), file_) != bytes.size())
+  if (std::fwrite(bytes.data(), 1, bytes.size(), file_) != bytes.size()) {
+    failed_ = true;
     throw std::runtime_error(std::string("writing the recording failed: ") + std::strerror(errno));
+  }
   data_crc_ = crc32_of(data_crc_, bytes);
   offset_ += bytes.size();
 }
 
 uint16_t McapWriter::add_schema(const std::string& name, const std::string& encoding, std::string_view data) {
+  check_open();
   const auto id = static_cast<uint16_t>(schemas_.size() + 1);
   Builder b;
   b.u16(id).str(name).str(encoding).str(data);
@@ -66,6 +74,7 @@ uint16_t McapWriter::add_schema(const std::string& name, const std::string& enco
 
 uint16_t McapWriter::add_channel(uint16_t schema_id, const std::string& topic, const std::string& message_encoding,
                                  const std::map<std::string, std::string>& metadata) {
+  check_open();
   const auto id = static_cast<uint16_t>(channels_.size() + 1);
   Builder b;
   b.u16(id).u16(schema_id).str(topic).str(message_encoding).string_map(metadata);
@@ -77,7 +86,7 @@ uint16_t McapWriter::add_channel(uint16_t schema_id, const std::string& topic, c
 
 void McapWriter::write(uint16_t channel_id, uint32_t sequence, uint64_t log_time, uint64_t publish_time,
                        std::string_view data) {
-  if (!file_) throw std::logic_error("McapWriter::write after close");
+  check_open();
   if (!channels_.count(channel_id)) throw std::logic_error("McapWriter::write on unknown channel");
   if (chunk_.empty() || log_time < chunk_start_) chunk_start_ = log_time;
   if (chunk_.empty() || log_time > chunk_end_) chunk_end_ = log_time;
@@ -96,24 +105,30 @@ void McapWriter::write(uint16_t channel_id, uint32_t sequence, uint64_t log_time
 
 void McapWriter::flush() {
   if (!file_) return;
+  check_open();
   if (!chunk_.empty()) {
+    // Taken out first: a chunk that fails to be written is not tried again.
+    const std::string records = std::move(chunk_);
+    const auto index_of_chunk = std::move(chunk_index_);
+    chunk_.clear();
+    chunk_index_.clear();
     std::string packed;
     if (options_.compression == "zstd") {
-      packed.resize(ZSTD_compressBound(chunk_.size()));
-      const std::size_t n = ZSTD_compress(packed.data(), packed.size(), chunk_.data(), chunk_.size(), options_.zstd_level);
+      packed.resize(ZSTD_compressBound(records.size()));
+      const std::size_t n = ZSTD_compress(packed.data(), packed.size(), records.data(), records.size(), options_.zstd_level);
       if (ZSTD_isError(n)) throw std::runtime_error(std::string("zstd: ") + ZSTD_getErrorName(n));
       packed.resize(n);
     } else {
-      packed = chunk_;
+      packed = records;
     }
     Builder b;
-    b.u64(chunk_start_).u64(chunk_end_).u64(chunk_.size()).u32(crc32_of(0, chunk_)).str(options_.compression);
+    b.u64(chunk_start_).u64(chunk_end_).u64(records.size()).u32(crc32_of(0, records)).str(options_.compression);
     b.u64(packed.size()).bytes(packed);
-    ChunkIndex index{chunk_start_, chunk_end_, offset_, 1 + 8 + b.out.size(), {}, 0, packed.size(), chunk_.size()};
+    ChunkIndex index{chunk_start_, chunk_end_, offset_, 1 + 8 + b.out.size(), {}, 0, packed.size(), records.size()};
     put(record_bytes(Op::Chunk, b.out));
     // The message indexes follow their chunk, one per channel in it.
     const uint64_t indexes_start = offset_;
-    for (const auto& [channel, entries] : chunk_index_) {
+    for (const auto& [channel, entries] : index_of_chunk) {
       Builder list;
       for (const auto& [time, at] : entries) list.u64(time).u64(at);
       Builder mi;
@@ -123,15 +138,30 @@ void McapWriter::flush() {
     }
     index.message_index_length = offset_ - indexes_start;
     chunk_indexes_.push_back(std::move(index));
-    chunk_.clear();
-    chunk_index_.clear();
   }
   // Into the kernel now: a recorder killed after this keeps the chunk.
-  if (std::fflush(file_) != 0) throw std::runtime_error(std::string("writing the recording failed: ") + std::strerror(errno));
+  if (std::fflush(file_) != 0) {
+    failed_ = true;
+    throw std::runtime_error(std::string("writing the recording failed: ") + std::strerror(errno));
+  }
 }
 
 void McapWriter::close() {
   if (!file_) return;
+  try {
+    if (!failed_) write_summary();
+  } catch (...) {
+    std::fclose(file_);
+    file_ = nullptr;
+    throw;
+  }
+  const int closed = std::fclose(file_);
+  file_ = nullptr;
+  if (closed != 0 && !failed_)
+    throw std::runtime_error(std::string("closing the recording failed: ") + std::strerror(errno));
+}
+
+void McapWriter::write_summary() {
   flush();
   Builder end;
   end.u32(data_crc_);
@@ -185,8 +215,10 @@ void McapWriter::close() {
   crc.u32(data_crc_);
   put(crc.out);
   put(mcap::kMagic);
-  std::fclose(file_);
-  file_ = nullptr;
+  if (std::fflush(file_) != 0) {
+    failed_ = true;
+    throw std::runtime_error(std::string("writing the recording failed: ") + std::strerror(errno));
+  }
 }
 
 }  // namespace exg::bag

@@ -39,7 +39,8 @@ class McapWriter {
              std::string_view data);
   // Writes the open chunk (if any) to the file now.
   void flush();
-  // Writes the summary and footer and closes the file; further calls do nothing.
+  // Writes the summary and footer and closes the file; further calls do nothing. After a
+  // failed write it only closes the file (which then reads up to its last good chunk).
   void close();
 
   // Bytes in the file so far, the open chunk's included (uncompressed).
@@ -55,7 +56,11 @@ class McapWriter {
   void put(std::string_view bytes);
   void record(uint8_t op, std::string_view content, std::string* into = nullptr);
 
+  void check_open() const;
+  void write_summary();
+
   std::FILE* file_ = nullptr;
+  bool failed_ = false;  // a write failed: the file is abandoned, nothing more goes in
   McapWriterOptions options_;
   uint64_t offset_ = 0;
   uint32_t data_crc_ = 0;

@@ -90,6 +90,15 @@ Player::Player(dds::Participant& participant, McapReader& file, PlayOptions opti
     return true;
   });
   first_time_ += static_cast<uint64_t>(options_.start_offset_s * 1e9);
+  try {
+    open_channels();
+  } catch (...) {
+    close_channels();  // a constructor that throws runs no destructor
+    throw;
+  }
+}
+
+void Player::open_channels() {
   for (const auto& [id, ch] : file_.channels()) {
     if (!options_.topics.empty() &&
         std::find(options_.topics.begin(), options_.topics.end(), ch.topic) == options_.topics.end())
@@ -119,13 +128,18 @@ Player::Player(dds::Participant& participant, McapReader& file, PlayOptions opti
       warn_("'" + t + "' is not in the recording (see `exg bag info`)");
 }
 
-Player::~Player() {
+void Player::close_channels() {
+  // Reliable data reaches its readers before the writers go: 2 s for all of them.
+  const dds_time_t deadline = dds_time() + DDS_SECS(2);
+  for (auto& [id, c] : channels_) dds_wait_for_acks(c.writer, std::max<dds_duration_t>(0, deadline - dds_time()));
   for (auto& [id, c] : channels_) {
-    dds_wait_for_acks(c.writer, DDS_SECS(2));  // reliable data reaches its readers before the writer goes
     dds_delete(c.writer);
     ddsi_sertype_unref(const_cast<ddsi_sertype*>(c.sertype));
   }
+  channels_.clear();
 }
+
+Player::~Player() { close_channels(); }
 
 std::vector<std::string> Player::topics() const {
   std::vector<std::string> out;
@@ -166,7 +180,12 @@ std::size_t Player::play(const std::function<bool()>& stop) {
             "': its bytes are not valid CDR of its type");
       return true;
     }
-    dds::check(dds_writecdr(it->second.writer, sample), "writing to '" + it->second.topic + "'");
+    // A subscriber too slow for a reliable writer times it out: say so and go on.
+    if (const dds_return_t rc = dds_writecdr(it->second.writer, sample); rc != DDS_RETCODE_OK) {
+      warn_("message " + std::to_string(m.sequence) + " on '" + it->second.topic + "' was not published: " +
+            dds_strretcode(rc));
+      return true;
+    }
     ++published;
     return true;
   });

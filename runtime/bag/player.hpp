@@ -47,6 +47,8 @@ class Player {
     dds_entity_t writer = 0;
     const ddsi_sertype* sertype = nullptr;
   };
+  void open_channels();
+  void close_channels();
   void wait_for_readers() const;
 
   dds::Participant& participant_;

@@ -17,8 +17,11 @@ Recorder::Recorder(dds::Participant& participant, McapWriter& out, RecordOptions
 }
 
 Recorder::~Recorder() {
-  for (auto& [topic, channel] : channels_) dds_delete(channel.reader);
   dds_delete(waitset_);
+  for (auto& [topic, channel] : channels_) {
+    dds_delete(channel.reader);
+    dds_delete(channel.topic);
+  }
 }
 
 void Recorder::subscribe_new_topics() {
@@ -44,9 +47,11 @@ void Recorder::subscribe_new_topics() {
     if (name == kGroundTruthTopic) metadata["ground_truth"] = "true";
 
     Channel channel;
+    channel.topic = participant_.topic(name, type->descriptor);
     dds_qos_t* rq = graph::matching_reader_qos(graph_, name, options_.depth);
-    channel.reader = dds_create_reader(participant_.handle(), participant_.topic(name, type->descriptor), rq, nullptr);
+    channel.reader = dds_create_reader(participant_.handle(), channel.topic, rq, nullptr);
     dds_delete_qos(rq);
+    if (channel.reader < 0) dds_delete(channel.topic);
     dds::check(channel.reader, "creating a reader on '" + name + "'");
     const dds_entity_t cond = dds::check(dds_create_readcondition(channel.reader, DDS_ANY_STATE), "creating a read condition");
     dds::check(dds_waitset_attach(waitset_, cond, 0), "attaching a read condition");
@@ -64,15 +69,21 @@ std::size_t Recorder::write_available(Channel& channel) {
     const dds_return_t n = dds_takecdr(channel.reader, samples, kBatch, infos, DDS_ANY_STATE);
     if (n < 0) throw dds::DdsError("taking serialized samples", n);
     const auto log_time = static_cast<uint64_t>(dds_time());
-    for (dds_return_t i = 0; i < n; ++i) {
-      if (infos[i].valid_data) {
-        // The bytes as received, the encapsulation header first.
-        buffer_.resize(ddsi_serdata_size(samples[i]));
-        ddsi_serdata_to_ser(samples[i], 0, buffer_.size(), buffer_.data());
-        out_.write(channel.id, channel.sequence++, log_time, static_cast<uint64_t>(infos[i].source_timestamp), buffer_);
-        ++written;
+    dds_return_t i = 0;
+    try {
+      for (; i < n; ++i) {
+        if (infos[i].valid_data) {
+          // The bytes as received, the encapsulation header first.
+          buffer_.resize(ddsi_serdata_size(samples[i]));
+          ddsi_serdata_to_ser(samples[i], 0, buffer_.size(), buffer_.data());
+          out_.write(channel.id, channel.sequence++, log_time, static_cast<uint64_t>(infos[i].source_timestamp), buffer_);
+          ++written;
+        }
+        ddsi_serdata_unref(samples[i]);
       }
-      ddsi_serdata_unref(samples[i]);
+    } catch (...) {
+      for (; i < n; ++i) ddsi_serdata_unref(samples[i]);
+      throw;
     }
     if (n < kBatch) return written;
   }
@@ -118,22 +129,35 @@ BackgroundRecording::BackgroundRecording(dds::Participant& participant, const st
     recorder_.spin_once(std::chrono::milliseconds(20));
   } while (!(recorder_.matched() && !recorder_.recording().empty()) && std::chrono::steady_clock::now() < deadline);
   thread_ = std::thread([this] {
-    auto next_flush = std::chrono::steady_clock::now() + std::chrono::seconds(1);
-    while (!stop_) {
-      recorder_.spin_once(std::chrono::milliseconds(50));
-      if (std::chrono::steady_clock::now() >= next_flush) {
-        file_.flush();
-        next_flush += std::chrono::seconds(1);
+    try {
+      auto next_flush = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+      while (!stop_) {
+        recorder_.spin_once(std::chrono::milliseconds(50));
+        if (std::chrono::steady_clock::now() >= next_flush) {
+          file_.flush();
+          next_flush += std::chrono::seconds(1);
+        }
       }
+      recorder_.spin_once(std::chrono::milliseconds(0));  // what arrived as it was told to stop
+    } catch (const std::exception& e) {
+      error_ = e.what();
     }
-    recorder_.spin_once(std::chrono::milliseconds(0));  // what arrived as it was told to stop
   });
 }
 
-BackgroundRecording::~BackgroundRecording() {
+std::string BackgroundRecording::finish() {
+  if (finished_) return error_;
+  finished_ = true;
   stop_ = true;
   thread_.join();
-  file_.close();
+  try {
+    file_.close();
+  } catch (const std::exception& e) {
+    if (error_.empty()) error_ = e.what();
+  }
+  return error_;
 }
+
+BackgroundRecording::~BackgroundRecording() { finish(); }
 
 }  // namespace exg::bag

@@ -51,6 +51,7 @@ class Recorder {
 
  private:
   struct Channel {
+    dds_entity_t topic = 0;  // deleted with the recorder: Cyclone makes one per dds_create_topic
     dds_entity_t reader = 0;
     uint16_t id = 0;
     uint32_t sequence = 0;
@@ -78,14 +79,20 @@ class BackgroundRecording {
   BackgroundRecording(dds::Participant& participant, const std::string& path,
                       std::function<void(const std::string&)> warn,
                       std::chrono::milliseconds settle = std::chrono::seconds(5));
-  ~BackgroundRecording();
+  ~BackgroundRecording();  // finish()
   BackgroundRecording(const BackgroundRecording&) = delete;
   BackgroundRecording& operator=(const BackgroundRecording&) = delete;
+
+  // Stops recording and closes the file; why it failed ("" when it did not: a full
+  // disk, say, ends the recording, never the caller). Later calls return the same.
+  std::string finish();
 
  private:
   McapWriter file_;
   Recorder recorder_;
   std::atomic<bool> stop_{false};
+  std::string error_;  // written by the thread until it is joined
+  bool finished_ = false;
   std::thread thread_;
 };
 

@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include <sys/wait.h>
+
 #include "runtime/bag/mcap_reader.hpp"
 #include "tests/integration/exg_cli.hpp"
 #include "tests/integration/foxglove_readers.hpp"
@@ -64,8 +66,12 @@ TEST(BagReplay, PerceptionAloneRepliesToARecordedEpisodeAsItDidInIt) {
   EXPECT_EQ(report["topics"]["exg/sim/ground_truth"]["metadata"]["ground_truth"], "true");
   EXPECT_EQ(report["topics"]["exg/sim/points"]["first"]["header"]["frame_id"], "world");
 
-  // Perception alone, on a domain of its own.
+  // Perception alone, on a domain of its own (and ours back however the test ends).
   setenv("EXG_DOMAIN", std::to_string(std::stoi(domain) + 70).c_str(), 1);
+  struct RestoreDomain {
+    std::string domain;
+    ~RestoreDomain() { setenv("EXG_DOMAIN", domain.c_str(), 1); }
+  } restore{domain};
   exg::testing::Launch perception(std::string(EXG_SOURCE_DIR) + "/tests/integration/perception_alone.yaml");
   ASSERT_TRUE(eventually([] { return run_exg("lifecycle get perception --timeout 1").second == "active\n"; }, 60s));
   const std::string replayed = dir + "/replayed.mcap";
@@ -77,8 +83,13 @@ TEST(BagReplay, PerceptionAloneRepliesToARecordedEpisodeAsItDidInIt) {
   EXPECT_EQ(play_rc, 0) << played;
   // A chunk reaches the file at least every second.
   EXPECT_TRUE(eventually([&] { return messages_on(replayed, "exg/perception/perceive/reply").size() >= replies.size(); }, 60s));
-  recorder.stop();
-  setenv("EXG_DOMAIN", domain.c_str(), 1);
+  const int status = recorder.stop();  // SIGINT: the recorder closes the file properly
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << text_of(record_log);
+  {
+    exg::bag::McapReader closed(replayed);
+    closed.read([](const exg::bag::McapMessage&) { return true; });
+    EXPECT_TRUE(closed.complete()) << "a recorder stopped with Ctrl-C writes the summary and footer";
+  }
 
   const auto again = messages_on(replayed, "exg/perception/perceive/reply");
   ASSERT_EQ(again.size(), replies.size());

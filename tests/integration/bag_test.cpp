@@ -111,10 +111,13 @@ TEST_F(Bag, APlayedRecordingEchoesItsMessagesInOrder) {
   // Played onto a domain of its own, where no talker runs.
   const std::string domain = std::getenv("EXG_DOMAIN") ? std::getenv("EXG_DOMAIN") : "0";
   setenv("EXG_DOMAIN", std::to_string(std::stoi(domain) + 70).c_str(), 1);
+  struct RestoreDomain {
+    std::string domain;
+    ~RestoreDomain() { setenv("EXG_DOMAIN", domain.c_str(), 1); }
+  } restore{domain};
   const std::string echo_log = dir_ + "/echo.log";
   exg::testing::Background echo({"topic", "echo", "exg/chatter", "-n", "10", "--wait", "20"}, echo_log);
   const auto [play_rc, played] = run_exg("bag play " + file + " --rate 2 --wait 20");
-  setenv("EXG_DOMAIN", domain.c_str(), 1);
   ASSERT_EQ(play_rc, 0) << played;
   EXPECT_NE(played.find("playing 1 topic(s)"), std::string::npos) << played;
   const int status = echo.wait();

@@ -47,7 +47,13 @@ class Mcap : public ::testing::TestWithParam<std::string> {
   // flush: what a recorder killed with SIGKILL leaves.
   void write_and_die() {
     const pid_t child = fork();
-    if (child == 0) write_messages(false);
+    if (child == 0) {
+      try {
+        write_messages(false);
+      } catch (...) {
+      }
+      _exit(1);  // write_messages ends the child itself when it succeeds
+    }
     int status = 0;
     waitpid(child, &status, 0);
     ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);

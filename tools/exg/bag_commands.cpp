@@ -169,7 +169,12 @@ void play(const BagOptions& o) {
             << "; Ctrl-C stops" << std::endl;
   std::size_t published = 0;
   do {
-    published += player.play([] { return interrupted(); });
+    const std::size_t once = player.play([] { return interrupted(); });
+    published += once;
+    if (once == 0 && !interrupted()) {
+      warn("nothing to publish" + std::string(o.start_offset_s > 0 ? " after --start-offset" : ""));
+      break;
+    }
   } while (o.loop && !interrupted());
   std::cerr << "published " << published << " messages" << std::endl;
 }

@@ -448,12 +448,14 @@ void run_job(int job, const std::vector<uint64_t>& seeds, const EvalOptions& o, 
         truth.of(seed, rep.result.sim_end, started ? seconds(10) : milliseconds(500), incomplete);
     results::HoldVerdict hold = results::judge_hold(seen);
     if (!incomplete.empty()) hold = {false, 0, hold.max_height_m, "the ground truth is incomplete: " + incomplete};
-    recording.reset();  // closes the file
+    const std::string recording_error = recording ? recording->finish() : "";  // closes the file
+    recording.reset();
     const bool success = rep.result.certification == msg::Certification::UNGRASPABLE && hold.held &&
                          rep.result.failure_reason.empty();
     json line = to_json(rep.result, seen, hold, success);
     line["job"] = job;
     if (recorder_pp) line["recording"] = recording_path;
+    if (!recording_error.empty()) line["recording_error"] = recording_error;
     for (auto& i : lost_executive) line["interruptions"].push_back(i);
     {
       std::lock_guard lock(out_mutex);
