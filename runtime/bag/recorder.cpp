@@ -94,6 +94,10 @@ std::size_t Recorder::spin_once(std::chrono::milliseconds wait) {
   dds_waitset_wait(waitset_, nullptr, 0, std::chrono::duration_cast<std::chrono::nanoseconds>(wait).count());
   std::size_t written = 0;
   for (auto& [topic, channel] : channels_) written += write_available(channel);
+  if (const auto now = std::chrono::steady_clock::now(); now >= next_flush_) {
+    out_.flush();
+    next_flush_ = now + kFlushEvery;
+  }
   return written;
 }
 
@@ -130,14 +134,7 @@ BackgroundRecording::BackgroundRecording(dds::Participant& participant, const st
   } while (!(recorder_.matched() && !recorder_.recording().empty()) && std::chrono::steady_clock::now() < deadline);
   thread_ = std::thread([this] {
     try {
-      auto next_flush = std::chrono::steady_clock::now() + std::chrono::seconds(1);
-      while (!stop_) {
-        recorder_.spin_once(std::chrono::milliseconds(50));
-        if (std::chrono::steady_clock::now() >= next_flush) {
-          file_.flush();
-          next_flush += std::chrono::seconds(1);
-        }
-      }
+      while (!stop_) recorder_.spin_once(std::chrono::milliseconds(50));
       recorder_.spin_once(std::chrono::milliseconds(0));  // what arrived as it was told to stop
     } catch (const std::exception& e) {
       error_ = e.what();

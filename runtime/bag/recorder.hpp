@@ -40,7 +40,9 @@ class Recorder {
   Recorder& operator=(const Recorder&) = delete;
 
   // Subscribes to topics discovery found since the last call, waits up to `wait` for
-  // samples and writes every one that arrived. Returns the messages written.
+  // samples and writes every one that arrived; at least once a second it writes the
+  // open chunk to the file, so a recorder killed loses at most that. Returns the
+  // messages written.
   std::size_t spin_once(std::chrono::milliseconds wait);
   // True when every writer discovery knows on a recorded topic is matched: from then
   // on nothing they write is missed.
@@ -59,12 +61,15 @@ class Recorder {
   void subscribe_new_topics();
   std::size_t write_available(Channel& channel);
 
+  static constexpr std::chrono::seconds kFlushEvery{1};
+
   dds::Participant& participant_;
   McapWriter& out_;
   RecordOptions options_;
   std::function<void(const std::string&)> warn_;
   graph::Graph graph_;
   dds_entity_t waitset_ = 0;
+  std::chrono::steady_clock::time_point next_flush_ = std::chrono::steady_clock::now() + kFlushEvery;
   std::map<std::string, Channel> channels_;  // by topic
   std::map<std::string, uint16_t> schemas_;  // by type name
   std::set<std::string> skipped_;

@@ -61,7 +61,7 @@ void record(const BagOptions& o) {
   bag::Recorder recorder(*participant(), out, {o.all, o.topics}, warn);
   std::cerr << "recording to " << path << (o.all ? " (every topic)" : "") << "; Ctrl-C stops" << std::endl;
   const auto start = steady_clock::now();
-  auto next_flush = start + seconds(1);
+  auto next_progress = start + seconds(1);
   std::size_t known = 0;
   const bool tty = isatty(STDERR_FILENO);
   const auto max_bytes = static_cast<uint64_t>(o.max_size_mb * (1 << 20));
@@ -84,13 +84,10 @@ void record(const BagOptions& o) {
       if (tty) std::cerr << "\r\033[K";
       std::cerr << "recording " << known << " topic(s)" << std::endl;
     }
-    // A chunk at least every second: a recorder killed now loses at most that.
-    if (steady_clock::now() >= next_flush) {
-      out.flush();
-      next_flush += seconds(1);
-      if (tty)
-        std::cerr << "\r\033[K" << out.message_count() << " messages, " << mebibytes(static_cast<double>(out.size()))
-                  << std::flush;
+    if (tty && steady_clock::now() >= next_progress) {
+      next_progress += seconds(1);
+      std::cerr << "\r\033[K" << out.message_count() << " messages, " << mebibytes(static_cast<double>(out.size()))
+                << std::flush;
     }
   }
   if (tty) std::cerr << "\r\033[K";
