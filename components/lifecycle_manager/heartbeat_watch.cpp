@@ -24,6 +24,9 @@ void HeartbeatWatch::poll() {
 void HeartbeatWatch::reset() {
   poll();
   restarted_ = false;
+  // The incarnation is the next one heard: a process restored just now may answer a
+  // service before its first heartbeat reaches us, and the one remembered is the dead one's.
+  incarnation_ = 0;
   last_ = std::chrono::steady_clock::now();
 }
 
