@@ -30,7 +30,7 @@ for mode in "${MODES[@]}"; do
     tsan)
       build=build-tsan
       flags="-fsanitize=thread -fno-omit-frame-pointer"
-      targets=(exg_demo lifecycle_test parameters_test types_test dds_test component_test container_test launch_test
+      targets=(exg_demo exg_container lifecycle_test parameters_test types_test dds_test component_test container_test launch_test
                graph_test liveliness_test)
       tests=$RUNTIME_TESTS
       export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/scripts/tsan.supp"

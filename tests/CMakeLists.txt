@@ -31,7 +31,7 @@ exg_add_test(liveliness_test SOURCES components/lifecycle_manager/liveliness_tes
 exg_add_test(demo_integration_test SOURCES integration/demo_test.cpp LIBS exg_dds TIMEOUT 300)
 # The integration test drives the real binaries.
 add_dependencies(demo_integration_test exg exg_container exg_demo exg_lifecycle_manager)
-add_dependencies(container_test exg_demo)
+add_dependencies(container_test exg_demo exg_container)
 add_dependencies(launch_test exg_demo)
 # --check constructs every component of the shipped launch files.
 exg_add_test(launch_check_test SOURCES integration/launch_check_test.cpp LIBS exg_launch TIMEOUT 120)

@@ -2,11 +2,13 @@
 // reply topic "<name>/reply"; Req and Rep are IDL structs whose first field is
 // `RequestId id` (correlation) and, for Rep, whose second is `ReplyStatus status`.
 #pragma once
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <functional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "runtime/dds/reader.hpp"
 #include "runtime/dds/writer.hpp"
@@ -113,34 +115,31 @@ class Client {
     }
     req.id.client = client_id_;
     req.id.seq = ++seq_;
-    // A reliable write blocks while a matched reader does not acknowledge; a server
-    // whose process died stays matched until its DDS lease runs out (a few seconds),
-    // so a write that times out is tried again until the call's own deadline.
-    while (true) {
-      try {
-        requests_.write(req);
-        break;
-      } catch (const DdsError& e) {
-        if (e.code() != DDS_RETCODE_TIMEOUT) throw;
-        give_up();
-        if (std::chrono::steady_clock::now() >= deadline)
-          throw ServiceError(ServiceError::Kind::timeout,
-                             "service '" + name_ + "' took no request within " + seconds(timeout));
-      }
-    }
+    std::vector<dds_instance_handle_t> sent_to = send(req, deadline, timeout, give_up);
     constexpr auto kAskEvery = std::chrono::milliseconds(50);
     while (true) {
       for (Rep& rep : replies_.take())
         if (rep.id.client == client_id_ && rep.id.seq == seq_) return rep;
       give_up();
+      // A request reaches only the servers matched when it was written. A server
+      // whose process died stays matched until its lease runs out, and its successor
+      // (respawned, restored, answering other calls) may match a moment after the
+      // write: it never sees the request, and the call would wait out its timeout.
+      // Once every server the request went to is gone, it reached no one alive: send
+      // it again, to whoever serves now.
+      if (!sent_to.empty() && none_still_matched(sent_to)) sent_to.clear();
+      if (sent_to.empty() && requests_.matched() > 0) sent_to = send(req, deadline, timeout, give_up);
       const auto left = deadline - std::chrono::steady_clock::now();
       if (left <= std::chrono::nanoseconds(0))
         throw ServiceError(ServiceError::Kind::timeout,
                            "service '" + name_ + "' did not answer within " + seconds(timeout));
-      const auto wait = abandon ? std::min<std::chrono::nanoseconds>(left, kAskEvery) : left;
+      const auto wait = std::min<std::chrono::nanoseconds>(left, kAskEvery);
       dds_waitset_wait(waitset_, nullptr, 0, std::chrono::duration_cast<std::chrono::nanoseconds>(wait).count());
     }
   }
+
+  // Requests written so far, resends included.
+  uint64_t requests_sent() const { return sent_; }
 
   const std::string& name() const { return name_; }
 
@@ -151,9 +150,41 @@ class Client {
     return buf;
   }
 
+  // Writes `req` and returns the servers it went to: those matched before the write.
+  // (One that matches during the write may get it too, and be sent it again if all
+  // of those die before answering: a window of microseconds, against a call lost.)
+  template <class GiveUp>
+  std::vector<dds_instance_handle_t> send(const Req& req, std::chrono::steady_clock::time_point deadline,
+                                          std::chrono::milliseconds timeout, const GiveUp& give_up) {
+    std::vector<dds_instance_handle_t> to = requests_.matched_readers();
+    // A reliable write blocks while a matched reader does not acknowledge; a server
+    // whose process died stays matched until its DDS lease runs out (a few seconds),
+    // so a write that times out is tried again until the call's own deadline.
+    while (true) {
+      try {
+        requests_.write(req);
+        ++sent_;
+        return to;
+      } catch (const DdsError& e) {
+        if (e.code() != DDS_RETCODE_TIMEOUT) throw;
+        give_up();
+        if (std::chrono::steady_clock::now() >= deadline)
+          throw ServiceError(ServiceError::Kind::timeout,
+                             "service '" + name_ + "' took no request within " + seconds(timeout));
+      }
+    }
+  }
+
+  bool none_still_matched(const std::vector<dds_instance_handle_t>& readers) const {
+    const std::vector<dds_instance_handle_t> now = requests_.matched_readers();
+    return std::none_of(readers.begin(), readers.end(),
+                        [&](dds_instance_handle_t r) { return std::find(now.begin(), now.end(), r) != now.end(); });
+  }
+
   std::string name_;
   std::string client_id_;
   uint64_t seq_ = 0;
+  std::atomic<uint64_t> sent_{0};
   Writer<Req> requests_;
   Reader<Rep> replies_;
   dds_entity_t waitset_;

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "exg/msg/types.hpp"
 #include "runtime/dds/error.hpp"
@@ -42,6 +43,18 @@ class Writer {
     dds_publication_matched_status_t st;
     check(dds_get_publication_matched_status(handle_, &st), "getting publication matched status");
     return st.current_count;
+  }
+
+  // The readers matched now, by instance handle (each stays the same while matched).
+  std::vector<dds_instance_handle_t> matched_readers() const {
+    std::vector<dds_instance_handle_t> readers(8);
+    while (true) {
+      const dds_return_t n = dds_get_matched_subscriptions(handle_, readers.data(), readers.size());
+      check(n, "getting matched subscriptions of '" + topic_name_ + "'");
+      const bool all = static_cast<size_t>(n) <= readers.size();  // else more matched than there was room for
+      readers.resize(static_cast<size_t>(n));
+      if (all) return readers;
+    }
   }
 
   // Waits until at least `n` readers matched; false on timeout.

@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <algorithm>
+#include <deque>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -62,9 +63,19 @@ struct EvalRun {
     proc = std::make_unique<Background>(args, log);
   }
   std::size_t count() const { return lines(out).size(); }
+  // What exg eval printed, then the end of what the system it ran printed.
   std::string output() const {
     std::ifstream in(log);
-    return {(std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()};
+    std::string text{(std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()};
+    std::deque<std::string> tail;
+    std::ifstream system(out + ".job0.log");
+    for (std::string l; std::getline(system, l);) {
+      tail.push_back(l);
+      if (tail.size() > 80) tail.pop_front();
+    }
+    text += "\n--- the last " + std::to_string(tail.size()) + " lines of " + out + ".job0.log:\n";
+    for (const auto& l : tail) text += l + "\n";
+    return text;
   }
   // The process of the system's container `name`, or 0.
   pid_t container(const std::string& name) const { return find_descendant(proc->pid(), "--name " + name + " "); }
@@ -85,6 +96,16 @@ struct EvalRun {
   exg::dds::Participant pp{"faults_test", std::stoi(domain_base())};  // the job's domain
   exg::dds::Reader<exg::msg::GroundTruth> truth{pp, "exg/sim/ground_truth", exg::dds::QosProfile::state, 256};
 };
+
+std::string fmt_seconds(const std::vector<double>& s) {
+  std::string out;
+  char buf[32];
+  for (double x : s) {
+    std::snprintf(buf, sizeof buf, "%s%.1f s", out.empty() ? "" : ", ", x);
+    out += buf;
+  }
+  return out.empty() ? "none" : out;
+}
 
 // Every line once, seeds 0..n-1 in some order.
 void expect_each_seed_once(const std::vector<json>& got, int n) {
@@ -170,7 +191,8 @@ TEST(Faults, TheManagerAndThenTheExecutiveKilledTwentyTimesLoseNoEpisode) {
     const auto killed = std::chrono::steady_clock::now();
     const std::size_t before = eval.count();  // from here on, only a restored executive adds one
     ASSERT_TRUE(eventually([&] { return eval.count() > before; }, kRecorded))
-        << "round " << round << ": no episode recorded " << kRecorded.count() << " s after the kills\n" << eval.output();
+        << "round " << round << ": no episode recorded " << kRecorded.count() << " s after the kills (rounds before: "
+        << fmt_seconds(seconds) << ")\n" << eval.output();
     seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - killed).count());
   }
   std::sort(seconds.begin(), seconds.end());

@@ -1,9 +1,18 @@
-// Container: load and unload the demo plugin at runtime over its DDS services.
+// Container: load and unload the demo plugin at runtime over its DDS services; a
+// service call outlives the container process that was serving it.
 #include <gtest/gtest.h>
+
+#include <csignal>
+#include <future>
+#include <spawn.h>
+#include <sys/wait.h>
 
 #include "runtime/component/registry.hpp"
 #include "runtime/container/container.hpp"
 #include "runtime/container/plugin_loader.hpp"
+#include "tests/support/wait.hpp"
+
+extern char** environ;
 
 namespace exg::container {
 namespace {
@@ -105,6 +114,47 @@ TEST(Container, SpecErrors) {
   EXPECT_EQ(error("[{type: a::B, colour: red}]"),
             "line 1, column 15: unknown key 'colour' (expected type, name, namespace, params, remaps, state)");
   EXPECT_EQ(error("[{type: a::B, state: flying}]"), "line 1, column 22: state must be one of: unconfigured, inactive, active");
+}
+
+// An exg_container process hosting `spec`, SIGKILLed when destroyed.
+class ContainerProcess {
+ public:
+  ContainerProcess(const std::string& name, const std::string& spec) {
+    const std::string exe = EXG_BIN_DIR "/exg_container";
+    std::vector<std::string> args{exe, "--name", name, "--spec", spec};
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    if (posix_spawn(&pid_, exe.c_str(), nullptr, nullptr, argv.data(), environ) != 0) pid_ = -1;
+  }
+  ~ContainerProcess() { kill(); }
+  void kill() {
+    if (pid_ <= 0) return;
+    ::kill(pid_, SIGKILL);
+    waitpid(pid_, nullptr, 0);
+    pid_ = -1;
+  }
+
+ private:
+  pid_t pid_ = -1;
+};
+
+// A call made when the only server matched is one whose process has just died
+// (matched until its DDS lease runs out) reaches the server that takes its place, as
+// a respawned component does, though that one matched after the request was written.
+TEST(Container, ACallToADeadServerIsAnsweredByItsSuccessor) {
+  const std::string spec = "[{type: demo::Talker, name: successor_test}]";
+  dds::Participant pp("client");
+  dds::Client<GetStateRequest, GetStateReply> state(pp, "exg/successor_test/get_state");
+  ContainerProcess first("first", spec);
+  ASSERT_TRUE(state.wait_for_server(30s)) << "the first container never served";
+  first.kill();
+  auto reply = std::async(std::launch::async, [&] { return state.call({}, 60s); });
+  ASSERT_TRUE(exg::testing::eventually([&] { return state.requests_sent() == 1; }, 10s));  // to the dead one only
+  ContainerProcess second("second", spec);
+  ASSERT_EQ(reply.wait_for(90s), std::future_status::ready);
+  EXPECT_EQ(reply.get().state, LifecycleStateId::UNCONFIGURED);  // throws had it timed out
+  EXPECT_EQ(state.requests_sent(), 2u) << "sent again once the dead server was gone";
 }
 
 }  // namespace
