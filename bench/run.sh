@@ -3,13 +3,13 @@
 # under out/bench/ (bench/rows.hpp); exg_bench_table prints them together and merges
 # them into out/bench/bench.json. Medians throughout; a figure with a natural baseline
 # has it run in the same command, and the table gives the ratio.
-#   bash bench/run.sh [GROUP...]    groups: dds sim perception sensor planners episode record cli (default: all)
+#   bash bench/run.sh [GROUP...]    groups: dds sim perception sensor planners episode record bridge cli (default: all)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD=${BUILD:-build}
 OUT=${OUT:-out/bench}
 groups=("$@")
-[ ${#groups[@]} -gt 0 ] || groups=(dds sim perception sensor planners episode record cli)
+[ ${#groups[@]} -gt 0 ] || groups=(dds sim perception sensor planners episode record bridge cli)
 mkdir -p "$OUT"
 export CYCLONEDDS_URI=${CYCLONEDDS_URI:-file://$PWD/bringup/cyclonedds.xml}
 start=$(date +%s)
@@ -28,8 +28,9 @@ for g in "${groups[@]}"; do
     planners) "$BUILD/bin/exg_bench_planners" --json "$rows" >"$OUT/planners.log" 2>&1 ;;
     episode) BUILD=$BUILD bash bench/episodes.sh "$rows" ;;
     record) BUILD=$BUILD bash bench/record.sh "$rows" ;;
+    bridge) BUILD=$BUILD bash bench/bridge.sh "$rows" ;;
     cli) BUILD=$BUILD bash bench/cli.sh "$rows" ;;
-    *) echo "bench: unknown group '$g' (dds sim perception sensor planners episode record cli)" >&2; exit 2 ;;
+    *) echo "bench: unknown group '$g' (dds sim perception sensor planners episode record bridge cli)" >&2; exit 2 ;;
   esac || echo "bench: $g failed (its output is above, or in $OUT/$g.log)" >&2
   echo "   $g: $(($(date +%s) - t0)) s" >&2
 done

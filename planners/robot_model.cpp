@@ -83,6 +83,15 @@ Eigen::Isometry3d RobotModel::geom_pose(int geom) const {
   return pose_of(d_->geom_xpos + 3 * geom, d_->geom_xmat + 9 * geom);
 }
 
+std::vector<std::pair<std::string, Eigen::Isometry3d>> RobotModel::body_poses() const {
+  std::vector<std::pair<std::string, Eigen::Isometry3d>> out;
+  for (int b = 1; b < m_->nbody; ++b) {
+    const char* name = mj_id2name(m_, mjOBJ_BODY, b);
+    out.emplace_back(name ? name : "body" + std::to_string(b), pose_of(d_->xpos + 3 * b, d_->xmat + 9 * b));
+  }
+  return out;
+}
+
 Eigen::Matrix<double, 6, kDof> RobotModel::tcp_jacobian() {
   std::vector<mjtNum> jacp(3 * m_->nv), jacr(3 * m_->nv);
   mj_jacSite(m_, d_, jacp.data(), jacr.data(), tcp_site_);

@@ -60,6 +60,8 @@ class RobotModel {
   const GripperFacts& gripper() const { return gripper_; }
   Eigen::Isometry3d tcp() const;  // tool centre point, in the robot base frame
   Eigen::Isometry3d geom_pose(int geom) const;
+  // Every body's pose (link0 ... the fingers), by name, the world body left out.
+  std::vector<std::pair<std::string, Eigen::Isometry3d>> body_poses() const;
   // 6 x 7 Jacobian of the TCP: linear rows first, then angular, in the base frame.
   Eigen::Matrix<double, 6, kDof> tcp_jacobian();
 

@@ -13,7 +13,7 @@ PACKAGES=(
   libbenchmark-dev iceoryx
   clang libclang-rt-14-dev
   libtorch-dev libopenblas0-pthread gnuplot-nox
-  libzstd-dev zlib1g-dev
+  libzstd-dev zlib1g-dev libwebsocketpp-dev libasio-dev
 )
 
 missing=()

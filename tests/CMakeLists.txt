@@ -95,3 +95,5 @@ exg_add_test(episode_machine_test SOURCES components/executive/episode_machine_t
 exg_add_test(mcap_test SOURCES runtime/mcap_test.cpp LIBS exg_mcap)
 exg_add_test(bag_test SOURCES integration/bag_test.cpp LIBS exg_mcap nlohmann_json::nlohmann_json TIMEOUT 300)
 exg_add_test(bag_replay_test SOURCES integration/bag_replay_test.cpp LIBS exg_mcap nlohmann_json::nlohmann_json TIMEOUT 300)
+exg_add_test(bridge_test SOURCES integration/bridge_test.cpp LIBS exg_dds nlohmann_json::nlohmann_json TIMEOUT 300)
+add_dependencies(bridge_test exg exg_container exg_demo exg_foxglove_bridge)

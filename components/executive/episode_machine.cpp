@@ -204,6 +204,7 @@ EpisodeMachine::Next EpisodeMachine::execute_grasp() {
   widths_.clear();
   if (auto why = execute_segments(plan_.segments, last, &widths_); !why.empty()) return Failure{"execute_failed", why};
   arm_ = last.final_state;
+  moment(result_.grasp_attempts > 1 ? "lift, attempt " + std::to_string(result_.grasp_attempts) : "lift");
   return Stage::hold;
 }
 
@@ -288,8 +289,11 @@ EpisodeMachine::Next EpisodeMachine::execute_push() {
   const std::string why = execute_segments(plan_.segments, last);
   step_record_->outcome = why.empty() ? "executed" : "blocked";
   step_record_->detail = why;
+  // The picture is of where the push left the box, the hand still beside it.
+  arm_ = last.final_state;
+  moment("push, step " + std::to_string(step_ + 1) + (why.empty() ? "" : " (blocked)"));
   // Stopped early, perhaps pressing on the box: straight up before anything else.
-  arm_ = why.empty() ? last.final_state : lift(o_.blocked_push_lift_m);
+  if (!why.empty()) arm_ = lift(o_.blocked_push_lift_m);
   return Stage::go_home;
 }
 
@@ -380,6 +384,16 @@ RobotState EpisodeMachine::lift(double distance_m) {
 double EpisodeMachine::goal_flow() const {
   const Eigen::Isometry3d pose = from_msg(object_.box_pose);
   return reposing::goal_flow(reposing::object_points(object_.completed, pose), pose, from_msg(goal_.goal.pose));
+}
+
+void EpisodeMachine::moment(const std::string& label) {
+  if (arm_.header.stamp.sec == 0 && arm_.header.stamp.nanosec == 0) return;  // a refused command: no state
+  Moment m;
+  m.label = label;
+  m.sim_time = arm_.header.stamp;
+  m.arm_positions = arm_.positions;
+  m.finger_width = arm_.finger_width;
+  result_.moments.push_back(std::move(m));
 }
 
 bool EpisodeMachine::slipped_near(const Eigen::Vector3d& tcp) const {

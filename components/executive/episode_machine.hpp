@@ -123,6 +123,7 @@ class EpisodeMachine {
   msg::ExecuteReply open_gripper();                // to the stroke, letting go of anything
   msg::RobotState lift(double distance_m);         // straight up, off whatever the hand presses on
   double goal_flow() const;                        // of the object as last perceived
+  void moment(const std::string& label);           // the arm now, and the sim clock, for the report's pictures
   bool slipped_near(const Eigen::Vector3d& tcp) const;
 
   EpisodeSystem& system_;

@@ -122,6 +122,16 @@ void World::reset(const EpisodeSpec& e, double settle_s) {
   for (int i = 0; i < steps; ++i) step();
 }
 
+void World::show(const JointVector& q, double finger_width, const double box_position[3],
+                 const double box_quaternion[4]) {
+  for (int i = 0; i < kArmDof; ++i) d_->qpos[qpos_adr_[i]] = q[i];
+  for (int i = 0; i < 2; ++i) d_->qpos[finger_qpos_[i]] = std::clamp(finger_width / 2, 0.0, gripper_.stroke_m / 2);
+  std::copy(box_position, box_position + 3, d_->qpos + box_qpos_);
+  std::copy(box_quaternion, box_quaternion + 4, d_->qpos + box_qpos_ + 3);
+  mju_zero(d_->qvel, m_->nv);
+  mj_forward(m_, d_);
+}
+
 void World::hold_joints(const JointVector& q, const JointVector& qd) {
   mode_ = Mode::joints;
   q_ref_ = q;

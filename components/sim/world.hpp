@@ -62,6 +62,10 @@ class World {
   void hold_tcp(const double position[3], const double quaternion[4]);
   void set_gripper(double width_m, double force_N);
 
+  // Puts the arm, the fingers and the box (position; quaternion w, x, y, z) where an
+  // episode had them, without physics: for pictures of a recorded moment.
+  void show(const JointVector& q, double finger_width, const double box_position[3], const double box_quaternion[4]);
+
   RobotStateData robot_state() const;
   BoxTruth box_truth() const;  // for the evaluator and tests only
   // Sum of normal forces of contacts between the robot and anything else.

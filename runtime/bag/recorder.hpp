@@ -1,8 +1,8 @@
 // Records DDS topics into an MCAP file: each channel's schema is its type's IDL
 // (encoding "omgidl"), each message the CDR bytes as they came off the wire (encoding
 // "cdr", with their 4-byte encapsulation header, as rosbag2 and Foxglove expect). Topics
-// are subscribed to as discovery finds them; a topic of a type exgrasp does not know is
-// skipped with a warning (Cyclone 0.10 gives no IDL for a type it only discovered).
+// are subscribed to as discovery finds them (graph::TopicTap); a topic of a type
+// exgrasp does not know is skipped with a warning.
 #pragma once
 #include <atomic>
 #include <chrono>
@@ -16,7 +16,7 @@
 
 #include "runtime/bag/mcap_writer.hpp"
 #include "runtime/dds/participant.hpp"
-#include "runtime/graph/graph.hpp"
+#include "runtime/graph/topic_tap.hpp"
 
 namespace exg::bag {
 
@@ -53,27 +53,19 @@ class Recorder {
 
  private:
   struct Channel {
-    dds_entity_t topic = 0;  // deleted with the recorder: Cyclone makes one per dds_create_topic
-    dds_entity_t reader = 0;
     uint16_t id = 0;
     uint32_t sequence = 0;
   };
   void subscribe_new_topics();
-  std::size_t write_available(Channel& channel);
 
   static constexpr std::chrono::seconds kFlushEvery{1};
 
-  dds::Participant& participant_;
   McapWriter& out_;
   RecordOptions options_;
-  std::function<void(const std::string&)> warn_;
-  graph::Graph graph_;
-  dds_entity_t waitset_ = 0;
+  graph::TopicTap tap_;
   std::chrono::steady_clock::time_point next_flush_ = std::chrono::steady_clock::now() + kFlushEvery;
   std::map<std::string, Channel> channels_;  // by topic
   std::map<std::string, uint16_t> schemas_;  // by type name
-  std::set<std::string> skipped_;
-  std::string buffer_;
 };
 
 // Every topic recorded into `path` on a thread of its own, from construction (which

@@ -1,2 +1,2 @@
-add_library(exg_graph SHARED graph.cpp)
-target_link_libraries(exg_graph PUBLIC exg_dds PRIVATE exg_warnings)
+add_library(exg_graph SHARED graph.cpp topic_tap.cpp)
+target_link_libraries(exg_graph PUBLIC exg_dds exg_types PRIVATE exg_warnings)

@@ -103,6 +103,7 @@ TEST(Eval, ResultLinesAndResume) {
 // reposer_mpc give the same lines, timing aside, with one job and with two.
 TEST(Eval, TheSameSeedGivesTheSameLineWithAnyJobs) {
   const std::string base = " --domain-base " + std::to_string(std::atoi(std::getenv("EXG_DOMAIN")) + 70);
+  std::string html;  // the one-job run's report
   auto run = [&](int jobs) {
     const std::string out =
         std::filesystem::temp_directory_path() / ("exg_repeat_" + std::to_string(getpid()) + "_" + std::to_string(jobs));
@@ -110,6 +111,13 @@ TEST(Eval, TheSameSeedGivesTheSameLineWithAnyJobs) {
     const auto [rc, text] = exg("eval --seeds 1,3 --reposer mpc --launch-arg reposer_rollouts:=32 --jobs " +
                                 std::to_string(jobs) + " --out " + out + base);
     EXPECT_EQ(rc, 0) << text;
+    if (jobs == 1) {
+      const auto [report_rc, report_text] = exg("report " + out + " --out " + out + ".report --frames 2");
+      EXPECT_EQ(report_rc, 0) << report_text;
+      std::ifstream page(out + ".report/index.html");
+      html.assign(std::istreambuf_iterator<char>(page), std::istreambuf_iterator<char>());
+      std::filesystem::remove_all(out + ".report");
+    }
     std::map<uint64_t, nlohmann::json> by_seed;
     for (auto j : lines(out)) {
       for (const char* k : {"stage_seconds", "job"}) j.erase(k);
@@ -122,12 +130,35 @@ TEST(Eval, TheSameSeedGivesTheSameLineWithAnyJobs) {
   const auto one = run(1), two = run(2);
   ASSERT_EQ(one.size(), 2u);
   int steps = 0;
+  std::size_t moments = 0;
   for (const auto& [seed, j] : one) {
     ASSERT_TRUE(two.count(seed));
-    EXPECT_EQ(j, two.at(seed)) << "seed " << seed;
+    EXPECT_EQ(j, two.at(seed)) << "seed " << seed;  // the moments' sim times too
     steps += static_cast<int>(j["actions"].size());
+    // A moment at the end of every push carried out, and at the lift of a grasp.
+    int pushes = 0, marked = 0;
+    for (const auto& a : j["actions"]) pushes += a["outcome"] == "executed" || a["outcome"] == "blocked";
+    for (const auto& m : j["moments"]) {
+      marked += m["label"].get<std::string>().rfind("push, step ", 0) == 0;
+      EXPECT_EQ(m["arm"].size(), 7u);
+      EXPECT_EQ(m["box_pose"].size(), 7u);
+    }
+    EXPECT_EQ(marked, pushes) << j.dump();
+    if (j["executive_grasped"].get<bool>()) {
+      EXPECT_EQ(j["moments"].back()["label"].get<std::string>().rfind("lift", 0), 0u) << j.dump();
+    }
+    moments += j["moments"].size();
   }
   EXPECT_GT(steps, 0) << "the episodes should re-pose, or the check says little";
+  // The report shows each episode as a strip: its start, then a picture per moment.
+  auto count = [&](const std::string& what) {
+    std::size_t n = 0;
+    for (auto at = html.find(what); at != std::string::npos; at = html.find(what, at + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(count("<div class='strip'>"), 2u);
+  EXPECT_EQ(count("<figure><img"), 2 + moments);
+  EXPECT_NE(html.find("<figcaption>push, step 1"), std::string::npos);
 }
 
 }  // namespace

@@ -17,6 +17,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <csignal>
@@ -33,6 +34,7 @@
 #include <optional>
 #include <set>
 #include <thread>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 
@@ -236,6 +238,23 @@ json to_json(const msg::EpisodeResult& r, const std::vector<msg::GroundTruth>& t
   // Stages repeat with each re-posing step: their times add up.
   for (const auto& s : r.stages) stages[s.stage] = stages.value(s.stage, 0.0) + s.seconds;
   j["stage_seconds"] = stages;
+  // The moments the executive marked, each with the box where the ground truth had it
+  // then (the latest sample not after it): the report draws the scene from these.
+  j["moments"] = json::array();
+  for (const auto& m : r.moments) {
+    const auto not_after = [&](const msg::GroundTruth& sample) {
+      return std::tie(sample.header.stamp.sec, sample.header.stamp.nanosec) <= std::tie(m.sim_time.sec, m.sim_time.nanosec);
+    };
+    const auto at = std::find_if(truth.rbegin(), truth.rend(), not_after);
+    if (at == truth.rend()) continue;  // the ground truth of that time never came
+    const msg::Pose& b = at->box_pose;
+    j["moments"].push_back({{"label", m.label},
+                            {"sim_time", m.sim_time.sec + m.sim_time.nanosec * 1e-9},
+                            {"arm", m.arm_positions},
+                            {"finger_width", m.finger_width},
+                            {"box_pose", {b.position.x, b.position.y, b.position.z, b.orientation.x, b.orientation.y,
+                                          b.orientation.z, b.orientation.w}}});
+  }
   j["interruptions"] = json::array();
   for (const auto& i : r.interruptions)
     j["interruptions"].push_back({{"reason", "component_lost"}, {"stage", i.stage}, {"detail", i.detail}});

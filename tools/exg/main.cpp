@@ -46,6 +46,7 @@ int main(int argc, char** argv) {
   exg::cli::add_doctor_command(app);
   exg::cli::add_service_commands(app);
   exg::cli::add_bag_commands(app);
+  exg::cli::add_view_command(app);
   app.add_subcommand("train", "train reposer_learned's TD3 policy (exg_train; see exg train --help)");
   spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
   try {

@@ -14,6 +14,7 @@
 #include "components/sim/cloud.hpp"
 #include "components/sim/world.hpp"
 #include "planners/scene_facts.hpp"
+#include "runtime/foxglove/base64.hpp"
 #include "tools/exg/cli_common.hpp"
 #include "tools/exg/results.hpp"
 #include "tools/exg/stats.hpp"
@@ -35,23 +36,6 @@ std::string html_escape(const std::string& s) {
   std::string o;
   for (char c : s) o += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : std::string(1, c);
   return o;
-}
-
-std::string base64(const std::string& in) {
-  static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  int val = 0, bits = -6;
-  for (unsigned char c : in) {
-    val = (val << 8) + c;
-    bits += 8;
-    while (bits >= 0) {
-      out.push_back(t[(val >> bits) & 0x3F]);
-      bits -= 6;
-    }
-  }
-  if (bits > -6) out.push_back(t[((val << 8) >> (bits + 8)) & 0x3F]);
-  while (out.size() % 4) out.push_back('=');
-  return out;
 }
 
 // A bar chart of success rate per bin, as inline SVG.
@@ -208,7 +192,8 @@ void report(const ReportOptions& o) {
   h << "<!doctype html><html><head><meta charset='utf-8'><title>exgrasp report</title><style>"
        "body{font-family:sans-serif;max-width:1000px;margin:2em auto;color:#222}table{border-collapse:collapse}"
        "td,th{border:1px solid #ccc;padding:4px 10px;text-align:left}figure{display:inline-block;margin:1em}"
-       "img{width:320px;border:1px solid #ccc}</style></head><body>";
+       "img{width:240px;border:1px solid #ccc}.strip{white-space:nowrap;overflow-x:auto}.strip figure{margin:0 4px}"
+       ".strip p{margin:1em 0 0}</style></head><body>";
   h << "<h1>exgrasp evaluation</h1><p>" << html_escape(sources) << ": " << rows.size() << " episodes, reposer "
     << html_escape(rows.front().value("reposer", "?")) << "</p>";
   h << "<h2>Summary</h2><table><tr><th>episodes</th><td>" << sum.episodes
@@ -252,21 +237,41 @@ void report(const ReportOptions& o) {
     h << flow_lines(rows) << bars("grasped episodes by the re-posing steps they took (count / most in one bin)", by_steps);
   }
 
-  // Start frames of the first few episodes, rendered again from their seeds.
+  // The first few episodes as strips of pictures: the start, rendered again from the
+  // seed, then the scene at each moment the executive marked (the end of each push,
+  // the lift), the arm as the robot knew it and the box as the ground truth had it.
   h << "<h2>Rollouts</h2>";
   sim::World world(planners::kSceneFile);
   sim::DepthCameras cams(world.model(), 640, 480, {"cam_front"});
-  for (int k = 0; k < o.frames && k < static_cast<int>(rows.size()); ++k) {
-    const auto seed = rows[k]["seed"].get<uint64_t>();
-    world.reset(sim::sample_episode(seed));
+  auto picture = [&](const std::string& name, const std::string& caption) {
     auto img = cams.render(world.data()).front();
-    img.name = "seed" + std::to_string(seed);
+    img.name = name;
     sim::write_camera_pngs(o.out + "/frames", img);
     std::ifstream png(o.out + "/frames/" + img.name + "_rgb.png", std::ios::binary);
     const std::string bytes((std::istreambuf_iterator<char>(png)), std::istreambuf_iterator<char>());
-    h << "<figure><img alt='seed " << seed << "' src='data:image/png;base64," << base64(bytes) << "'><figcaption>seed "
-      << seed << " at the start: " << html_escape(rows[k].value("placement", "")) << ", "
-      << html_escape(rows[k]["success"].get<bool>() ? "grasped" : rows[k].value("failure_reason", "")) << "</figcaption></figure>";
+    h << "<figure><img alt='" << html_escape(caption) << "' src='data:image/png;base64," << foxglove::base64(bytes)
+      << "'><figcaption>" << html_escape(caption) << "</figcaption></figure>";
+  };
+  for (int k = 0; k < o.frames && k < static_cast<int>(rows.size()); ++k) {
+    const json& row = rows[k];
+    const auto seed = row["seed"].get<uint64_t>();
+    h << "<div class='strip'><p>seed " << seed << ": "
+      << html_escape(row["success"].get<bool>() ? "grasped" : row.value("failure_reason", "")) << "</p>";
+    world.reset(sim::sample_episode(seed));
+    picture("seed" + std::to_string(seed), "start: " + row.value("placement", ""));
+    int n = 0;
+    for (const auto& m : row.value("moments", json::array())) {
+      sim::JointVector q{};
+      for (int i = 0; i < sim::kArmDof; ++i) q[i] = m["arm"][i].get<double>();
+      const std::vector<double> b = m["box_pose"];  // x y z, then the quaternion x y z w
+      const double position[3] = {b.at(0), b.at(1), b.at(2)};
+      const double quaternion[4] = {b.at(6), b.at(3), b.at(4), b.at(5)};
+      world.show(q, m["finger_width"].get<double>(), position, quaternion);
+      char when[32];
+      std::snprintf(when, sizeof when, " (%.1f s)", m["sim_time"].get<double>());
+      picture("seed" + std::to_string(seed) + "_" + std::to_string(++n), m["label"].get<std::string>() + when);
+    }
+    h << "</div>";
   }
   fs::remove_all(o.out + "/frames");
   h << "<h2>Episodes</h2>" << episode_table(rows, o.out) << provenance_section(merged.provenance);
@@ -283,7 +288,7 @@ void add_report_commands(CLI::App& app) {
   r->add_option("files", o->files, "results files (JSON lines); several are merged, a seed once")
       ->required()->check(CLI::ExistingFile);
   r->add_option("--out", o->out, "output folder")->capture_default_str();
-  r->add_option("--frames", o->frames, "episodes whose start is rendered")->capture_default_str();
+  r->add_option("--frames", o->frames, "episodes shown as strips of pictures (the start, each push, the lift)")->capture_default_str();
   r->callback([o] { report(*o); });
 }
 

@@ -55,6 +55,13 @@ TEST(EpisodeMachine, AReposedBoxIsGraspedAfterAPush) {
   EXPECT_TRUE(r.goal_found);
   EXPECT_EQ(r.goal_face, "+x");
   EXPECT_GT(r.initial_goal_flow, 0);
+  // The moments for the report's pictures: where the push ended, and the lift, each at
+  // the sim time its command ended (the fake's clock counts commands).
+  ASSERT_EQ(r.moments.size(), 2u);
+  EXPECT_EQ(r.moments[0].label, "push, step 1");
+  EXPECT_EQ(r.moments[1].label, "lift");
+  EXPECT_LT(r.moments[0].sim_time.sec, r.moments[1].sim_time.sec);
+  EXPECT_LE(r.moments[1].sim_time.sec, r.sim_end.sec);
 }
 
 TEST(EpisodeMachine, ABoxTheBaselineGraspsAtTheStartIsNotCertified) {
