@@ -6,7 +6,9 @@
 // fused cloud), foxglove/completed (perception's completed surface), foxglove/scene
 // (the fitted box, the goal pose and its grasps) and foxglove/tf (the arm's links).
 // A slow client never slows the system: see runtime/foxglove/ws_server.hpp.
+#include <algorithm>
 #include <atomic>
+#include <map>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -72,7 +74,7 @@ class FoxgloveBridge : public component::Component {
       send(tf_, s.header.stamp, frame_transforms(s.header.stamp, robot_->body_poses()));
     });
     stop_ = false;
-    tap_thread_ = std::thread([this] { pass_on_topics(); });
+    tap_thread_ = std::thread([this, wanted = param<std::vector<std::string>>("topics")] { pass_on_topics(wanted); });
     return CallbackReturn::SUCCESS;
   }
 
@@ -108,8 +110,7 @@ class FoxgloveBridge : public component::Component {
 
   // Every topic as it is on the wire, on a thread of its own: discovery's topics come
   // and go as channels, and each sample goes to the clients subscribed to its channel.
-  void pass_on_topics() {
-    const auto wanted = param<std::vector<std::string>>("topics");
+  void pass_on_topics(const std::vector<std::string>& wanted) {
     graph::TopicTap tap(
         participant(),
         [&](const std::string& t) { return wanted.empty() || std::find(wanted.begin(), wanted.end(), t) != wanted.end(); },
