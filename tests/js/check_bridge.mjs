@@ -54,9 +54,10 @@ function finish(code) {
   process.stdout.write(JSON.stringify(report) + "\n", () => process.exit(code));
 }
 function done() {
-  const all = topics.every((t) => report.messages[t].length >= count);
+  if (all) return false;  // until SIGTERM or the timeout
+  const every = topics.every((t) => report.messages[t].length >= count);
   const told = stall === 0 || report.statuses.some((s) => s.message.includes("dropped"));
-  return all && told && stalled;
+  return every && told && stalled;
 }
 
 client.on("error", (e) => { report.error = String(e.message ?? e); finish(1); });
