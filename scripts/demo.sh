@@ -35,4 +35,7 @@ recordings: $OUT/recordings/ (one MCAP per episode)
   $EXG bag info $first
   open it in Foxglove (File > Open local file), or replay it onto DDS:
   $EXG bag play $first
+report:     $OUT/report/index.html (each episode's start, pushes and lift as pictures)
+live:       $EXG launch bringup/demo.yaml, and beside it $EXG view; then in Foxglove
+            Open connection > Foxglove WebSocket > ws://localhost:8765
 EOT
