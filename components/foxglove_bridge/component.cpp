@@ -4,7 +4,8 @@
 // its messages passed on as their CDR bytes (omgidl/cdr, as in a recording); four
 // channels in Foxglove's own schemas feed the 3-D panel: foxglove/points (the cameras'
 // fused cloud), foxglove/completed (perception's completed surface), foxglove/scene
-// (the fitted box, the goal pose and its grasps) and foxglove/tf (the arm's links).
+// (the fitted box, the goal pose and its grasps, the last planned path) and
+// foxglove/tf (the arm's links).
 // A slow client never slows the system: see runtime/foxglove/ws_server.hpp.
 #include <algorithm>
 #include <atomic>
@@ -68,6 +69,19 @@ class FoxgloveBridge : public component::Component {
       goal_ = g;
       send_scene();
     });
+    // The motion planner's replies: the last path planned, as the TCP would follow it.
+    plan_reader_ = make_reader<PlanReply>("exg/motion/plan/reply", dds::QosProfile::state, [this](const PlanReply& p) {
+      if (!p.status.ok) return;
+      std::vector<Eigen::Vector3d> tcp;
+      for (const auto& segment : p.segments)
+        for (const auto& point : segment.trajectory.points) {
+          robot_->set(point.positions);  // the executor thread's alone
+          tcp.push_back(robot_->tcp().translation());
+        }
+      std::lock_guard lock(scene_mutex_);
+      path_ = std::move(tcp);
+      send_scene();
+    });
     state_reader_ = make_reader<RobotState>("exg/sim/robot_state", dds::QosProfile::sensor, [this](const RobotState& s) {
       if (!server_->subscribed(tf_)) return;
       robot_->set(s.positions, s.finger_width);  // the executor thread's alone
@@ -84,6 +98,7 @@ class FoxgloveBridge : public component::Component {
     cloud_reader_.reset();
     object_reader_.reset();
     goal_reader_.reset();
+    plan_reader_.reset();
     state_reader_.reset();
     if (server_) {
       const auto s = server_->stats();
@@ -105,7 +120,7 @@ class FoxgloveBridge : public component::Component {
   }
   void send_scene() {  // scene_mutex_ held
     if (object_ && server_->subscribed(scene_))
-      send(scene_, object_->header.stamp, scene_update(*object_, goal_ ? &*goal_ : nullptr));
+      send(scene_, object_->header.stamp, scene_update(*object_, goal_ ? &*goal_ : nullptr, path_));
   }
 
   // Every topic as it is on the wire, on a thread of its own: discovery's topics come
@@ -150,10 +165,12 @@ class FoxgloveBridge : public component::Component {
   std::unique_ptr<dds::Reader<PointCloud>> cloud_reader_;
   std::unique_ptr<dds::Reader<ObjectEstimate>> object_reader_;
   std::unique_ptr<dds::Reader<GoalPose>> goal_reader_;
+  std::unique_ptr<dds::Reader<PlanReply>> plan_reader_;
   std::unique_ptr<dds::Reader<RobotState>> state_reader_;
-  std::mutex scene_mutex_;  // the readers' callbacks may run on more than one thread
+  std::mutex scene_mutex_;  // the scene's parts, as the readers' callbacks leave them
   std::optional<ObjectEstimate> object_;
   std::optional<GoalPose> goal_;
+  std::vector<Eigen::Vector3d> path_;  // the TCP along the last plan
   std::atomic<bool> stop_{false};
   std::thread tap_thread_;
 };

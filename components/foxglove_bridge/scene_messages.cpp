@@ -9,7 +9,8 @@ namespace {
 
 using json = nlohmann::json;
 
-constexpr int kFloat32 = 7;  // foxglove.NumericType
+constexpr int kFloat32 = 7;    // foxglove.NumericType
+constexpr int kLineStrip = 0;  // foxglove.LineType
 
 json time_of(const msg::Time& t) { return {{"sec", t.sec}, {"nsec", t.nanosec}}; }
 json vector3(const Eigen::Vector3d& v) { return {{"x", v.x()}, {"y", v.y()}, {"z", v.z()}}; }
@@ -72,6 +73,14 @@ const FoxgloveSchema& scene_update_schema() {
                                           {"head_length", kNumber},
                                           {"head_diameter", kNumber},
                                           {"color", kColor}});
+  const json line_primitive = object_of({{"type", {{"type", "integer"}}},
+                                         {"pose", kPose},
+                                         {"thickness", kNumber},
+                                         {"scale_invariant", {{"type", "boolean"}}},
+                                         {"points", array_of(kVector3)},
+                                         {"color", kColor},
+                                         {"colors", array_of(kColor)},
+                                         {"indices", array_of({{"type", "integer"}})}});
   const json any_list = array_of(json::object());
   static const FoxgloveSchema s = schema(
       "foxglove.SceneUpdate",
@@ -86,7 +95,7 @@ const FoxgloveSchema& scene_update_schema() {
                                         {"cubes", array_of(cube_primitive)},
                                         {"spheres", any_list},
                                         {"cylinders", any_list},
-                                        {"lines", any_list},
+                                        {"lines", array_of(line_primitive)},
                                         {"triangles", any_list},
                                         {"texts", any_list},
                                         {"models", any_list}}))}});
@@ -117,7 +126,8 @@ json point_cloud(const msg::Time& stamp, const std::vector<float>& xyz) {
           {"data", foxglove::base64(bytes)}};
 }
 
-json scene_update(const msg::ObjectEstimate& object, const msg::GoalPose* goal) {
+json scene_update(const msg::ObjectEstimate& object, const msg::GoalPose* goal,
+                  const std::vector<Eigen::Vector3d>& planned_path) {
   json box = entity(object.header.stamp, "fitted_box");
   box["cubes"].push_back(cube(msg::from_msg(object.box_pose), msg::from_msg(object.box_size), colour(0.2, 0.5, 1.0, 0.6)));
   json update{{"deletions", json::array()}, {"entities", {box}}};
@@ -138,6 +148,20 @@ json scene_update(const msg::ObjectEstimate& object, const msg::GoalPose* goal) 
                              {"color", colour(1.0, 0.6, 0.1, 0.9)}});
     }
     update["entities"].push_back(g);
+  }
+  if (!planned_path.empty()) {
+    json path = entity(object.header.stamp, "planned_path");
+    json points = json::array();
+    for (const auto& p : planned_path) points.push_back(vector3(p));
+    path["lines"].push_back({{"type", kLineStrip},
+                             {"pose", pose(Eigen::Isometry3d::Identity())},
+                             {"thickness", 0.004},
+                             {"scale_invariant", false},
+                             {"points", points},
+                             {"color", colour(1.0, 0.2, 0.8, 1.0)},
+                             {"colors", json::array()},
+                             {"indices", json::array()}});
+    update["entities"].push_back(path);
   }
   return update;
 }

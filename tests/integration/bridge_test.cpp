@@ -50,6 +50,7 @@ struct SceneSource {
         object(pp, "exg/perception/object", exg::dds::QosProfile::state),
         goal(pp, "exg/pose_reasoner/goal", exg::dds::QosProfile::state),
         state(pp, "exg/sim/robot_state", exg::dds::QosProfile::sensor),
+        plan(pp, "exg/motion/plan/reply", exg::dds::QosProfile::state),
         thread([this] {
           exg::msg::PointCloud cloud;
           cloud.header.stamp = {12, 500};
@@ -69,11 +70,21 @@ struct SceneSource {
           s.header.stamp = {12, 500};
           s.positions = {0.0, -0.7854, 0.0, -2.3562, 0.0, 1.5708, 0.7854};
           s.finger_width = 0.08;
+          exg::msg::PlanReply p;  // a path of three points: home, then two joints turned
+          p.status.ok = true;
+          p.segments.resize(1);
+          for (double turn : {0.0, 0.2, 0.4}) {
+            exg::msg::TrajectoryPoint point;
+            point.positions = s.positions;
+            point.positions[0] += turn;
+            p.segments[0].trajectory.points.push_back(point);
+          }
           while (!stop) {
             points.write(cloud);
             object.write(o);
             goal.write(g);
             state.write(s);
+            plan.write(p);
             std::this_thread::sleep_for(100ms);  // a sensor's period, not a wait for anything
           }
         }) {}
@@ -86,6 +97,7 @@ struct SceneSource {
   exg::dds::Writer<exg::msg::ObjectEstimate> object;
   exg::dds::Writer<exg::msg::GoalPose> goal;
   exg::dds::Writer<exg::msg::RobotState> state;
+  exg::dds::Writer<exg::msg::PlanReply> plan;
   std::atomic<bool> stop{false};
   std::thread thread;
 };
@@ -111,7 +123,7 @@ TEST(Bridge, AFoxgloveClientSeesEveryTopicTheSceneAndWhatASlowOneLost) {
   const std::string url = "ws://127.0.0.1:" + std::to_string(port);
 
   const json r = foxglove_client(url, "--topic exg/chatter --topic foxglove/points --topic foxglove/scene "
-                                      "--topic foxglove/tf --count 2 --timeout 60");
+                                      "--topic foxglove/tf --count 10 --timeout 60");
   ASSERT_FALSE(r.contains("error")) << r.dump(1) << "\n" << text_of(log);
   EXPECT_EQ(r["server"], "exgrasp");
   // Every DDS topic with its IDL, decoded from it as Foxglove decodes it.
@@ -120,7 +132,7 @@ TEST(Bridge, AFoxgloveClientSeesEveryTopicTheSceneAndWhatASlowOneLost) {
   EXPECT_EQ((*chatter)["encoding"], "cdr");
   EXPECT_EQ((*chatter)["schemaEncoding"], "omgidl");
   EXPECT_EQ((*chatter)["schemaName"], "exg::msg::Chatter");
-  ASSERT_EQ(r["messages"]["exg/chatter"].size(), 2u);
+  ASSERT_EQ(r["messages"]["exg/chatter"].size(), 10u);
   const json& first = r["messages"]["exg/chatter"][0]["message"];
   const json& second = r["messages"]["exg/chatter"][1]["message"];
   EXPECT_EQ(first["text"], "hello");
@@ -136,7 +148,7 @@ TEST(Bridge, AFoxgloveClientSeesEveryTopicTheSceneAndWhatASlowOneLost) {
     EXPECT_EQ((*c)["schemaName"], schema);
     EXPECT_EQ((*c)["encoding"], "json");
     EXPECT_EQ((*c)["schemaEncoding"], "jsonschema");
-    ASSERT_EQ(r["messages"][topic].size(), 2u) << topic;
+    ASSERT_EQ(r["messages"][topic].size(), 10u) << topic;
   }
   const json& cloud = r["messages"]["foxglove/points"][0]["message"];
   EXPECT_EQ(cloud["frame_id"], "world");
@@ -144,12 +156,18 @@ TEST(Bridge, AFoxgloveClientSeesEveryTopicTheSceneAndWhatASlowOneLost) {
   EXPECT_EQ(cloud["fields"].size(), 3u);
   EXPECT_EQ(cloud["data"]["base64_bytes"], 12 * SceneSource::kPoints);
   EXPECT_EQ(r["messages"]["foxglove/points"][0]["timestamp"], "12000000500") << "the cloud's own stamp, in ns";
-  const json& entities = r["messages"]["foxglove/scene"][0]["message"]["entities"];
-  ASSERT_EQ(entities.size(), 2u) << entities.dump();
+  // The scene: the box, the goal with its grasp, and the planned path of the TCP (the
+  // last of the client's ten: the first may come before the bridge has heard a plan).
+  const json& entities = r["messages"]["foxglove/scene"].back()["message"]["entities"];
+  ASSERT_EQ(entities.size(), 3u) << entities.dump();
   EXPECT_EQ(entities[0]["id"], "fitted_box");
   EXPECT_EQ(entities[0]["cubes"][0]["size"]["x"], 0.2);
   EXPECT_EQ(entities[1]["id"], "goal");
   EXPECT_EQ(entities[1]["arrows"].size(), 1u) << "one grasp at the goal";
+  EXPECT_EQ(entities[2]["id"], "planned_path");
+  ASSERT_EQ(entities[2]["lines"].size(), 1u);
+  ASSERT_EQ(entities[2]["lines"][0]["points"].size(), 3u);
+  EXPECT_NE(entities[2]["lines"][0]["points"][0], entities[2]["lines"][0]["points"][2]) << "the TCP moved";
   std::set<std::string> frames;
   for (const auto& t : r["messages"]["foxglove/tf"][0]["message"]["transforms"]) frames.insert(t["child_frame_id"]);
   EXPECT_TRUE(frames.count("link1") && frames.count("hand") && frames.count("left_finger")) << r["messages"]["foxglove/tf"];
