@@ -68,9 +68,25 @@ TEST_F(Bag, ARecordingOfEveryTopicOpensInFoxglovesReaders) {
   ASSERT_EQ(info_rc, 0) << info;
   EXPECT_NE(info.find("closed:      yes\n"), std::string::npos) << info;
   EXPECT_NE(info.find("(zstd)"), std::string::npos) << info;
-  EXPECT_TRUE(std::regex_search(info, std::regex("exg/chatter +exg::msg::Chatter +" +
-                                                 std::to_string(chatter["count"].get<int>()) + " msgs +(19|20|21)\\.\\d Hz")))
+  // Its line for exg/chatter: the type, the count, and the rate over the topic's own
+  // span, (count - 1) / (last - first), here computed from the file itself (a talker's
+  // 20 Hz arrive bunched on a loaded machine: the rate is the file's, not the timer's).
+  std::smatch line;
+  ASSERT_TRUE(std::regex_search(info, line, std::regex("exg/chatter +exg::msg::Chatter +" +
+                                                       std::to_string(chatter["count"].get<int>()) +
+                                                       " msgs +([0-9]+\\.[0-9]) Hz")))
       << info;
+  uint64_t first = 0, last = 0;
+  int n = 0;
+  exg::bag::McapReader reader(file);
+  reader.read([&](const exg::bag::McapMessage& m) {
+    if (reader.channels().at(m.channel_id).topic != "exg/chatter") return true;
+    if (n++ == 0) first = m.log_time;
+    last = m.log_time;
+    return true;
+  });
+  ASSERT_GT(n, 1);
+  EXPECT_NEAR(std::stod(line[1]), (n - 1) / ((last - first) * 1e-9), 0.051) << info;
 }
 
 TEST_F(Bag, ARecorderKilledWithSigkillLeavesAFileThatReadsToItsLastChunk) {
