@@ -142,9 +142,9 @@ class FoxgloveBridge : public component::Component {
           channels.erase(gone);
         }
         tap.wait(std::chrono::milliseconds(50));
+        // publish() queues for the channel's subscribers only: nothing to convert here.
         tap.take([&](const graph::TappedTopic& t, std::string_view cdr, int64_t published) {
-          const uint32_t channel = channels.at(t.name);
-          if (server_->subscribed(channel)) server_->publish(channel, static_cast<uint64_t>(published), cdr);
+          server_->publish(channels.at(t.name), static_cast<uint64_t>(published), cdr);
         });
         if (const auto now = std::chrono::steady_clock::now(); now >= next_log) {
           const auto s = server_->stats();

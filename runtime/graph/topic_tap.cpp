@@ -53,7 +53,6 @@ std::vector<const TappedTopic*> TopicTap::subscribe_new() {
 }
 
 std::vector<std::string> TopicTap::forget_gone() {
-  graph_.update();
   const auto topics = graph_.topics();
   std::vector<std::string> gone;
   for (auto it = taps_.begin(); it != taps_.end();) {

@@ -38,8 +38,9 @@ class TopicTap {
   // Subscribes to the wanted topics that discovery found since the last call, and
   // returns them (valid until the tap forgets them).
   std::vector<const TappedTopic*> subscribe_new();
-  // Unsubscribes from topics no writer writes any more and returns their names; a
-  // topic that comes back is new again. (The recorder keeps its topics instead.)
+  // Unsubscribes from topics no writer writes any more, as discovery stood at the last
+  // subscribe_new(), and returns their names; a topic that comes back is new again.
+  // (The recorder keeps its topics instead.)
   std::vector<std::string> forget_gone();
   // Waits up to `limit` for a sample on any topic.
   void wait(std::chrono::milliseconds limit);
