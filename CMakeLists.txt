@@ -10,6 +10,21 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()
 
+# How much debug information RelWithDebInfo builds carry: full (-g), or lines (-g1:
+# files and lines in stack traces and sanitizer reports, no variables; about 15% less
+# compile time, which CI takes: .ci/run sets DEBUG_INFO=lines).
+set(EXG_DEBUG_INFO full CACHE STRING "debug information of RelWithDebInfo builds: full (-g) or lines (-g1)")
+set_property(CACHE EXG_DEBUG_INFO PROPERTY STRINGS full lines)
+if(EXG_DEBUG_INFO STREQUAL "lines")
+  foreach(lang C CXX)
+    string(REPLACE "-g" "-g1" CMAKE_${lang}_FLAGS_RELWITHDEBINFO "${CMAKE_${lang}_FLAGS_RELWITHDEBINFO}")
+  endforeach()
+elseif(NOT EXG_DEBUG_INFO STREQUAL "full")
+  message(FATAL_ERROR "EXG_DEBUG_INFO is '${EXG_DEBUG_INFO}': expected full or lines")
+endif()
+# The benchmarks' programs (bench/); the sanitizer builds leave them out.
+option(EXG_BENCH "build the benchmarks' programs in bench/" ON)
+
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
   set(CMAKE_C_COMPILER_LAUNCHER ${CCACHE_PROGRAM})

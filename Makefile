@@ -2,6 +2,8 @@
 # the set-up themselves: missing Debian packages, configure, build.
 BUILD ?= build
 JOBS ?= $(shell nproc)
+# Debug information: full (-g) or lines (-g1, a quicker build; CI's choice).
+DEBUG_INFO ?= full
 
 .PHONY: all deps build test demo bench soak fuzz sanitize clean
 
@@ -11,7 +13,7 @@ deps:
 	bash scripts/install-deps.sh
 
 build: deps
-	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DEXG_DEBUG_INFO=$(DEBUG_INFO)
 	cmake --build $(BUILD) -j$(JOBS)
 
 test: build
@@ -30,11 +32,11 @@ soak: build
 
 # libFuzzer on the launch parser and perception, FUZZ_SECONDS (60) each (clang build in build-fuzz/).
 fuzz: deps
-	bash scripts/fuzz.sh
+	DEBUG_INFO=$(DEBUG_INFO) bash scripts/fuzz.sh
 
-# The tests under ASan+UBSan (build-asan/, all of them) and TSan (build-tsan/, the runtime's).
+# The tests under ASan+UBSan (build-asan/, all but the two long fault runs) and TSan (build-tsan/, the runtime's).
 sanitize: deps
-	JOBS=$(JOBS) bash scripts/sanitize.sh
+	JOBS=$(JOBS) DEBUG_INFO=$(DEBUG_INFO) bash scripts/sanitize.sh
 
 clean:
 	rm -rf $(BUILD)

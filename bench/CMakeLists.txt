@@ -1,4 +1,15 @@
 # Benchmarks: `make bench` runs them all (bench/run.sh) and prints one table.
+
+# The table's logic (bench/table.hpp), also under test in tests/bench.
+add_library(exg_bench_table_lib INTERFACE)
+target_include_directories(exg_bench_table_lib INTERFACE ${PROJECT_SOURCE_DIR})
+target_link_libraries(exg_bench_table_lib INTERFACE nlohmann_json::nlohmann_json)
+
+# The programs; the sanitizer builds leave them out (EXG_BENCH=OFF).
+if(NOT EXG_BENCH)
+  return()
+endif()
+
 find_package(benchmark REQUIRED)
 
 add_library(exg_bench_support INTERFACE)
@@ -23,11 +34,6 @@ target_include_directories(exg_bench_box_fit PRIVATE ${PROJECT_SOURCE_DIR})
 
 add_executable(exg_bench_reposer reposer_bench.cpp)
 target_link_libraries(exg_bench_reposer PRIVATE exg_reposer_mpc_lib exg_pose_reasoner_lib exg_sim_lib exg_perception_lib exg_warnings)
-
-# The table's logic (bench/table.hpp), also under test in tests/bench.
-add_library(exg_bench_table_lib INTERFACE)
-target_include_directories(exg_bench_table_lib INTERFACE ${PROJECT_SOURCE_DIR})
-target_link_libraries(exg_bench_table_lib INTERFACE nlohmann_json::nlohmann_json)
 
 add_executable(exg_bench_table table.cpp)
 target_link_libraries(exg_bench_table PRIVATE exg_bench_table_lib CLI11::CLI11 exg_warnings)

@@ -3,13 +3,13 @@
 # under out/bench/ (bench/rows.hpp); exg_bench_table prints them together and merges
 # them into out/bench/bench.json. Medians throughout; a figure with a natural baseline
 # has it run in the same command, and the table gives the ratio.
-#   bash bench/run.sh [GROUP...]    groups: dds sim perception sensor planners episode record bridge cli (default: all)
+#   bash bench/run.sh [GROUP...]    groups: dds sim perception sensor planners episode record bridge hosts cli (default: all)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD=${BUILD:-build}
 OUT=${OUT:-out/bench}
 groups=("$@")
-[ ${#groups[@]} -gt 0 ] || groups=(dds sim perception sensor planners episode record bridge cli)
+[ ${#groups[@]} -gt 0 ] || groups=(dds sim perception sensor planners episode record bridge hosts cli)
 mkdir -p "$OUT"
 export CYCLONEDDS_URI=${CYCLONEDDS_URI:-file://$PWD/bringup/cyclonedds.xml}
 start=$(date +%s)
@@ -29,8 +29,9 @@ for g in "${groups[@]}"; do
     episode) BUILD=$BUILD bash bench/episodes.sh "$rows" ;;
     record) BUILD=$BUILD bash bench/record.sh "$rows" ;;
     bridge) BUILD=$BUILD bash bench/bridge.sh "$rows" ;;
+    hosts) BUILD=$BUILD bash bench/hosts.sh "$rows" ;;
     cli) BUILD=$BUILD bash bench/cli.sh "$rows" ;;
-    *) echo "bench: unknown group '$g' (dds sim perception sensor planners episode record bridge cli)" >&2; exit 2 ;;
+    *) echo "bench: unknown group '$g' (dds sim perception sensor planners episode record bridge hosts cli)" >&2; exit 2 ;;
   esac || echo "bench: $g failed (its output is above, or in $OUT/$g.log)" >&2
   echo "   $g: $(($(date +%s) - t0)) s" >&2
 done

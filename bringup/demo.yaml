@@ -3,6 +3,8 @@
 #   exg launch bringup/demo.yaml        then, e.g.:  exg lifecycle list
 # `make demo` runs seeded episodes on it with exg eval and writes the report.
 launch:
+  - arg: {name: cell_host, default: "true", description: "run the robot cell's share: sim, executive, lifecycle manager"}
+  - arg: {name: compute_host, default: "true", description: "run the seeing and planning share: perception, grasping, pose reasoner, motion, the reposer"}
   - arg: {name: respawn, default: "true", description: restart a process that dies}
   - arg: {name: respawn_window, default: "10.0", description: seconds a process must run to count as started well (five deaths in a row each sooner and it is not started again)}
   - arg: {name: heartbeat_timeout, default: "2.0", description: seconds without a heartbeat before a component is lost}
@@ -13,6 +15,7 @@ launch:
   - arg: {name: service_timeout, default: "30.0", description: seconds the executive waits for any other component's answer}
   - container:
       name: reposer_mpc_container
+      if: $(var compute_host)
       respawn: $(var respawn)
       respawn_window: $(var respawn_window)
       components:
@@ -22,4 +25,4 @@ launch:
       args: {reposer: reposer_mpc, respawn: $(var respawn), respawn_window: $(var respawn_window), heartbeat_timeout: $(var heartbeat_timeout),
              watchdog_timeout: $(var watchdog_timeout),
              respawn_timeout: $(var respawn_timeout), service_timeout: $(var service_timeout),
-             depth_sensor: $(var depth_sensor)}
+             depth_sensor: $(var depth_sensor), cell_host: $(var cell_host), compute_host: $(var compute_host)}

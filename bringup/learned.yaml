@@ -3,6 +3,8 @@
 #   exg eval --reposer learned --episodes 200          (exg eval takes this file for it)
 #   exg eval --launch bringup/learned.yaml --launch-arg checkpoint:=out/train/checkpoint.pt --reposer learned
 launch:
+  - arg: {name: cell_host, default: "true", description: "run the robot cell's share: sim, executive, lifecycle manager"}
+  - arg: {name: compute_host, default: "true", description: "run the seeing and planning share: perception, grasping, pose reasoner, motion, the reposer"}
   - arg: {name: checkpoint, default: "$(dirname)/../models/policies/learned.pt", description: the policy reposer_learned loads}
   - arg: {name: point_temperature, default: "0.0", description: "0: the best-scored point first; T > 0: points drawn from softmax(Q / T)"}
   - arg: {name: respawn, default: "true", description: restart a process that dies}
@@ -14,6 +16,7 @@ launch:
   - arg: {name: service_timeout, default: "30.0", description: seconds the executive waits for any other component's answer}
   - container:
       name: reposer_learned_container
+      if: $(var compute_host)
       respawn: $(var respawn)
       respawn_window: $(var respawn_window)
       components:
@@ -23,4 +26,4 @@ launch:
       args: {reposer: reposer_learned, respawn: $(var respawn), respawn_window: $(var respawn_window), heartbeat_timeout: $(var heartbeat_timeout),
              watchdog_timeout: $(var watchdog_timeout),
              respawn_timeout: $(var respawn_timeout), service_timeout: $(var service_timeout),
-             depth_sensor: $(var depth_sensor)}
+             depth_sensor: $(var depth_sensor), cell_host: $(var cell_host), compute_host: $(var compute_host)}

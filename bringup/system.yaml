@@ -3,7 +3,14 @@
 # them up in order with the reposer named by $(var reposer) (and watches them, and
 # restores any that is respawned). bringup/demo.yaml and bringup/learned.yaml include
 # it beside their reposer's container.
+#
+# On two computers (README, "A cell on two computers"): cell_host:=true on the one
+# with the robot (sim, executive, lifecycle manager), compute_host:=true on the one
+# that sees and plans (perception, grasping, pose reasoner, motion, the reposer); one
+# computer runs both (the default).
 launch:
+  - arg: {name: cell_host, default: "true", description: "run the robot cell's share: sim, executive, lifecycle manager"}
+  - arg: {name: compute_host, default: "true", description: "run the seeing and planning share: perception, grasping, pose reasoner, motion (and the reposer)"}
   - arg: {name: reposer, description: the reposer component the lifecycle manager brings up with the rest}
   - arg: {name: respawn, default: "true", description: restart a process that dies}
   - arg: {name: respawn_window, default: "10.0", description: seconds a process must run to count as started well (five deaths in a row each sooner and it is not started again)}
@@ -14,42 +21,49 @@ launch:
   - arg: {name: service_timeout, default: "30.0", description: seconds the executive waits for any other component's answer}
   - container:
       name: sim_container
+      if: $(var cell_host)
       respawn: $(var respawn)
       respawn_window: $(var respawn_window)
       components:
         - {type: sim::Sim, name: sim, params: {publish_rate_hz: 0, depth_sensor_file: $(var depth_sensor)}}
   - container:
       name: perception_container
+      if: $(var compute_host)
       respawn: $(var respawn)
       respawn_window: $(var respawn_window)
       components:
         - {type: perception::Perception, name: perception, params: {estimate_on_topic: false, depth_sensor_file: $(var depth_sensor)}}
   - container:
       name: grasping_container
+      if: $(var compute_host)
       respawn: $(var respawn)
       respawn_window: $(var respawn_window)
       components:
         - {type: grasping::Grasping, name: grasping}
   - container:
       name: pose_reasoner_container
+      if: $(var compute_host)
       respawn: $(var respawn)
       respawn_window: $(var respawn_window)
       components:
         - {type: pose_reasoner::PoseReasoner, name: pose_reasoner}
   - container:
       name: motion_container
+      if: $(var compute_host)
       respawn: $(var respawn)
       respawn_window: $(var respawn_window)
       components:
         - {type: motion::Motion, name: motion}
   - container:
       name: executive_container
+      if: $(var cell_host)
       respawn: $(var respawn)
       respawn_window: $(var respawn_window)
       components:
         - {type: executive::Executive, name: executive, params: {service_timeout_s: $(var service_timeout)}}
   - container:
       name: manager_container
+      if: $(var cell_host)
       respawn: $(var respawn)
       respawn_window: $(var respawn_window)
       components:

@@ -14,6 +14,7 @@ PACKAGES=(
   clang libclang-rt-14-dev
   libtorch-dev libopenblas0-pthread gnuplot-nox
   libzstd-dev zlib1g-dev libwebsocketpp-dev libasio-dev
+  iproute2 nftables
 )
 
 missing=()

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The test suite under sanitizers, each in a build of its own:
-#   bash scripts/sanitize.sh asan   # ASan + UBSan, every test (build-asan/)
+#   bash scripts/sanitize.sh asan   # ASan + UBSan, every test but two (build-asan/)
 #   bash scripts/sanitize.sh tsan   # TSan, the runtime's tests (build-tsan/)
 # With no argument, both. Any report fails the test that triggered it.
 set -euo pipefail
@@ -8,6 +8,12 @@ cd "$(dirname "$0")/.."
 JOBS=${JOBS:-$(nproc)}
 MODES=("$@")
 [ ${#MODES[@]} -gt 0 ] || MODES=(asan tsan)
+
+# faults_test and two_hosts_test run whole systems through kills, stalls and a faulty
+# network for many minutes: under ASan they take 15 of its 19 minutes of test time
+# (twice the slowest other test) and exercise no code the other system tests do not;
+# `make test` runs them. Left out here.
+LONG_FAULT_RUNS="^(faults_test|two_hosts_test)$"
 
 # The runtime (DDS, components, containers, launch) and its tests.
 RUNTIME_TESTS="^(lifecycle_test|parameters_test|types_test|dds_test|component_test|container_test|launch_test|graph_test|liveliness_test)$"
@@ -22,6 +28,7 @@ for mode in "${MODES[@]}"; do
       flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -DEIGEN_MALLOC_ALREADY_ALIGNED=1"
       targets=(all)
       tests=""
+      skip=$LONG_FAULT_RUNS
       # Third-party libraries (OSMesa, Cyclone's threads) keep allocations until
       # exit that LSan reports; leaks are watched by the long-run RSS check instead.
       export ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:strict_string_checks=1
@@ -33,14 +40,17 @@ for mode in "${MODES[@]}"; do
       targets=(exg_demo exg_container lifecycle_test parameters_test types_test dds_test component_test container_test launch_test
                graph_test liveliness_test)
       tests=$RUNTIME_TESTS
+      skip=""
       export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/scripts/tsan.supp"
       ;;
     *) echo "unknown mode '$mode' (asan or tsan)" >&2; exit 2 ;;
   esac
   echo "== $mode: building $build"
-  cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_FLAGS="$flags" -DCMAKE_CXX_FLAGS="$flags" \
+  # The benchmarks' programs are not tests: not built here.
+  cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DEXG_DEBUG_INFO="${DEBUG_INFO:-full}" -DEXG_BENCH=OFF \
+    -DCMAKE_C_FLAGS="$flags" -DCMAKE_CXX_FLAGS="$flags" \
     -DCMAKE_EXE_LINKER_FLAGS="$flags" -DCMAKE_SHARED_LINKER_FLAGS="$flags" >/dev/null
   cmake --build "$build" -j"$JOBS" --target "${targets[@]}"
   echo "== $mode: testing"
-  (cd "$build" && ctest -j"$JOBS" --output-on-failure ${tests:+-R "$tests"})
+  (cd "$build" && ctest -j"$JOBS" --output-on-failure ${tests:+-R "$tests"} ${skip:+-E "$skip"})
 done

@@ -97,3 +97,7 @@ exg_add_test(bag_test SOURCES integration/bag_test.cpp LIBS exg_mcap nlohmann_js
 exg_add_test(bag_replay_test SOURCES integration/bag_replay_test.cpp LIBS exg_mcap nlohmann_json::nlohmann_json TIMEOUT 300)
 exg_add_test(bridge_test SOURCES integration/bridge_test.cpp LIBS exg_dds nlohmann_json::nlohmann_json TIMEOUT 300)
 add_dependencies(bridge_test exg exg_container exg_demo exg_foxglove_bridge)
+# Two hosts as network namespaces (root; skipped otherwise), faults on their link.
+exg_add_test(two_hosts_test SOURCES integration/two_hosts_test.cpp LIBS nlohmann_json::nlohmann_json TIMEOUT 1500)
+add_dependencies(two_hosts_test exg exg_container exg_sim exg_perception exg_grasping exg_pose_reasoner exg_motion
+  exg_reposer_mpc exg_executive exg_lifecycle_manager)

@@ -100,10 +100,17 @@ class LifecycleManager : public component::Component {
 
   CallbackReturn on_shutdown() override {
     stop_worker();
-    // Tear down in reverse order; skip components that are gone.
+    // Tear down in reverse order; skip components that are gone. This host's go with
+    // it (finalized: their processes end with the launch); another host's processes
+    // outlive this manager, so theirs are cleaned up to unconfigured, ready for the
+    // next manager to bring up (finalized is for good).
     if (tracker_) {
-      for (auto it = managed_.rbegin(); it != managed_.rend(); ++it)
-        if (tracker_->alive(*it)) drive(*it, State::FINALIZED, std::chrono::seconds(1));
+      for (auto it = managed_.rbegin(); it != managed_.rend(); ++it) {
+        if (!tracker_->alive(*it)) continue;
+        const auto beat = last_heartbeat_.find(*it);
+        const bool elsewhere = beat != last_heartbeat_.end() && beat->second.first.host != host_;
+        drive(*it, elsewhere ? State::UNCONFIGURED : State::FINALIZED, std::chrono::seconds(1));
+      }
     }
     return CallbackReturn::SUCCESS;
   }
@@ -345,6 +352,27 @@ class LifecycleManager : public component::Component {
     }
   }
 
+  // A host gone silent (its link down, its power off) loses every component on it at
+  // once: said once for the host, beside each component's LOST, and again when it is
+  // heard from.
+  void report_silent_hosts(Clock::time_point now) {
+    const auto timeout = std::chrono::duration<double>(param<double>("heartbeat_timeout_s"));
+    std::map<std::string, std::pair<std::string, bool>> hosts;  // host -> (its components, all silent)
+    for (const auto& [c, last] : last_heartbeat_) {
+      if (!tracker_->watched(c)) continue;  // swapped out since
+      auto [it, fresh] = hosts.try_emplace(last.first.host, "", true);
+      it->second.first += (fresh ? "" : ", ") + c;
+      it->second.second = it->second.second && now - last.second > timeout;
+    }
+    for (const auto& [host, of] : hosts) {
+      const auto& [components, all_lost] = of;
+      if (all_lost && silent_hosts_.insert(host).second)
+        log().error("host '{}' went silent: nothing heard from any of its components ({})", host, components);
+      else if (!all_lost && silent_hosts_.erase(host))
+        log().warn("host '{}' is heard from again", host);
+    }
+  }
+
   // The watchdog: a process whose heartbeat stopped but which has not exited (stopped,
   // deadlocked, swapping) is killed, so the launcher respawns it and the respawn is
   // restored like any other. Only processes of this host that are exgrasp containers.
@@ -418,6 +446,7 @@ class LifecycleManager : public component::Component {
           }
         }
       }
+      report_silent_hosts(now);
       kill_stalled(now);
       for (auto it = lost_since.begin(); it != lost_since.end();) {
         if (now - it->second > ms("respawn_timeout_s")) {
@@ -448,6 +477,7 @@ class LifecycleManager : public component::Component {
   std::vector<std::string> managed_;
   std::string failure_;  // why the last drive() failed; worker only
   std::map<std::string, std::pair<Heartbeat, Clock::time_point>> last_heartbeat_;  // with when it came
+  std::set<std::string> silent_hosts_;  // reported as silent, not heard from since
   std::set<uint64_t> killed_;  // incarnations the watchdog killed (once each)
   const std::string host_ = component::host_name();  // as components put it in their heartbeats
   std::unique_ptr<LivelinessTracker> tracker_;

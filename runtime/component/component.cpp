@@ -1,5 +1,6 @@
 #include "runtime/component/component.hpp"
 
+#include <cstdlib>
 #include <future>
 #include <random>
 #include <unistd.h>
@@ -162,6 +163,7 @@ void Component::stop() {
 }
 
 std::string host_name() {
+  if (const char* named = std::getenv("EXG_HOST"); named && *named) return named;
   char host[256] = {};
   gethostname(host, sizeof host - 1);
   return host;

@@ -167,7 +167,9 @@ class Component {
 };
 
 exg::msg::Time now_msg_time();
-// This machine's name, as every heartbeat carries it (Heartbeat.host).
+// This host's name, as every heartbeat carries it (Heartbeat.host): EXG_HOST when set
+// (hosts that share a kernel, as network namespaces do, share gethostname's answer
+// and their process ids), else gethostname's.
 std::string host_name();
 
 }  // namespace exg::component

@@ -9,8 +9,44 @@
 
 namespace exg::dds {
 
+namespace {
+
+// A name or address put inside an XML attribute as it is.
+std::string checked_word(const std::string& w, const std::string& what) {
+  if (w.empty()) throw std::runtime_error(what + " is empty");
+  if (w.find_first_of("<>&\"' \t") != std::string::npos)
+    throw std::runtime_error(what + " '" + w + "' holds a character an address or interface name cannot");
+  return w;
+}
+
+}  // namespace
+
+std::string network_config_uri(const std::string& peers, const std::string& interface) {
+  std::string fragment;
+  if (!interface.empty())
+    fragment += "<General><Interfaces><NetworkInterface name=\"" + checked_word(interface, "EXG_INTERFACE") +
+                "\"/></Interfaces></General>";
+  fragment += "<Discovery><Peers>";
+  std::size_t begin = 0;
+  for (;;) {
+    const std::size_t comma = peers.find(',', begin);
+    const std::string peer = peers.substr(begin, comma == std::string::npos ? std::string::npos : comma - begin);
+    fragment += "<Peer address=\"" + checked_word(peer, "a peer in EXG_PEERS ('" + peers + "')") + "\"/>";
+    if (comma == std::string::npos) break;
+    begin = comma + 1;
+  }
+  fragment += "</Peers></Discovery>";
+  return "file://" EXG_SOURCE_DIR "/bringup/cyclonedds-net.xml," + fragment;
+}
+
 void ensure_dds_config() {
-  setenv("CYCLONEDDS_URI", "file://" EXG_SOURCE_DIR "/bringup/cyclonedds.xml", /*overwrite=*/0);
+  if (std::getenv("CYCLONEDDS_URI")) return;
+  const char* peers = std::getenv("EXG_PEERS");
+  const char* interface = std::getenv("EXG_INTERFACE");
+  if (peers && *peers)
+    setenv("CYCLONEDDS_URI", network_config_uri(peers, interface ? interface : "").c_str(), /*overwrite=*/0);
+  else
+    setenv("CYCLONEDDS_URI", "file://" EXG_SOURCE_DIR "/bringup/cyclonedds.xml", /*overwrite=*/0);
 }
 
 int Participant::domain_from_env() {

@@ -1,6 +1,7 @@
 // A DDS domain participant. The domain comes from EXG_DOMAIN (default 0), and the
 // Cyclone configuration from CYCLONEDDS_URI, which defaults to bringup/cyclonedds.xml
-// (loopback, unicast discovery, many participants per domain).
+// (loopback, unicast discovery, many participants per domain), or with EXG_PEERS set
+// to bringup/cyclonedds-net.xml and those peers (more than one computer).
 #pragma once
 #include <string>
 
@@ -33,7 +34,16 @@ class Participant {
   std::string name_;
 };
 
-// Sets CYCLONEDDS_URI to the bundled bringup/cyclonedds.xml unless the user set it.
+// Sets CYCLONEDDS_URI unless the user set it: to network_config_uri(EXG_PEERS,
+// EXG_INTERFACE) when EXG_PEERS is set, else to the bundled bringup/cyclonedds.xml.
+// @throws std::runtime_error for an EXG_PEERS or EXG_INTERFACE that cannot be used.
 void ensure_dds_config();
+
+// bringup/cyclonedds-net.xml with unicast discovery to `peers` (addresses or host
+// names, comma-separated: every host of the cell, this one included) on `interface`
+// (empty: Cyclone's choice), as a CYCLONEDDS_URI (a file and an XML fragment).
+// @throws std::runtime_error for an empty list, an empty entry, or characters XML
+// would need escaped.
+std::string network_config_uri(const std::string& peers, const std::string& interface);
 
 }  // namespace exg::dds

@@ -189,13 +189,24 @@ class Parser {
         fail(s, item, "expected an entity: a map with one key (arg, include, group, container, executable)");
       const auto kind = item.begin()->first.as<std::string>();
       const YAML::Node body = item.begin()->second;
+      if (kind != "arg" && kind != "include" && kind != "group" && kind != "container" && kind != "executable")
+        fail(s, item.begin()->first, "unknown entity '" + kind + "' (expected arg, include, group, container, executable)");
+      if (kind != "arg" && body.IsMap() && !enabled(s, body)) continue;
       if (kind == "arg") parse_arg(s, expect_map(s, body, "arg"));
       else if (kind == "include") parse_include(s, expect_map(s, body, "include"));
       else if (kind == "group") parse_group(s, expect_map(s, body, "group"));
       else if (kind == "container") parse_container(s, expect_map(s, body, "container"));
-      else if (kind == "executable") parse_executable(s, expect_map(s, body, "executable"));
-      else fail(s, item.begin()->first, "unknown entity '" + kind + "' (expected arg, include, group, container, executable)");
+      else parse_executable(s, expect_map(s, body, "executable"));
     }
+  }
+
+  // ROS 2 launch's `if` and `unless` on an include, group, container or executable:
+  // a bool (after substitution) that keeps or drops the entity, e.g. one host's share
+  // of a system (`if: $(var compute_host)`).
+  bool enabled(Scope& s, const YAML::Node& n) {
+    if (n["if"] && !as_bool(s, n["if"])) return false;
+    if (n["unless"] && as_bool(s, n["unless"])) return false;
+    return true;
   }
 
   void parse_arg(Scope& s, const YAML::Node& n) {
@@ -213,7 +224,7 @@ class Parser {
   }
 
   void parse_include(Scope& s, const YAML::Node& n) {
-    check_keys(s, n, {"file", "args"});
+    check_keys(s, n, {"file", "args", "if", "unless"});
     if (!n["file"]) fail(s, n, "an include needs a file");
     std::string file = subst(s, n["file"]);
     if (fs::path(file).is_relative()) file = (fs::path(s.dirname) / file).string();
@@ -226,7 +237,7 @@ class Parser {
   }
 
   void parse_group(Scope& s, const YAML::Node& n) {
-    check_keys(s, n, {"namespace", "launch"});
+    check_keys(s, n, {"namespace", "launch", "if", "unless"});
     Scope inner = s;
     if (n["namespace"]) inner.ns = component::full_name(s.ns, subst(s, n["namespace"]));
     if (!n["launch"]) fail(s, n, "a group needs a 'launch' list");
@@ -259,7 +270,7 @@ class Parser {
 
   void parse_container(Scope& s, const YAML::Node& n) {
     check_keys(s, n, {"name", "respawn", "respawn_delay", "respawn_max_delay", "respawn_max_failures", "respawn_window", "env",
-                      "components"});
+                      "components", "if", "unless"});
     ProcessSpec p;
     parse_common(s, n, p);
     std::vector<container::ComponentSpec> specs;
@@ -331,7 +342,7 @@ class Parser {
 
   void parse_executable(Scope& s, const YAML::Node& n) {
     check_keys(s, n, {"name", "cmd", "respawn", "respawn_delay", "respawn_max_delay", "respawn_max_failures",
-                      "respawn_window", "env"});
+                      "respawn_window", "env", "if", "unless"});
     ProcessSpec p;
     parse_common(s, n, p);
     if (!n["cmd"]) fail(s, n, "an executable needs a cmd (a string or a list)");

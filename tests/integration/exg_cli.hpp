@@ -34,8 +34,10 @@ inline std::pair<int, std::string> run_exg(const std::string& args) {
 // (an orderly shutdown) when destroyed unless stop() or wait() came first.
 class Background {
  public:
-  explicit Background(std::vector<std::string> args, const std::string& log = "") {
-    const std::string exe = std::string(EXG_BIN_DIR) + "/exg";
+  explicit Background(std::vector<std::string> args, const std::string& log = "")
+      : Background(std::string(EXG_BIN_DIR) + "/exg", std::move(args), log) {}
+  // Any program `exe` (a path) with `args`.
+  Background(const std::string& exe, std::vector<std::string> args, const std::string& log) {
     args.insert(args.begin(), exe);
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
@@ -60,6 +62,14 @@ class Background {
   int signal_and_wait(int sig) {
     if (pid_ > 0) kill(pid_, sig);
     return wait();
+  }
+  // Waits up to `limit` for it to end by itself: true and its wait status in `status`
+  // if it did; false (still running) otherwise.
+  bool wait_for(std::chrono::milliseconds limit, int& status) {
+    if (pid_ <= 0) return false;
+    const bool ended = eventually([&] { return waitpid(pid_, &status, WNOHANG) == pid_; }, limit);
+    if (ended) pid_ = -1;
+    return ended;
   }
   // Waits for it to end by itself; the wait status (-1 if it was not running).
   int wait() {

@@ -246,5 +246,17 @@ TEST(Dds, BadDomainFromEnvironment) {
   setenv("EXG_DOMAIN", saved.c_str(), 1);
 }
 
+// More than one computer: bringup/cyclonedds-net.xml with EXG_PEERS' peers and
+// EXG_INTERFACE (the two-namespace test runs whole systems on it).
+TEST(Dds, NetworkConfigurationNamesEveryPeer) {
+  const std::string file = "file://" EXG_SOURCE_DIR "/bringup/cyclonedds-net.xml,";
+  EXPECT_EQ(network_config_uri("10.0.0.1,cell-b.local", "eth0"),
+            file + "<General><Interfaces><NetworkInterface name=\"eth0\"/></Interfaces></General><Discovery><Peers>"
+                   "<Peer address=\"10.0.0.1\"/><Peer address=\"cell-b.local\"/></Peers></Discovery>");
+  EXPECT_EQ(network_config_uri("10.0.0.2", ""), file + "<Discovery><Peers><Peer address=\"10.0.0.2\"/></Peers></Discovery>");
+  EXPECT_THROW(network_config_uri("10.0.0.1,", ""), std::runtime_error);
+  EXPECT_THROW(network_config_uri("10.0.0.1", "eth0\"/><x"), std::runtime_error);
+}
+
 }  // namespace
 }  // namespace exg::dds

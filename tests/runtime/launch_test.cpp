@@ -103,7 +103,7 @@ TEST_F(LaunchFiles, EveryKindOfInvalidFile) {
             "unknown_entity.yaml:2:5: unknown entity 'node' (expected arg, include, group, container, executable)");
   EXPECT_EQ(error_of(write("unknown_key.yaml", "launch:\n  - container: {name: x, respwan: true}\n")),
             "unknown_key.yaml:2:26: unknown key 'respwan' (expected one of: name, respawn, respawn_delay, respawn_max_delay, "
-            "respawn_max_failures, respawn_window, env, components)");
+            "respawn_max_failures, respawn_window, env, components, if, unless)");
   EXPECT_EQ(error_of(write("fractional.yaml", "launch:\n  - container: {name: x, respawn_max_failures: 2.5}\n")),
             "fractional.yaml:2:48: expected a whole number of failures");
   EXPECT_EQ(error_of(write("wrong_type.yaml", "launch:\n  - container: {name: x, respawn: often}\n")),
@@ -134,6 +134,29 @@ TEST_F(LaunchFiles, EveryKindOfInvalidFile) {
   EXPECT_EQ(error_of(write("ok.yaml", "launch: []\n"), {{"nope", "1"}}),
             "ok.yaml: no arg 'nope' is declared (declared: none)");
   EXPECT_EQ(error_of((dir_ / "absent.yaml").string()), "launch file 'absent.yaml' does not exist");
+}
+
+// One host's share of a system: `if` and `unless` keep or drop any entity but an arg.
+TEST_F(LaunchFiles, IfAndUnlessKeepOrDropEntities) {
+  write("part.yaml", "launch:\n  - container: {name: included}\n");
+  const auto main = write("hosts.yaml", R"yaml(launch:
+  - arg: {name: cell_host, default: "true"}
+  - arg: {name: compute_host, default: "true"}
+  - container: {name: sim, if: $(var cell_host)}
+  - container: {name: perception, if: $(var compute_host)}
+  - executable: {name: probe, cmd: "true", unless: $(var cell_host)}
+  - group: {namespace: g, if: $(var compute_host), launch: [{container: {name: grouped}}]}
+  - include: {file: part.yaml, unless: $(var compute_host)}
+)yaml");
+  auto names = [&](const std::map<std::string, std::string>& args) {
+    std::vector<std::string> out;
+    for (const auto& p : parse_launch_file(main, args).processes) out.push_back(p.name);
+    return out;
+  };
+  EXPECT_EQ(names({}), (std::vector<std::string>{"sim", "perception", "g/grouped"}));
+  EXPECT_EQ(names({{"compute_host", "false"}}), (std::vector<std::string>{"sim", "included"}));
+  EXPECT_EQ(names({{"cell_host", "false"}}), (std::vector<std::string>{"perception", "probe", "g/grouped"}));
+  EXPECT_EQ(error_of(main, {{"cell_host", "maybe"}}), "hosts.yaml:4:32: expected a bool (true or false), got 'maybe'");
 }
 
 // Plugins and parameter ranges are known only where the component loads: the spec

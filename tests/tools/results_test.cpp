@@ -200,4 +200,17 @@ TEST_F(ResultsFiles, ShardsMergeASeedOnceAndRefuseTwoResultsForOne) {
   }
 }
 
+// exg eval --shard K/N: disjoint shares that make the whole, alike in size.
+TEST(Shards, EveryNthSeedFromTheKthDisjointAndWhole) {
+  std::vector<uint64_t> seeds;
+  for (uint64_t s = 100; s < 107; ++s) seeds.push_back(s);
+  EXPECT_EQ(results::shard_of(seeds, results::parse_shard("1/3")), (std::vector<uint64_t>{100, 103, 106}));
+  EXPECT_EQ(results::shard_of(seeds, results::parse_shard("2/3")), (std::vector<uint64_t>{101, 104}));
+  EXPECT_EQ(results::shard_of(seeds, results::parse_shard("3/3")), (std::vector<uint64_t>{102, 105}));
+  EXPECT_EQ(results::shard_of(seeds, results::parse_shard("1/1")), seeds);
+  EXPECT_TRUE(results::shard_of({5}, results::parse_shard("2/2")).empty());
+  for (const char* bad : {"0/2", "3/2", "2", "1/", "/2", "a/b", "1/2/3", "-1/2", ""})
+    EXPECT_THROW(results::parse_shard(bad), std::invalid_argument) << bad;
+}
+
 }  // namespace

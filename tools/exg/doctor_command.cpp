@@ -17,6 +17,7 @@ using namespace std::chrono;
 std::pair<int, std::string> participant_limit() {
   const char* uri = std::getenv("CYCLONEDDS_URI");
   std::string path = uri ? uri : "";
+  path = path.substr(0, path.find(','));  // a file, then fragments (EXG_PEERS' peers)
   if (path.rfind("file://", 0) == 0) path = path.substr(7);
   std::ifstream in(path);
   const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
@@ -39,6 +40,8 @@ int doctor(double wait_s) {
   };
 
   const auto participants = graph->participants();
+  const char* uri = std::getenv("CYCLONEDDS_URI");
+  std::cout << "configuration: " << (uri ? uri : "Cyclone's default") << "\n";
   const auto [limit, from] = participant_limit();
   const std::size_t count = participants.size() + 1;  // and this one
   std::cout << "participants on domain " << participant()->domain() << ": " << count << " of at most " << limit

@@ -42,8 +42,11 @@
 #include "components/lifecycle_manager/loss_watch.hpp"
 #include "components/sim/depth_sensor.hpp"
 #include "runtime/bag/recorder.hpp"
+#include "runtime/component/component.hpp"
+#include "runtime/container/container.hpp"
 #include "runtime/dds/executor.hpp"
 #include "runtime/dds/service.hpp"
+#include "runtime/launch/launch_file.hpp"
 #include "tools/exg/cli_common.hpp"
 #include "tools/exg/process_memory.hpp"
 #include "tools/exg/results.hpp"
@@ -100,6 +103,7 @@ struct EvalOptions {
   int episodes = 10;
   uint64_t seed = 0;
   std::vector<uint64_t> seeds;  // instead of --episodes/--seed, e.g. an earlier run's failures
+  std::string shard;            // "K/N": this run's share of the seeds (empty: all)
   std::string reposer = "none";
   int jobs = 1;
   std::string out = "out/eval.jsonl";
@@ -272,13 +276,16 @@ void progress(Tally& t, int total, steady_clock::time_point start) {
 
 // Another system on this domain (an earlier run still shutting down, or a second exg
 // eval) would answer this job's calls too: wait for it to go, or say which it is.
-void wait_for_quiet_domain(dds::Participant& pp, const std::string& domain) {
+// Only the components this job starts (`ours`) count: another host's share of a cell
+// is meant to be there.
+void wait_for_quiet_domain(dds::Participant& pp, const std::string& domain, const std::set<std::string>& ours) {
   dds::Reader<msg::Heartbeat> heartbeats(pp, "exg/heartbeat", dds::QosProfile::sensor, 64);
   std::set<std::string> seen;
   auto quiet_for = [&](milliseconds window) {
     bool any = false;
     for (const auto end = steady_clock::now() + window; steady_clock::now() < end;) {
-      for (const auto& hb : heartbeats.take()) any = true, seen.insert(hb.component);
+      for (const auto& hb : heartbeats.take())
+        if (ours.count(hb.component)) any = true, seen.insert(hb.component);
       std::this_thread::sleep_for(milliseconds(20));
     }
     return !any;
@@ -290,6 +297,17 @@ void wait_for_quiet_domain(dds::Participant& pp, const std::string& domain) {
   for (const auto& c : seen) who += (who.empty() ? "" : ", ") + c;
   throw CliError("DDS domain " + domain + " is in use by another system (heartbeats from " + who +
                  "); stop it or pick other domains with --domain-base");
+}
+
+// The components the launch file starts with these args: another system's would clash
+// with them on the domain; those another host runs (a share of a cell on two
+// computers, started there) are meant to be there.
+std::set<std::string> components_started_by(const EvalOptions& o) {
+  std::set<std::string> names;
+  for (const auto& p : launch::parse_launch_file(o.launch, launch::parse_arg_overrides(o.launch_args)).processes)
+    for (const auto& c : p.components)
+      names.insert(component::full_name(c.ns, c.name.empty() ? container::default_name(c.type) : c.name));
+  return names;
 }
 
 // The output of `command` run in the source tree, trailing newline cut ("" if it fails).
@@ -343,6 +361,8 @@ json provenance(dds::Participant& pp, const EvalOptions& o) {
   p["launch_args"] = o.launch_args;
   p["reposer"] = o.reposer;
   p["jobs"] = o.jobs;
+  if (!o.shard.empty()) p["shard"] = o.shard;
+  p["host"] = component::host_name();
   p["started"] = std::time(nullptr);
   graph::Graph g(pp);
   g.wait(milliseconds(1500));
@@ -369,7 +389,7 @@ void run_job(int job, const std::vector<uint64_t>& seeds, const EvalOptions& o, 
   if (seeds.empty()) return;
   const std::string domain = std::to_string(o.domain_base + job);
   dds::Participant pp("exg/eval", std::stoi(domain));
-  wait_for_quiet_domain(pp, domain);
+  wait_for_quiet_domain(pp, domain, components_started_by(o));
   std::vector<std::string> env;
   for (char** e = environ; *e; ++e)
     if (std::string(*e).rfind("EXG_DOMAIN=", 0) != 0) env.push_back(*e);
@@ -522,6 +542,7 @@ void eval(const EvalOptions& o) {
   std::vector<uint64_t> seeds = o.seeds;
   if (seeds.empty())
     for (int k = 0; k < o.episodes; ++k) seeds.push_back(o.seed + k);
+  if (!o.shard.empty()) seeds = results::shard_of(seeds, results::parse_shard(o.shard));
   for (uint64_t s : seeds) {
     if (done.count(s)) continue;
     per_job[total++ % o.jobs].push_back(s);
@@ -566,6 +587,17 @@ void add_eval_commands(CLI::App& app) {
   e->add_option("--seeds", o->seeds, "these seeds instead, e.g. 12,40,41 (an earlier run's failures)")
       ->check(CLI::NonNegativeNumber)
       ->delimiter(',')->excludes(first)->excludes(count);
+  e->add_option("--shard", o->shard,
+                "K/N: run only this share of the seeds, every N-th from the K-th (one per host; exg report merges "
+                "the shards' files)")
+      ->check([](const std::string& k) {
+        try {
+          results::parse_shard(k);
+          return std::string();
+        } catch (const std::invalid_argument& bad) {
+          return std::string(bad.what());
+        }
+      });
   e->add_option("--reposer", o->reposer, "reposer to use: none (grasp at once), mpc or learned")->capture_default_str();
   e->add_option("--jobs", o->jobs, "episodes at a time, each with its own system and DDS domain")
       ->capture_default_str()->check(CLI::Range(1, 16));

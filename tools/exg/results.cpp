@@ -140,6 +140,26 @@ ResultsFile read_results(const std::string& path) {
   return out;
 }
 
+Shard parse_shard(const std::string& text) {
+  const auto slash = text.find('/');
+  const auto number = [&](const std::string& part) {
+    if (part.empty() || part.find_first_not_of("0123456789") != std::string::npos || part.size() > 6)
+      throw std::invalid_argument("--shard '" + text + "': expected K/N, e.g. 1/2 (the first of two shards)");
+    return std::stoi(part);
+  };
+  if (slash == std::string::npos) number("");
+  const Shard s{number(text.substr(0, slash)), number(text.substr(slash + 1))};
+  if (s.count < 1 || s.index < 1 || s.index > s.count)
+    throw std::invalid_argument("--shard '" + text + "': K must be from 1 to N");
+  return s;
+}
+
+std::vector<uint64_t> shard_of(const std::vector<uint64_t>& seeds, Shard shard) {
+  std::vector<uint64_t> out;
+  for (std::size_t i = shard.index - 1; i < seeds.size(); i += shard.count) out.push_back(seeds[i]);
+  return out;
+}
+
 ResultsFile merge_results(const std::vector<std::string>& paths) {
   ResultsFile out;
   std::map<uint64_t, std::size_t> at;  // seed -> index in out.lines

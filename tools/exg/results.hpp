@@ -68,6 +68,17 @@ struct ResultsFile {
 // needs.
 ResultsFile read_results(const std::string& path);
 
+// One share of a benchmark's seeds, `exg eval --shard K/N` (K from 1): every N-th
+// seed from the K-th, so the N shards are disjoint, make the whole together, differ
+// in size by one at most, and each has the same mix of boxes (a seed's box is drawn
+// independently of its neighbours').
+struct Shard {
+  int index = 1, count = 1;
+};
+// "K/N" with 1 <= K <= N. @throws std::invalid_argument saying what is wrong.
+Shard parse_shard(const std::string& text);
+std::vector<uint64_t> shard_of(const std::vector<uint64_t>& seeds, Shard shard);
+
 // The lines of several files (shards) as one, a seed once. @throws std::runtime_error
 // when one seed has two different results (timing aside), naming both files.
 ResultsFile merge_results(const std::vector<std::string>& paths);
