@@ -128,10 +128,10 @@ class TwoHosts : public ::testing::Test {
       return text;
     }
   };
-  Eval eval_on_cell(const std::string& name, int episodes) {
+  Eval eval_on_cell(const std::string& name, int episodes, const std::string& reposer = "none") {
     Eval e{temp(name + ".jsonl"), temp(name + ".log"), nullptr};
     std::filesystem::remove(e.out);
-    e.proc = spawn(cell_, {"eval", "--episodes", std::to_string(episodes), "--seed", "0", "--reposer", "none",
+    e.proc = spawn(cell_, {"eval", "--episodes", std::to_string(episodes), "--seed", "0", "--reposer", reposer,
                            "--launch-arg", "compute_host:=false", "--domain-base", domain_, "--out", e.out},
                    e.log);
     return e;
@@ -175,7 +175,9 @@ void expect_each_named_or_finished(const std::vector<json>& got, const std::stri
 TEST_F(TwoHosts, EpisodesComeOutAsOnOneHost) {
   constexpr int kEpisodes = 3;
   start_compute_share();
-  Eval split = eval_on_cell("split", kEpisodes);
+  // reposer_mpc: every kind of call crosses the link (clouds, pose reasoning, pushes
+  // planned and executed, the grasp).
+  Eval split = eval_on_cell("split", kEpisodes, "mpc");
   ASSERT_EQ(finish(split, 300s), 0) << split.output();
   // Nothing of the compute share ran on the cell host: its system log started none of it.
   const std::string cell_log = slurp(split.system_log());
@@ -186,7 +188,7 @@ TEST_F(TwoHosts, EpisodesComeOutAsOnOneHost) {
   const std::string one_out = temp("one.jsonl");
   std::filesystem::remove(one_out);
   auto [rc, text] = exg::testing::run_exg("eval --episodes " + std::to_string(kEpisodes) +
-                                          " --seed 0 --reposer none --domain-base " +
+                                          " --seed 0 --reposer mpc --domain-base " +
                                           std::to_string(std::stoi(domain_) + 1) + " --out " + one_out);
   ASSERT_EQ(rc, 0) << text;
   const auto a = results(split.out), b = results(one_out);
@@ -203,7 +205,7 @@ TEST_F(TwoHosts, EpisodesComeOutAsOnOneHost) {
     const Host& h = k == 1 ? cell_ : compute_;
     Eval e{temp("shard" + std::to_string(k) + ".jsonl"), temp("shard" + std::to_string(k) + ".log"), nullptr};
     std::filesystem::remove(e.out);
-    e.proc = spawn(h, {"eval", "--episodes", std::to_string(kEpisodes), "--seed", "0", "--reposer", "none", "--shard",
+    e.proc = spawn(h, {"eval", "--episodes", std::to_string(kEpisodes), "--seed", "0", "--reposer", "mpc", "--shard",
                        std::to_string(k) + "/2", "--domain-base", std::to_string(std::stoi(domain_) + 1 + k), "--out",
                        e.out}, e.log);
     shards.push_back(std::move(e));
