@@ -22,7 +22,7 @@ ip netns del exgbench_probe
 work=$(mktemp -d)
 cell=exgbench_c compute=exgbench_p
 cleanup() {
-  [ -n "${share:-}" ] && kill -INT "$share" 2>/dev/null && wait "$share" 2>/dev/null
+  for p in ${cellsys:-} ${share:-}; do { kill -INT "$p" && wait "$p"; } 2>/dev/null || true; done
   ip netns del $cell 2>/dev/null || true
   ip netns del $compute 2>/dev/null || true
   rm -rf "$work"
@@ -40,7 +40,9 @@ done
 on() {  # HOST NAME COMMAND...: COMMAND in HOST's namespace as a process there runs it
   local ns=$1 name=$2
   shift 2
-  ip netns exec "$ns" env -u CYCLONEDDS_URI EXG_HOST="$name" EXG_PEERS=10.214.0.1,10.214.0.2 EXG_INTERFACE="${ns}v" "$@"
+  # exec: in the background (`on ... &`), $! is then COMMAND itself, which SIGINT stops.
+  exec ip netns exec "$ns" env -u CYCLONEDDS_URI EXG_HOST="$name" EXG_PEERS=10.214.0.1,10.214.0.2 \
+    EXG_INTERFACE="${ns}v" "$@"
 }
 
 EXG_DOMAIN=$DOMAIN on $compute compute "$EXG" launch bringup/demo.yaml cell_host:=false >"$work/share.log" 2>&1 &
@@ -49,7 +51,7 @@ timed() {  # NAME COMMAND...: prints the wall time of COMMAND in seconds
   local name=$1 start end
   shift
   start=$(date +%s.%N)
-  "$@" --episodes "$EPISODES" --seed "$SEED" --reposer mpc --out "$work/$name.jsonl" >"$work/$name.log" 2>&1
+  ("$@" --episodes "$EPISODES" --seed "$SEED" --reposer mpc --out "$work/$name.jsonl" >"$work/$name.log" 2>&1)
   end=$(date +%s.%N)
   rm -f "$work/$name.jsonl"*
   awk -v a="$start" -v b="$end" 'BEGIN { print b - a }'
@@ -64,10 +66,15 @@ done
 echo "hosts: the link down; how long until the manager reports the compute host silent" >&2
 EXG_DOMAIN=$DOMAIN on $cell cell "$EXG" launch bringup/demo.yaml compute_host:=false >"$work/cell.log" 2>&1 &
 cellsys=$!
-until grep -q "all 7 components active" "$work/cell.log"; do sleep 0.2; done
+wait_for_line() {  # TEXT: until the cell's log says TEXT (120 s at most)
+  for _ in $(seq 6000); do grep -q "$1" "$work/cell.log" && return 0; sleep 0.02; done
+  echo "hosts: the cell's log never said '$1' (see $work/cell.log)" >&2
+  exit 1
+}
+wait_for_line "all 7 components active"
 down=$(date +%s.%N)
 ip -n $cell link set ${cell}v down
-until grep -q "host 'compute' went silent" "$work/cell.log"; do sleep 0.02; done
+wait_for_line "host 'compute' went silent"
 reported=$(date +%s.%N)
 ip -n $cell link set ${cell}v up
 kill -INT $cellsys

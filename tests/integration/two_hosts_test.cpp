@@ -225,7 +225,8 @@ TEST_F(TwoHosts, EpisodesComeOutAsOnOneHost) {
 }
 
 // Faults on the link: 10% of packets dropped each way and a slow link (both for
-// whole runs), then the link down for 3 s in the middle of an episode.
+// whole runs), then the link down for 3 s in the middle of an episode; reposer_mpc
+// episodes, pushes and all.
 TEST_F(TwoHosts, EveryEpisodeOnAFaultyLinkFinishesOrSaysWhyAndHasOneLine) {
   constexpr int kEpisodes = 2;
   start_compute_share();
@@ -239,7 +240,7 @@ TEST_F(TwoHosts, EveryEpisodeOnAFaultyLinkFinishesOrSaysWhyAndHasOneLine) {
       {"slow", "tc qdisc add dev VETH root tbf rate 20mbit burst 64kb latency 200ms", "tc qdisc del dev VETH root"}};
   for (const auto& f : whole_run) {
     on_both_ends(f.on);
-    Eval e = eval_on_cell(f.name, kEpisodes);
+    Eval e = eval_on_cell(f.name, kEpisodes, "mpc");
     const int rc = finish(e, 400s);
     on_both_ends(f.off);
     ASSERT_EQ(rc, 0) << f.name << "\n" << e.output();
@@ -254,7 +255,7 @@ TEST_F(TwoHosts, EveryEpisodeOnAFaultyLinkFinishesOrSaysWhyAndHasOneLine) {
   }
 
   // The partition: the link down for 3 s as the second episode begins.
-  Eval e = eval_on_cell("partition", kEpisodes);
+  Eval e = eval_on_cell("partition", kEpisodes, "mpc");
   ASSERT_TRUE(eventually([&] { return slurp(e.system_log()).find("[sim] episode 1:") != std::string::npos; }, 300s))
       << e.output();
   ASSERT_EQ(sh("ip -n " + cell_.ns + " link set " + cell_.veth + " down"), 0);
