@@ -17,7 +17,7 @@ set(EXG_DEBUG_INFO full CACHE STRING "debug information of RelWithDebInfo builds
 set_property(CACHE EXG_DEBUG_INFO PROPERTY STRINGS full lines)
 if(EXG_DEBUG_INFO STREQUAL "lines")
   foreach(lang C CXX)
-    string(REPLACE "-g" "-g1" CMAKE_${lang}_FLAGS_RELWITHDEBINFO "${CMAKE_${lang}_FLAGS_RELWITHDEBINFO}")
+    string(REGEX REPLACE "(^| )-g( |$)" "\\1-g1\\2" CMAKE_${lang}_FLAGS_RELWITHDEBINFO "${CMAKE_${lang}_FLAGS_RELWITHDEBINFO}")
   endforeach()
 elseif(NOT EXG_DEBUG_INFO STREQUAL "full")
   message(FATAL_ERROR "EXG_DEBUG_INFO is '${EXG_DEBUG_INFO}': expected full or lines")

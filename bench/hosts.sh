@@ -51,7 +51,11 @@ timed() {  # NAME COMMAND...: prints the wall time of COMMAND in seconds
   local name=$1 start end
   shift
   start=$(date +%s.%N)
-  ("$@" --episodes "$EPISODES" --seed "$SEED" --reposer mpc --out "$work/$name.jsonl" >"$work/$name.log" 2>&1)
+  if ! ("$@" --episodes "$EPISODES" --seed "$SEED" --reposer mpc --out "$work/$name.jsonl" >"$work/$name.log" 2>&1); then
+    echo "hosts: the $name run failed:" >&2
+    tail -20 "$work/$name.log" >&2
+    return 1
+  fi
   end=$(date +%s.%N)
   rm -f "$work/$name.jsonl"*
   awk -v a="$start" -v b="$end" 'BEGIN { print b - a }'
@@ -59,8 +63,10 @@ timed() {  # NAME COMMAND...: prints the wall time of COMMAND in seconds
 split=() one=()
 for r in $(seq "$ROUNDS"); do
   echo "hosts: round $r of $ROUNDS: $EPISODES episodes split across two hosts, then on one" >&2
-  split+=("$(timed split on $cell cell "$EXG" eval --launch-arg compute_host:=false --domain-base "$DOMAIN")")
-  one+=("$(timed one "$EXG" eval --domain-base $((DOMAIN + 1)))")
+  t=$(timed split on $cell cell "$EXG" eval --launch-arg compute_host:=false --domain-base "$DOMAIN") || exit 1
+  split+=("$t")
+  t=$(timed one "$EXG" eval --domain-base $((DOMAIN + 1))) || exit 1
+  one+=("$t")
 done
 
 echo "hosts: the link down; how long until the manager reports the compute host silent" >&2
@@ -68,7 +74,8 @@ EXG_DOMAIN=$DOMAIN on $cell cell "$EXG" launch bringup/demo.yaml compute_host:=f
 cellsys=$!
 wait_for_line() {  # TEXT: until the cell's log says TEXT (120 s at most)
   for _ in $(seq 6000); do grep -q "$1" "$work/cell.log" && return 0; sleep 0.02; done
-  echo "hosts: the cell's log never said '$1' (see $work/cell.log)" >&2
+  echo "hosts: the cell's log never said '$1'; its end:" >&2
+  tail -30 "$work/cell.log" >&2
   exit 1
 }
 wait_for_line "all 7 components active"

@@ -99,5 +99,6 @@ exg_add_test(bridge_test SOURCES integration/bridge_test.cpp LIBS exg_dds nlohma
 add_dependencies(bridge_test exg exg_container exg_demo exg_foxglove_bridge)
 # Two hosts as network namespaces (root; skipped otherwise), faults on their link.
 exg_add_test(two_hosts_test SOURCES integration/two_hosts_test.cpp LIBS nlohmann_json::nlohmann_json TIMEOUT 1500)
+set_tests_properties(two_hosts_test PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")  # shown as skipped, not passed
 add_dependencies(two_hosts_test exg exg_container exg_sim exg_perception exg_grasping exg_pose_reasoner exg_motion
   exg_reposer_mpc exg_executive exg_lifecycle_manager)

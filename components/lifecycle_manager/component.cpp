@@ -103,13 +103,16 @@ class LifecycleManager : public component::Component {
     // Tear down in reverse order; skip components that are gone. This host's go with
     // it (finalized: their processes end with the launch); another host's processes
     // outlive this manager, so theirs are cleaned up to unconfigured, ready for the
-    // next manager to bring up (finalized is for good).
+    // next manager to bring up (finalized is for good). Their calls are kept short:
+    // the launcher gives a stopping process 5 s, and a component left half-way (a slow
+    // link) is still brought up by the next manager from whatever state it is in.
     if (tracker_) {
       for (auto it = managed_.rbegin(); it != managed_.rend(); ++it) {
         if (!tracker_->alive(*it)) continue;
         const auto beat = last_heartbeat_.find(*it);
         const bool elsewhere = beat != last_heartbeat_.end() && beat->second.first.host != host_;
-        drive(*it, elsewhere ? State::UNCONFIGURED : State::FINALIZED, std::chrono::seconds(1));
+        if (elsewhere) drive(*it, State::UNCONFIGURED, std::chrono::seconds(1), std::chrono::milliseconds(500));
+        else drive(*it, State::FINALIZED, std::chrono::seconds(1));
       }
     }
     return CallbackReturn::SUCCESS;

@@ -1,5 +1,6 @@
 #include "runtime/dds/participant.hpp"
 
+#include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
 #include <unistd.h>
@@ -30,7 +31,9 @@ std::string network_config_uri(const std::string& peers, const std::string& inte
   std::size_t begin = 0;
   for (;;) {
     const std::size_t comma = peers.find(',', begin);
-    const std::string peer = peers.substr(begin, comma == std::string::npos ? std::string::npos : comma - begin);
+    std::string peer = peers.substr(begin, comma == std::string::npos ? std::string::npos : comma - begin);
+    peer.erase(0, peer.find_first_not_of(" \t"));  // "a, b" as "a,b"
+    peer.erase(peer.find_last_not_of(" \t") + 1);
     fragment += "<Peer address=\"" + checked_word(peer, "a peer in EXG_PEERS ('" + peers + "')") + "\"/>";
     if (comma == std::string::npos) break;
     begin = comma + 1;
@@ -40,9 +43,19 @@ std::string network_config_uri(const std::string& peers, const std::string& inte
 }
 
 void ensure_dds_config() {
-  if (std::getenv("CYCLONEDDS_URI")) return;
   const char* peers = std::getenv("EXG_PEERS");
   const char* interface = std::getenv("EXG_INTERFACE");
+  if (const char* uri = std::getenv("CYCLONEDDS_URI")) {
+    // The user's configuration wins; a process set up for another host would then not
+    // find it, so say once why (a CYCLONEDDS_URI left over from a ROS 2 shell, say).
+    static bool warned = false;
+    if (peers && *peers && !warned && std::string(uri).find("<Peer address") == std::string::npos) {
+      warned = true;
+      std::fprintf(stderr, "warning: EXG_PEERS is set but CYCLONEDDS_URI (%s) decides the DDS configuration; "
+                           "unset CYCLONEDDS_URI to use bringup/cyclonedds-net.xml with those peers\n", uri);
+    }
+    return;
+  }
   if (peers && *peers)
     setenv("CYCLONEDDS_URI", network_config_uri(peers, interface ? interface : "").c_str(), /*overwrite=*/0);
   else

@@ -70,9 +70,10 @@ class TwoHosts : public ::testing::Test {
     cell_.veth = cell_.ns + "v", compute_.veth = compute_.ns + "v";
     const std::string net = "10.213." + std::to_string(tag % 250) + ".";
     cell_.address = net + "1", compute_.address = net + "2";
-    if (sh("ip netns add " + cell_.ns) != 0 || sh("ip netns add " + compute_.ns) != 0)
-      GTEST_SKIP() << "ip netns add failed: this kernel or container cannot make network namespaces";
-    made_ = true;
+    const char* cannot = "ip netns add failed: this kernel or container cannot make network namespaces";
+    if (sh("ip netns add " + cell_.ns) != 0) GTEST_SKIP() << cannot;
+    made_ = true;  // TearDown deletes both namespaces (one that is not there, harmlessly)
+    if (sh("ip netns add " + compute_.ns) != 0) GTEST_SKIP() << cannot;
     ASSERT_EQ(sh("ip link add " + cell_.veth + " netns " + cell_.ns + " type veth peer name " + compute_.veth +
                  " netns " + compute_.ns), 0);
     for (const Host* h : {&cell_, &compute_}) {
@@ -174,7 +175,7 @@ void expect_each_named_or_finished(const std::vector<json>& got, const std::stri
 
 TEST_F(TwoHosts, EpisodesComeOutAsOnOneHost) {
   constexpr int kEpisodes = 3;
-  start_compute_share();
+  ASSERT_NO_FATAL_FAILURE(start_compute_share());
   // reposer_mpc: every kind of call crosses the link (clouds, pose reasoning, pushes
   // planned and executed, the grasp).
   Eval split = eval_on_cell("split", kEpisodes, "mpc");
@@ -229,7 +230,7 @@ TEST_F(TwoHosts, EpisodesComeOutAsOnOneHost) {
 // episodes, pushes and all.
 TEST_F(TwoHosts, EveryEpisodeOnAFaultyLinkFinishesOrSaysWhyAndHasOneLine) {
   constexpr int kEpisodes = 2;
-  start_compute_share();
+  ASSERT_NO_FATAL_FAILURE(start_compute_share());
   struct Fault {
     std::string name, on, off;
   };
@@ -239,10 +240,10 @@ TEST_F(TwoHosts, EveryEpisodeOnAFaultyLinkFinishesOrSaysWhyAndHasOneLine) {
        "nft delete table inet exg_loss"},
       {"slow", "tc qdisc add dev VETH root tbf rate 20mbit burst 64kb latency 200ms", "tc qdisc del dev VETH root"}};
   for (const auto& f : whole_run) {
-    on_both_ends(f.on);
+    ASSERT_NO_FATAL_FAILURE(on_both_ends(f.on));
     Eval e = eval_on_cell(f.name, kEpisodes, "mpc");
     const int rc = finish(e, 400s);
-    on_both_ends(f.off);
+    ASSERT_NO_FATAL_FAILURE(on_both_ends(f.off));
     ASSERT_EQ(rc, 0) << f.name << "\n" << e.output();
     const auto got = results(e.out);
     expect_each_seed_once(got, kEpisodes);

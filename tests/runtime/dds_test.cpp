@@ -254,6 +254,7 @@ TEST(Dds, NetworkConfigurationNamesEveryPeer) {
             file + "<General><Interfaces><NetworkInterface name=\"eth0\"/></Interfaces></General><Discovery><Peers>"
                    "<Peer address=\"10.0.0.1\"/><Peer address=\"cell-b.local\"/></Peers></Discovery>");
   EXPECT_EQ(network_config_uri("10.0.0.2", ""), file + "<Discovery><Peers><Peer address=\"10.0.0.2\"/></Peers></Discovery>");
+  EXPECT_EQ(network_config_uri(" 10.0.0.1, 10.0.0.2 ", ""), network_config_uri("10.0.0.1,10.0.0.2", ""));
   EXPECT_THROW(network_config_uri("10.0.0.1,", ""), std::runtime_error);
   EXPECT_THROW(network_config_uri("10.0.0.1", "eth0\"/><x"), std::runtime_error);
 }

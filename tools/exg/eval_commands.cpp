@@ -276,16 +276,17 @@ void progress(Tally& t, int total, steady_clock::time_point start) {
 
 // Another system on this domain (an earlier run still shutting down, or a second exg
 // eval) would answer this job's calls too: wait for it to go, or say which it is.
-// Only the components this job starts (`ours`) count: another host's share of a cell
-// is meant to be there.
+// Only this host's components and those this job starts (`ours`) count: another
+// host's share of a cell is meant to be there.
 void wait_for_quiet_domain(dds::Participant& pp, const std::string& domain, const std::set<std::string>& ours) {
   dds::Reader<msg::Heartbeat> heartbeats(pp, "exg/heartbeat", dds::QosProfile::sensor, 64);
   std::set<std::string> seen;
+  const std::string here = component::host_name();
   auto quiet_for = [&](milliseconds window) {
     bool any = false;
     for (const auto end = steady_clock::now() + window; steady_clock::now() < end;) {
       for (const auto& hb : heartbeats.take())
-        if (ours.count(hb.component)) any = true, seen.insert(hb.component);
+        if (ours.count(hb.component) || hb.host == here) any = true, seen.insert(hb.component);
       std::this_thread::sleep_for(milliseconds(20));
     }
     return !any;
