@@ -139,10 +139,13 @@ TEST_F(BadInput, EveryServiceAnswersBadRequestsWithAnErrorAndStaysUp) {
     expect_errors(propose, d);
 
     // reposer_learned, swapped in, answers them the same way, and a surface without
-    // normals (the policy reads one per point) too; then reposer_mpc again.
+    // normals (the policy reads one per point) too; then reposer_mpc again. Its
+    // configure loads the policy: 12 s once under ASan on a loaded machine, past
+    // `lifecycle set`'s default 5 s, so each step may take a minute.
     for (const char* step : {"component load eval_container reposer_learned::ReposerLearned --name reposer_learned",
-                             "lifecycle set reposer_learned configure", "lifecycle set reposer_mpc deactivate",
-                             "lifecycle set reposer_learned activate"}) {
+                             "lifecycle set reposer_learned configure --timeout 60",
+                             "lifecycle set reposer_mpc deactivate --timeout 60",
+                             "lifecycle set reposer_learned activate --timeout 60"}) {
       const auto [code, out] = exg::testing::run_exg(step);
       ASSERT_EQ(code, 0) << step << ": " << out;
     }
@@ -151,7 +154,8 @@ TEST_F(BadInput, EveryServiceAnswersBadRequestsWithAnErrorAndStaysUp) {
     no_normals.object.completed_normals.clear();
     d.push_back({no_normals, "a normal per point"});
     expect_errors(propose, d);
-    for (const char* step : {"lifecycle set reposer_learned deactivate", "lifecycle set reposer_mpc activate"}) {
+    for (const char* step : {"lifecycle set reposer_learned deactivate --timeout 60",
+                             "lifecycle set reposer_mpc activate --timeout 60"}) {
       const auto [code, out] = exg::testing::run_exg(step);
       ASSERT_EQ(code, 0) << step << ": " << out;
     }
