@@ -64,7 +64,7 @@ exg_add_test(reposer_swap_test SOURCES integration/reposer_swap_test.cpp LIBS ex
 add_dependencies(reposer_swap_test exg exg_container exg_sim exg_perception exg_grasping exg_pose_reasoner exg_motion
   exg_reposer_mpc exg_executive exg_lifecycle_manager)
 exg_add_test(goal_flow_test SOURCES components/reposing/goal_flow_test.cpp LIBS exg_reposing_lib)
-exg_add_test(faults_test SOURCES integration/faults_test.cpp LIBS exg_dds nlohmann_json::nlohmann_json TIMEOUT 1500)
+exg_add_test(faults_test SOURCES integration/faults_test.cpp LIBS exg_dds exg_results_lib nlohmann_json::nlohmann_json TIMEOUT 1500)
 add_dependencies(faults_test exg exg_container exg_sim exg_perception exg_grasping exg_pose_reasoner exg_motion
   exg_reposer_mpc exg_executive exg_lifecycle_manager)
 exg_add_test(bad_input_test SOURCES integration/bad_input_test.cpp LIBS exg_dds TIMEOUT 300)
@@ -98,7 +98,7 @@ exg_add_test(bag_replay_test SOURCES integration/bag_replay_test.cpp LIBS exg_mc
 exg_add_test(bridge_test SOURCES integration/bridge_test.cpp LIBS exg_dds nlohmann_json::nlohmann_json TIMEOUT 300)
 add_dependencies(bridge_test exg exg_container exg_demo exg_foxglove_bridge)
 # Two hosts as network namespaces (root; skipped otherwise), faults on their link.
-exg_add_test(two_hosts_test SOURCES integration/two_hosts_test.cpp LIBS nlohmann_json::nlohmann_json TIMEOUT 1500)
+exg_add_test(two_hosts_test SOURCES integration/two_hosts_test.cpp LIBS exg_results_lib nlohmann_json::nlohmann_json TIMEOUT 1500)
 set_tests_properties(two_hosts_test PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")  # shown as skipped, not passed
 add_dependencies(two_hosts_test exg exg_container exg_sim exg_perception exg_grasping exg_pose_reasoner exg_motion
   exg_reposer_mpc exg_executive exg_lifecycle_manager)

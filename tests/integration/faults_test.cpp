@@ -19,6 +19,7 @@
 #include "exg/msg/types.hpp"
 #include "runtime/dds/reader.hpp"
 #include "tests/integration/exg_cli.hpp"
+#include "tools/exg/results.hpp"
 
 namespace {
 
@@ -43,12 +44,6 @@ std::string temp(const std::string& name) {
 }
 
 std::string domain_base() { return std::to_string(std::atoi(std::getenv("EXG_DOMAIN")) + 60); }
-
-// What a line says about its episode, without timings (which differ run to run).
-json outcome(json j) {
-  for (const char* k : {"stage_seconds", "interruptions", "job"}) j.erase(k);
-  return j;
-}
 
 // Background `exg eval` of `episodes` episodes into a fresh results file.
 struct EvalRun {
@@ -229,8 +224,8 @@ TEST(Faults, ResumedAfterSigkillGivesTheUninterruptedResults) {
   const auto a = lines(whole.out), b = lines(resumed.out);
   expect_each_seed_once(b, kEpisodes);
   std::map<uint64_t, json> by_seed;
-  for (const auto& j : a) by_seed[j["seed"]] = outcome(j);
-  for (const auto& j : b) EXPECT_EQ(outcome(j), by_seed[j["seed"]]) << "seed " << j["seed"];
+  for (const auto& j : a) by_seed[j["seed"]] = exg::results::without_timing(j);
+  for (const auto& j : b) EXPECT_EQ(exg::results::without_timing(j), by_seed[j["seed"]]) << "seed " << j["seed"];
 }
 
 TEST(Faults, AStalledComponentIsKilledByTheWatchdogAndItsEpisodeRetried) {

@@ -22,6 +22,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/integration/exg_cli.hpp"
+#include "tools/exg/results.hpp"
 
 namespace {
 
@@ -48,13 +49,6 @@ std::vector<json> results(const std::string& path) {
     if (!j.is_discarded() && !j.contains("provenance")) out.push_back(j);
   }
   return out;
-}
-
-// What a line says about its episode, without what differs run to run.
-json outcome(json j) {
-  for (const char* k : {"stage_seconds", "interruptions", "job"}) j.erase(k);
-  for (auto& a : j["actions"]) a.erase("decision_s");
-  return j;
 }
 
 // `command` in a shell; its exit status.
@@ -195,8 +189,8 @@ TEST_F(TwoHosts, EpisodesComeOutAsOnOneHost) {
   const auto a = results(split.out), b = results(one_out);
   expect_each_seed_once(a, kEpisodes);
   std::map<uint64_t, json> one_host;
-  for (const auto& j : b) one_host[j["seed"]] = outcome(j);
-  for (const auto& j : a) EXPECT_EQ(outcome(j), one_host[j["seed"]]) << "seed " << j["seed"];
+  for (const auto& j : b) one_host[j["seed"]] = exg::results::without_timing(j);
+  for (const auto& j : a) EXPECT_EQ(exg::results::without_timing(j), one_host[j["seed"]]) << "seed " << j["seed"];
 
   // Sharded: each host runs its own whole system (its own domain) on its share of the
   // seeds, both at once; exg report merges the two files into the one-host summary.
