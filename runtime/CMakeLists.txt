@@ -1,3 +1,4 @@
+add_subdirectory(security)
 add_subdirectory(dds)
 add_subdirectory(component)
 add_subdirectory(container)

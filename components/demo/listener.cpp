@@ -9,6 +9,8 @@ using exg::component::CallbackReturn;
 class Listener : public exg::component::Component {
  public:
   explicit Listener(const exg::component::ComponentOptions& options) : Component(options) {
+    publishes("heard");
+    subscribes("input");
     params().declare("log_every", int64_t{10}, "log one line per this many messages (0: never)", 0.0, 1e9);
     live("log_every");  // read for every message
   }

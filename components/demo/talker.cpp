@@ -8,6 +8,7 @@ using exg::component::CallbackReturn;
 class Talker : public exg::component::Component {
  public:
   explicit Talker(const exg::component::ComponentOptions& options) : Component(options) {
+    publishes("chatter");
     params().declare("rate_hz", 10.0, "messages per second while active", 0.1, 1000.0);
     params().declare("text", std::string("hello"), "text of every message");
     live("rate_hz", [this] {

@@ -13,6 +13,12 @@ using component::CallbackReturn;
 class Executive : public component::Component {
  public:
   explicit Executive(const component::ComponentOptions& o) : Component(o) {
+    serves("run_episode");
+    // An episode's calls (episode.cpp); never the sim's ground truth.
+    for (const char* s : {"exg/sim/reset", "exg/sim/capture", "exg/perception/perceive", "exg/grasping/detect_planar",
+                          "exg/grasping/detect_6dof", "exg/pose_reasoner/reason", "exg/motion/plan", "exg/sim/execute",
+                          "exg/reposer/propose"})
+      calls(s);
     params().declare("service_timeout_s", 30.0, "timeout of each call to another component", 0.1, 600.0);
     params().declare("plan_timeout_s", 120.0, "timeout of a motion plan (motion's own safety net is 60 s)", 0.1, 600.0);
     params().declare("max_grasp_attempts", int64_t{10}, "best grasps tried in turn when planning fails", 1.0, 100.0);

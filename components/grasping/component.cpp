@@ -15,6 +15,8 @@ using component::CallbackReturn;
 class Grasping : public component::Component {
  public:
   explicit Grasping(const component::ComponentOptions& o) : Component(o) {
+    serves("detect_planar");
+    serves("detect_6dof");
     params().declare("gripper_file", std::string(planners::kGripperFile), "the gripper's facts");
     params().declare("friction", 0.5, "friction coefficient of the friction-cone test", 0.0, 5.0);
     params().declare("depth_m", 0.02, "planar grasps: fingertips this far below the local top", 0.0, 0.1);

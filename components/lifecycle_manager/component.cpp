@@ -34,6 +34,11 @@ using SetParameterClient = dds::Client<SetParameterRequest, SetParameterReply>;
 class LifecycleManager : public component::Component {
  public:
   explicit LifecycleManager(const component::ComponentOptions& options) : Component(options) {
+    publishes("events");
+    serves("swap");
+    // Any component it is given: the names come with the parameters, at configure.
+    for (const char* t : {"exg/heartbeat", "exg/*/transition_event", "exg/*/parameter_event"}) subscribes(t);
+    for (const char* s : {"exg/*/change_state", "exg/*/get_state", "exg/*/set_parameter"}) calls(s);
     params().declare("components", std::vector<std::string>{}, "full names of the managed components, in bring-up order");
     params().declare("autostart", true, "configure and activate the components when the manager activates");
     params().declare("heartbeat_timeout_s", 1.0, "a component is lost after this long without a heartbeat", 0.1, 60.0);

@@ -34,6 +34,7 @@ JointTrajectory to_msg(const std::vector<planners::TimedPoint>& pts, double goal
 class Motion : public component::Component {
  public:
   explicit Motion(const component::ComponentOptions& o) : Component(o) {
+    serves("plan");
     params().declare("robot", std::string(planners::kRobotFile), "MJCF of the arm and hand");
     params().declare("scene", std::string(planners::kSceneFile), "MJCF of the static scene");
     params().declare("gripper_file", std::string(planners::kGripperFile), "the gripper's facts (how wide it opens)");

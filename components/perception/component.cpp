@@ -18,6 +18,9 @@ using component::CallbackReturn;
 class Perception : public component::Component {
  public:
   explicit Perception(const component::ComponentOptions& o) : Component(o) {
+    publishes("object");
+    subscribes("points");
+    serves("perceive");
     auto& p = params();
     p.declare("scene", std::string(planners::kSceneFile), "MJCF of the scene, whose bin perception crops to");
     p.declare("wall_margin_m", 0.003, "points this close to a wall are wall", 0.0, 0.05);

@@ -14,6 +14,8 @@ using component::CallbackReturn;
 class PoseReasoner : public component::Component {
  public:
   explicit PoseReasoner(const component::ComponentOptions& o) : Component(o) {
+    publishes("goal");
+    serves("reason");
     params().declare("yaw_samples", int64_t{4}, "yaws tried per resting face, over a half turn", 1.0, 90.0);
     params().declare("grasps_checked", int64_t{12}, "best grasps tried for reachability per pose", 1.0, 1000.0);
     params().declare("friction", 0.5, "friction coefficient of the antipodal test", 0.0, 5.0);

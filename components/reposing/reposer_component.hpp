@@ -25,7 +25,9 @@ template <class R>  // R: a Reposer
 class ReposerComponent : public component::Component {
  public:
   // `kind` names the reposer in every reply ("mpc", "learned").
-  ReposerComponent(const component::ComponentOptions& o, std::string kind) : Component(o), kind_(std::move(kind)) {}
+  ReposerComponent(const component::ComponentOptions& o, std::string kind) : Component(o), kind_(std::move(kind)) {
+    serves("exg/reposer/propose");  // whichever reposer is active answers it
+  }
 
  protected:
   using CallbackReturn = component::CallbackReturn;

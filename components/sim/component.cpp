@@ -42,6 +42,8 @@ msg::RobotState to_msg(const RobotStateData& s) {
 class Sim : public component::Component {
  public:
   explicit Sim(const component::ComponentOptions& o) : Component(o) {
+    for (const char* t : {"points", "robot_state", "clock", "ground_truth"}) publishes(t);
+    for (const char* s : {"reset", "capture", "execute"}) serves(s);
     auto& p = params();
     p.declare("scene", std::string(planners::kSceneFile), "MJCF of the scene");
     p.declare("gripper_file", std::string(planners::kGripperFile), "the gripper's facts");

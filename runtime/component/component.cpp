@@ -1,6 +1,7 @@
 #include "runtime/component/component.hpp"
 
 #include <cstdlib>
+#include <fnmatch.h>
 #include <future>
 #include <random>
 #include <unistd.h>
@@ -36,6 +37,10 @@ Component::Component(const ComponentOptions& options)
       incarnation_(std::random_device{}() ^ (static_cast<uint64_t>(getpid()) << 32)),
       executor_(*participant_) {
   if (options.name.empty()) throw std::invalid_argument("a component needs a name");
+  for (const char* topic : {"state", "transition_event", "parameter_event", "exg/heartbeat", "exg/log"})
+    publishes(topic);
+  for (const char* service : {"change_state", "get_state", "get_parameter", "set_parameter", "list_parameters"})
+    serves(service);
   logger_ = std::make_shared<spdlog::logger>(
       full_name_, spdlog::sinks_init_list{std::make_shared<spdlog::sinks::stderr_color_sink_mt>(),
                                           std::make_shared<DdsLogSink>(*participant_, full_name_)});
@@ -52,6 +57,25 @@ std::string Component::resolve(const std::string& topic) const {
   const std::string resolved = "exg/" + full_name_ + "/" + topic;
   if (auto it = options_.remaps.find(resolved); it != options_.remaps.end()) return it->second;
   return resolved;
+}
+
+void Component::serves(const std::string& service) {
+  interfaces_.subscribe.insert(resolve(service) + "/request");
+  interfaces_.publish.insert(resolve(service) + "/reply");
+}
+
+void Component::calls(const std::string& service) {
+  interfaces_.publish.insert(resolve(service) + "/request");
+  interfaces_.subscribe.insert(resolve(service) + "/reply");
+}
+
+const std::string& Component::declared(const std::set<std::string>& names, const std::string& topic,
+                                       const char* verb) const {
+  for (const auto& pattern : names)
+    if (fnmatch(pattern.c_str(), topic.c_str(), 0) == 0) return topic;
+  throw std::logic_error(full_name_ + " (" + options_.type + ") uses topic '" + topic +
+                         "' without declaring it: its constructor must say it " + verb +
+                         " it, which is what `exg security` grants it");
 }
 
 void Component::start() {

@@ -11,8 +11,9 @@
 //
 // Constructor contract for subclasses (what EXG_REGISTER_COMPONENT calls):
 //   explicit MyComponent(const exg::component::ComponentOptions& options);
-// The constructor declares parameters and creates nothing on DDS; writers, readers
-// and services are made in on_configure / on_activate.
+// The constructor declares parameters and the topics and services the component uses
+// (publishes, subscribes, serves, calls) and creates nothing on DDS; writers, readers
+// and services are made in on_configure / on_activate, each on a declared name.
 #pragma once
 #include <atomic>
 #include <chrono>
@@ -49,6 +50,13 @@ struct ComponentOptions {
   std::chrono::milliseconds heartbeat_period{100};
 };
 
+// The topics a component may publish and subscribe (names or fnmatch patterns, '*'
+// matching '/' too): what `exg security create-enclave` grants it and nothing more.
+struct Interfaces {
+  std::set<std::string> publish;
+  std::set<std::string> subscribe;
+};
+
 // "ns/name", or "name" without a namespace.
 std::string full_name(const std::string& ns, const std::string& name);
 
@@ -82,6 +90,11 @@ class Component {
   // or "/" are absolute; anything else is private: exg/<full name>/<topic>.
   std::string resolve(const std::string& topic) const;
 
+  // Every topic it declared, resolved, with the base's own (state, events, lifecycle
+  // and parameter services, exg/heartbeat, exg/log); a service is its request and
+  // reply topics.
+  const Interfaces& interfaces() const { return interfaces_; }
+
  protected:
   virtual CallbackReturn on_configure() { return CallbackReturn::SUCCESS; }
   virtual CallbackReturn on_cleanup() { return CallbackReturn::SUCCESS; }
@@ -95,19 +108,33 @@ class Component {
     return params_.get<T>(name);
   }
 
+  // The topics and services it uses, declared in the constructor (names as make_writer
+  // and the rest take them; patterns allowed). Writers, readers and services on names
+  // not declared are refused, so the declaration is what the component does, and the
+  // permissions made from it (`exg security`) hold under EXG_SECURITY.
+  void publishes(const std::string& topic) { interfaces_.publish.insert(resolve(topic)); }
+  void subscribes(const std::string& topic) { interfaces_.subscribe.insert(resolve(topic)); }
+  void serves(const std::string& service);  // its request topic subscribed, its reply published
+  void calls(const std::string& service);   // the other way round
+
   template <class T>
   std::unique_ptr<dds::Writer<T>> make_writer(const std::string& topic, dds::QosProfile qos, int depth = 0) {
-    return std::make_unique<dds::Writer<T>>(*participant_, resolve(topic), qos, depth);
+    return std::make_unique<dds::Writer<T>>(*participant_, declared(interfaces_.publish, resolve(topic), "publishes"),
+                                            qos, depth);
   }
   template <class T>
   std::unique_ptr<dds::Reader<T>> make_reader(const std::string& topic, dds::QosProfile qos,
                                               typename dds::Reader<T>::Callback cb) {
-    return std::make_unique<dds::Reader<T>>(*participant_, executor_, resolve(topic), qos, std::move(cb));
+    return std::make_unique<dds::Reader<T>>(
+        *participant_, executor_, declared(interfaces_.subscribe, resolve(topic), "subscribes"), qos, std::move(cb));
   }
   template <class Req, class Rep>
   std::unique_ptr<dds::Service<Req, Rep>> make_service(const std::string& name,
                                                        typename dds::Service<Req, Rep>::Handler h) {
-    return std::make_unique<dds::Service<Req, Rep>>(*participant_, executor_, resolve(name), std::move(h));
+    const std::string resolved = resolve(name);
+    declared(interfaces_.subscribe, resolved + "/request", "serves");
+    declared(interfaces_.publish, resolved + "/reply", "serves");
+    return std::make_unique<dds::Service<Req, Rep>>(*participant_, executor_, resolved, std::move(h));
   }
 
   // Declares that `name` takes effect at once when set (read where it is used, or
@@ -133,9 +160,12 @@ class Component {
   void publish_state();
   void heartbeat_loop();
   exg::msg::ParameterInfo describe(const std::string& name) const;
+  // `topic` when one of `names` matches it. @throws std::logic_error otherwise.
+  const std::string& declared(const std::set<std::string>& names, const std::string& topic, const char* verb) const;
 
   ComponentOptions options_;
   std::string full_name_;
+  Interfaces interfaces_;
   std::shared_ptr<dds::Participant> participant_;
   std::shared_ptr<spdlog::logger> logger_;
   Parameters params_;

@@ -83,6 +83,15 @@ YAML::Node specs_to_yaml(const std::vector<ComponentSpec>& specs) {
   return list;
 }
 
+component::Interfaces container_interfaces(const std::string& name) {
+  component::Interfaces i;
+  for (const char* service : {"load_component", "unload_component", "list_components"}) {
+    i.subscribe.insert("exg/" + name + "/" + service + "/request");
+    i.publish.insert("exg/" + name + "/" + service + "/reply");
+  }
+  return i;
+}
+
 Container::Container(const std::string& name)
     : name_(name), participant_(std::make_shared<dds::Participant>("exg/" + name)), executor_(*participant_) {
   load_srv_ = std::make_unique<dds::Service<LoadComponentRequest, LoadComponentReply>>(

@@ -31,6 +31,10 @@ std::string default_name(const std::string& type);
 // Parses a YAML list of component specs (what `exg launch` passes to exg_container).
 // @throws std::runtime_error with line and column on a malformed spec.
 std::vector<ComponentSpec> parse_specs(const YAML::Node& list);
+
+// The topics container `name` itself uses (its load, unload and list services), as a
+// component's interfaces() says them.
+component::Interfaces container_interfaces(const std::string& name);
 YAML::Node specs_to_yaml(const std::vector<ComponentSpec>& specs);
 
 class Container {

@@ -2,11 +2,13 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <stdexcept>
 #include <unistd.h>
 
 #include "runtime/dds/error.hpp"
 #include "runtime/dds/qos.hpp"
+#include "runtime/security/keystore.hpp"
 
 namespace exg::dds {
 
@@ -20,7 +22,20 @@ std::string checked_word(const std::string& w, const std::string& what) {
   return w;
 }
 
+std::string& process_enclave() {
+  static std::string name;
+  return name;
+}
+
 }  // namespace
+
+void set_process_enclave(const std::string& name) { process_enclave() = name; }
+
+std::string enclave_for(const std::string& participant_name) {
+  if (const char* e = std::getenv("EXG_ENCLAVE"); e && *e) return e;
+  if (!process_enclave().empty()) return process_enclave();
+  return participant_name.rfind("exg/", 0) == 0 ? participant_name.substr(4) : participant_name;
+}
 
 std::string network_config_uri(const std::string& peers, const std::string& interface) {
   std::string fragment;
@@ -42,7 +57,9 @@ std::string network_config_uri(const std::string& peers, const std::string& inte
   return "file://" EXG_SOURCE_DIR "/bringup/cyclonedds-net.xml," + fragment;
 }
 
-void ensure_dds_config() {
+namespace {
+
+void choose_dds_config() {
   const char* peers = std::getenv("EXG_PEERS");
   const char* interface = std::getenv("EXG_INTERFACE");
   if (const char* uri = std::getenv("CYCLONEDDS_URI")) {
@@ -62,6 +79,21 @@ void ensure_dds_config() {
     setenv("CYCLONEDDS_URI", "file://" EXG_SOURCE_DIR "/bringup/cyclonedds.xml", /*overwrite=*/0);
 }
 
+}  // namespace
+
+void ensure_dds_config() {
+  choose_dds_config();
+  // Cyclone 0.10 aborts creating a topic when topics are announced in discovery
+  // (DCPSTopic, which bringup/cyclonedds.xml turns on) and the participant is secure:
+  // under DDS Security they are not announced, whoever chose the configuration.
+  static const std::string kNoTopicDiscovery =
+      "<Discovery><EnableTopicDiscoveryEndpoints>false</EnableTopicDiscoveryEndpoints></Discovery>";
+  const char* keystore = std::getenv("EXG_SECURITY");
+  const std::string uri = std::getenv("CYCLONEDDS_URI");
+  if (keystore && *keystore && uri.find(kNoTopicDiscovery) == std::string::npos)
+    setenv("CYCLONEDDS_URI", (uri + "," + kNoTopicDiscovery).c_str(), /*overwrite=*/1);
+}
+
 int Participant::domain_from_env() {
   const char* env = std::getenv("EXG_DOMAIN");
   if (!env || !*env) return 0;
@@ -78,8 +110,19 @@ Participant::Participant(const std::string& name, int domain) : domain_(domain),
   dds_qset_entity_name(qos.get(), name.c_str());
   const std::string user_data = "pid=" + std::to_string(getpid()) + ";name=" + name;
   dds_qset_userdata(qos.get(), user_data.data(), user_data.size());
+  std::string secured;
+  if (const char* keystore = std::getenv("EXG_SECURITY"); keystore && *keystore) {
+    // Checked here first: Cyclone's refusal of a bad identity says little outside its trace.
+    const std::string enclave = enclave_for(name);
+    if (const std::string why = security::enclave_problem(keystore, enclave, std::time(nullptr)); !why.empty())
+      throw std::runtime_error("EXG_SECURITY: " + why);
+    for (const auto& [key, value] : security::participant_properties(keystore, enclave))
+      dds_qset_prop(qos.get(), key.c_str(), value.c_str());
+    secured = " with DDS Security as enclave '" + enclave + "' of keystore " + keystore;
+    enclave_ = enclave;
+  }
   handle_ = check(dds_create_participant(static_cast<dds_domainid_t>(domain), qos.get(), nullptr),
-                  "creating DDS participant '" + name + "' in domain " + std::to_string(domain));
+                  "creating DDS participant '" + name + "' in domain " + std::to_string(domain) + secured);
 }
 
 Participant::~Participant() { dds_delete(handle_); }

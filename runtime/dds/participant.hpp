@@ -1,7 +1,9 @@
 // A DDS domain participant. The domain comes from EXG_DOMAIN (default 0), and the
 // Cyclone configuration from CYCLONEDDS_URI, which defaults to bringup/cyclonedds.xml
 // (loopback, unicast discovery, many participants per domain), or with EXG_PEERS set
-// to bringup/cyclonedds-net.xml and those peers (more than one computer).
+// to bringup/cyclonedds-net.xml and those peers (more than one computer). With
+// EXG_SECURITY=DIR it joins with DDS Security, as enclave enclave_for(name) of the
+// keystore DIR (`exg security`): its identity, and only the topics its permissions grant.
 #pragma once
 #include <string>
 
@@ -12,7 +14,8 @@ namespace exg::dds {
 class Participant {
  public:
   // `name` shows up in discovery (`exg topic info`) as the participant's entity name.
-  // @throws DdsError when DDS cannot create the participant.
+  // @throws DdsError when DDS cannot create the participant; std::runtime_error naming
+  // what is wrong with its enclave under EXG_SECURITY.
   explicit Participant(const std::string& name, int domain = domain_from_env());
   ~Participant();
   Participant(const Participant&) = delete;
@@ -21,6 +24,8 @@ class Participant {
   dds_entity_t handle() const { return handle_; }
   int domain() const { return domain_; }
   const std::string& name() const { return name_; }
+  // The DDS Security enclave it joined as; empty without EXG_SECURITY.
+  const std::string& enclave() const { return enclave_; }
 
   // Finds or creates the topic `name` with type descriptor `desc`.
   dds_entity_t topic(const std::string& name, const dds_topic_descriptor_t* desc);
@@ -32,7 +37,16 @@ class Participant {
   dds_entity_t handle_;
   int domain_;
   std::string name_;
+  std::string enclave_;
 };
+
+// A participant's enclave under EXG_SECURITY: EXG_ENCLAVE when set, else the process's
+// (set_process_enclave), else its name without the leading "exg/" (a container
+// "exg/sim_container" is enclave "sim_container").
+std::string enclave_for(const std::string& participant_name);
+// Makes every participant of this process enclave `name` unless EXG_ENCLAVE says
+// otherwise (the exg command line's: "cli").
+void set_process_enclave(const std::string& name);
 
 // Sets CYCLONEDDS_URI unless the user set it: to network_config_uri(EXG_PEERS,
 // EXG_INTERFACE) when EXG_PEERS is set, else to the bundled bringup/cyclonedds.xml.

@@ -56,5 +56,6 @@ void add_doctor_command(CLI::App& app);
 void add_service_commands(CLI::App& app);
 void add_bag_commands(CLI::App& app);
 void add_view_command(CLI::App& app);
+void add_security_commands(CLI::App& app);
 
 }  // namespace exg::cli

@@ -11,6 +11,7 @@
 #include <spdlog/spdlog.h>
 
 #include "runtime/dds/error.hpp"
+#include "runtime/dds/participant.hpp"
 #include "runtime/dds/service.hpp"
 #include "tools/exg/cli_common.hpp"
 
@@ -32,8 +33,10 @@ int exec_beside(const char* binary, int argc, char** argv) {
 
 int main(int argc, char** argv) {
   if (argc > 1 && std::strcmp(argv[1], "train") == 0) return exec_beside("exg_train", argc - 1, argv + 1);
+  exg::dds::set_process_enclave("cli");  // under EXG_SECURITY; the processes it launches are their own
   CLI::App app{"exg: inspect and drive a running exgrasp system over DDS.\n"
-               "The DDS domain is EXG_DOMAIN (default 0); CYCLONEDDS_URI defaults to bringup/cyclonedds.xml."};
+               "The DDS domain is EXG_DOMAIN (default 0); CYCLONEDDS_URI defaults to bringup/cyclonedds.xml;\n"
+               "EXG_SECURITY=DIR joins with DDS Security (exg security --help)."};
   app.require_subcommand(1);
   const int mj = mj_version();  // 222 for 2.2.2
   app.set_version_flag("--version", "exg " EXG_VERSION " (Cyclone DDS " DDS_VERSION ", MuJoCo " + std::to_string(mj / 100) +
@@ -47,6 +50,7 @@ int main(int argc, char** argv) {
   exg::cli::add_service_commands(app);
   exg::cli::add_bag_commands(app);
   exg::cli::add_view_command(app);
+  exg::cli::add_security_commands(app);
   app.add_subcommand("train", "train reposer_learned's TD3 policy (exg_train; see exg train --help)");
   spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
   try {
