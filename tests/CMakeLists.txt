@@ -102,3 +102,8 @@ exg_add_test(two_hosts_test SOURCES integration/two_hosts_test.cpp LIBS exg_resu
 set_tests_properties(two_hosts_test PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")  # shown as skipped, not passed
 add_dependencies(two_hosts_test exg exg_container exg_sim exg_perception exg_grasping exg_pose_reasoner exg_motion
   exg_reposer_mpc exg_executive exg_lifecycle_manager)
+# DDS Security: keystores, outsiders kept out, per-component permissions, bad credentials, a secured episode.
+exg_add_test(security_test SOURCES integration/security_test.cpp LIBS exg_dds exg_security nlohmann_json::nlohmann_json
+  TIMEOUT 600)
+add_dependencies(security_test exg exg_container exg_demo exg_sim exg_perception exg_grasping exg_pose_reasoner
+  exg_motion exg_reposer_mpc exg_executive exg_lifecycle_manager)

@@ -79,6 +79,7 @@ class TwoHosts : public ::testing::Test {
   }
   void TearDown() override {
     share_.reset();
+    if (!keystore_.empty()) std::filesystem::remove_all(keystore_);
     if (made_) sh("ip netns del " + cell_.ns + "; ip netns del " + compute_.ns);  // the veth pair goes with them
   }
 
@@ -91,7 +92,8 @@ class TwoHosts : public ::testing::Test {
   std::vector<std::string> on(const Host& h, std::vector<std::string> args) const {
     std::vector<std::string> argv{"ip", "netns", "exec", h.ns, "env", "-u", "CYCLONEDDS_URI", "EXG_HOST=" + h.name,
                                   "EXG_PEERS=" + cell_.address + "," + compute_.address, "EXG_INTERFACE=" + h.veth,
-                                  "EXG_DOMAIN=" + domain_, std::string(EXG_BIN_DIR) + "/exg"};
+                                  "EXG_DOMAIN=" + domain_, "EXG_SECURITY=" + keystore_,
+                                  std::string(EXG_BIN_DIR) + "/exg"};
     argv.insert(argv.end(), args.begin(), args.end());
     return argv;
   }
@@ -148,6 +150,7 @@ class TwoHosts : public ::testing::Test {
 
   Host cell_{"cell"}, compute_{"compute"};
   std::string domain_, share_log_;
+  std::string keystore_;  // EXG_SECURITY on both hosts (empty: off)
   std::unique_ptr<Background> share_;
   bool made_ = false;
 };
@@ -217,6 +220,27 @@ TEST_F(TwoHosts, EpisodesComeOutAsOnOneHost) {
     return from == std::string::npos ? html : html.substr(from, to - from);
   };
   EXPECT_EQ(summary_of(shards[0].out + " " + shards[1].out, temp("merged")), summary_of(one_out, temp("whole")));
+}
+
+// DDS Security across the hosts: one keystore (its public/ and enclaves/ copied to
+// both, as a cell would; here they share the file system), every component its
+// container's enclave, an episode with every kind of call crossing the link.
+TEST_F(TwoHosts, ASecuredSystemRunsAnEpisodeAcrossTheHosts) {
+  keystore_ = temp("keys");
+  std::filesystem::remove_all(keystore_);
+  for (const std::string& args : {"security create-keystore " + keystore_,
+                                  "security create-enclave " + keystore_ + " cli --all-topics",
+                                  "security create-enclave " + keystore_ + " --launch " EXG_SOURCE_DIR "/bringup/demo.yaml"}) {
+    auto [rc, text] = exg::testing::run_exg(args);
+    ASSERT_EQ(rc, 0) << args << "\n" << text;
+  }
+  ASSERT_NO_FATAL_FAILURE(start_compute_share());
+  Eval secured = eval_on_cell("secured", 1, "mpc");
+  ASSERT_EQ(finish(secured, 300s), 0) << secured.output() << "\n--- compute share:\n" << slurp(share_log_);
+  const auto got = results(secured.out);
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_TRUE(got[0]["success"].get<bool>()) << got[0].dump();  // as seed 0 is unsecured (the test above)
+  EXPECT_NE(slurp(share_log_).find("started perception_container"), std::string::npos) << slurp(share_log_);
 }
 
 // Faults on the link: 10% of packets dropped each way and a slow link (both for

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# DDS Security's cost for `make bench`: runtime/dds's round trip and throughput with
+# security on (a keystore made here with `exg security`, the governance every exgrasp
+# system uses: discovery, liveliness and data encrypted, messages signed) against the
+# same without it, the two taking turns in one run (so both see the same background
+# load); medians of rounds, as bench/dds.sh measures.
+#   bash bench/security.sh [ROWS.jsonl]     (sizes: SIZES="12 409600")
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BUILD=${BUILD:-build}
+ROUNDS=${ROUNDS:-3}
+SECS=${SECS:-2}
+LAT_ROUNDS=${LAT_ROUNDS:-5}
+LAT_SECS=${LAT_SECS:-1}
+ROWS=${1:-/dev/null}
+read -r -a sizes <<<"${SIZES:-12 409600}"
+export EXG_DOMAIN=${EXG_DOMAIN:-78}
+export CYCLONEDDS_URI=${CYCLONEDDS_URI:-file://$PWD/bringup/cyclonedds.xml}
+exg=$BUILD/bin/exg_bench_dds
+GROUP=security
+# shellcheck source=bench/dds_common.sh
+source bench/dds_common.sh
+
+keys=$(mktemp -d)
+trap 'rm -rf "$keys"' EXIT
+"$BUILD/bin/exg" security create-keystore "$keys/k" >/dev/null
+"$BUILD/bin/exg" security create-enclave "$keys/k" bench --all-topics >/dev/null
+
+secure_rtt() { EXG_SECURITY=$keys/k EXG_ENCLAVE=bench exg_rtt "$1"; }
+secure_rate() { EXG_SECURITY=$keys/k EXG_ENCLAVE=bench exg_rate "$1"; }
+
+echo "security: round trip ($LAT_ROUNDS rounds of ${LAT_SECS} s) and throughput ($ROUNDS rounds of ${SECS} s), on against off" >&2
+for size in "${sizes[@]}"; do
+  take_turns "$LAT_ROUNDS" exg_rtt secure_rtt "$size"
+  row "round trip $(label "$size"), DDS Security on" "$ours" us "security off" "$base" "" ""
+  echo "  round trip $(label "$size"): security on $ours us, off $base us" >&2
+done
+for size in "${sizes[@]}"; do
+  take_turns "$ROUNDS" exg_rate secure_rate "$size"
+  mbs=$(awk -v r="$ours" -v s="$size" 'BEGIN { printf "%.0f MB/s", r * s / 1e6 }')
+  row "throughput $(label "$size"), DDS Security on" "$ours" samples/s "security off" "$base" "" "" "$mbs"
+  echo "  throughput $(label "$size"): security on $ours/s ($mbs), off $base/s" >&2
+done
