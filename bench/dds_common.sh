@@ -43,6 +43,7 @@ take_turns() {  # N BASELINE OURS SIZE: N rounds, the two taking turns (so both 
     a+=("$("$2" "$4")")
     b+=("$("$3" "$4")")
   done
-  base=$(printf '%s\n' "${a[@]}" | grep -v NaN | median)
-  ours=$(printf '%s\n' "${b[@]}" | grep -v NaN | median)
+  # (every round NaN: a NaN median, not an empty grep's exit status under pipefail)
+  base=$(printf '%s\n' "${a[@]}" | { grep -v NaN || true; } | median)
+  ours=$(printf '%s\n' "${b[@]}" | { grep -v NaN || true; } | median)
 }

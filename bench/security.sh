@@ -15,7 +15,9 @@ LAT_SECS=${LAT_SECS:-1}
 ROWS=${1:-/dev/null}
 read -r -a sizes <<<"${SIZES:-12 409600}"
 export EXG_DOMAIN=${EXG_DOMAIN:-78}
-export CYCLONEDDS_URI=${CYCLONEDDS_URI:-file://$PWD/bringup/cyclonedds.xml}
+# Both sides without topic discovery endpoints, as a secured participant always is
+# (runtime/dds turns them off under EXG_SECURITY): the two differ in security alone.
+export CYCLONEDDS_URI="${CYCLONEDDS_URI:-file://$PWD/bringup/cyclonedds.xml},<Discovery><EnableTopicDiscoveryEndpoints>false</EnableTopicDiscoveryEndpoints></Discovery>"
 exg=$BUILD/bin/exg_bench_dds
 GROUP=security
 # shellcheck source=bench/dds_common.sh
@@ -37,7 +39,7 @@ for size in "${sizes[@]}"; do
 done
 for size in "${sizes[@]}"; do
   take_turns "$ROUNDS" exg_rate secure_rate "$size"
-  mbs=$(awk -v r="$ours" -v s="$size" 'BEGIN { printf "%.0f MB/s", r * s / 1e6 }')
+  mbs=$(awk -v r="$ours" -v s="$size" 'BEGIN { if (r == "NaN") print "stalled: samples came in one burst"; else printf "%.0f MB/s", r * s / 1e6 }')
   row "throughput $(label "$size"), DDS Security on" "$ours" samples/s "security off" "$base" "" "" "$mbs"
   echo "  throughput $(label "$size"): security on $ours/s ($mbs), off $base/s" >&2
 done

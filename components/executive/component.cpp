@@ -14,6 +14,7 @@ class Executive : public component::Component {
  public:
   explicit Executive(const component::ComponentOptions& o) : Component(o) {
     serves("run_episode");
+    subscribes("exg/*/events");  // the lifecycle manager's (its name is a parameter): a loss cuts an episode short
     // An episode's calls (episode.cpp); never the sim's ground truth.
     for (const char* s : {"exg/sim/reset", "exg/sim/capture", "exg/perception/perceive", "exg/grasping/detect_planar",
                           "exg/grasping/detect_6dof", "exg/pose_reasoner/reason", "exg/motion/plan", "exg/sim/execute",

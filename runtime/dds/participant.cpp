@@ -114,6 +114,8 @@ Participant::Participant(const std::string& name, int domain) : domain_(domain),
   if (const char* keystore = std::getenv("EXG_SECURITY"); keystore && *keystore) {
     // Checked here first: Cyclone's refusal of a bad identity says little outside its trace.
     const std::string enclave = enclave_for(name);
+    if (domain > 230)  // Cyclone's permissions parser refuses a domain id past 230
+      throw std::runtime_error("EXG_SECURITY: DDS Security works on domains 0-230, not " + std::to_string(domain));
     if (const std::string why = security::enclave_problem(keystore, enclave, std::time(nullptr)); !why.empty())
       throw std::runtime_error("EXG_SECURITY: " + why);
     for (const auto& [key, value] : security::participant_properties(keystore, enclave))

@@ -1,7 +1,11 @@
 #include "runtime/security/keystore.hpp"
 
 #include <algorithm>
-#include <fstream>
+#include <cerrno>
+#include <cstring>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <memory>
 #include <stdexcept>
 
@@ -50,12 +54,28 @@ struct Paths {
   fs::path enclave(const std::string& name) const { return dir / "enclaves" / name; }
 };
 
+// A secret (a private key) is created 0600 in a 0700 directory: never readable by
+// others, not even for a moment.
 void write_file(const fs::path& path, const std::string& text, bool secret = false) {
-  fs::create_directories(path.parent_path());
-  std::ofstream out(path, std::ios::trunc);
-  if (secret) fs::permissions(path, fs::perms::owner_read | fs::perms::owner_write);
-  out << text;
-  if (!out.flush()) throw std::runtime_error("cannot write " + path.string());
+  const fs::path dir = path.parent_path();
+  if (!fs::exists(dir)) {
+    fs::create_directories(dir);
+    if (secret) fs::permissions(dir, fs::perms::owner_all);
+  }
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW | O_CLOEXEC, secret ? 0600 : 0644);
+  if (fd < 0) throw std::runtime_error("cannot write " + path.string() + ": " + std::strerror(errno));
+  if (secret) ::fchmod(fd, 0600);  // a file that was there keeps its mode otherwise
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      ::close(fd);
+      throw std::runtime_error("cannot write " + path.string() + ": " + std::strerror(errno));
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::close(fd) != 0) throw std::runtime_error("cannot write " + path.string() + ": " + std::strerror(errno));
 }
 
 std::string bio_text(BIO* b) {
@@ -103,8 +123,9 @@ void add_extension(X509* cert, X509* issuer, int nid, const char* value) {
   X509V3_set_ctx_nodb(&ctx);
   X509V3_set_ctx(&ctx, issuer, cert, nullptr, nullptr, 0);
   X509_EXTENSION* ext = X509V3_EXT_conf_nid(nullptr, &ctx, nid, value);
-  if (!ext || !X509_add_ext(cert, ext, -1)) fail(std::string("adding extension ") + value);
+  const bool added = ext && X509_add_ext(cert, ext, -1);
   X509_EXTENSION_free(ext);
+  if (!added) fail(std::string("adding extension ") + value);
 }
 
 // A certificate for CN=`common_name` and `key`, signed by `issuer` with `issuer_key`
@@ -112,22 +133,24 @@ void add_extension(X509* cert, X509* issuer, int nid, const char* value) {
 Cert make_cert(const std::string& common_name, const Key& key, X509* issuer, const Key& issuer_key,
                const Validity& v, bool ca) {
   Cert c(X509_new());
-  X509_set_version(c.get(), 2);
   std::unique_ptr<BIGNUM, Freer<BIGNUM, BN_free>> serial(BN_new());
-  BN_rand(serial.get(), 63, BN_RAND_TOP_ANY, BN_RAND_BOTTOM_ANY);
-  BN_to_ASN1_INTEGER(serial.get(), X509_get_serialNumber(c.get()));
-  ASN1_TIME_set(X509_getm_notBefore(c.get()), v.not_before);
-  ASN1_TIME_set(X509_getm_notAfter(c.get()), v.not_after);
-  X509_set_pubkey(c.get(), key.get());
   X509_NAME* name = X509_get_subject_name(c.get());
-  X509_NAME_add_entry_by_txt(name, "CN", MBSTRING_UTF8, reinterpret_cast<const unsigned char*>(common_name.c_str()),
-                             -1, -1, 0);
+  if (!X509_set_version(c.get(), 2) || !BN_rand(serial.get(), 63, BN_RAND_TOP_ANY, BN_RAND_BOTTOM_ANY) ||
+      !BN_to_ASN1_INTEGER(serial.get(), X509_get_serialNumber(c.get())) ||
+      !ASN1_TIME_set(X509_getm_notBefore(c.get()), v.not_before) ||
+      !ASN1_TIME_set(X509_getm_notAfter(c.get()), v.not_after) || !X509_set_pubkey(c.get(), key.get()) ||
+      !X509_NAME_add_entry_by_txt(name, "CN", MBSTRING_UTF8,
+                                  reinterpret_cast<const unsigned char*>(common_name.c_str()), -1, -1, 0))
+    fail("making the certificate of " + common_name);
   X509* signer = issuer ? issuer : c.get();
-  X509_set_issuer_name(c.get(), X509_get_subject_name(signer));
+  if (!X509_set_issuer_name(c.get(), X509_get_subject_name(signer))) fail("naming the issuer of " + common_name);
   add_extension(c.get(), signer, NID_basic_constraints, ca ? "critical,CA:TRUE" : "critical,CA:FALSE");
   add_extension(c.get(), signer, NID_key_usage,
                 ca ? "critical,keyCertSign,cRLSign,digitalSignature" : "critical,digitalSignature,keyAgreement");
   add_extension(c.get(), signer, NID_subject_key_identifier, "hash");
+  // Which CA signed it, by key: a certificate of another keystore's CA (of the same
+  // name) is told apart before its signature is even checked.
+  add_extension(c.get(), signer, NID_authority_key_identifier, "keyid:always");
   if (!X509_sign(c.get(), issuer_key.get(), EVP_sha256())) fail("signing the certificate of " + common_name);
   return c;
 }
@@ -144,7 +167,7 @@ std::string smime_sign(const std::string& text, const Cert& cert, const Key& key
   return bio_text(out.get());
 }
 
-// The text of the S/MIME document at `path` when `ca` signed it; else why not.
+// "" when `ca` signed the S/MIME document at `path`; else why not.
 std::string smime_problem(const fs::path& path, const Cert& ca) {
   Bio in(BIO_new_file(path.c_str(), "r"));
   if (!in) return "cannot read " + path.string();
@@ -169,7 +192,7 @@ std::string smime_problem(const fs::path& path, const Cert& ca) {
 
 std::string utc(const ASN1_TIME* t) {
   std::tm tm{};
-  ASN1_TIME_to_tm(t, &tm);
+  if (!ASN1_TIME_to_tm(t, &tm)) return "(an unreadable time)";
   char buf[32];
   std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M:%S UTC", &tm);
   return buf;
@@ -185,13 +208,18 @@ std::string cert_problem(const Cert& cert, const fs::path& path, const Cert& ca,
   X509_STORE_CTX_set_time(ctx.get(), 0, now);
   if (X509_verify_cert(ctx.get()) == 1) return "";
   const int err = X509_STORE_CTX_get_error(ctx.get());
+  // The chain is the enclave's certificate (depth 0) and the CA (1): say which failed.
+  const X509* failed = X509_STORE_CTX_get_current_cert(ctx.get());
+  if (!failed) failed = cert.get();
   ERR_clear_error();
-  const std::string what = "its identity certificate (" + path.string() + ")";
+  const std::string what = X509_STORE_CTX_get_error_depth(ctx.get()) > 0
+                               ? "the keystore's identity CA (" + ca_path.string() + ")"
+                               : "its identity certificate (" + path.string() + ")";
   switch (err) {
     case X509_V_ERR_CERT_HAS_EXPIRED:
-      return what + " expired on " + utc(X509_get0_notAfter(cert.get()));
+      return what + " expired on " + utc(X509_get0_notAfter(failed));
     case X509_V_ERR_CERT_NOT_YET_VALID:
-      return what + " is not valid before " + utc(X509_get0_notBefore(cert.get()));
+      return what + " is not valid before " + utc(X509_get0_notBefore(failed));
     case X509_V_ERR_UNABLE_TO_GET_ISSUER_CERT_LOCALLY:
     case X509_V_ERR_UNABLE_TO_GET_ISSUER_CERT:
     case X509_V_ERR_CERT_SIGNATURE_FAILURE:
@@ -250,12 +278,21 @@ void create_enclave(const fs::path& dir, const std::string& name, const Grants& 
                              "`exg security create-keystore " + dir.string() + "`");
   const Cert identity_ca = load_cert(p.identity_ca_cert()), permissions_ca = load_cert(p.permissions_ca_cert());
   const Key identity_ca_key = load_key(p.identity_ca_key()), permissions_ca_key = load_key(p.permissions_ca_key());
+  // Not past either CA: a certificate would be refused once its CA is gone anyway.
+  Validity v = validity;
+  for (const Cert* ca : {&identity_ca, &permissions_ca}) {
+    std::tm tm{};
+    if (ASN1_TIME_to_tm(X509_get0_notAfter(ca->get()), &tm)) v.not_after = std::min(v.not_after, timegm(&tm));
+  }
+  if (v.not_after <= v.not_before)
+    throw std::runtime_error("the keystore's CAs are not valid after " + utc(X509_get0_notAfter(identity_ca.get())) +
+                             ": make a new keystore");
   const Key key = make_key();
-  const Cert cert = make_cert(name, key, identity_ca.get(), identity_ca_key, validity, /*ca=*/false);
+  const Cert cert = make_cert(name, key, identity_ca.get(), identity_ca_key, v, /*ca=*/false);
   const fs::path e = p.enclave(name);
   write_file(e / "key.pem", pem(key), /*secret=*/true);
   write_file(e / "cert.pem", pem(cert));
-  const std::string permissions = permissions_xml(name, "CN=" + name, grants, validity.not_before, validity.not_after);
+  const std::string permissions = permissions_xml(name, "CN=" + name, grants, v.not_before, v.not_after);
   write_file(e / "permissions.xml", permissions);
   write_file(e / "permissions.p7s", smime_sign(permissions, permissions_ca, permissions_ca_key));
 }

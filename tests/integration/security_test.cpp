@@ -12,6 +12,7 @@
 #include <map>
 #include <memory>
 #include <sstream>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -117,18 +118,27 @@ TEST_F(Security, AParticipantWithoutAnIdentitySeesAndReachesNothing) {
   // secret), their topics do not, and nothing arrives.
   const Result topics = exg("EXG_SECURITY=", "topic list --wait 3");
   EXPECT_EQ(topics.out.find("exg/"), std::string::npos) << topics.out;
+  EXPECT_EQ(topics.out.find("EXG_SECURITY"), std::string::npos) << "it ran, without security: " << topics.out;
   const Result echo = exg("EXG_SECURITY=", "topic echo exg/chatter --count 1 --wait 3");
   EXPECT_NE(echo.rc, 0) << echo.out;
   EXPECT_EQ(echo.out.find("text: hello"), std::string::npos) << echo.out;
 
-  // Its writes reach no one: the listener republishes what it hears with the sender's name.
-  const Result pub = exg("EXG_SECURITY=", "topic pub exg/chatter exg::msg::Chatter '{sender: intruder, text: hi}' "
-                                          "--times 40 --rate 20 --wait 0");
-  EXPECT_EQ(pub.rc, 0) << pub.out;
-  const Result heard_after = exg(secured(), "topic echo exg/listener/heard --count 20");
+  // Its writes reach no one. The listener republishes what it hears with the sender's
+  // name: while an outsider and an insider (the command line's enclave) both write to
+  // exg/chatter, it hears the insider and never the outsider.
+  const auto writer = [](const std::string& security, const std::string& who) {
+    return std::make_unique<exg::testing::Background>(
+        "/usr/bin/env",
+        std::vector<std::string>{"EXG_SECURITY=" + security, EXG_BIN_DIR "/exg", "topic", "pub", "exg/chatter",
+                                 "exg::msg::Chatter", "{sender: " + who + ", text: hi}", "--times", "0", "--rate",
+                                 "20", "--wait", "0"},
+        (dir_ / (who + ".log")).string());
+  };
+  const auto outsider = writer("", "outsider"), insider = writer(keys_.string(), "insider");
+  const Result heard_after = exg(secured(), "topic echo exg/listener/heard --count 60");
   ASSERT_EQ(heard_after.rc, 0) << heard_after.out;
-  EXPECT_EQ(heard_after.out.find("intruder"), std::string::npos) << heard_after.out;
-  EXPECT_NE(heard_after.out.find("sender: talker"), std::string::npos) << heard_after.out;
+  EXPECT_NE(heard_after.out.find("sender: insider"), std::string::npos) << heard_after.out << read(dir_ / "insider.log");
+  EXPECT_EQ(heard_after.out.find("outsider"), std::string::npos) << heard_after.out;
 }
 
 TEST_F(Security, PermissionsRefuseATopicTheComponentDoesNotDeclare) {
@@ -152,14 +162,17 @@ TEST_F(Security, PermissionsRefuseATopicTheComponentDoesNotDeclare) {
 }
 
 TEST_F(Security, ExpiredForeignAndTamperedCredentialsAreRefusedWithTheReason) {
-  const std::string k = keys_.string();
+  // A copy of the suite's keystore, to spoil.
+  const fs::path spoilt = dir_ / "spoilt";
+  fs::copy(keys_, spoilt, fs::copy_options::recursive);
+  const std::string k = spoilt.string();
   ASSERT_EQ(exg("", "security create-enclave " + k + " expired --all-topics --valid-from 2020-01-01 --days 1").rc, 0);
   ASSERT_EQ(exg("", "security create-keystore " + (dir_ / "other").string()).rc, 0);
   ASSERT_EQ(exg("", "security create-enclave " + (dir_ / "other").string() + " foreign --all-topics").rc, 0);
-  fs::copy(dir_ / "other/enclaves/foreign", keys_ / "enclaves/foreign");
+  fs::copy(dir_ / "other/enclaves/foreign", spoilt / "enclaves/foreign");
   ASSERT_EQ(exg("", "security create-enclave " + k + " tampered --publish exg/chatter").rc, 0);
   {
-    const fs::path p7s = keys_ / "enclaves/tampered/permissions.p7s";
+    const fs::path p7s = spoilt / "enclaves/tampered/permissions.p7s";
     std::string text = read(p7s);
     const auto at = text.find("<topic>exg/chatter</topic>");
     ASSERT_NE(at, std::string::npos);
@@ -173,7 +186,7 @@ TEST_F(Security, ExpiredForeignAndTamperedCredentialsAreRefusedWithTheReason) {
       {"tampered", "permissions.p7s is not signed by the keystore's permissions CA"},
       {"nosuch", "no such enclave (" + k + "/enclaves/nosuch): make it with `exg security create-enclave"}};
   for (const auto& [enclave, reason] : reasons) {
-    const Result r = exg(secured() + " EXG_ENCLAVE=" + enclave, "topic list --wait 0.5");
+    const Result r = exg("EXG_SECURITY=" + k + " EXG_ENCLAVE=" + enclave, "topic list --wait 0.5");
     EXPECT_NE(r.rc, 0) << enclave << ": " << r.out;
     EXPECT_NE(r.out.find("error: EXG_SECURITY: enclave '" + enclave + "' of keystore " + k + ": "), std::string::npos)
         << r.out;
@@ -187,7 +200,7 @@ TEST_F(Security, ExpiredForeignAndTamperedCredentialsAreRefusedWithTheReason) {
   // sound one the same way).
   for (const char* enclave : {"cli", "expired", "foreign", "tampered"}) {
     dds_qos_t* qos = dds_create_qos();
-    for (const auto& [key, value] : exg::security::participant_properties(keys_, enclave))
+    for (const auto& [key, value] : exg::security::participant_properties(spoilt, enclave))
       dds_qset_prop(qos, key.c_str(), value.c_str());
     setenv("EXG_SECURITY", k.c_str(), 1);  // (the fragment that keeps Cyclone 0.10 secure)
     exg::dds::ensure_dds_config();
@@ -205,11 +218,12 @@ TEST_F(Security, AWholeSystemRunsAnEpisodeSecured) {
   const Result r = exg(secured(), "eval --seed 0 --episodes 1 --reposer mpc --out " + out.string());
   ASSERT_EQ(r.rc, 0) << r.out;
   std::ifstream in(out);
-  std::string line;
-  ASSERT_TRUE(std::getline(in, line)) << r.out;
-  const auto result = nlohmann::json::parse(line);
-  EXPECT_EQ(result["seed"], 0) << line;
-  EXPECT_EQ(result["success"], true) << line;  // as seed 0 is without security (two_hosts_test's runs)
+  std::vector<nlohmann::json> episodes;  // the lines after the provenance
+  for (std::string line; std::getline(in, line);)
+    if (auto j = nlohmann::json::parse(line); j.contains("seed")) episodes.push_back(j);
+  ASSERT_EQ(episodes.size(), 1u) << read(out);
+  EXPECT_EQ(episodes[0]["seed"], 0);
+  EXPECT_EQ(episodes[0]["success"], true) << episodes[0].dump();  // as seed 0 is without security
 }
 
 }  // namespace

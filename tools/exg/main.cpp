@@ -1,6 +1,7 @@
 // exg — the exgrasp command line: topics, components, lifecycle, parameters, launch.
 #include <unistd.h>
 
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
@@ -33,7 +34,11 @@ int exec_beside(const char* binary, int argc, char** argv) {
 
 int main(int argc, char** argv) {
   if (argc > 1 && std::strcmp(argv[1], "train") == 0) return exec_beside("exg_train", argc - 1, argv + 1);
-  exg::dds::set_process_enclave("cli");  // under EXG_SECURITY; the processes it launches are their own
+  // Under EXG_SECURITY this process joins as EXG_ENCLAVE or "cli"; the processes it
+  // launches are their own enclaves, so EXG_ENCLAVE is not passed on to them.
+  const char* enclave = std::getenv("EXG_ENCLAVE");
+  exg::dds::set_process_enclave(enclave && *enclave ? enclave : "cli");
+  unsetenv("EXG_ENCLAVE");
   CLI::App app{"exg: inspect and drive a running exgrasp system over DDS.\n"
                "The DDS domain is EXG_DOMAIN (default 0); CYCLONEDDS_URI defaults to bringup/cyclonedds.xml;\n"
                "EXG_SECURITY=DIR joins with DDS Security (exg security --help)."};

@@ -5,6 +5,7 @@
 // With EXG_SECURITY=DIR every exgrasp process joins as its enclave (a container as its
 // name, the exg command line as "cli"; EXG_ENCLAVE overrides).
 #include <ctime>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -33,8 +34,13 @@ security::Validity validity(int days, const std::string& from) {
   return security::validity_for(days, timegm(&tm));
 }
 
-void report(const std::string& dir, const std::string& name, const security::Grants& g) {
-  std::cout << "enclave '" << name << "': publishes " << g.publish.size() << " topic(s), subscribes "
+// Says what the enclave may do, and that it replaced one (another launch file's
+// container of the same name, say).
+void create(const std::string& dir, const std::string& name, const security::Grants& g, const security::Validity& v) {
+  const bool replaced = !security::list_enclaves(dir).empty() &&
+                        std::filesystem::exists(std::filesystem::path(dir) / "enclaves" / name / "cert.pem");
+  security::create_enclave(dir, name, g, v);
+  std::cout << (replaced ? "replaced " : "") << "enclave '" << name << "': publishes " << g.publish.size() << " topic(s), subscribes "
             << g.subscribe.size() << " (" << dir << "/enclaves/" << name << ")\n";
 }
 
@@ -50,8 +56,7 @@ void create_enclaves(const EnclaveOptions& o) {
     if (o.all_topics) g = {{"*"}, {"*"}};
     g.publish.insert(o.publish.begin(), o.publish.end());
     g.subscribe.insert(o.subscribe.begin(), o.subscribe.end());
-    security::create_enclave(o.dir, o.name, g, v);
-    report(o.dir, o.name, g);
+    create(o.dir, o.name, g, v);
     return;
   }
   const auto containers =
@@ -61,8 +66,7 @@ void create_enclaves(const EnclaveOptions& o) {
     names += (names.empty() ? "" : ", ") + container;
     if (!o.name.empty() && container != o.name) continue;
     const security::Grants g{interfaces.publish, interfaces.subscribe};
-    security::create_enclave(o.dir, container, g, v);
-    report(o.dir, container, g);
+    create(o.dir, container, g, v);
   }
   if (!o.name.empty() && !containers.count(o.name))
     throw CliError(o.launch + " starts no container '" + o.name + "' (it starts: " + names + ")");

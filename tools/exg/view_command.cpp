@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "runtime/dds/participant.hpp"
 #include "tools/exg/cli_common.hpp"
 
 namespace exg::cli {
@@ -36,6 +37,8 @@ struct ViewOptions {
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
+  // Under EXG_SECURITY the viewer is the command line's: it joins as this process would.
+  setenv("EXG_ENCLAVE", dds::enclave_for("exg/cli").c_str(), 1);
   execv(container.c_str(), argv.data());
   throw CliError("cannot run " + container.string() + ": " + std::strerror(errno));
 }
