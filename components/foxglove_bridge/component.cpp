@@ -28,7 +28,7 @@ using component::CallbackReturn;
 class FoxgloveBridge : public component::Component {
  public:
   explicit FoxgloveBridge(const component::ComponentOptions& o) : Component(o) {
-    subscribes("*");  // a viewer: every topic discovery shows it (the topics parameter narrows what it passes on)
+    subscribes("exg/*");  // a viewer: every topic discovery shows it (the topics parameter narrows what it passes on)
     params().declare("port", int64_t{8765}, "TCP port of the WebSocket server (0: any free one, logged)", 0.0, 65535.0);
     params().declare("address", std::string("127.0.0.1"), "address to listen on (0.0.0.0: every interface)");
     params().declare("queue_depth", int64_t{8},
