@@ -29,6 +29,9 @@ for mode in "${MODES[@]}"; do
       targets=(all)
       tests=""
       skip=$LONG_FAULT_RUNS
+      # -O1, as ASan's authors advise: a heavy translation unit (exg eval's) compiles in
+      # 35 s instead of 50 s at -O2, and the build is most of this mode's time.
+      opt="-O1"
       # Third-party libraries (OSMesa, Cyclone's threads) keep allocations until
       # exit that LSan reports; leaks are watched by the long-run RSS check instead.
       export ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:strict_string_checks=1
@@ -41,6 +44,7 @@ for mode in "${MODES[@]}"; do
                graph_test liveliness_test)
       tests=$RUNTIME_TESTS
       skip=""
+      opt="-O2"
       export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/scripts/tsan.supp"
       ;;
     *) echo "unknown mode '$mode' (asan or tsan)" >&2; exit 2 ;;
@@ -48,6 +52,7 @@ for mode in "${MODES[@]}"; do
   echo "== $mode: building $build"
   # The benchmarks' programs are not tests: not built here.
   cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DEXG_DEBUG_INFO="${DEBUG_INFO:-full}" -DEXG_BENCH=OFF \
+    -DCMAKE_C_FLAGS_RELWITHDEBINFO="$opt -g -DNDEBUG" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$opt -g -DNDEBUG" \
     -DCMAKE_C_FLAGS="$flags" -DCMAKE_CXX_FLAGS="$flags" \
     -DCMAKE_EXE_LINKER_FLAGS="$flags" -DCMAKE_SHARED_LINKER_FLAGS="$flags" >/dev/null
   cmake --build "$build" -j"$JOBS" --target "${targets[@]}"
