@@ -15,6 +15,7 @@ PACKAGES=(
   libtorch-dev libopenblas0-pthread gnuplot-nox
   libzstd-dev zlib1g-dev libwebsocketpp-dev libasio-dev
   iproute2 nftables
+  libssl-dev  # libcrypto: exg security makes keystores with it
 )
 
 missing=()
