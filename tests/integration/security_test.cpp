@@ -114,6 +114,11 @@ TEST_F(Security, AParticipantWithoutAnIdentitySeesAndReachesNothing) {
   ASSERT_EQ(heard.rc, 0) << heard.out;
   EXPECT_NE(heard.out.find("text: hello"), std::string::npos) << heard.out;
 
+  const Result doctor = exg(secured(), "doctor");
+  EXPECT_NE(doctor.out.find("security: on, as enclave 'cli' of keystore " + keys_.string() + "\n"), std::string::npos)
+      << doctor.out;
+  EXPECT_NE(doctor.out.find("no problems\n"), std::string::npos) << doctor.out;
+
   // Without an identity: the participants may show (their announcements are not
   // secret), their topics do not, and nothing arrives.
   const Result topics = exg("EXG_SECURITY=", "topic list --wait 3");

@@ -1,10 +1,12 @@
 // exg doctor: what is wrong on the domain, as far as discovery and the components'
 // own answers can tell. Each check prints "ok" or its problems; exit 1 if any.
+#include <ctime>
 #include <fstream>
 #include <iostream>
 #include <regex>
 
 #include "runtime/dds/service.hpp"
+#include "runtime/security/keystore.hpp"
 #include "tools/exg/cli_common.hpp"
 
 namespace exg::cli {
@@ -42,6 +44,15 @@ int doctor(double wait_s) {
   const auto participants = graph->participants();
   const char* uri = std::getenv("CYCLONEDDS_URI");
   std::cout << "configuration: " << (uri ? uri : "Cyclone's default") << "\n";
+  if (const char* keystore = std::getenv("EXG_SECURITY"); keystore && *keystore) {
+    std::cout << "security: on, as enclave '" << participant()->enclave() << "' of keystore " << keystore << "\n";
+    for (const auto& name : security::list_enclaves(keystore))  // a process that would not start
+      if (const std::string why = security::enclave_problem(keystore, name, std::time(nullptr)); !why.empty())
+        problem(why);
+  } else {
+    std::cout << "security: off (EXG_SECURITY is not set: any participant on the domain reads and writes every "
+                 "topic)\n";
+  }
   const auto [limit, from] = participant_limit();
   const std::size_t count = participants.size() + 1;  // and this one
   std::cout << "participants on domain " << participant()->domain() << ": " << count << " of at most " << limit
