@@ -83,6 +83,17 @@ YAML::Node specs_to_yaml(const std::vector<ComponentSpec>& specs) {
   return list;
 }
 
+component::ComponentOptions options_for(const ComponentSpec& spec, std::shared_ptr<dds::Participant> participant) {
+  component::ComponentOptions options;
+  options.type = spec.type;
+  options.name = spec.name.empty() ? default_name(spec.type) : spec.name;
+  options.ns = spec.ns;
+  options.params = spec.params;
+  options.remaps = spec.remaps;
+  options.participant = std::move(participant);
+  return options;
+}
+
 component::Interfaces container_interfaces(const std::string& name) {
   component::Interfaces i;
   for (const char* service : {"load_component", "unload_component", "list_components"}) {
@@ -145,13 +156,7 @@ std::string Container::load(const ComponentSpec& spec) {
 
 std::string Container::load_here(const ComponentSpec& spec) {
   load_plugin_for(spec.type);
-  component::ComponentOptions options;
-  options.type = spec.type;
-  options.name = spec.name.empty() ? default_name(spec.type) : spec.name;
-  options.ns = spec.ns;
-  options.params = spec.params;
-  options.remaps = spec.remaps;
-  options.participant = participant_;
+  const component::ComponentOptions options = options_for(spec, participant_);
   const std::string full = component::full_name(options.ns, options.name);
   {
     std::lock_guard lock(mutex_);

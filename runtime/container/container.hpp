@@ -32,6 +32,10 @@ std::string default_name(const std::string& type);
 // @throws std::runtime_error with line and column on a malformed spec.
 std::vector<ComponentSpec> parse_specs(const YAML::Node& list);
 
+// What a component of `spec` is constructed with, on `participant`: its type, its name
+// (default_name when the spec gives none), namespace, parameters and remaps.
+component::ComponentOptions options_for(const ComponentSpec& spec, std::shared_ptr<dds::Participant> participant);
+
 // The topics container `name` itself uses (its load, unload and list services), as a
 // component's interfaces() says them.
 component::Interfaces container_interfaces(const std::string& name);

@@ -56,11 +56,7 @@ void check_component(const container::ComponentSpec& spec, const std::shared_ptr
     problems.push_back(spec.origin + ": " + e.what());
     return;
   }
-  component::ComponentOptions options;
-  options.type = spec.type;
-  options.name = spec.name.empty() ? container::default_name(spec.type) : spec.name;
-  options.ns = spec.ns;
-  options.participant = participant;
+  const component::ComponentOptions options = container::options_for(spec, participant);
   std::unique_ptr<component::Component> c;
   try {
     c = (*component::ComponentRegistry::instance().find(spec.type))(options);

@@ -18,12 +18,7 @@ std::map<std::string, component::Interfaces> container_interfaces(const LaunchDe
     for (const auto& spec : p.components) {
       container::load_plugin_for(spec.type);
       if (!participant) participant = std::make_shared<dds::Participant>("exg/launch_check");
-      component::ComponentOptions options;
-      options.type = spec.type;
-      options.name = spec.name.empty() ? container::default_name(spec.type) : spec.name;
-      options.ns = spec.ns;
-      options.remaps = spec.remaps;
-      options.participant = participant;
+      const component::ComponentOptions options = container::options_for(spec, participant);
       std::unique_ptr<component::Component> c;
       try {
         c = (*component::ComponentRegistry::instance().find(spec.type))(options);

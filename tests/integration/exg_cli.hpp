@@ -19,9 +19,10 @@ extern char** environ;
 
 namespace exg::testing {
 
-// `exg ARGS` with stderr merged into stdout: the exit code and the output.
-inline std::pair<int, std::string> run_exg(const std::string& args) {
-  const std::string cmd = std::string(EXG_BIN_DIR) + "/exg " + args + " 2>&1";
+// `exg ARGS` with stderr merged into stdout: the exit code and the output. `env`
+// (VAR=value ...) is added to this process's environment for it.
+inline std::pair<int, std::string> run_exg(const std::string& args, const std::string& env = "") {
+  const std::string cmd = (env.empty() ? "" : "env " + env + " ") + std::string(EXG_BIN_DIR) + "/exg " + args + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
   char buf[4096];

@@ -35,13 +35,8 @@ struct Result {
 
 // `exg ARGS` with `env` (VAR=value ...) added to this process's environment.
 Result exg(const std::string& env, const std::string& args) {
-  const std::string cmd = "env " + env + " " + EXG_BIN_DIR + "/exg " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  auto [rc, out] = exg::testing::run_exg(args, env);
+  return {rc, out};
 }
 
 std::string read(const fs::path& p) {

@@ -37,11 +37,10 @@ security::Validity validity(int days, const std::string& from) {
 // Says what the enclave may do, and that it replaced one (another launch file's
 // container of the same name, say).
 void create(const std::string& dir, const std::string& name, const security::Grants& g, const security::Validity& v) {
-  const bool replaced = !security::list_enclaves(dir).empty() &&
-                        std::filesystem::exists(std::filesystem::path(dir) / "enclaves" / name / "cert.pem");
+  const bool replaced = std::filesystem::exists(std::filesystem::path(dir) / "enclaves" / name / "cert.pem");
   security::create_enclave(dir, name, g, v);
-  std::cout << (replaced ? "replaced " : "") << "enclave '" << name << "': publishes " << g.publish.size() << " topic(s), subscribes "
-            << g.subscribe.size() << " (" << dir << "/enclaves/" << name << ")\n";
+  std::cout << (replaced ? "replaced " : "") << "enclave '" << name << "': publishes " << g.publish.size()
+            << " topic(s), subscribes " << g.subscribe.size() << " (" << dir << "/enclaves/" << name << ")\n";
 }
 
 void create_enclaves(const EnclaveOptions& o) {
