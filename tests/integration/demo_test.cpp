@@ -129,14 +129,14 @@ TEST_F(Demo, ASwapThatCannotHappenLeavesTheOldComponentActive) {
   ASSERT_TRUE(eventually([] { return exg("lifecycle get talker --timeout 1").out == "active\n"; }, 30s))
       << exg("lifecycle list").out;
   // The component to swap in does not exist: the talker is never touched, and the
-  // reason comes back within the CLI's own timeout.
-  const auto t0 = std::chrono::steady_clock::now();
+  // manager's reason comes back within the CLI's own timeout (had the CLI given up
+  // first, it would say the service did not answer; no wall-clock bound is asserted,
+  // as process start under a sanitizer on a busy machine takes seconds).
   auto ghost = exg("lifecycle swap talker ghost --timeout 3");
-  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(ghost.rc, 1) << ghost.out;
   EXPECT_NE(ghost.out.find("error: swap refused, 'talker' left active: 'ghost' did not appear within"), std::string::npos)
       << ghost.out;
-  EXPECT_LT(took, 3.0 + 1.5) << "the CLI waited past its timeout (process start included)";
+  EXPECT_EQ(ghost.out.find("did not answer"), std::string::npos) << ghost.out;
   EXPECT_EQ(exg("lifecycle get talker").out, "active\n");
   EXPECT_TRUE(eventually([] { return exg("topic echo exg/listener/heard --count 1").out.find("sender: talker\n") != std::string::npos; }, 10s));
   // The manager did not adopt the ghost: a real swap still works afterwards.

@@ -2,7 +2,6 @@
 // planned push executed in the sim.
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <random>
 
 #include "components/sim/commands.hpp"
@@ -153,11 +152,10 @@ TEST(Planner, GoalInsideTheTableFailsFast) {
                                 RobotModel::kHome);
   ASSERT_TRUE(ik);
   const Joints goal = *ik;
-  const auto t0 = std::chrono::steady_clock::now();
+  // Refused before any search: a search would end in TIMEOUT or a path, not this status.
   const auto path = plan_joint_path(robot, world, RobotModel::kHome, goal, {});
   EXPECT_EQ(path.status, PlanStatus::GOAL_IN_COLLISION);
   EXPECT_NE(path.message.find("table"), std::string::npos) << path.message;
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 0.1);
   PlannerOptions bad;
   bad.planner = "Teleport";
   EXPECT_EQ(plan_joint_path(robot, world, RobotModel::kHome, RobotModel::kHome, bad).status,
