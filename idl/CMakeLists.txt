@@ -11,6 +11,7 @@ set(EXG_IDL_FILES
   ${CMAKE_CURRENT_SOURCE_DIR}/grasping.idl
   ${CMAKE_CURRENT_SOURCE_DIR}/reposer.idl
   ${CMAKE_CURRENT_SOURCE_DIR}/executive.idl)
+set(EXG_IDL_FILES ${EXG_IDL_FILES} PARENT_SCOPE)  # tests/interop generates Fast DDS types from them
 
 idlc_generate(TARGET exg_idl_c FILES ${EXG_IDL_FILES}
   INCLUDES ${CMAKE_CURRENT_SOURCE_DIR} WARNINGS no-implicit-extensibility)

@@ -68,6 +68,14 @@ class Tokens:
     def line(self):
         return self.items[min(self.i, len(self.items) - 1)][1] if self.items else 0
 
+    def identifier(self):
+        """A declared name. A leading underscore escapes it (IDL 4.2, 7.2.3.1): `_header`
+        declares `header`, as idlc and fastddsgen read it. idl/ escapes the member names
+        fastddsgen 2.3 would refuse (keywords of CORBA's component model, and a member
+        named like a type of its module, e.g. `Header header`)."""
+        tok = self.take()
+        return tok[1:] if tok.startswith("_") else tok
+
     def take(self, expected=None):
         if self.i >= len(self.items):
             raise IdlError(f"{self.path}: unexpected end of file")
@@ -118,7 +126,7 @@ class Parser:
             self.t.take("{")
             values = []
             while self.t.peek() != "}":
-                values.append(self.t.take())
+                values.append(self.t.identifier())
                 if self.t.peek() == ",":
                     self.t.take()
             self.t.take("}")
@@ -136,7 +144,7 @@ class Parser:
                 while self.t.peek() == "@":
                     member_annotations.append(self.skip_annotation())
                 typ = self.parse_type(scope)
-                mname = self.t.take()
+                mname = self.t.identifier()
                 if self.t.peek() == "[":
                     self.t.take("[")
                     size = int(self.t.take())

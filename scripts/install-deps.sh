@@ -16,6 +16,7 @@ PACKAGES=(
   libzstd-dev zlib1g-dev libwebsocketpp-dev libasio-dev
   iproute2 nftables
   libssl-dev  # libcrypto: exg security makes keystores with it
+  fastddsgen libfastrtps-dev  # Fast DDS 2.9: tests/interop checks another DDS reads and writes exgrasp's topics
 )
 
 missing=()

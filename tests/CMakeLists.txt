@@ -107,3 +107,5 @@ exg_add_test(security_test SOURCES integration/security_test.cpp LIBS exg_dds ex
   TIMEOUT 600)
 add_dependencies(security_test exg exg_container exg_demo exg_sim exg_perception exg_grasping exg_pose_reasoner
   exg_motion exg_reposer_mpc exg_executive exg_lifecycle_manager)
+# Another DDS: Fast DDS 2.9 reads and writes exgrasp's topics, components included.
+add_subdirectory(interop)

@@ -34,7 +34,9 @@ std::map<std::string, Members> parse_idl() {
         std::vector<std::string> types;
         const std::string type = (*m)[1];
         for (std::sregex_iterator w(type.begin(), type.end(), word_re); w != end; ++w) types.push_back((*w)[0]);
-        members.push_back({(*m)[2], types});
+        std::string name = (*m)[2];
+        if (name.front() == '_') name.erase(0, 1);  // an escaped identifier (`_header` is `header`)
+        members.push_back({name, types});
       }
     }
   }

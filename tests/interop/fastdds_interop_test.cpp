@@ -1,0 +1,186 @@
+// Another DDS reads and writes exgrasp's topics: a Fast DDS 2.9 relay built from idl/
+// with fastddsgen (tests/interop/fastdds_relay.cpp) between exgrasp participants.
+// Every sample crosses twice, Cyclone to Fast DDS and back, so each direction is
+// checked, and what comes back must equal what went out, field for field.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "exg/msg/types.hpp"
+#include "runtime/dds/reader.hpp"
+#include "runtime/dds/writer.hpp"
+#include "tests/integration/exg_cli.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+using exg::dds::Participant;
+using exg::dds::QosProfile;
+using exg::dds::Reader;
+using exg::dds::Writer;
+using exg::testing::Background;
+using exg::testing::eventually;
+using exg::testing::Launch;
+
+std::string temp(const std::string& name) {
+  return std::filesystem::temp_directory_path() / ("exg_fastdds_" + std::to_string(getpid()) + "_" + name);
+}
+
+std::string text_of(const std::string& path) {
+  std::ifstream in(path);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// The relay between `from` and `to`, for `type` (chatter or cloud); its output in `log`.
+std::unique_ptr<Background> relay(const std::string& type, const std::string& from, const std::string& to,
+                                  bool reliable, int participant_id, const std::string& log) {
+  std::vector<std::string> args{"--type", type, "--from", from, "--to", to, "--participant-id",
+                                std::to_string(participant_id)};
+  if (reliable) args.push_back("--reliable");
+  auto r = std::make_unique<Background>(std::string(FASTDDS_RELAY), args, log);
+  EXPECT_TRUE(r->started());
+  return r;
+}
+
+// A cloud as large as the fused one (~450 KB) with every field set.
+exg::msg::PointCloud full_cloud(unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(-0.5f, 0.5f);
+  exg::msg::PointCloud c;
+  c.header.stamp.sec = static_cast<int32_t>(seed);
+  c.header.stamp.nanosec = 123456789u;
+  c.header.frame_id = "world";
+  c.points.resize(3 * 19000);
+  c.normals.resize(c.points.size());
+  for (auto& v : c.points) v = u(rng);
+  for (auto& v : c.normals) v = u(rng);
+  c.camera_origins = {{0.5, -0.4, 0.9}, {0.5, 0.4, 0.9}};
+  return c;
+}
+
+TEST(FastDds, ChatterCrossesToFastDdsAndBackUnchanged) {
+  Participant pp("fastdds_interop_test");
+  Writer<exg::msg::Chatter> out(pp, "exg/interop/chatter_out", QosProfile::command);
+  Reader<exg::msg::Chatter> back(pp, "exg/interop/chatter_back", QosProfile::command);
+  const std::string log = temp("chatter.log");
+  auto r = relay("chatter", "exg/interop/chatter_out", "exg/interop/chatter_back", true, 50, log);
+  // Discovery both ways: Cyclone matched Fast DDS's reader and its writer.
+  ASSERT_TRUE(out.wait_for_readers(1, 20s)) << text_of(log);
+  ASSERT_TRUE(eventually([&] { return back.matched() >= 1; }, 20s)) << text_of(log);
+
+  std::vector<exg::msg::Chatter> sent;
+  for (int i = 0; i < 20; ++i) {
+    exg::msg::Chatter m;
+    m.header.stamp.sec = i;
+    m.header.stamp.nanosec = 1000u * static_cast<uint32_t>(i);
+    m.header.frame_id = "frame/" + std::to_string(i);
+    m.count = 1000000007ull * static_cast<uint64_t>(i);
+    m.sender = "fastdds_interop_test";
+    m.text = std::string(static_cast<size_t>(i), 'x') + "é/ü";
+    out.write(m);
+    sent.push_back(m);
+  }
+  std::vector<exg::msg::Chatter> got;
+  ASSERT_TRUE(eventually([&] {
+    for (auto& m : back.take()) got.push_back(std::move(m));
+    return got.size() >= sent.size();
+  }, 20s)) << got.size() << " of " << sent.size() << " came back\n" << text_of(log);
+  EXPECT_EQ(got, sent);
+  r->stop();
+  std::filesystem::remove(log);
+}
+
+TEST(FastDds, AFullPointCloudCrossesToFastDdsAndBackUnchanged) {
+  Participant pp("fastdds_interop_test");
+  Writer<exg::msg::PointCloud> out(pp, "exg/interop/points_out", QosProfile::command);
+  Reader<exg::msg::PointCloud> back(pp, "exg/interop/points_back", QosProfile::command);
+  const std::string log = temp("cloud.log");
+  auto r = relay("cloud", "exg/interop/points_out", "exg/interop/points_back", true, 51, log);
+  ASSERT_TRUE(out.wait_for_readers(1, 20s)) << text_of(log);
+  ASSERT_TRUE(eventually([&] { return back.matched() >= 1; }, 20s)) << text_of(log);
+
+  std::vector<exg::msg::PointCloud> sent;
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    sent.push_back(full_cloud(seed));
+    out.write(sent.back());
+  }
+  std::vector<exg::msg::PointCloud> got;
+  ASSERT_TRUE(eventually([&] {
+    for (auto& m : back.take()) got.push_back(std::move(m));
+    return got.size() >= sent.size();
+  }, 30s)) << got.size() << " of " << sent.size() << " came back\n" << text_of(log);
+  ASSERT_EQ(got.size(), sent.size());
+  for (size_t i = 0; i < sent.size(); ++i) EXPECT_TRUE(got[i] == sent[i]) << "cloud " << i << " differs";
+  r->stop();
+  std::filesystem::remove(log);
+}
+
+// A keyed type (the key is the component's name): two instances, interleaved.
+TEST(FastDds, KeyedHeartbeatsKeepTheirInstancesThroughFastDds) {
+  Participant pp("fastdds_interop_test");
+  Writer<exg::msg::Heartbeat> out(pp, "exg/interop/heartbeat_out", QosProfile::command);
+  Reader<exg::msg::Heartbeat> back(pp, "exg/interop/heartbeat_back", QosProfile::command);
+  const std::string log = temp("heartbeat.log");
+  auto r = relay("heartbeat", "exg/interop/heartbeat_out", "exg/interop/heartbeat_back", true, 54, log);
+  ASSERT_TRUE(out.wait_for_readers(1, 20s)) << text_of(log);
+  ASSERT_TRUE(eventually([&] { return back.matched() >= 1; }, 20s)) << text_of(log);
+  std::vector<exg::msg::Heartbeat> sent;
+  for (int i = 0; i < 6; ++i) {
+    exg::msg::Heartbeat h;
+    h.component = i % 2 ? "ns/talker" : "listener";
+    h.pid = 1000 + i;
+    h.incarnation = 77;
+    h.state = exg::msg::LifecycleStateId::ACTIVE;
+    h.host = "host-a";
+    out.write(h);
+    sent.push_back(h);
+  }
+  std::vector<exg::msg::Heartbeat> got;
+  ASSERT_TRUE(eventually([&] {
+    for (auto& m : back.take()) got.push_back(std::move(m));
+    return got.size() >= sent.size();
+  }, 20s)) << got.size() << " of " << sent.size() << " came back\n" << text_of(log);
+  // A take hands the samples over instance by instance: in order within each.
+  std::stable_sort(got.begin(), got.end(), [](const auto& a, const auto& b) { return a.component < b.component; });
+  std::stable_sort(sent.begin(), sent.end(), [](const auto& a, const auto& b) { return a.component < b.component; });
+  EXPECT_EQ(got, sent);
+  r->stop();
+  std::filesystem::remove(log);
+}
+
+// exgrasp components on both sides of Fast DDS: the talker's chatter reaches the
+// listener, and the sim's rendered clouds reach perception, only through the relays.
+TEST(FastDds, ComponentsTalkThroughAFastDdsProgram) {
+  const std::string chatter_log = temp("components_chatter.log"), cloud_log = temp("components_cloud.log");
+  auto chatter = relay("chatter", "exg/chatter", "exg/fastdds/chatter", false, 52, chatter_log);
+  auto cloud = relay("cloud", "exg/sim/points", "exg/fastdds/points", false, 53, cloud_log);
+  Participant pp("fastdds_interop_test");
+  Reader<exg::msg::Chatter> heard(pp, "exg/listener/heard", QosProfile::sensor, 64);
+  Reader<exg::msg::ObjectEstimate> object(pp, "exg/perception/object", QosProfile::state);
+  Launch system(std::string(EXG_SOURCE_DIR) + "/tests/interop/through_fastdds.yaml");
+
+  bool from_talker = false;
+  EXPECT_TRUE(eventually([&] {
+    for (const auto& m : heard.take()) from_talker = from_talker || (m.sender == "talker" && m.text == "hello");
+    return from_talker;
+  }, 60s)) << text_of(chatter_log);
+
+  std::optional<exg::msg::ObjectEstimate> estimate;
+  EXPECT_TRUE(eventually([&] {
+    for (auto& o : object.take()) estimate = std::move(o);
+    return estimate.has_value();
+  }, 90s)) << text_of(cloud_log);
+  if (estimate) {
+    EXPECT_GE(estimate->clusters, 1);
+    EXPECT_GT(estimate->visible.size(), 300u);  // a box's visible faces, from a rendered cloud
+    EXPECT_GT(estimate->box_size.x, 0.0);
+  }
+  EXPECT_NE(text_of(cloud_log).find("relayed 1\n"), std::string::npos);
+  system.stop();
+  for (const auto& f : {chatter_log, cloud_log}) std::filesystem::remove(f);
+}
+
+}  // namespace
