@@ -30,7 +30,7 @@ bench: build
 soak: build
 	BUILD=$(BUILD) bash bench/soak.sh
 
-# libFuzzer on the launch parser and perception, FUZZ_SECONDS (60) each (clang build in build-fuzz/).
+# libFuzzer on the launch parser, perception and the CDR reader, FUZZ_SECONDS (60) each (clang build in build-fuzz/).
 fuzz: deps
 	DEBUG_INFO=$(DEBUG_INFO) bash scripts/fuzz.sh
 

@@ -17,7 +17,7 @@ idlc_generate(TARGET exg_idl_c FILES ${EXG_IDL_FILES}
   INCLUDES ${CMAKE_CURRENT_SOURCE_DIR} WARNINGS no-implicit-extensibility)
 
 set(gen_dir ${CMAKE_CURRENT_BINARY_DIR}/gen)
-set(gen_outputs ${gen_dir}/exg/msg/types.hpp ${gen_dir}/types.cpp ${gen_dir}/exg/msg/yaml.hpp ${gen_dir}/yaml.cpp)
+set(gen_outputs ${gen_dir}/exg/msg/types.hpp ${gen_dir}/exg/msg/examples.hpp ${gen_dir}/types.cpp ${gen_dir}/exg/msg/yaml.hpp ${gen_dir}/yaml.cpp)
 add_custom_command(
   OUTPUT ${gen_outputs}
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/gen_types.py ${gen_dir} ${EXG_IDL_FILES}

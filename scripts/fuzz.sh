@@ -1,17 +1,17 @@
 #!/usr/bin/env bash
-# Fuzzes the launch-file parser and point-cloud perception with libFuzzer for a
-# bounded time each (FUZZ_SECONDS, default 60), starting from the corpus kept in
-# tests/fuzz/<target>/. The build (build-fuzz/) is clang with ASan and UBSan.
+# Fuzzes the launch-file parser, point-cloud perception and the CDR reader of every
+# message type with libFuzzer for a bounded time each (FUZZ_SECONDS, default 60),
+# starting from the corpus kept in tests/fuzz/<target>/. The build (build-fuzz/) is clang with ASan and UBSan.
 # New inputs go to out/fuzz/<target>/ (not into the kept corpus); a crash leaves
 # its input in out/fuzz/ and fails the script.
-#   bash scripts/fuzz.sh            # both targets
+#   bash scripts/fuzz.sh            # all three targets
 #   FUZZ_SECONDS=600 bash scripts/fuzz.sh perception_fuzz
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD=${FUZZ_BUILD:-build-fuzz}
 SECONDS_EACH=${FUZZ_SECONDS:-60}
 TARGETS=("$@")
-[ ${#TARGETS[@]} -gt 0 ] || TARGETS=(launch_fuzz perception_fuzz)
+[ ${#TARGETS[@]} -gt 0 ] || TARGETS=(launch_fuzz perception_fuzz cdr_fuzz)
 
 FLAGS="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g"
 cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DEXG_FUZZ=ON -DEXG_BENCH=OFF -DEXG_DEBUG_INFO="${DEBUG_INFO:-full}" \

@@ -109,3 +109,5 @@ add_dependencies(security_test exg exg_container exg_demo exg_sim exg_perception
   exg_motion exg_reposer_mpc exg_executive exg_lifecycle_manager)
 # Another DDS: Fast DDS 2.9 reads and writes exgrasp's topics, components included.
 add_subdirectory(interop)
+# CDR straight to and from the C++ types, byte for byte against idlc's.
+exg_add_test(cdr_test SOURCES idl/cdr_test.cpp LIBS exg_dds)

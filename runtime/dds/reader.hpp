@@ -1,5 +1,6 @@
 // Typed DDS reader. With a callback and an executor, the callback runs on the
-// executor's thread for every valid sample; without, take() polls.
+// executor's thread for every valid sample; without, take() polls. Samples are read
+// from their CDR straight into the C++ message (exg/msg/cdr.hpp).
 #pragma once
 #include <array>
 #include <functional>
@@ -8,6 +9,7 @@
 #include <vector>
 
 #include "exg/msg/types.hpp"
+#include "runtime/dds/cdr_take.hpp"
 #include "runtime/dds/error.hpp"
 #include "runtime/dds/executor.hpp"
 #include "runtime/dds/participant.hpp"
@@ -48,20 +50,26 @@ class Reader {
   // Takes every available valid sample.
   std::vector<T> take() {
     std::vector<T> out;
-    take_samples([&](const typename Tr::C& c) { Tr::from_c(c, out.emplace_back()); });
+    take_serialized([&](msg::CdrReader& r) {
+      T& m = out.emplace_back();
+      if (Tr::cdr_read(r, m)) return true;
+      out.pop_back();
+      return false;
+    });
     return out;
   }
 
-  // Calls cb for every available valid sample, each converted into one message kept
+  // Calls cb for every available valid sample, each read into one message kept
   // between calls, so a large message's buffers are allocated once rather than for
-  // every sample (the conversion overwrites every field). The callback path uses it
+  // every sample (the read overwrites every field). The callback path uses it
   // (so do not call it yourself on a Reader with a callback); cb must not keep the
   // reference.
   void take_each(const Callback& cb) {
     if (!scratch_) scratch_ = std::make_unique<T>();  // on the heap: fixed-size types can be megabytes
-    take_samples([&](const typename Tr::C& c) {
-      Tr::from_c(c, *scratch_);
+    take_serialized([&](msg::CdrReader& r) {
+      if (!Tr::cdr_read(r, *scratch_)) return false;
       cb(*scratch_);
+      return true;
     });
   }
 
@@ -76,25 +84,9 @@ class Reader {
   const std::string& topic() const { return topic_name_; }
 
  private:
-  // Calls f(C sample) for every available valid sample, in order.
   template <class F>
-  void take_samples(F&& f) {
-    constexpr int kBatch = 16;
-    while (true) {
-      std::array<void*, kBatch> samples{};
-      std::array<dds_sample_info_t, kBatch> infos;
-      const dds_return_t n = dds_take(handle_, samples.data(), infos.data(), kBatch, kBatch);
-      if (n < 0) throw DdsError("taking from '" + topic_name_ + "'", n);
-      try {
-        for (dds_return_t i = 0; i < n; ++i)
-          if (infos[i].valid_data) f(*static_cast<const typename Tr::C*>(samples[i]));
-      } catch (...) {
-        dds_return_loan(handle_, samples.data(), n);
-        throw;
-      }
-      if (n > 0) dds_return_loan(handle_, samples.data(), n);
-      if (n < kBatch) return;
-    }
+  void take_serialized(F&& read) {
+    take_cdr(handle_, topic_name_, Tr::type_name, read);
   }
 
   std::string topic_name_;

@@ -1,0 +1,51 @@
+// libFuzzer target: the CDR reader of every message type (Traits<T>::cdr_read, what
+// runtime/dds deserialises every received sample with). The first byte picks the
+// type, the second whether the payload is XCDR2, the rest is the payload. Any input
+// is either refused with a reason or read into a message that writes back and reads
+// again as the same message; a crash, an overread or an allocation past the
+// sample's size is a bug.
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <vector>
+
+#include "exg/msg/types.hpp"
+
+namespace {
+
+template <class T>
+void check(const uint8_t* data, size_t size, bool xcdr2) {
+  auto v = std::make_unique<T>();  // on the heap: the fixed-size bench types are megabytes
+  exg::msg::CdrReader r(data, size, xcdr2);
+  if (!exg::msg::Traits<T>::cdr_read(r, *v)) {
+    if (!r.error()) {
+      std::fprintf(stderr, "%s: refused without a reason\n", exg::msg::Traits<T>::type_name);
+      std::abort();
+    }
+    return;
+  }
+  std::vector<uint8_t> again;
+  exg::msg::CdrWriter w(again, xcdr2);
+  exg::msg::Traits<T>::cdr_write(w, *v);
+  auto back = std::make_unique<T>();
+  exg::msg::CdrReader r2(again.data(), again.size(), xcdr2);
+  if (!exg::msg::Traits<T>::cdr_read(r2, *back) || !(*back == *v)) {
+    std::fprintf(stderr, "%s: what was read does not write back as itself\n", exg::msg::Traits<T>::type_name);
+    std::abort();
+  }
+}
+
+using Check = void (*)(const uint8_t*, size_t, bool);
+#define EXG_FUZZ_ENTRY(T) &check<T>,
+const Check kChecks[] = {EXG_MSG_FOR_EACH_STRUCT(EXG_FUZZ_ENTRY)};
+#undef EXG_FUZZ_ENTRY
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  if (size < 2) return 0;
+  constexpr size_t kTypes = sizeof(kChecks) / sizeof(kChecks[0]);
+  kChecks[data[0] % kTypes](data + 2, size - 2, (data[1] & 1) != 0);
+  return 0;
+}
