@@ -1,8 +1,8 @@
 // libFuzzer target: the CDR reader of every message type (Traits<T>::cdr_read, what
 // runtime/dds deserialises every received sample with). The first byte picks the
 // type, the second whether the payload is XCDR2, the rest is the payload. Any input
-// is either refused with a reason or read into a message that writes back and reads
-// again as the same message; a crash, an overread or an allocation past the
+// is either refused with a reason or read into a message that writes, reads and
+// writes again as the same bytes; a crash, an overread or an allocation past the
 // sample's size is a bug.
 #include <cstdint>
 #include <cstdio>
@@ -10,7 +10,7 @@
 #include <memory>
 #include <vector>
 
-#include "exg/msg/types.hpp"
+#include "exg/msg/examples.hpp"  // EXG_MSG_FOR_EACH_STRUCT
 
 namespace {
 
@@ -25,12 +25,20 @@ void check(const uint8_t* data, size_t size, bool xcdr2) {
     }
     return;
   }
-  std::vector<uint8_t> again;
-  exg::msg::CdrWriter w(again, xcdr2);
+  // Written, read and written again: the same bytes (bytes, not ==, as a NaN read
+  // from the input is not equal to itself).
+  std::vector<uint8_t> once, twice;
+  exg::msg::CdrWriter w(once, xcdr2);
   exg::msg::Traits<T>::cdr_write(w, *v);
   auto back = std::make_unique<T>();
-  exg::msg::CdrReader r2(again.data(), again.size(), xcdr2);
-  if (!exg::msg::Traits<T>::cdr_read(r2, *back) || !(*back == *v)) {
+  exg::msg::CdrReader r2(once.data(), once.size(), xcdr2);
+  bool same = exg::msg::Traits<T>::cdr_read(r2, *back);
+  if (same) {
+    exg::msg::CdrWriter w2(twice, xcdr2);
+    exg::msg::Traits<T>::cdr_write(w2, *back);
+    same = once == twice;
+  }
+  if (!same) {
     std::fprintf(stderr, "%s: what was read does not write back as itself\n", exg::msg::Traits<T>::type_name);
     std::abort();
   }
