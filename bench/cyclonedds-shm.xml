@@ -8,6 +8,8 @@
         <NetworkInterface name="lo"/>
       </Interfaces>
       <AllowMulticast>false</AllowMulticast>
+      <MaxMessageSize>65500B</MaxMessageSize>
+      <FragmentSize>65000B</FragmentSize>
     </General>
     <Discovery>
       <ParticipantIndex>auto</ParticipantIndex>
@@ -21,6 +23,10 @@
         <Peer address="127.0.0.1"/>
       </Peers>
     </Discovery>
+    <Internal>
+      <SocketReceiveBufferSize min="default" max="4MiB"/>
+      <SocketSendBufferSize min="default" max="4MiB"/>
+    </Internal>
     <SharedMemory><Enable>true</Enable><LogLevel>warn</LogLevel></SharedMemory>
     <Tracing>
       <Verbosity>warning</Verbosity>

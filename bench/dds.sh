@@ -67,9 +67,33 @@ done
 for size in "${sizes[@]}"; do
   take_turns "$ROUNDS" ddsperf_rate exg_rate "$size"
   mbs=$(awk -v r="$ours" -v s="$size" 'BEGIN { printf "%.0f MB/s", r * s / 1e6 }')
-  row "throughput $(label "$size")" "$ours" samples/s ddsperf "$base" ratio_min 0.833 "$mbs"
+  row "throughput $(label "$size")" "$ours" samples/s ddsperf "$base" ratio_min 0.9 "$mbs"
   echo "  throughput $(label "$size"): exgrasp $ours/s ($mbs), ddsperf $base/s" >&2
 done
+
+# What a copy costs here: a typed round trip copies the payload twice more than
+# ddsperf's (whose pong writes back the received sample as it came, while runtime/dds
+# reads it into the message and serialises the message again).
+for size in 409600 4194304; do
+  gbs=$("$exg" memcpy --size "$size" --duration 1 | grep -o 'memcpy [0-9.]*' | grep -o '[0-9.]*')
+  two=$(awk -v g="$gbs" -v s="$size" 'BEGIN { printf "two copies: %.0f us", 2 * s / (g * 1e3) }')
+  row "memcpy $(label "$size")" "$gbs" GB/s "" NaN "" "" "$two"
+  echo "  memcpy $(label "$size"): $gbs GB/s ($two)" >&2
+done
+
+# Large samples under Cyclone's default message and socket-buffer sizes, against
+# bringup/cyclonedds.xml's (the rows above): both programs, as before the settings.
+default_sizes=$(mktemp --suffix=.xml)
+sed '/<MaxMessageSize>/d; /<FragmentSize>/d; /<SocketReceiveBufferSize/d; /<SocketSendBufferSize/d' bringup/cyclonedds.xml >"$default_sizes"
+default_ddsperf_rtt() { CYCLONEDDS_URI=file://$default_sizes ddsperf_rtt "$1"; }
+default_exg_rtt() { CYCLONEDDS_URI=file://$default_sizes exg_rtt "$1"; }
+echo "dds: large samples with Cyclone's default message and socket-buffer sizes" >&2
+for size in 409600 4194304; do
+  take_turns "$LAT_ROUNDS" default_ddsperf_rtt default_exg_rtt "$size"
+  row "round trip $(label "$size"), Cyclone's default sizes" "$ours" us ddsperf "$base" "" ""
+  echo "  round trip $(label "$size") with default sizes: exgrasp $ours us, ddsperf $base us" >&2
+done
+rm -f "$default_sizes"
 
 # Shared memory: the fixed-size types, keep last 16, with and without iceoryx.
 if ! command -v iox-roudi >/dev/null; then

@@ -12,8 +12,10 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 #include <thread>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -144,6 +146,22 @@ int sub(const Options& o) {
   return count > 1 ? 0 : 1;
 }
 
+// The median over --duration of one copy of --size bytes between two buffers that
+// stay allocated (as a reused message's would): what a copy per hop costs.
+int copy_bandwidth(const Options& o) {
+  std::vector<unsigned char> from(o.size, 0x5a), to(o.size, 0);
+  std::vector<double> gbs;
+  for (const auto end = steady_clock::now() + duration<double>(o.duration_s); steady_clock::now() < end;) {
+    const auto t0 = steady_clock::now();
+    std::memcpy(to.data(), from.data(), o.size);
+    const double s = duration<double>(steady_clock::now() - t0).count();
+    from[gbs.size() % o.size] = to[(gbs.size() + 1) % o.size];  // keeps the copy from being optimised away
+    gbs.push_back(o.size / s / 1e9);
+  }
+  std::printf("size %zu memcpy %.2f GB/s\n", o.size, median(gbs));
+  return 0;
+}
+
 template <template <class> class Run>
 int with_type(const Options& o) {
   if (!o.fixed) return Run<msg::Blob>{}(o);
@@ -180,12 +198,14 @@ int main(int argc, char** argv) {
   pi->add_option("--warmup", o.warmup_s, "seconds before measuring")->capture_default_str();
   auto* pb = common(app.add_subcommand("pub", "publish as fast as flow control allows"));
   auto* sb = common(app.add_subcommand("sub", "receive and report the mean rate"));
+  auto* mc = common(app.add_subcommand("memcpy", "this machine's copy bandwidth at --size (median GB/s)"));
   CLI11_PARSE(app, argc, argv);
   try {
     if (po->parsed()) return with_type<Pong>(o);
     if (pi->parsed()) return with_type<Ping>(o);
     if (pb->parsed()) return with_type<Pub>(o);
     if (sb->parsed()) return with_type<Sub>(o);
+    if (mc->parsed()) return copy_bandwidth(o);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "exg_bench_dds: %s\n", e.what());
     return 1;

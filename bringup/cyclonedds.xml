@@ -11,6 +11,12 @@
         <NetworkInterface name="lo"/>
       </Interfaces>
       <AllowMulticast>false</AllowMulticast>
+      <!-- Large samples (a fused cloud is ~450 KB) in 64 kB datagrams rather than
+           Cyclone's default 14.7 kB messages of 1344 B fragments: a 4 MiB sample is
+           65 datagrams instead of 3121. `lo`'s MTU is 64 KiB, so IP fragments
+           nothing (cyclonedds-net.xml, for real interfaces, keeps the defaults). -->
+      <MaxMessageSize>65500B</MaxMessageSize>
+      <FragmentSize>65000B</FragmentSize>
     </General>
     <Discovery>
       <ParticipantIndex>auto</ParticipantIndex>
@@ -28,6 +34,13 @@
         <Peer address="127.0.0.1"/>
       </Peers>
     </Discovery>
+    <Internal>
+      <!-- Socket buffers up to what the kernel allows without changing its settings
+           (net.core.rmem_max and wmem_max, 4 MiB here): a large sample's datagrams
+           fit instead of overflowing and waiting for a heartbeat and a NACK. -->
+      <SocketReceiveBufferSize min="default" max="4MiB"/>
+      <SocketSendBufferSize min="default" max="4MiB"/>
+    </Internal>
     <Tracing>
       <Verbosity>warning</Verbosity>
     </Tracing>

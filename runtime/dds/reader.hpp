@@ -50,7 +50,11 @@ class Reader {
   // Takes every available valid sample.
   std::vector<T> take() {
     std::vector<T> out;
-    take_serialized([&](msg::CdrReader& r) {
+    if (fixed_size()) {
+      take_c([&](const typename Tr::C& c) { Tr::from_c(c, out.emplace_back()); });
+      return out;
+    }
+    take_cdr(handle_, topic_name_, Tr::type_name, [&](msg::CdrReader& r) {
       T& m = out.emplace_back();
       if (Tr::cdr_read(r, m)) return true;
       out.pop_back();
@@ -66,7 +70,14 @@ class Reader {
   // reference.
   void take_each(const Callback& cb) {
     if (!scratch_) scratch_ = std::make_unique<T>();  // on the heap: fixed-size types can be megabytes
-    take_serialized([&](msg::CdrReader& r) {
+    if (fixed_size()) {
+      take_c([&](const typename Tr::C& c) {
+        Tr::from_c(c, *scratch_);
+        cb(*scratch_);
+      });
+      return;
+    }
+    take_cdr(handle_, topic_name_, Tr::type_name, [&](msg::CdrReader& r) {
       if (!Tr::cdr_read(r, *scratch_)) return false;
       cb(*scratch_);
       return true;
@@ -84,9 +95,32 @@ class Reader {
   const std::string& topic() const { return topic_name_; }
 
  private:
+  // Fixed-size types (no string, no sequence) are taken as idlc's C struct: Cyclone's
+  // iceoryx path hands those over in shared memory as the struct, with no CDR to
+  // read, and converting one is a single copy either way.
+  static bool fixed_size() { return (Tr::descriptor()->m_flagset & DDS_TOPIC_FIXED_SIZE) != 0; }
+
+  // Calls f(C struct) for every available valid sample, in order.
   template <class F>
-  void take_serialized(F&& read) {
-    take_cdr(handle_, topic_name_, Tr::type_name, read);
+  void take_c(F&& f) {
+    constexpr int kBatch = 16;
+    while (true) {
+      std::array<void*, kBatch> samples{};
+      std::array<dds_sample_info_t, kBatch> infos;
+      const dds_return_t n = dds_take(handle_, samples.data(), infos.data(), kBatch, kBatch);
+      if (n < 0) throw DdsError("taking from '" + topic_name_ + "'", n);
+      struct Loan {  // returned also when f throws
+        dds_entity_t reader;
+        std::array<void*, kBatch>& s;
+        dds_return_t n;
+        ~Loan() {
+          if (n > 0) dds_return_loan(reader, s.data(), n);
+        }
+      } loan{handle_, samples, n};
+      for (dds_return_t i = 0; i < n; ++i)
+        if (infos[static_cast<size_t>(i)].valid_data) f(*static_cast<const typename Tr::C*>(samples[static_cast<size_t>(i)]));
+      if (n < kBatch) return;
+    }
   }
 
   std::string topic_name_;
