@@ -7,7 +7,9 @@
 //   fastdds_relay --type chatter|cloud|heartbeat --from TOPIC --to TOPIC [--domain D]
 //                 [--reliable] [--participant-id N]
 //
-// Prints "relayed N" after each sample. Discovery is unicast on 127.0.0.1, as
+// Prints "reader matched N" and "writer matched N" as its reader and writer match
+// (so that a test writes only once both ends will take it) and "relayed N" after
+// each sample. Discovery is unicast on 127.0.0.1, as
 // bringup/cyclonedds.xml's is: loopback has no multicast, so the initial peers are
 // the well-known unicast ports of participant indices 0..60, the range Cyclone's
 // MaxAutoParticipantIndex lets exgrasp's participants take.
@@ -21,8 +23,10 @@
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
@@ -96,6 +100,18 @@ fdds::DomainParticipantQos participant_qos(const Options& o) {
   return q;
 }
 
+// Reports matches on stdout, a line each.
+struct MatchReporter : fdds::DataReaderListener, fdds::DataWriterListener {
+  void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& s) override {
+    std::printf("reader matched %d\n", s.current_count);
+    std::fflush(stdout);
+  }
+  void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& s) override {
+    std::printf("writer matched %d\n", s.current_count);
+    std::fflush(stdout);
+  }
+};
+
 template <class PubSubType>
 int relay(fdds::DomainParticipant& participant, const Options& o) {
   using Sample = typename PubSubType::type;
@@ -113,8 +129,10 @@ int relay(fdds::DomainParticipant& participant, const Options& o) {
   wq.reliability().kind = o.reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
   wq.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
   wq.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
-  fdds::DataReader* reader = participant.create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT)->create_datareader(from, rq);
-  fdds::DataWriter* writer = participant.create_publisher(fdds::PUBLISHER_QOS_DEFAULT)->create_datawriter(to, wq);
+  static MatchReporter matches;
+  fdds::DataReader* reader =
+      participant.create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT)->create_datareader(from, rq, &matches);
+  fdds::DataWriter* writer = participant.create_publisher(fdds::PUBLISHER_QOS_DEFAULT)->create_datawriter(to, wq, &matches);
   if (!reader || !writer) usage("could not create the reader or the writer");
   std::printf("ready: %s -> %s as %s\n", o.from.c_str(), o.to.c_str(), type.get_type_name().c_str());
   std::fflush(stdout);
