@@ -30,12 +30,14 @@ source bench/dds_common.sh
 
 ddsperf_rtt() {  # median of ddsperf's per-second 50% round trips, us
   # (ddsperf prints half the round trip, (now - ping's timestamp) / 2: doubled here;
-  # its first second, the warm-up, is left out)
+  # its first second, the warm-up, is left out. Only the figure after "50%" is taken:
+  # until 2026-12-18 the "50" of "50%" went into the median too, which made ddsperf's
+  # large round trips look about half what they are.)
   ddsperf -i "$EXG_DOMAIN" -D $((LAT_SECS + 4)) pong waitset >/dev/null 2>&1 &
   local pong=$!
   sleep 0.3
   ddsperf -i "$EXG_DOMAIN" -D $((LAT_SECS + 2)) ping size "$1" waitset 2>/dev/null |
-    grep -o ' 50% [0-9.]*us' | tail -n +2 | grep -o '[0-9.]*' | awk '{print 2 * $1}' | median
+    grep -o ' 50% [0-9.]*us' | tail -n +2 | awk '{ sub(/us$/, "", $2); print 2 * $2 }' | median
   stop $pong
 }
 
@@ -69,6 +71,25 @@ for size in "${sizes[@]}"; do
   mbs=$(awk -v r="$ours" -v s="$size" 'BEGIN { printf "%.0f MB/s", r * s / 1e6 }')
   row "throughput $(label "$size")" "$ours" samples/s ddsperf "$base" ratio_min 0.9 "$mbs"
   echo "  throughput $(label "$size"): exgrasp $ours/s ($mbs), ddsperf $base/s" >&2
+done
+
+# The same with pong and sub taking each sample in place (dds::Borrowed, as
+# perception takes clouds; pong writes the view it got straight back): a typed
+# program's closest match to ddsperf's pong, which writes back the sample as it came.
+borrowed_rtt() { exg_rtt "$1" --borrowed; }
+borrowed_rate() { exg_rate "$1" --borrowed; }
+for size in "${sizes[@]}"; do
+  [ "$size" -ge 65536 ] || continue
+  take_turns "$LAT_ROUNDS" ddsperf_rtt borrowed_rtt "$size"
+  row "round trip $(label "$size"), borrowed" "$ours" us ddsperf "$base" ratio_max 1.2
+  echo "  round trip $(label "$size") borrowed: exgrasp $ours us, ddsperf $base us" >&2
+done
+for size in "${sizes[@]}"; do
+  [ "$size" -ge 65536 ] || continue
+  take_turns "$ROUNDS" ddsperf_rate borrowed_rate "$size"
+  mbs=$(awk -v r="$ours" -v s="$size" 'BEGIN { printf "%.0f MB/s", r * s / 1e6 }')
+  row "throughput $(label "$size"), borrowed" "$ours" samples/s ddsperf "$base" ratio_min 0.9 "$mbs"
+  echo "  throughput $(label "$size") borrowed: exgrasp $ours/s ($mbs), ddsperf $base/s" >&2
 done
 
 # What a copy costs here: a typed round trip copies the payload twice more than

@@ -4,10 +4,13 @@
 //   exg_bench_dds ping --size N           send one ping, wait for its echo, repeat; median
 //   exg_bench_dds sub                     count what arrives; mean rate from first to last
 //   exg_bench_dds pub --size N            publish as fast as flow control allows (batched, as ddsperf)
+//   exg_bench_dds count-clouds            count the sim's clouds (bench/cloud_cpu.sh)
 // --size is the serialized payload as ddsperf counts it (sequence number and length
 // included, at least 12). --fixed uses the fixed-size type of that size instead of a
 // sequence (12, 65536, 409600 or 4194304), which Cyclone can carry over iceoryx
-// shared memory when the configuration enables it.
+// shared memory when the configuration enables it. --borrowed makes pong and sub take
+// each sample in place (dds::Borrowed, as perception takes clouds): pong writes the
+// view it received straight back, sub only looks at it.
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -31,6 +34,7 @@ namespace {
 struct Options {
   std::size_t size = 12;
   bool fixed = false;
+  bool borrowed = false;
   double duration_s = 3, warmup_s = 0.5;
 };
 
@@ -59,7 +63,14 @@ int pong(const Options& o) {
   dds::Participant pp("exg/bench/pong");
   dds::Executor ex(pp);
   dds::Writer<T> out(pp, "exg/bench/pong", dds::QosProfile::command, kPingDepth);
-  dds::Reader<T> in(pp, ex, "exg/bench/ping", dds::QosProfile::command, [&](const T& m) { out.write(m); }, kPingDepth);
+  std::unique_ptr<dds::Reader<T>> in;
+  if constexpr (msg::Viewable<T>)
+    if (o.borrowed)
+      in = std::make_unique<dds::Reader<T>>(pp, ex, "exg/bench/ping", dds::QosProfile::command,
+                                            [&](dds::Borrowed<T>&& m) { out.write(*m); }, kPingDepth);
+  if (!in)
+    in = std::make_unique<dds::Reader<T>>(pp, ex, "exg/bench/ping", dds::QosProfile::command,
+                                          [&](const T& m) { out.write(m); }, kPingDepth);
   ex.start();
   std::this_thread::sleep_for(duration<double>(o.duration_s));
   return 0;
@@ -129,10 +140,18 @@ int sub(const Options& o) {
   dds::Executor ex(pp);
   std::atomic<int64_t> first_ns{0}, last_ns{0}, count{0};
   const auto now_ns = [] { return duration_cast<nanoseconds>(steady_clock::now().time_since_epoch()).count(); };
-  dds::Reader<T> in(pp, ex, "exg/bench/data", dds::QosProfile::command, [&](const T&) {
+  const auto arrived = [&] {
     last_ns = now_ns();
     if (count++ == 0) first_ns = last_ns.load();
-  }, data_depth(o));
+  };
+  std::unique_ptr<dds::Reader<T>> in;
+  if constexpr (msg::Viewable<T>)
+    if (o.borrowed)
+      in = std::make_unique<dds::Reader<T>>(pp, ex, "exg/bench/data", dds::QosProfile::command,
+                                            [&](dds::Borrowed<T>&&) { arrived(); }, data_depth(o));
+  if (!in)
+    in = std::make_unique<dds::Reader<T>>(pp, ex, "exg/bench/data", dds::QosProfile::command,
+                                          [&](const T&) { arrived(); }, data_depth(o));
   ex.start();
   for (const auto end = steady_clock::now() + duration<double>(o.duration_s); steady_clock::now() < end;) {
     std::this_thread::sleep_for(milliseconds(50));
@@ -144,6 +163,21 @@ int sub(const Options& o) {
   std::printf("size %zu samples %lld window %.3f s rate %.1f samples/s %.2f MB/s\n", o.size,
               static_cast<long long>(count.load()), window, rate, rate * o.size / 1e6);
   return count > 1 ? 0 : 1;
+}
+
+// Counts the clouds on exg/sim/points for --duration (in place, as perception takes
+// them, with its QoS): how many a perception process received over the same time.
+int count_clouds(const Options& o) {
+  dds::Participant pp("exg/bench/clouds");
+  dds::Executor ex(pp);
+  std::atomic<int64_t> count{0};
+  dds::Reader<msg::PointCloud> in(pp, ex, "exg/sim/points", dds::QosProfile::sensor,
+                                  [&](dds::Borrowed<msg::PointCloud>&&) { ++count; });
+  ex.start();
+  std::this_thread::sleep_for(duration<double>(o.duration_s));
+  ex.stop();
+  std::printf("clouds %lld\n", static_cast<long long>(count.load()));
+  return 0;
 }
 
 // The median over --duration of one copy of --size bytes between two buffers that
@@ -189,6 +223,8 @@ int main(int argc, char** argv) {
   const auto common = [&](CLI::App* c) {
     c->add_option("--duration", o.duration_s, "seconds to run")->capture_default_str();
     c->add_flag("--fixed", o.fixed, "use the fixed-size type of --size (shared-memory capable)");
+    c->add_flag("--borrowed", o.borrowed, "pong and sub take samples in place (dds::Borrowed); not with --fixed")
+        ->excludes("--fixed");
     c->add_option("--size", o.size, "payload bytes, as ddsperf counts them (>= 12)")
         ->capture_default_str()->check(CLI::Range(12, 1 << 26));
     return c;
@@ -199,6 +235,7 @@ int main(int argc, char** argv) {
   auto* pb = common(app.add_subcommand("pub", "publish as fast as flow control allows"));
   auto* sb = common(app.add_subcommand("sub", "receive and report the mean rate"));
   auto* mc = common(app.add_subcommand("memcpy", "this machine's copy bandwidth at --size (median GB/s)"));
+  auto* cc = common(app.add_subcommand("count-clouds", "count the clouds on exg/sim/points for --duration s"));
   CLI11_PARSE(app, argc, argv);
   try {
     if (po->parsed()) return with_type<Pong>(o);
@@ -206,6 +243,7 @@ int main(int argc, char** argv) {
     if (pb->parsed()) return with_type<Pub>(o);
     if (sb->parsed()) return with_type<Sub>(o);
     if (mc->parsed()) return copy_bandwidth(o);
+    if (cc->parsed()) return count_clouds(o);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "exg_bench_dds: %s\n", e.what());
     return 1;

@@ -3,13 +3,13 @@
 # under out/bench/ (bench/rows.hpp); exg_bench_table prints them together and merges
 # them into out/bench/bench.json. Medians throughout; a figure with a natural baseline
 # has it run in the same command, and the table gives the ratio.
-#   bash bench/run.sh [GROUP...]    groups: dds security sim perception sensor planners episode record bridge hosts cli (default: all)
+#   bash bench/run.sh [GROUP...]    groups: dds security cloud sim perception sensor planners episode record bridge hosts cli (default: all)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD=${BUILD:-build}
 OUT=${OUT:-out/bench}
 groups=("$@")
-[ ${#groups[@]} -gt 0 ] || groups=(dds security sim perception sensor planners episode record bridge hosts cli)
+[ ${#groups[@]} -gt 0 ] || groups=(dds security cloud sim perception sensor planners episode record bridge hosts cli)
 mkdir -p "$OUT"
 export CYCLONEDDS_URI=${CYCLONEDDS_URI:-file://$PWD/bringup/cyclonedds.xml}
 start=$(date +%s)
@@ -23,6 +23,7 @@ for g in "${groups[@]}"; do
   case $g in
     dds) BUILD=$BUILD bash bench/dds.sh "$rows" ;;
     security) BUILD=$BUILD bash bench/security.sh "$rows" ;;
+    cloud) BUILD=$BUILD bash bench/cloud_cpu.sh "$rows" ;;
     sim) "$BUILD/bin/exg_bench_sim" --json "$rows" >"$OUT/sim.log" 2>&1 ;;
     perception) "$BUILD/bin/exg_bench_perception" --json "$rows" >"$OUT/perception.log" 2>&1 ;;
     sensor) "$BUILD/bin/exg_bench_box_fit" --seeds 0:200 --json "$rows" >"$OUT/sensor.log" 2>&1 ;;
@@ -32,7 +33,7 @@ for g in "${groups[@]}"; do
     bridge) BUILD=$BUILD bash bench/bridge.sh "$rows" ;;
     hosts) BUILD=$BUILD bash bench/hosts.sh "$rows" ;;
     cli) BUILD=$BUILD bash bench/cli.sh "$rows" ;;
-    *) echo "bench: unknown group '$g' (dds security sim perception sensor planners episode record bridge hosts cli)" >&2; exit 2 ;;
+    *) echo "bench: unknown group '$g' (dds security cloud sim perception sensor planners episode record bridge hosts cli)" >&2; exit 2 ;;
   esac || echo "bench: $g failed (its output is above, or in $OUT/$g.log)" >&2
   echo "   $g: $(($(date +%s) - t0)) s" >&2
 done

@@ -56,8 +56,8 @@ class FoxgloveBridge : public component::Component {
     completed_ = json_channel("foxglove/completed", point_cloud_schema());
     scene_ = json_channel("foxglove/scene", scene_update_schema());
     tf_ = json_channel("foxglove/tf", frame_transforms_schema());
-    cloud_reader_ = make_reader<PointCloud>("exg/sim/points", dds::QosProfile::sensor, [this](const PointCloud& c) {
-      if (server_->subscribed(points_)) send(points_, c.header.stamp, point_cloud(c.header.stamp, c.points));
+    cloud_reader_ = make_reader<PointCloud>("exg/sim/points", dds::QosProfile::sensor, [this](dds::Borrowed<PointCloud>&& c) {
+      if (server_->subscribed(points_)) send(points_, c->header.stamp, point_cloud(c->header.stamp, c->points));
     });
     object_reader_ = make_reader<ObjectEstimate>("exg/perception/object", dds::QosProfile::state, [this](const ObjectEstimate& o) {
       if (server_->subscribed(completed_)) send(completed_, o.header.stamp, point_cloud(o.header.stamp, o.completed));

@@ -113,7 +113,7 @@ const FoxgloveSchema& frame_transforms_schema() {
   return s;
 }
 
-json point_cloud(const msg::Time& stamp, const std::vector<float>& xyz) {
+json point_cloud(const msg::Time& stamp, std::span<const float> xyz) {
   const std::string_view bytes(reinterpret_cast<const char*>(xyz.data()), xyz.size() * sizeof(float));
   return {{"timestamp", time_of(stamp)},
           {"frame_id", "world"},

@@ -4,6 +4,7 @@
 // (Foxglove's "json" encoding, bytes as base64) with JSON schemas; every frame is
 // "world" or a link's name. No DDS in here: the bridge component sends these.
 #pragma once
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -24,7 +25,7 @@ const FoxgloveSchema& scene_update_schema();
 const FoxgloveSchema& frame_transforms_schema();
 
 // Points x y z ... (float32, world frame) as a foxglove.PointCloud.
-nlohmann::json point_cloud(const msg::Time& stamp, const std::vector<float>& xyz);
+nlohmann::json point_cloud(const msg::Time& stamp, std::span<const float> xyz);
 // The fitted box, where the pose reasoner wants it with the grasps that would hold it
 // there (when `goal` is given and found), and the last planned path of the TCP (world
 // frame; none when empty).

@@ -47,10 +47,10 @@ class Perception : public component::Component {
     object_ = make_writer<msg::ObjectEstimate>("object", dds::QosProfile::state);
     service_ = make_service<PerceiveRequest, PerceiveReply>("perceive", [this](const PerceiveRequest& r) {
       if (state() != component::State::ACTIVE) throw std::runtime_error("perception is not active");
-      const PointCloud& cloud = r.cloud.points.empty() ? last_ : r.cloud;
-      msg::require_cloud(cloud, "cloud");
-      if (r.cloud.points.empty() && last_.points.empty())
+      if (r.cloud.points.empty() && !last_)
         throw PerceptionError("no cloud given and none received on " + resolve("points"));
+      const msg::View<PointCloud> cloud = r.cloud.points.empty() ? *last_ : msg::Traits<PointCloud>::view(r.cloud);
+      msg::require_cloud(cloud, "cloud");
       PerceiveReply rep;
       rep.object = estimate(cloud);
       rep.status.ok = true;
@@ -61,15 +61,18 @@ class Perception : public component::Component {
   }
 
   CallbackReturn on_activate() override {
-    points_ = make_reader<PointCloud>("points", dds::QosProfile::sensor, [this](const PointCloud& c) {
-                                        last_ = c;
-                                        if (!param<bool>("estimate_on_topic")) return;
-                                        try {
-                                          object_->write(estimate(c));
-                                        } catch (const PerceptionError& e) {
-                                          log().warn("cloud at {}.{:09d}: {}", c.header.stamp.sec, c.header.stamp.nanosec, e.what());
-                                        }
-                                      });
+    // Clouds are kept where DDS received them (the last one until the next comes),
+    // never copied: at 10 Hz a copy of each would be most of this process's work
+    // when it does not estimate on the topic.
+    points_ = make_reader<PointCloud>("points", dds::QosProfile::sensor, [this](dds::Borrowed<PointCloud>&& c) {
+      last_ = std::move(c);
+      if (!param<bool>("estimate_on_topic")) return;
+      try {
+        object_->write(estimate(*last_));
+      } catch (const PerceptionError& e) {
+        log().warn("cloud at {}.{:09d}: {}", last_->header.stamp.sec, last_->header.stamp.nanosec, e.what());
+      }
+    });
     return CallbackReturn::SUCCESS;
   }
   CallbackReturn on_deactivate() override {
@@ -77,6 +80,7 @@ class Perception : public component::Component {
     return CallbackReturn::SUCCESS;
   }
   CallbackReturn on_cleanup() override {
+    last_.reset();
     service_.reset();
     object_.reset();
     return CallbackReturn::SUCCESS;
@@ -96,7 +100,7 @@ class Perception : public component::Component {
     params_.max_points = static_cast<std::size_t>(param<int64_t>("max_points"));
   }
 
-  msg::ObjectEstimate estimate(const PointCloud& cloud) {
+  msg::ObjectEstimate estimate(const msg::View<PointCloud>& cloud) {
     PerceptionParams p = params_;
     std::vector<Eigen::Vector3d> origins;
     for (const auto& o : cloud.camera_origins) origins.emplace_back(o.x, o.y, o.z);
@@ -119,7 +123,7 @@ class Perception : public component::Component {
 
   PerceptionParams params_;
   double axial_noise_at_1m_m_ = 0;  // the sensor's; the noise at the bin follows from where the cloud's cameras are
-  PointCloud last_;
+  dds::Borrowed<PointCloud> last_;  // the last cloud received on the points topic
   std::unique_ptr<dds::Writer<msg::ObjectEstimate>> object_;
   std::unique_ptr<dds::Reader<PointCloud>> points_;
   std::unique_ptr<dds::Service<PerceiveRequest, PerceiveReply>> service_;

@@ -262,7 +262,7 @@ ObjectEstimate fit_box(const std::vector<float>& xyz, double floor_z, const Perc
   return est;
 }
 
-ObjectEstimate estimate_object(const std::vector<float>& xyz, const PerceptionParams& p) {
+ObjectEstimate estimate_object(std::span<const float> xyz, const PerceptionParams& p) {
   // RANSAC's "sample points too similar" chatter is expected on small faces.
   pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
   if (xyz.empty()) throw PerceptionError("the cloud is empty");

@@ -6,6 +6,7 @@
 // noise. Shapes that are not boxes fall back to extruding the visible points down to the
 // support plane. No DDS.
 #pragma once
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -58,7 +59,7 @@ class PerceptionError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-ObjectEstimate estimate_object(const std::vector<float>& xyz, const PerceptionParams& params = {});
+ObjectEstimate estimate_object(std::span<const float> xyz, const PerceptionParams& params = {});
 
 // Box fit alone, for points of one object on a floor at `floor_z`.
 ObjectEstimate fit_box(const std::vector<float>& xyz, double floor_z, const PerceptionParams& params = {});

@@ -128,6 +128,14 @@ class Component {
     return std::make_unique<dds::Reader<T>>(
         *participant_, executor_, declared(interfaces_.subscribe, resolve(topic), "subscribes"), qos, std::move(cb));
   }
+  // The same, handing each sample over in place (dds::Borrowed): for large messages.
+  template <class T>
+    requires msg::Viewable<T>
+  std::unique_ptr<dds::Reader<T>> make_reader(const std::string& topic, dds::QosProfile qos,
+                                              typename dds::Reader<T>::BorrowedCallback cb) {
+    return std::make_unique<dds::Reader<T>>(
+        *participant_, executor_, declared(interfaces_.subscribe, resolve(topic), "subscribes"), qos, std::move(cb));
+  }
   template <class Req, class Rep>
   std::unique_ptr<dds::Service<Req, Rep>> make_service(const std::string& name,
                                                        typename dds::Service<Req, Rep>::Handler h) {

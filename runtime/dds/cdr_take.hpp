@@ -1,7 +1,9 @@
-// Taking samples as CDR, for Reader<T>: each received sample is deserialised once,
-// from Cyclone's own received copy straight into the C++ message (the generated
-// Traits<T>::cdr_read), never through idlc's C struct.
+// Taking samples as CDR, for Reader<T>: each received sample is read from Cyclone's
+// own received copy, either deserialised once straight into the C++ message (the
+// generated Traits<T>::cdr_read), never through idlc's C struct, or viewed in place.
 #pragma once
+#include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <string>
 
@@ -9,14 +11,47 @@
 
 #include "exg/msg/cdr.hpp"
 
+struct ddsi_serdata;
+
 namespace exg::dds {
 
-// Takes every available sample of `reader` and calls read(CdrReader over its
-// payload) for each valid one, in order. Cyclone has validated the payload and put
-// it in this machine's byte order when it received it. A sample `read` refuses is
-// dropped with a warning naming `type_name`, `topic` and the reader's reason.
+// A taken sample's CDR bytes, in Cyclone's buffer: holding one keeps the bytes (a
+// reference on Cyclone's sample), so a view into them stays valid as long as it.
+// Move-only.
+class ReceivedCdr {
+ public:
+  explicit ReceivedCdr(ddsi_serdata* sample);  // takes a reference of its own
+  ~ReceivedCdr();
+  ReceivedCdr(ReceivedCdr&& o) noexcept;
+  ReceivedCdr& operator=(ReceivedCdr&& o) noexcept;
+  ReceivedCdr(const ReceivedCdr&) = delete;
+  ReceivedCdr& operator=(const ReceivedCdr&) = delete;
+
+  // Why the bytes are not a plain CDR sample; nullptr when they are.
+  const char* problem() const;
+  // A reader over the payload (after the encapsulation header); only when !problem().
+  msg::CdrReader reader() const;
+  size_t size() const { return size_; }
+
+ private:
+  void release();
+  ddsi_serdata* held_ = nullptr;
+  const uint8_t* bytes_ = nullptr;
+  size_t size_ = 0;
+};
+
+// Takes every available sample of `reader` and calls read(its bytes) for each valid
+// one, in order; `read` returns why it refused the sample, or nullptr. Cyclone has
+// validated the payload and put it in this machine's byte order when it received it.
+// A refused sample is dropped with a warning naming `type_name`, `topic` and the
+// reason. `read` may move the bytes away to keep them.
 // @throws DdsError when the take fails; whatever `read` throws (every sample taken
 // is released first).
+void take_cdr(dds_entity_t reader, const std::string& topic, const char* type_name,
+              const std::function<const char*(ReceivedCdr&)>& read);
+
+// The same, for a reader that deserialises: `read` gets a CdrReader over each
+// payload and returns whether it took the sample.
 void take_cdr(dds_entity_t reader, const std::string& topic, const char* type_name,
               const std::function<bool(msg::CdrReader&)>& read);
 

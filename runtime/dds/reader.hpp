@@ -1,6 +1,8 @@
 // Typed DDS reader. With a callback and an executor, the callback runs on the
 // executor's thread for every valid sample; without, take() polls. Samples are read
-// from their CDR straight into the C++ message (exg/msg/cdr.hpp).
+// from their CDR straight into the C++ message (exg/msg/cdr.hpp), or, for a callback
+// that takes a Borrowed<T>, viewed where Cyclone received them, with no copy of their
+// sequences of numbers (types with a View: clouds, object estimates).
 #pragma once
 #include <array>
 #include <functional>
@@ -9,6 +11,7 @@
 #include <vector>
 
 #include "exg/msg/types.hpp"
+#include "runtime/dds/borrowed.hpp"
 #include "runtime/dds/cdr_take.hpp"
 #include "runtime/dds/error.hpp"
 #include "runtime/dds/executor.hpp"
@@ -22,6 +25,7 @@ class Reader {
  public:
   using Tr = exg::msg::Traits<T>;
   using Callback = std::function<void(const T&)>;
+  using BorrowedCallback = std::function<void(Borrowed<T>&&)>;  // keep it by moving it away
 
   Reader(Participant& participant, const std::string& topic, QosProfile profile, int depth = 0)
       : topic_name_(topic) {
@@ -38,6 +42,22 @@ class Reader {
     executor_ = &executor;
     condition_ = check(dds_create_readcondition(handle_, DDS_ANY_STATE), "creating read condition");
     callback_id_ = executor.add_condition(condition_, [this, cb = std::move(on_message)] { take_each(cb); });
+  }
+
+  Reader(Participant& participant, Executor& executor, const std::string& topic, QosProfile profile,
+         BorrowedCallback on_sample, int depth = 0)
+    requires msg::Viewable<T>
+      : Reader(participant, topic, profile, depth) {
+    executor_ = &executor;
+    condition_ = check(dds_create_readcondition(handle_, DDS_ANY_STATE), "creating read condition");
+    callback_id_ = executor.add_condition(condition_, [this, cb = std::move(on_sample)] {
+      take_cdr(handle_, topic_name_, Tr::type_name, [&](ReceivedCdr& bytes) -> const char* {
+        Borrowed<T> sample;
+        if (const char* why = sample.read(bytes)) return why;
+        cb(std::move(sample));
+        return nullptr;
+      });
+    });
   }
 
   ~Reader() {

@@ -5,6 +5,8 @@
 #include <thread>
 #include <vector>
 
+#include <dds/ddsc/dds_loan_api.h>
+
 #include "exg/msg/types.hpp"
 #include "runtime/dds/error.hpp"
 #include "runtime/dds/participant.hpp"
@@ -25,6 +27,10 @@ class Writer {
     handle_ = check(dds_create_writer(participant.handle(), participant.topic(topic, Tr::descriptor()), qos.get(),
                                       nullptr),
                     "creating writer on '" + topic + "'");
+    // Cyclone lends fixed-size types' samples in shared memory when iceoryx carries the
+    // topic (bench/cyclonedds-shm.xml): the message is then built in the chunk the
+    // readers get, with no copy on the way.
+    loans_ = (Tr::descriptor()->m_flagset & DDS_TOPIC_FIXED_SIZE) != 0 && dds_is_loan_available(handle_);
   }
   ~Writer() { dds_delete(handle_); }
   Writer(const Writer&) = delete;
@@ -32,9 +38,29 @@ class Writer {
 
   // @throws DdsError when the write fails (e.g. a reliable write blocked past its timeout).
   void write(const T& msg) {
+    if (loans_) {
+      void* sample = nullptr;
+      if (const dds_return_t rc = dds_loan_sample(handle_, &sample); rc < 0)
+        throw DdsError("loaning a sample to write to '" + topic_name_ + "'", rc);
+      exg::msg::Arena arena;  // a fixed-size type has nothing to alias
+      Tr::to_c(msg, *static_cast<typename Tr::C*>(sample), arena);
+      if (const dds_return_t rc = dds_write(handle_, sample); rc < 0) throw DdsError("writing to '" + topic_name_ + "'", rc);
+      return;
+    }
     exg::msg::Arena arena;
     typename Tr::C c;
     Tr::to_c(msg, c, arena);
+    if (const dds_return_t rc = dds_write(handle_, &c); rc < 0) throw DdsError("writing to '" + topic_name_ + "'", rc);
+  }
+
+  // Writes a message's View as it is (a received Borrowed<T> passed on, a cloud
+  // filtered in place): serialised straight from the bytes it views.
+  void write(const msg::View<T>& view)
+    requires msg::Viewable<T>
+  {
+    exg::msg::Arena arena;
+    typename Tr::C c;
+    Tr::to_c(view, c, arena);
     if (const dds_return_t rc = dds_write(handle_, &c); rc < 0) throw DdsError("writing to '" + topic_name_ + "'", rc);
   }
 
@@ -73,6 +99,7 @@ class Writer {
  private:
   std::string topic_name_;
   dds_entity_t handle_;
+  bool loans_ = false;  // samples are lent by Cyclone (shared memory), see the constructor
 };
 
 }  // namespace exg::dds

@@ -3,16 +3,44 @@
 // type, the second whether the payload is XCDR2, the rest is the payload. Any input
 // is either refused with a reason or read into a message that writes, reads and
 // writes again as the same bytes; a crash, an overread or an allocation past the
-// sample's size is a bug.
+// sample's size is a bug. Types with a View are also viewed in place (from an 8-aligned
+// copy, as Cyclone hands payloads over): the view is refused exactly when the read is
+// (or for an element misaligned in memory, which XCDR2 allows) and copies to the same bytes.
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <memory>
 #include <vector>
 
 #include "exg/msg/examples.hpp"  // EXG_MSG_FOR_EACH_STRUCT
 
 namespace {
+
+[[noreturn]] void fail(const char* type, const char* what) {
+  std::fprintf(stderr, "%s: %s\n", type, what);
+  std::abort();
+}
+
+// Viewed in place: agrees with cdr_read (`read`, the bytes it wrote back or nullptr).
+template <class T>
+void check_view(const uint8_t* data, size_t size, bool xcdr2, const std::vector<uint8_t>* read) {
+  using Tr = exg::msg::Traits<T>;
+  std::vector<uint64_t> aligned(size / 8 + 1);
+  if (size > 0) std::memcpy(aligned.data(), data, size);
+  exg::msg::CdrReader r(reinterpret_cast<const uint8_t*>(aligned.data()), size, xcdr2);
+  exg::msg::View<T> view;
+  if (!Tr::cdr_read_view(r, view)) {
+    if (!r.error()) fail(Tr::type_name, "view refused without a reason");
+    if (read && std::strstr(r.error(), "aligned") == nullptr) fail(Tr::type_name, "view refused what the read took");
+    return;
+  }
+  if (!read) fail(Tr::type_name, "view took what the read refused");
+  std::vector<uint8_t> bytes;
+  exg::msg::CdrWriter w(bytes, xcdr2);
+  Tr::cdr_write(w, Tr::message(view));
+  if (bytes != *read) fail(Tr::type_name, "the view does not copy to what was read");
+}
 
 template <class T>
 void check(const uint8_t* data, size_t size, bool xcdr2) {
@@ -23,6 +51,7 @@ void check(const uint8_t* data, size_t size, bool xcdr2) {
       std::fprintf(stderr, "%s: refused without a reason\n", exg::msg::Traits<T>::type_name);
       std::abort();
     }
+    if constexpr (exg::msg::Viewable<T>) check_view<T>(data, size, xcdr2, nullptr);
     return;
   }
   // Written, read and written again: the same bytes (bytes, not ==, as a NaN read
@@ -42,6 +71,7 @@ void check(const uint8_t* data, size_t size, bool xcdr2) {
     std::fprintf(stderr, "%s: what was read does not write back as itself\n", exg::msg::Traits<T>::type_name);
     std::abort();
   }
+  if constexpr (exg::msg::Viewable<T>) check_view<T>(data, size, xcdr2, &once);
 }
 
 using Check = void (*)(const uint8_t*, size_t, bool);

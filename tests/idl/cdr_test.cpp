@@ -5,7 +5,9 @@
 // refused with a reason.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <memory>
+#include <string>
 
 #include <dds/dds.h>
 #include <dds/ddsi/ddsi_serdata.h>
@@ -77,6 +79,18 @@ void check_type(dds_entity_t participant, const char* name) {
     CdrReader r(theirs.data() + 4, theirs.size() - 4);
     ASSERT_TRUE(Traits<T>::cdr_read(r, *back)) << r.error();
     EXPECT_TRUE(*back == *v) << "idlc's bytes did not read back as the message";
+
+    if constexpr (Viewable<T>) {
+      // Viewed in place, as Cyclone hands a received payload over: 8-aligned.
+      std::vector<uint64_t> aligned((theirs.size() - 4 + 7) / 8);
+      std::memcpy(aligned.data(), theirs.data() + 4, theirs.size() - 4);
+      const auto* payload = reinterpret_cast<const uint8_t*>(aligned.data());
+      View<T> view;
+      CdrReader vr(payload, theirs.size() - 4);
+      ASSERT_TRUE(Traits<T>::cdr_read_view(vr, view)) << vr.error();
+      EXPECT_TRUE(Traits<T>::message(view) == *v) << "the view of idlc's bytes is not the message";
+      EXPECT_TRUE(Traits<T>::message(Traits<T>::view(*v)) == *v) << "the view of a message is not the message";
+    }
   }
 }
 
@@ -110,6 +124,42 @@ TEST(Cdr, EveryTruncationIsRefusedWithAReason) {
     EXPECT_FALSE(Traits<PointCloud>::cdr_read(r, back)) << n << " of " << bytes.size() << " bytes read";
     EXPECT_NE(r.error(), nullptr);
   }
+}
+
+TEST(Cdr, AViewPointsIntoThePayloadAndRefusesEveryTruncation) {
+  PointCloud c;
+  uint32_t k = 3;
+  fill_example(c, k);
+  const auto bytes = payload_of(c);
+  std::vector<uint64_t> aligned((bytes.size() + 7) / 8);
+  std::memcpy(aligned.data(), bytes.data(), bytes.size());
+  const auto* payload = reinterpret_cast<const uint8_t*>(aligned.data());
+  View<PointCloud> view;
+  CdrReader r(payload, bytes.size());
+  ASSERT_TRUE(Traits<PointCloud>::cdr_read_view(r, view)) << r.error();
+  ASSERT_FALSE(view.points.empty());
+  const auto* at = reinterpret_cast<const uint8_t*>(view.points.data());
+  EXPECT_TRUE(at > payload && at + view.points.size_bytes() <= payload + bytes.size()) << "the points were copied";
+  for (size_t n = 0; n < bytes.size(); ++n) {
+    View<PointCloud> back;
+    CdrReader t(payload, n);
+    EXPECT_FALSE(Traits<PointCloud>::cdr_read_view(t, back)) << n << " of " << bytes.size() << " bytes read";
+    EXPECT_NE(t.error(), nullptr);
+  }
+}
+
+TEST(Cdr, AViewOfAMisalignedPayloadIsRefusedNotReadThroughAMisalignedPointer) {
+  PointCloud c;
+  c.points = {1, 2, 3};
+  const auto bytes = payload_of(c);
+  std::vector<uint64_t> aligned(bytes.size() / 8 + 2);
+  auto* odd = reinterpret_cast<uint8_t*>(aligned.data()) + 1;  // floats at an odd address
+  std::memcpy(odd, bytes.data(), bytes.size());
+  View<PointCloud> view;
+  CdrReader r(odd, bytes.size());
+  EXPECT_FALSE(Traits<PointCloud>::cdr_read_view(r, view));
+  ASSERT_NE(r.error(), nullptr);
+  EXPECT_NE(std::string(r.error()).find("aligned"), std::string::npos) << r.error();
 }
 
 TEST(Cdr, ForgedCountsBooleansEnumsAndStringsAreRefused) {

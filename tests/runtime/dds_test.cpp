@@ -3,6 +3,8 @@
 
 #include <atomic>
 #include <future>
+#include <mutex>
+#include <vector>
 
 #include "runtime/dds/error.hpp"
 #include "runtime/dds/service.hpp"
@@ -60,6 +62,50 @@ TEST(Dds, TakeEachReusesOneMessageWithoutLeftovers) {
   EXPECT_EQ(got[0].second, a.data);
   EXPECT_EQ(got[1].first, 2u);
   EXPECT_EQ(got[1].second, b.data);
+}
+
+TEST(Dds, BorrowedSamplesAreViewedInPlaceAndStayValidWhileKept) {
+  Participant pp("dds_test");
+  Executor ex(pp);
+  std::mutex m;
+  std::vector<Borrowed<exg::msg::PointCloud>> kept;
+  Reader<exg::msg::PointCloud> r(pp, ex, "exg/test/clouds", QosProfile::command,
+                                 [&](Borrowed<exg::msg::PointCloud>&& c) {
+                                   EXPECT_TRUE(static_cast<bool>(c));
+                                   std::lock_guard lock(m);
+                                   kept.push_back(std::move(c));
+                                 });
+  ex.start();
+  Writer<exg::msg::PointCloud> w(pp, "exg/test/clouds", QosProfile::command);
+  ASSERT_TRUE(w.wait_for_readers(1, 5s));
+  // Sizes from empty to a fused scene's (fragmented across many datagrams).
+  std::vector<exg::msg::PointCloud> sent(4);
+  const size_t floats[] = {0, 3, 30'000, 171'000};
+  for (size_t i = 0; i < sent.size(); ++i) {
+    sent[i].header.frame_id = "world";
+    sent[i].header.stamp.sec = static_cast<int32_t>(i);
+    for (size_t j = 0; j < floats[i]; ++j) sent[i].points.push_back(static_cast<float>(i * 1000003 + j) * 0.5f);
+    sent[i].normals = std::vector<float>(sent[i].points.rbegin(), sent[i].points.rend());
+    sent[i].camera_origins = {{0.1 * static_cast<double>(i), 0.2, 0.3}};
+    w.write(sent[i]);
+  }
+  ASSERT_TRUE(eventually([&] {
+    std::lock_guard lock(m);
+    return kept.size() == sent.size();
+  }));
+  ex.stop();
+  // Every view is still its sample after the later ones arrived and the callbacks returned.
+  for (size_t i = 0; i < sent.size(); ++i) {
+    SCOPED_TRACE(i);
+    EXPECT_TRUE(exg::msg::Traits<exg::msg::PointCloud>::message(*kept[i]) == sent[i]);
+  }
+  Borrowed<exg::msg::PointCloud> moved = std::move(kept[3]);
+  EXPECT_TRUE(static_cast<bool>(moved));
+  EXPECT_EQ(moved->points.size(), floats[3]);
+  EXPECT_EQ(moved->points.back(), sent[3].points.back());
+  moved.reset();
+  EXPECT_FALSE(static_cast<bool>(moved));
+  EXPECT_TRUE(moved->points.empty());
 }
 
 TEST(Dds, StateQosGivesLateJoinersTheLastValue) {

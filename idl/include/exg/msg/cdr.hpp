@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <span>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -151,14 +152,24 @@ class CdrReader {
     }
     return true;
   }
-  // Where the next value would be read, aligned for a `P` (a view's start).
+  // A sequence read in place: `v` views the payload's bytes (valid while they are),
+  // nothing is copied. Cyclone's received samples start their payload 8-aligned, so
+  // XCDR1's alignment makes every element aligned in memory too; a payload that is not
+  // (XCDR2's 8-byte values at 4) is refused rather than read through a misaligned pointer.
   template <class P>
-  const uint8_t* peek_array(size_t n) {
-    if (n == 0) return p_ + pos_;
-    if (!align(sizeof(P)) || !have(n * sizeof(P))) return nullptr;
+  bool get_span(std::span<const P>& v) {
+    uint32_t n = 0;
+    if (!get_count(n, sizeof(P))) return false;
+    if (n == 0) {
+      v = {};
+      return true;
+    }
+    if (!align(sizeof(P)) || !have(size_t{n} * sizeof(P))) return false;
     const uint8_t* at = p_ + pos_;
-    pos_ += n * sizeof(P);
-    return at;
+    if (reinterpret_cast<uintptr_t>(at) % alignof(P) != 0) return fail("a sequence not aligned in memory for a view");
+    v = {reinterpret_cast<const P*>(at), n};
+    pos_ += size_t{n} * sizeof(P);
+    return true;
   }
 
   size_t position() const { return pos_; }

@@ -41,7 +41,29 @@ void release_outgrown(V& v) {
 //   static const dds_topic_descriptor_t* descriptor();
 //   static void to_c(const T&, C&, Arena&);  // C aliases T and arena: keep both alive
 //   static void from_c(const C&, T&);
+//   static void cdr_write(CdrWriter&, const T&);  static bool cdr_read(CdrReader&, T&);
+// and, where T has a sequence of numbers (a cloud's points), a View: T with those
+// sequences as std::span over bytes owned elsewhere, and
+//   static bool cdr_read_view(CdrReader&, View&);  static View view(const T&);
 template <class T>
 struct Traits;
+
+// Types that have a View (runtime/dds hands received ones over as dds::Borrowed<T>).
+template <class T>
+concept Viewable = requires { typename Traits<T>::View; };
+// View<T>: Traits<T>::View, or for a type without one an empty placeholder nothing
+// converts to (so that a declaration naming View<T> stays well-formed for every T).
+template <class T>
+struct NoView {};
+template <class T>
+struct ViewOf {
+  using type = NoView<T>;
+};
+template <Viewable T>
+struct ViewOf<T> {
+  using type = typename Traits<T>::View;
+};
+template <class T>
+using View = typename ViewOf<T>::type;
 
 }  // namespace exg::msg

@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -47,7 +48,7 @@ inline void require_size(const Vector3& s, const std::string& what) {
 }
 
 // x y z triples. `finite_only`: false lets a sensor's NaN (no return) through.
-inline void require_points(const std::vector<float>& xyz, const std::string& what, bool finite_only = true) {
+inline void require_points(std::span<const float> xyz, const std::string& what, bool finite_only = true) {
   if (xyz.size() % 3 != 0) detail::invalid(what, "must hold x y z triples (got " + std::to_string(xyz.size()) + " floats)");
   if (xyz.size() / 3 > kMaxCloudPoints)
     detail::invalid(what, "has " + std::to_string(xyz.size() / 3) + " points; at most " +
@@ -58,7 +59,7 @@ inline void require_points(const std::vector<float>& xyz, const std::string& wha
 }
 
 // Normals: empty, or one finite vector per point.
-inline void require_normals(const std::vector<float>& normals, const std::vector<float>& xyz, const std::string& what) {
+inline void require_normals(std::span<const float> normals, std::span<const float> xyz, const std::string& what) {
   if (normals.empty()) return;
   if (normals.size() != xyz.size())
     detail::invalid(what, "must have one normal per point (" + std::to_string(normals.size() / 3) + " normals, " +
@@ -67,11 +68,12 @@ inline void require_normals(const std::vector<float>& normals, const std::vector
     if (!std::isfinite(v)) detail::invalid(what, "must be finite (a NaN or Inf component)");
 }
 
-inline void require_cloud(const PointCloud& c, const std::string& what) {
+inline void require_cloud(const View<PointCloud>& c, const std::string& what) {
   require_points(c.points, what + ".points", /*finite_only=*/false);
   if (!c.normals.empty() && c.normals.size() != c.points.size())
     detail::invalid(what + ".normals", "must be empty or have one normal per point");
 }
+inline void require_cloud(const PointCloud& c, const std::string& what) { require_cloud(Traits<PointCloud>::view(c), what); }
 
 // An object as perception reports it: the fitted box and its point sets.
 inline void require_object(const ObjectEstimate& o, const std::string& what = "object") {
