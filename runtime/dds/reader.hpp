@@ -4,7 +4,6 @@
 // that takes a Borrowed<T>, viewed where Cyclone received them, with no copy of their
 // sequences of numbers (types with a View: clouds, object estimates).
 #pragma once
-#include <array>
 #include <functional>
 #include <memory>
 #include <string>
@@ -120,32 +119,27 @@ class Reader {
   // read, and converting one is a single copy either way.
   static bool fixed_size() { return (Tr::descriptor()->m_flagset & DDS_TOPIC_FIXED_SIZE) != 0; }
 
-  // Calls f(C struct) for every available valid sample, in order.
+  // Calls f(C struct) for every available valid sample, in order. Each is taken into
+  // one C struct the reader keeps (a fixed-size type has no pointers to free): taking
+  // Cyclone's loans instead costs a copy into its loan buffer and clearing that buffer
+  // on return, three passes over a sample where this is one.
   template <class F>
   void take_c(F&& f) {
-    constexpr int kBatch = 16;
+    if (!c_scratch_) c_scratch_ = std::make_unique<typename Tr::C>();
+    void* buffer = c_scratch_.get();
     while (true) {
-      std::array<void*, kBatch> samples{};
-      std::array<dds_sample_info_t, kBatch> infos;
-      const dds_return_t n = dds_take(handle_, samples.data(), infos.data(), kBatch, kBatch);
+      dds_sample_info_t info;
+      const dds_return_t n = dds_take(handle_, &buffer, &info, 1, 1);
       if (n < 0) throw DdsError("taking from '" + topic_name_ + "'", n);
-      struct Loan {  // returned also when f throws
-        dds_entity_t reader;
-        std::array<void*, kBatch>& s;
-        dds_return_t n;
-        ~Loan() {
-          if (n > 0) dds_return_loan(reader, s.data(), n);
-        }
-      } loan{handle_, samples, n};
-      for (dds_return_t i = 0; i < n; ++i)
-        if (infos[static_cast<size_t>(i)].valid_data) f(*static_cast<const typename Tr::C*>(samples[static_cast<size_t>(i)]));
-      if (n < kBatch) return;
+      if (n == 0) return;
+      if (info.valid_data) f(static_cast<const typename Tr::C&>(*c_scratch_));
     }
   }
 
   std::string topic_name_;
   dds_entity_t handle_;
   std::unique_ptr<T> scratch_;
+  std::unique_ptr<typename Tr::C> c_scratch_;  // fixed-size types' samples are taken into it
   dds_entity_t condition_ = 0;
   Executor* executor_ = nullptr;
   uint64_t callback_id_ = 0;
