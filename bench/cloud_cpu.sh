@@ -1,28 +1,32 @@
 #!/usr/bin/env bash
-# CPU per received cloud in perception's process, the sim publishing fused clouds at
-# 10 Hz from another process (`make bench`'s `cloud` group). Perception runs with
-# estimate_on_topic false (what a cloud costs to receive and keep: the DDS path) and
-# true (received and estimated). The CPU is the sum of the process's threads' on-CPU
-# time (/proc/PID/task/*/schedstat, in ns) over WINDOW seconds after WARMUP, divided by
-# the clouds a counter with perception's QoS received in that time (the sim renders
-# three cameras per cloud and may fall short of 10 Hz on a loaded machine); median of
+# CPU per received cloud in perception's process at 10 Hz (`make bench`'s `cloud`
+# group). The sim renders one fused scene (three cameras, about 57 000 points with
+# normals), `exg_bench_dds cloud-source` writes it again at 10 Hz on exg/bench/points
+# (the sim's software rendering alone does not keep 10 Hz on two cores), and
+# perception, remapped to it, runs with estimate_on_topic false (what a cloud costs to
+# receive and keep: the DDS path) and true (received and estimated). The CPU is the
+# sum of perception's threads' on-CPU time (/proc/PID/task/*/schedstat, ns) over the
+# last WINDOW seconds of the stream, divided by the clouds written in them; median of
 # ROUNDS rounds.
 #   bash bench/cloud_cpu.sh [ROWS.jsonl]
 # BASE_BUILD=DIR runs the same with another build's perception (a build of an earlier
-# commit, e.g. `git worktree add /tmp/base COMMIT` built there), the two taking turns
-# in the same command, and gives the ratio; without it the rows have no baseline.
+# commit: `git worktree add /tmp/base COMMIT`, built there), the two taking turns in
+# the same command, and gives the ratio; without it the rows have no baseline. Ours
+# runs as bringup/sim.yaml runs perception (EXG_MALLOC_MMAP_THRESHOLD=adaptive: freed
+# large blocks reused), and again with the container's default threshold, whose page
+# faults are most of what receiving a cloud costs.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD=${BUILD:-build}
 ROWS=${1:-/dev/null}
 ROUNDS=${ROUNDS:-3}
-WARMUP=${WARMUP:-4}
-WINDOW=${WINDOW:-10}
+WARMUP=${WARMUP:-3}
+WINDOW=${WINDOW:-8}
 RATE=10
 export EXG_DOMAIN=${EXG_DOMAIN:-78}
 export CYCLONEDDS_URI=${CYCLONEDDS_URI:-file://$PWD/bringup/cyclonedds.xml}
 GROUP=cloud
-exg=$BUILD/bin/exg_bench_dds  # dds_common.sh's row helpers want it set
+exg=$BUILD/bin/exg_bench_dds
 # shellcheck source=bench/dds_common.sh
 source bench/dds_common.sh
 
@@ -32,42 +36,52 @@ on_cpu_ns() {  # PID: on-CPU time of all its threads, ns
 
 # BUILD_DIR ESTIMATE: one round, perception's CPU per cloud in ms
 per_cloud_ms() {
-  local build=$1 estimate=$2
-  "$BUILD/bin/exg_container" -n bench_sim \
-    --spec "[{type: sim::Sim, name: sim, state: active, params: {publish_rate_hz: $RATE}}]" >/dev/null 2>&1 &
-  local sim=$!
-  LD_LIBRARY_PATH=$build/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH} EXG_PLUGIN_PATH=$build/lib/exg_plugins \
+  local build=$1 estimate=$2 threshold=${3:-} log
+  log=$(mktemp)
+  EXG_MALLOC_MMAP_THRESHOLD=$threshold LD_LIBRARY_PATH=$build/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH} EXG_PLUGIN_PATH=$build/lib/exg_plugins \
     "$build/bin/exg_container" -n bench_perception \
-    --spec "[{type: perception::Perception, name: perception, state: active, params: {estimate_on_topic: $estimate}}]" \
-    >/dev/null 2>&1 &
+    --spec "[{type: perception::Perception, name: perception, state: active,
+              params: {estimate_on_topic: $estimate}, remaps: {points: exg/bench/points}}]" >/dev/null 2>&1 &
   local perception=$!
+  "$BUILD/bin/exg_container" -n bench_sim \
+    --spec "[{type: sim::Sim, name: sim, state: active, params: {publish_rate_hz: 1}}]" >/dev/null 2>&1 &
+  local sim=$!
+  "$exg" cloud-source --rate $RATE --duration $((WARMUP + WINDOW)) --window "$WINDOW" >"$log" &
+  local source=$!
+  # once the source has its cloud (it says "streaming"), the sim stops: its rendering
+  # would share the two cores with what is measured
+  until grep -q streaming "$log"; do
+    kill -0 $source 2>/dev/null || break
+    sleep 0.1
+  done
+  stop $sim
   sleep "$WARMUP"
   local a b n
   a=$(on_cpu_ns $perception)
-  n=$("$exg" count-clouds --duration "$WINDOW" | grep -o 'clouds [0-9]*' | grep -o '[0-9]*' || echo 0)
+  wait $source || true
   b=$(on_cpu_ns $perception)
   stop $perception
-  stop $sim
+  n=$(grep -o 'clouds-in-window [0-9]*' "$log" | grep -o '[0-9]*' || echo 0)
+  rm -f "$log"
   awk -v a="$a" -v b="$b" -v n="$n" 'BEGIN { if (b > a && n > 0) printf "%.3f\n", (b - a) / 1e6 / n; else print "NaN" }'
 }
-receive_base() { per_cloud_ms "$BASE_BUILD" false; }
-receive_ours() { per_cloud_ms "$BUILD" false; }
-estimate_base() { per_cloud_ms "$BASE_BUILD" true; }
-estimate_ours() { per_cloud_ms "$BUILD" true; }
-
 echo "cloud: perception's CPU per cloud at $RATE Hz ($ROUNDS rounds of ${WINDOW} s)" >&2
-for mode in receive estimate; do
+for estimate in false true; do
   what="received"
-  [ $mode = estimate ] && what="received and estimated"
-  if [ -n "${BASE_BUILD:-}" ]; then
-    take_turns "$ROUNDS" ${mode}_base ${mode}_ours ""
-    row "perception CPU per cloud, $what" "$ours" ms "$BASE_BUILD" "$base" ratio_max 0.5
-    echo "  $what: $ours ms per cloud, baseline ($BASE_BUILD) $base ms" >&2
-  else
-    vals=()
-    for _ in $(seq "$ROUNDS"); do vals+=("$(${mode}_ours)"); done
-    ours=$(printf '%s\n' "${vals[@]}" | { grep -v NaN || true; } | median)
-    row "perception CPU per cloud, $what" "$ours" ms "" NaN "" "" "no baseline: BASE_BUILD names one"
-    echo "  $what: $ours ms per cloud" >&2
-  fi
+  [ $estimate = true ] && what="received and estimated"
+  base=() adaptive=() fixed=()
+  for _ in $(seq "$ROUNDS"); do  # taking turns, so that all see the same background load
+    [ -n "${BASE_BUILD:-}" ] && base+=("$(per_cloud_ms "$BASE_BUILD" $estimate)")
+    adaptive+=("$(per_cloud_ms "$BUILD" $estimate adaptive)")
+    fixed+=("$(per_cloud_ms "$BUILD" $estimate)")
+  done
+  m() { printf '%s\n' "$@" | { grep -v NaN || true; } | median; }
+  b=NaN
+  [ -n "${BASE_BUILD:-}" ] && b=$(m "${base[@]}")
+  a=$(m "${adaptive[@]}") f=$(m "${fixed[@]}")
+  note="no baseline: BASE_BUILD names one"
+  [ -n "${BASE_BUILD:-}" ] && note=""
+  row "perception CPU per cloud at $RATE Hz, $what (as bringup/sim.yaml)" "$a" ms "${BASE_BUILD:-}" "$b" ratio_max 0.5 "$note"
+  row "perception CPU per cloud at $RATE Hz, $what (default mmap threshold)" "$f" ms "${BASE_BUILD:-}" "$b" "" "" "$note"
+  echo "  $what: $a ms per cloud as bringup/sim.yaml, $f ms at the default threshold; baseline ${BASE_BUILD:-none} $b ms" >&2
 done

@@ -4,7 +4,7 @@
 //   exg_bench_dds ping --size N           send one ping, wait for its echo, repeat; median
 //   exg_bench_dds sub                     count what arrives; mean rate from first to last
 //   exg_bench_dds pub --size N            publish as fast as flow control allows (batched, as ddsperf)
-//   exg_bench_dds count-clouds            count the sim's clouds (bench/cloud_cpu.sh)
+//   exg_bench_dds cloud-source --rate R   the sim's first cloud, again and again (bench/cloud_cpu.sh)
 // --size is the serialized payload as ddsperf counts it (sequence number and length
 // included, at least 12). --fixed uses the fixed-size type of that size instead of a
 // sequence (12, 65536, 409600 or 4194304), which Cyclone can carry over iceoryx
@@ -17,6 +17,7 @@
 #include <cstdio>
 #include <cstring>
 #include <memory>
+#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -36,6 +37,7 @@ struct Options {
   bool fixed = false;
   bool borrowed = false;
   double duration_s = 3, warmup_s = 0.5;
+  double rate_hz = 10, window_s = 1;  // cloud-source
 };
 
 // ddsperf's ping/pong QoS: reliable, keep last 1. Throughput: reliable, keep all
@@ -165,18 +167,49 @@ int sub(const Options& o) {
   return count > 1 ? 0 : 1;
 }
 
-// Counts the clouds on exg/sim/points for --duration (in place, as perception takes
-// them, with its QoS): how many a perception process received over the same time.
-int count_clouds(const Options& o) {
+// The sim's first cloud on exg/sim/points, then written again on exg/bench/points at
+// --rate for --duration (each with the next stamp): a steady stream of a real fused
+// scene at a rate the sim's three software-rendered cameras cannot keep on two cores.
+// Prints how many it wrote in the last --window seconds (bench/cloud_cpu.sh measures
+// perception over that window).
+int cloud_source(const Options& o) {
   dds::Participant pp("exg/bench/clouds");
   dds::Executor ex(pp);
-  std::atomic<int64_t> count{0};
+  std::mutex m;
+  dds::Borrowed<msg::PointCloud> first;
   dds::Reader<msg::PointCloud> in(pp, ex, "exg/sim/points", dds::QosProfile::sensor,
-                                  [&](dds::Borrowed<msg::PointCloud>&&) { ++count; });
+                                  [&](dds::Borrowed<msg::PointCloud>&& c) {
+                                    std::lock_guard lock(m);
+                                    if (!first) first = std::move(c);
+                                  });
   ex.start();
-  std::this_thread::sleep_for(duration<double>(o.duration_s));
+  msg::PointCloud cloud;
+  for (const auto deadline = steady_clock::now() + seconds(30);; std::this_thread::sleep_for(milliseconds(20))) {
+    std::lock_guard lock(m);
+    if (first) {
+      cloud = msg::Traits<msg::PointCloud>::message(*first);
+      break;
+    }
+    if (steady_clock::now() > deadline) {
+      std::fprintf(stderr, "cloud-source: no cloud on exg/sim/points in 30 s\n");
+      return 1;
+    }
+  }
   ex.stop();
-  std::printf("clouds %lld\n", static_cast<long long>(count.load()));
+  dds::Writer<msg::PointCloud> out(pp, "exg/bench/points", dds::QosProfile::sensor);
+  const auto period = duration_cast<steady_clock::duration>(duration<double>(1.0 / o.rate_hz));
+  const auto start = steady_clock::now(), end = start + duration_cast<steady_clock::duration>(duration<double>(o.duration_s));
+  const auto window_start = end - duration_cast<steady_clock::duration>(duration<double>(o.window_s));
+  int64_t in_window = 0;
+  std::printf("streaming\n");
+  std::fflush(stdout);
+  for (auto next = start; next < end; next += period) {
+    std::this_thread::sleep_until(next);
+    cloud.header.stamp.nanosec += 1;
+    out.write(cloud);
+    if (next >= window_start) ++in_window;
+  }
+  std::printf("points %zu clouds-in-window %lld\n", cloud.points.size() / 3, static_cast<long long>(in_window));
   return 0;
 }
 
@@ -235,7 +268,9 @@ int main(int argc, char** argv) {
   auto* pb = common(app.add_subcommand("pub", "publish as fast as flow control allows"));
   auto* sb = common(app.add_subcommand("sub", "receive and report the mean rate"));
   auto* mc = common(app.add_subcommand("memcpy", "this machine's copy bandwidth at --size (median GB/s)"));
-  auto* cc = common(app.add_subcommand("count-clouds", "count the clouds on exg/sim/points for --duration s"));
+  auto* cs = common(app.add_subcommand("cloud-source", "the sim's first cloud, written again on exg/bench/points at --rate"));
+  cs->add_option("--rate", o.rate_hz, "clouds per second")->capture_default_str()->check(CLI::Range(0.1, 1000.0));
+  cs->add_option("--window", o.window_s, "count the clouds written in the last this many seconds")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
     if (po->parsed()) return with_type<Pong>(o);
@@ -243,7 +278,7 @@ int main(int argc, char** argv) {
     if (pb->parsed()) return with_type<Pub>(o);
     if (sb->parsed()) return with_type<Sub>(o);
     if (mc->parsed()) return copy_bandwidth(o);
-    if (cc->parsed()) return count_clouds(o);
+    if (cs->parsed()) return cloud_source(o);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "exg_bench_dds: %s\n", e.what());
     return 1;

@@ -24,6 +24,9 @@ launch:
   - container:
       name: perception_container
       respawn: true
+      # clouds at publish_rate_hz: freed large blocks are reused rather than unmapped,
+      # a tenth of the CPU per cloud received (runtime/container/main.cpp)
+      env: {EXG_MALLOC_MMAP_THRESHOLD: adaptive}
       components:
         - type: perception::Perception
           name: perception

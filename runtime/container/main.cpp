@@ -4,9 +4,11 @@
 // (`kill -USR1 <pid>`): what is in use against what the process holds, which tells a
 // leak from memory that is free but not yet given back.
 #include <csignal>
+#include <cstdlib>
 #include <malloc.h>
 #include <fstream>
 #include <iostream>
+#include <string>
 
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
@@ -20,6 +22,22 @@ void log_heap(const std::string& name) {
   const auto kib = [](size_t bytes) { return bytes / 1024; };
   spdlog::info("[{}] heap: {} KiB in use, {} KiB free in the arenas, {} KiB in {} mmapped blocks", name,
                kib(m.uordblks + m.hblkhd), kib(m.fordblks), kib(m.hblkhd), m.hblks);
+}
+
+// EXG_MALLOC_MMAP_THRESHOLD: unset, 128 KiB (glibc's default, fixed); "adaptive",
+// glibc's rising threshold; or bytes. False, with the reason, for anything else.
+bool set_mmap_threshold(const char* value) {
+  if (!value || !*value) return mallopt(M_MMAP_THRESHOLD, 128 * 1024) == 1;
+  if (std::string(value) == "adaptive") return true;
+  char* end = nullptr;
+  const long long bytes = std::strtoll(value, &end, 10);
+  constexpr long long kMax = 32ll << 20;  // glibc's limit on 64-bit
+  if (*end != 0 || bytes < 0 || bytes > kMax) {
+    std::cerr << "exg_container: EXG_MALLOC_MMAP_THRESHOLD='" << value
+              << "': expected 'adaptive' or a number of bytes from 0 to " << kMax << "\n";
+    return false;
+  }
+  return mallopt(M_MMAP_THRESHOLD, static_cast<int>(bytes)) == 1;
 }
 
 }  // namespace
@@ -48,7 +66,12 @@ int main(int argc, char** argv) {
   // allocation, at glibc's default threshold. glibc would otherwise raise the threshold
   // to the largest block freed so far, and serve the next clouds from the heap, where
   // the long-lived small allocations between them keep the pages from going back.
-  mallopt(M_MMAP_THRESHOLD, 128 * 1024);
+  // That costs a page fault per 4 KiB of every large sample received (Cyclone's
+  // receive buffers and its copy of each sample are fresh blocks): about 4.5 ms of CPU
+  // per fused cloud, most of receiving one. A process that takes clouds at a high rate
+  // sets EXG_MALLOC_MMAP_THRESHOLD=adaptive (glibc's own behaviour: freed large blocks
+  // are reused, 0.4 ms per cloud) or a size in bytes; bringup/sim.yaml's perception does.
+  if (!set_mmap_threshold(std::getenv("EXG_MALLOC_MMAP_THRESHOLD"))) return 2;
 
   try {
     std::vector<exg::container::ComponentSpec> specs;
