@@ -101,6 +101,13 @@ int ping(const Options& o) {
     bool got = false;
     while (!got) {
       if (dds_waitset_wait(ws, nullptr, 0, DDS_SECS(2)) <= 0) {
+        // A first ping can go before pong's reader has matched this writer (discovery
+        // is seen from both ends at different times) and, volatile, is then not
+        // resent: in the warm-up, ping again.
+        if (steady_clock::now() - start < duration<double>(o.warmup_s) + seconds(2)) {
+          out.write(*m);
+          continue;
+        }
         std::fprintf(stderr, "ping: pong lost (seq %llu)\n", static_cast<unsigned long long>(m->seq));
         return 1;
       }
