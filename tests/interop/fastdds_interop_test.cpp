@@ -113,28 +113,25 @@ TEST(FastDds, AFullPointCloudCrossesToFastDdsAndBackUnchanged) {
   auto r = relay("cloud", "exg/interop/points_out", "exg/interop/points_back", true, 51, log);
   ASSERT_NO_FATAL_FAILURE(wait_for_matches(out, back, log));
 
-  // One cloud at a time, each written again until it is back. Fast DDS's reliable
-  // writer sometimes never delivers a large sample to Cyclone's reader (in about 3 of
-  // 8 runs one of three is lost and never repaired, with Cyclone's default sizes
-  // too; not yet understood: see README's "Other DDS programs"), so the test asks
-  // that each cloud crosses both ways intact, not that the first write does.
-  int rewrites = 0;
+  // One cloud at a time, each written once. A cloud is seven 64 kB datagrams; when
+  // one is lost, Fast DDS repairs it when Cyclone answers the writer's next heartbeat,
+  // which the relay sends every 100 ms (Fast DDS's default, 3 s, once made this test
+  // look as if clouds were never delivered: see README's "Other DDS programs").
   for (unsigned seed = 1; seed <= 3; ++seed) {
     const exg::msg::PointCloud sent = full_cloud(seed);
     std::optional<exg::msg::PointCloud> got;
-    for (int attempt = 0; attempt < 10 && !got; ++attempt) {
-      if (attempt > 0) ++rewrites;
-      out.write(sent);
-      eventually([&] {
-        for (auto& m : back.take())
-          if (m.header.stamp.sec == sent.header.stamp.sec) got = std::move(m);
-        return got.has_value();
-      }, 3s);
-    }
-    ASSERT_TRUE(got) << "cloud " << seed << " never came back\n" << text_of(log);
+    const auto t0 = std::chrono::steady_clock::now();
+    out.write(sent);
+    eventually([&] {
+      for (auto& m : back.take())
+        if (m.header.stamp.sec == sent.header.stamp.sec) got = std::move(m);
+      return got.has_value();
+    }, 10s);
+    ASSERT_TRUE(got) << "cloud " << seed << " did not come back in 10 s\n" << text_of(log);
     EXPECT_TRUE(*got == sent) << "cloud " << seed << " differs";
+    std::printf("cloud %u back in %.0f ms\n", seed,
+                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
   }
-  std::printf("clouds written again: %d\n", rewrites);
   r->stop();
   std::filesystem::remove(log);
 }

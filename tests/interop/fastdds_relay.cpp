@@ -129,6 +129,11 @@ int relay(fdds::DomainParticipant& participant, const Options& o) {
   wq.reliability().kind = o.reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
   wq.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
   wq.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+  // Fast DDS announces what a reliable writer holds every 3 s by default (Cyclone:
+  // 100 ms), and repairs a reader's lost fragments only when the reader answers such
+  // an announcement: a large sample whose datagrams overflowed the reader's socket
+  // buffer would wait seconds. Cyclone's own period, for a relay that keeps pace.
+  wq.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 100'000'000);
   static MatchReporter matches;
   fdds::DataReader* reader =
       participant.create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT)->create_datareader(from, rq, &matches);
