@@ -6,8 +6,9 @@
 # perception, remapped to it, runs with estimate_on_topic false (what a cloud costs to
 # receive and keep: the DDS path) and true (received and estimated). The CPU is the
 # sum of perception's threads' on-CPU time (/proc/PID/task/*/schedstat, ns) over the
-# last WINDOW seconds of the stream, divided by the clouds written in them; median of
-# ROUNDS rounds.
+# last WINDOW seconds of the stream (from when the source says "window" to its end),
+# divided by the clouds written in them (best effort: one lost would count as
+# received); median of ROUNDS rounds.
 #   bash bench/cloud_cpu.sh [ROWS.jsonl]
 # BASE_BUILD=DIR runs the same with another build's perception (a build of an earlier
 # commit: `git worktree add /tmp/base COMMIT`, built there), the two taking turns in
@@ -55,7 +56,10 @@ per_cloud_ms() {
     sleep 0.1
   done
   stop $sim
-  sleep "$WARMUP"
+  until grep -q window "$log"; do  # the source's last WINDOW s begin
+    kill -0 $source 2>/dev/null || break
+    sleep 0.02
+  done
   local a b n
   a=$(on_cpu_ns $perception)
   wait $source || true

@@ -177,8 +177,8 @@ int sub(const Options& o) {
 // The sim's first cloud on exg/sim/points, then written again on exg/bench/points at
 // --rate for --duration (each with the next stamp): a steady stream of a real fused
 // scene at a rate the sim's three software-rendered cameras cannot keep on two cores.
-// Prints how many it wrote in the last --window seconds (bench/cloud_cpu.sh measures
-// perception over that window).
+// Prints "window" as the last --window seconds begin and, at the end, how many it
+// wrote in them (bench/cloud_cpu.sh measures perception over that window).
 int cloud_source(const Options& o) {
   dds::Participant pp("exg/bench/clouds");
   dds::Executor ex(pp);
@@ -210,11 +210,17 @@ int cloud_source(const Options& o) {
   int64_t in_window = 0;
   std::printf("streaming\n");
   std::fflush(stdout);
+  bool window_open = false;
   for (auto next = start; next < end; next += period) {
     std::this_thread::sleep_until(next);
+    if (next >= window_start && !window_open) {
+      window_open = true;
+      std::printf("window\n");  // the measurer takes its first reading now
+      std::fflush(stdout);
+    }
     cloud.header.stamp.nanosec += 1;
     out.write(cloud);
-    if (next >= window_start) ++in_window;
+    if (window_open) ++in_window;
   }
   std::printf("points %zu clouds-in-window %lld\n", cloud.points.size() / 3, static_cast<long long>(in_window));
   return 0;

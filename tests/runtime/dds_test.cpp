@@ -78,7 +78,10 @@ TEST(Dds, BorrowedSamplesAreViewedInPlaceAndStayValidWhileKept) {
   ex.start();
   Writer<exg::msg::PointCloud> w(pp, "exg/test/clouds", QosProfile::command);
   ASSERT_TRUE(w.wait_for_readers(1, 5s));
-  // Sizes from empty to a fused scene's (fragmented across many datagrams).
+  // Sizes from empty to a fused scene's. One participant: Cyclone delivers in the
+  // process, the writer's serdata itself; a sample reassembled from the network is
+  // borrowed by perception in fastdds_interop_test's components test (the sim's clouds
+  // reach it only through the Fast DDS relay, another process).
   std::vector<exg::msg::PointCloud> sent(4);
   const size_t floats[] = {0, 3, 30'000, 171'000};
   for (size_t i = 0; i < sent.size(); ++i) {
