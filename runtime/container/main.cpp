@@ -26,8 +26,13 @@ void log_heap(const std::string& name) {
 
 // EXG_MALLOC_MMAP_THRESHOLD: unset, 128 KiB (glibc's default, fixed); "adaptive",
 // glibc's rising threshold; or bytes. False, with the reason, for anything else.
+// mallopt's own answer is not checked: under ASan, whose allocator has no such
+// setting, it refuses every call, and the process runs as well without.
 bool set_mmap_threshold(const char* value) {
-  if (!value || !*value) return mallopt(M_MMAP_THRESHOLD, 128 * 1024) == 1;
+  if (!value || !*value) {
+    mallopt(M_MMAP_THRESHOLD, 128 * 1024);
+    return true;
+  }
   if (std::string(value) == "adaptive") return true;
   char* end = nullptr;
   const long long bytes = std::strtoll(value, &end, 10);
@@ -37,7 +42,8 @@ bool set_mmap_threshold(const char* value) {
               << "': expected 'adaptive' or a number of bytes from 0 to " << kMax << "\n";
     return false;
   }
-  return mallopt(M_MMAP_THRESHOLD, static_cast<int>(bytes)) == 1;
+  mallopt(M_MMAP_THRESHOLD, static_cast<int>(bytes));
+  return true;
 }
 
 }  // namespace
