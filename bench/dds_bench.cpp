@@ -60,19 +60,24 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+// A command-QoS reader calling f(message) for every sample, or with `borrowed`
+// f(its view) from where it was received.
+template <class T, class F>
+std::unique_ptr<dds::Reader<T>> reader(dds::Participant& pp, dds::Executor& ex, const char* topic, int depth,
+                                       bool borrowed, F f) {
+  if constexpr (msg::Viewable<T>)
+    if (borrowed)
+      return std::make_unique<dds::Reader<T>>(pp, ex, topic, dds::QosProfile::command,
+                                              [f](dds::Borrowed<T>&& m) { f(*m); }, depth);
+  return std::make_unique<dds::Reader<T>>(pp, ex, topic, dds::QosProfile::command, [f](const T& m) { f(m); }, depth);
+}
+
 template <class T>
 int pong(const Options& o) {
   dds::Participant pp("exg/bench/pong");
   dds::Executor ex(pp);
   dds::Writer<T> out(pp, "exg/bench/pong", dds::QosProfile::command, kPingDepth);
-  std::unique_ptr<dds::Reader<T>> in;
-  if constexpr (msg::Viewable<T>)
-    if (o.borrowed)
-      in = std::make_unique<dds::Reader<T>>(pp, ex, "exg/bench/ping", dds::QosProfile::command,
-                                            [&](dds::Borrowed<T>&& m) { out.write(*m); }, kPingDepth);
-  if (!in)
-    in = std::make_unique<dds::Reader<T>>(pp, ex, "exg/bench/ping", dds::QosProfile::command,
-                                          [&](const T& m) { out.write(m); }, kPingDepth);
+  const auto in = reader<T>(pp, ex, "exg/bench/ping", kPingDepth, o.borrowed, [&](const auto& m) { out.write(m); });
   ex.start();
   std::this_thread::sleep_for(duration<double>(o.duration_s));
   return 0;
@@ -153,14 +158,7 @@ int sub(const Options& o) {
     last_ns = now_ns();
     if (count++ == 0) first_ns = last_ns.load();
   };
-  std::unique_ptr<dds::Reader<T>> in;
-  if constexpr (msg::Viewable<T>)
-    if (o.borrowed)
-      in = std::make_unique<dds::Reader<T>>(pp, ex, "exg/bench/data", dds::QosProfile::command,
-                                            [&](dds::Borrowed<T>&&) { arrived(); }, data_depth(o));
-  if (!in)
-    in = std::make_unique<dds::Reader<T>>(pp, ex, "exg/bench/data", dds::QosProfile::command,
-                                          [&](const T&) { arrived(); }, data_depth(o));
+  const auto in = reader<T>(pp, ex, "exg/bench/data", data_depth(o), o.borrowed, [&](const auto&) { arrived(); });
   ex.start();
   for (const auto end = steady_clock::now() + duration<double>(o.duration_s); steady_clock::now() < end;) {
     std::this_thread::sleep_for(milliseconds(50));

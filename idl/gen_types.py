@@ -453,10 +453,12 @@ def generate(out_dir, idl_files, decls, annotations):
                 hpp.append("  static void to_c(const View& v, C& c, Arena& arena);  // for writing a view as it is")
             hpp.append("};")
             hpp.append("}")
-            cpp.append(f"void Traits<::{scoped}>::to_c(const ::{scoped}& v, C& c, [[maybe_unused]] Arena& arena) {{")
-            for mname, t in payload:
-                cpp.append("  " + to_c_expr(t, f"v.{mname}", f"c.{mname}"))
-            cpp.append("}")
+            def to_c(source):  # a message's and a view's conversion: the same statements
+                cpp.append(f"void Traits<::{scoped}>::to_c(const {source}& v, C& c, [[maybe_unused]] Arena& arena) {{")
+                for mname, t in payload:
+                    cpp.append("  " + to_c_expr(t, f"v.{mname}", f"c.{mname}"))
+                cpp.append("}")
+            to_c(f"::{scoped}")
             cpp.append(f"void Traits<::{scoped}>::from_c(const C& c, ::{scoped}& v) {{")
             for mname, t in payload:
                 cpp.append("  " + from_c_expr(t, f"c.{mname}", f"v.{mname}"))
@@ -480,10 +482,7 @@ def generate(out_dir, idl_files, decls, annotations):
                 for mname, t in payload:
                     cpp.append(f"  v.{mname} = m.{mname};")
                 cpp.append("  return v;\n}")
-                cpp.append(f"void Traits<::{scoped}>::to_c(const View& v, C& c, [[maybe_unused]] Arena& arena) {{")
-                for mname, t in payload:
-                    cpp.append("  " + to_c_expr(t, f"v.{mname}", f"c.{mname}"))
-                cpp.append("}")
+                to_c("View")
                 cpp.append(f"::{scoped} Traits<::{scoped}>::message(const View& v) {{")
                 cpp.append(f"  ::{scoped} m;")
                 for mname, t in payload:

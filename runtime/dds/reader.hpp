@@ -38,18 +38,14 @@ class Reader {
   Reader(Participant& participant, Executor& executor, const std::string& topic, QosProfile profile,
          Callback on_message, int depth = 0)
       : Reader(participant, topic, profile, depth) {
-    executor_ = &executor;
-    condition_ = check(dds_create_readcondition(handle_, DDS_ANY_STATE), "creating read condition");
-    callback_id_ = executor.add_condition(condition_, [this, cb = std::move(on_message)] { take_each(cb); });
+    on_data(executor, [this, cb = std::move(on_message)] { take_each(cb); });
   }
 
   Reader(Participant& participant, Executor& executor, const std::string& topic, QosProfile profile,
          BorrowedCallback on_sample, int depth = 0)
     requires msg::Viewable<T>
       : Reader(participant, topic, profile, depth) {
-    executor_ = &executor;
-    condition_ = check(dds_create_readcondition(handle_, DDS_ANY_STATE), "creating read condition");
-    callback_id_ = executor.add_condition(condition_, [this, cb = std::move(on_sample)] {
+    on_data(executor, [this, cb = std::move(on_sample)] {
       take_cdr(handle_, topic_name_, Tr::type_name, [&](ReceivedCdr& bytes) -> const char* {
         Borrowed<T> sample;
         if (const char* why = sample.read(bytes)) return why;
@@ -114,10 +110,17 @@ class Reader {
   const std::string& topic() const { return topic_name_; }
 
  private:
+  // Runs `take` on the executor's thread whenever samples are there.
+  void on_data(Executor& executor, std::function<void()> take) {
+    executor_ = &executor;
+    condition_ = check(dds_create_readcondition(handle_, DDS_ANY_STATE), "creating read condition");
+    callback_id_ = executor.add_condition(condition_, std::move(take));
+  }
+
   // Fixed-size types (no string, no sequence) are taken as idlc's C struct: Cyclone's
   // iceoryx path hands those over in shared memory as the struct, with no CDR to
   // read, and converting one is a single copy either way.
-  static bool fixed_size() { return (Tr::descriptor()->m_flagset & DDS_TOPIC_FIXED_SIZE) != 0; }
+  static bool fixed_size() { return msg::fixed_size<T>(); }
 
   // Calls f(C struct) for every available valid sample, in order. Each is taken into
   // one C struct the reader keeps (a fixed-size type has no pointers to free): taking

@@ -30,7 +30,7 @@ class Writer {
     // Cyclone lends fixed-size types' samples in shared memory when iceoryx carries the
     // topic (bench/cyclonedds-shm.xml): the message is then built in the chunk the
     // readers get, with no copy on the way.
-    loans_ = (Tr::descriptor()->m_flagset & DDS_TOPIC_FIXED_SIZE) != 0 && dds_is_loan_available(handle_);
+    loans_ = msg::fixed_size<T>() && dds_is_loan_available(handle_);
   }
   ~Writer() { dds_delete(handle_); }
   Writer(const Writer&) = delete;
@@ -47,10 +47,7 @@ class Writer {
       if (const dds_return_t rc = dds_write(handle_, sample); rc < 0) throw DdsError("writing to '" + topic_name_ + "'", rc);
       return;
     }
-    exg::msg::Arena arena;
-    typename Tr::C c;
-    Tr::to_c(msg, c, arena);
-    if (const dds_return_t rc = dds_write(handle_, &c); rc < 0) throw DdsError("writing to '" + topic_name_ + "'", rc);
+    write_c(msg);
   }
 
   // Writes a message's View as it is (a received Borrowed<T> passed on, a cloud
@@ -58,10 +55,7 @@ class Writer {
   void write(const msg::View<T>& view)
     requires msg::Viewable<T>
   {
-    exg::msg::Arena arena;
-    typename Tr::C c;
-    Tr::to_c(view, c, arena);
-    if (const dds_return_t rc = dds_write(handle_, &c); rc < 0) throw DdsError("writing to '" + topic_name_ + "'", rc);
+    write_c(view);
   }
 
   // Number of readers currently matched.
@@ -97,6 +91,16 @@ class Writer {
   const std::string& topic() const { return topic_name_; }
 
  private:
+  // Converts a message or a view into idlc's C struct (aliasing its sequences) and
+  // writes that.
+  template <class Source>
+  void write_c(const Source& source) {
+    exg::msg::Arena arena;
+    typename Tr::C c;
+    Tr::to_c(source, c, arena);
+    if (const dds_return_t rc = dds_write(handle_, &c); rc < 0) throw DdsError("writing to '" + topic_name_ + "'", rc);
+  }
+
   std::string topic_name_;
   dds_entity_t handle_;
   bool loans_ = false;  // samples are lent by Cyclone (shared memory), see the constructor

@@ -48,6 +48,12 @@ void release_outgrown(V& v) {
 template <class T>
 struct Traits;
 
+// Types with no string and no sequence: Cyclone can lend their samples (shared memory).
+template <class T>
+bool fixed_size() {
+  return (Traits<T>::descriptor()->m_flagset & DDS_TOPIC_FIXED_SIZE) != 0;
+}
+
 // Types that have a View (runtime/dds hands received ones over as dds::Borrowed<T>).
 template <class T>
 concept Viewable = requires { typename Traits<T>::View; };
