@@ -11,6 +11,8 @@ launch:
   - arg: {name: watchdog_timeout, default: "10.0", description: seconds without a heartbeat before the manager kills a stalled process so that it is respawned (0 never)}
   - arg: {name: respawn_timeout, default: "30.0", description: seconds the manager waits for a lost component to come back}
   - arg: {name: reposer_rollouts, default: "96", description: model rollouts per reposer_mpc decision}
+  - arg: {name: reposer_mpc_params, default: "$(dirname)/params/reposer_mpc.yaml", description: "reposer_mpc's parameter file (params/reposer_mpc_nominal.yaml: without the ensemble, as before 2026-12)"}
+  - arg: {name: variation, default: default, description: "the sim's ranges of box size, density and friction: a file in params/variations/ (default, low_friction, large_boxes, heavy, thin)"}
   - arg: {name: depth_sensor, default: "$(dirname)/params/depth_sensor.yaml", description: the cameras' sensor model (params/depth_perfect.yaml for perfect depth)}
   - arg: {name: service_timeout, default: "30.0", description: seconds the executive waits for any other component's answer}
   - container:
@@ -19,10 +21,10 @@ launch:
       respawn: $(var respawn)
       respawn_window: $(var respawn_window)
       components:
-        - {type: reposer_mpc::ReposerMpc, name: reposer_mpc, params: {rollouts: $(var reposer_rollouts)}}
+        - {type: reposer_mpc::ReposerMpc, name: reposer_mpc, params_file: $(var reposer_mpc_params), params: {rollouts: $(var reposer_rollouts)}}
   - include:
       file: $(dirname)/system.yaml
       args: {reposer: reposer_mpc, respawn: $(var respawn), respawn_window: $(var respawn_window), heartbeat_timeout: $(var heartbeat_timeout),
              watchdog_timeout: $(var watchdog_timeout),
              respawn_timeout: $(var respawn_timeout), service_timeout: $(var service_timeout),
-             depth_sensor: $(var depth_sensor), cell_host: $(var cell_host), compute_host: $(var compute_host)}
+             depth_sensor: $(var depth_sensor), variation: $(var variation), cell_host: $(var cell_host), compute_host: $(var compute_host)}

@@ -30,10 +30,25 @@ class ReposerMpc : public reposing::ReposerComponent<MpcReposer> {
     p.declare("timestep_s", 0.002, "physics step of the model", 0.0005, 0.01);
     p.declare("graspable_bonus_m", 0.25,
               "goal flow a push earns by leaving the box where a grasp fits (0: goal flow alone)", 0.0, 10.0);
+    p.declare("blocked_penalty_m", 0.05,
+              "goal flow added to a push the model's hand gives up on (where the arm would report it blocked)", 0.0, 10.0);
+    p.declare("max_push_force_N", 40.0, "contact force at which the model's hand gives up, as the sim's push does",
+              0.0, 500.0);
+    p.declare("give_up_lag_m", 0.04, "how far the model's hand may fall behind a push before it gives up, as the arm does (0: never)",
+              0.0, 1.0);
+    // The sim's friction range is 0.3-0.8 and its density 50-170 kg/m^3 (components/sim/episode.hpp).
+    p.declare("ensemble_frictions", std::vector<double>{0.35, 0.75},
+              "table and bin frictions of the ensemble's other models (empty: the nominal model alone)");
+    p.declare("ensemble_densities", std::vector<double>{80.0, 140.0},
+              "box densities of those models (kg/m^3), one per friction");
+    p.declare("robust_candidates", int64_t{12}, "best candidates re-scored in every model of the ensemble", 0.0, 1000.0);
+    p.declare("robust_quantile", 1.0, "quantile of a candidate's costs over the ensemble it is ranked by (1: worst)",
+              0.0, 1.0);
     p.declare("seed", int64_t{1}, "random seed of the sampler (mixed with each request's rng_seed)", 0.0, 1e15);
     // Read for every decision: a new budget or sampler setting applies to the next one.
     for (const char* each_decision : {"rollouts", "time_budget_s", "threads", "samples", "elites", "horizon",
-                                      "graspable_bonus_m", "seed", "timestep_s"})
+                                      "graspable_bonus_m", "seed", "timestep_s", "blocked_penalty_m",
+                                      "max_push_force_N", "give_up_lag_m", "robust_candidates", "robust_quantile"})
       live(each_decision);
     // A value that would cross the other is refused when set (and the old one kept).
     live("min_push_m", [this] { check_push_range(); });
@@ -48,7 +63,22 @@ class ReposerMpc : public reposing::ReposerComponent<MpcReposer> {
     physics.density = param<double>("density");
     physics.friction = param<double>("friction");
     check_push_range();
-    return std::make_unique<MpcReposer>(param<std::string>("scene"), physics, gripper);
+    auto r = std::make_unique<MpcReposer>(param<std::string>("scene"), physics, gripper);
+    const auto frictions = param<std::vector<double>>("ensemble_frictions");
+    const auto densities = param<std::vector<double>>("ensemble_densities");
+    if (frictions.size() != densities.size())
+      throw std::invalid_argument("ensemble_frictions and ensemble_densities must have one entry each per model (" +
+                                  std::to_string(frictions.size()) + " and " + std::to_string(densities.size()) + ")");
+    for (std::size_t i = 0; i < frictions.size(); ++i) {
+      if (!(frictions[i] >= 0 && frictions[i] <= 3) || !(densities[i] >= 1 && densities[i] <= 10000))
+        throw std::invalid_argument("ensemble model " + std::to_string(i) +
+                                    ": friction must be in [0, 3] and density in [1, 10000] kg/m^3");
+      NominalPhysics v = physics;
+      v.friction = frictions[i];
+      v.density = densities[i];
+      r->variants.push_back(v);
+    }
+    return r;
   }
 
   void apply_live_parameters(MpcReposer& r) override {
@@ -64,6 +94,11 @@ class ReposerMpc : public reposing::ReposerComponent<MpcReposer> {
     p.graspable_bonus_m = param<double>("graspable_bonus_m");
     p.seed = static_cast<uint64_t>(param<int64_t>("seed"));
     r.timestep_s = param<double>("timestep_s");
+    p.blocked_penalty_m = param<double>("blocked_penalty_m");
+    p.rollout.give_up_force_N = param<double>("max_push_force_N");
+    p.rollout.give_up_lag_m = param<double>("give_up_lag_m");
+    p.robust_candidates = param<int>("robust_candidates");
+    p.robust_quantile = param<double>("robust_quantile");
   }
 
  private:

@@ -92,6 +92,7 @@ InternalModel::InternalModel(const std::vector<StaticGeom>& statics, const std::
   mj_deleteVFS(&vfs);
   if (!m_) throw std::runtime_error(std::string("the reposer's internal model does not compile: ") + error);
   box_body_ = mj_name2id(m_, mjOBJ_BODY, "box");
+  hand_body_ = mj_name2id(m_, mjOBJ_BODY, "hand");
   const int hand_x = mj_name2id(m_, mjOBJ_JOINT, "hand_x");
   hand_qpos_ = m_->jnt_qposadr[hand_x];
   hand_dof_ = m_->jnt_dofadr[hand_x];
@@ -139,7 +140,7 @@ void InternalModel::Data::step(const RolloutOptions& o) {
     o.observer(d_->time, box_pose(), Eigen::Vector3d(d_->qpos + model_.hand_qpos_));
 }
 
-void InternalModel::Data::run_to(const Eigen::Vector3d& to, double yaw, const RolloutOptions& o) {
+bool InternalModel::Data::run_to(const Eigen::Vector3d& to, double yaw, const RolloutOptions& o, bool guarded) {
   const mjModel* m = model_.m_;
   const Eigen::Vector3d from = target_;
   const double length = (to - from).norm();
@@ -147,18 +148,40 @@ void InternalModel::Data::run_to(const Eigen::Vector3d& to, double yaw, const Ro
   for (int k = 1; k <= steps; ++k) {
     hold_hand(from + (to - from) * (static_cast<double>(k) / steps), yaw);
     step(o);
+    if (!guarded) continue;
+    const Eigen::Vector3d tcp(d_->qpos + model_.hand_qpos_);
+    if ((o.give_up_lag_m > 0 && (target_ - tcp).norm() > o.give_up_lag_m) ||
+        (o.give_up_force_N > 0 && hand_contact_force() > o.give_up_force_N)) {
+      hold_hand(tcp, yaw);  // the arm holds where it is, as the sim's push does when it aborts
+      return false;
+    }
   }
+  return true;
 }
 
-void InternalModel::Data::push(const PushAction& a, const RolloutOptions& o) {
+// As the sim's robot_contact_force: the normal forces of every contact the hand is in.
+double InternalModel::Data::hand_contact_force() const {
+  const mjModel* m = model_.m_;
+  double total = 0;
+  for (int i = 0; i < d_->ncon; ++i) {
+    const mjContact& c = d_->contact[i];
+    if (m->geom_bodyid[c.geom1] != model_.hand_body_ && m->geom_bodyid[c.geom2] != model_.hand_body_) continue;
+    mjtNum f[6];
+    mj_contactForce(m, d_, i, f);
+    total += std::abs(f[0]);
+  }
+  return total;
+}
+
+bool InternalModel::Data::push(const PushAction& a, const RolloutOptions& o) {
   const mjModel* m = model_.m_;
   const Eigen::Isometry3d at = planners::push_contact_tcp(a.contact, a.motion);
   const double yaw = yaw_of(at);
   // Start just off the contact, still, as the real approach arrives there.
   place_hand(at.translation() + o.standoff_m * a.normal.normalized(), yaw);
-  run_to(at.translation(), yaw, o);
-  run_to(at.translation() + a.motion, yaw, o);
-  run_to(at.translation() + a.motion + Eigen::Vector3d(0, 0, o.retreat_m), yaw, o);
+  const bool done = run_to(at.translation(), yaw, o, true) && run_to(at.translation() + a.motion, yaw, o, true);
+  // Straight up from wherever the push ended (the executive lifts off a blocked push too).
+  run_to(target_ + Eigen::Vector3d(0, 0, o.retreat_m), yaw, o);
   // The arm then leaves for its home pose before the next look: whatever only the
   // hand held up falls now.
   place_hand(kHandAway, yaw);
@@ -171,6 +194,7 @@ void InternalModel::Data::push(const PushAction& a, const RolloutOptions& o) {
     for (int i = 0; i < 6; ++i) v = std::max(v, std::abs(d_->qvel[dof + i]));
     if (k > 10 && v < 0.005) break;
   }
+  return !done;
 }
 
 Eigen::Isometry3d InternalModel::Data::box_pose() const {

@@ -37,6 +37,12 @@ struct RolloutOptions {
   double standoff_m = 0.01;   // the hand starts this far off the contact (the real approach is longer but free)
   double retreat_m = 0.05;    // straight up after the push, as executed
   double settle_s = 0.5;      // physics after the hand has gone, before the pose is read
+  // The arm's controller gives up a push when its contact force passes the sim's limit
+  // (`max_push_force_N`) or the hand falls this far behind the pushed path; the model's
+  // hand gives up as it does, so a push the arm would abort is predicted as aborted.
+  // 0: never.
+  double give_up_force_N = 40;
+  double give_up_lag_m = 0.04;
   // Called every `observe_every` steps with the sim time, the box's pose and the TCP's
   // position, e.g. to trace a rollout; may be empty.
   std::function<void(double, const Eigen::Isometry3d&, const Eigen::Vector3d&)> observer;
@@ -64,8 +70,9 @@ class InternalModel {
 
     // Puts the box at `pose`, the hand out of the way, and runs `settle_s` of physics.
     void start(const Eigen::Isometry3d& pose, double settle_s);
-    // Runs `actions` in turn from the last start (or the state `restore` saved).
-    void push(const PushAction& action, const RolloutOptions& options);
+    // Runs `action` from the last start (or the state `restore` saved). True when the
+    // hand gave up on the way (RolloutOptions::give_up_*): the arm would report "blocked".
+    bool push(const PushAction& action, const RolloutOptions& options);
     Eigen::Isometry3d box_pose() const;
     // Saves / restores the whole physical state, so many rollouts share one start.
     void save();
@@ -77,7 +84,9 @@ class InternalModel {
     // Puts the hand at `tcp`, at rest, and holds it there.
     void place_hand(const Eigen::Vector3d& tcp, double yaw);
     // Moves the target in a straight line to `tcp` at the push speed, stepping physics.
-    void run_to(const Eigen::Vector3d& tcp, double yaw, const RolloutOptions& o);
+    // With `guarded`, stops early and returns false where the arm would give up.
+    bool run_to(const Eigen::Vector3d& tcp, double yaw, const RolloutOptions& o, bool guarded = false);
+    double hand_contact_force() const;
     void step(const RolloutOptions& o);
     const InternalModel& model_;
     mjData* d_;
@@ -89,7 +98,7 @@ class InternalModel {
  private:
   friend class Data;
   mjModel* m_ = nullptr;
-  int box_body_ = -1, hand_qpos_ = -1, hand_dof_ = -1;
+  int box_body_ = -1, hand_body_ = -1, hand_qpos_ = -1, hand_dof_ = -1;
   double stiffness_ = 0;
 };
 

@@ -7,6 +7,7 @@
 #include <limits>
 #include <memory>
 #include <random>
+#include <stdexcept>
 #include <thread>
 
 #include "planners/primitives.hpp"
@@ -35,7 +36,9 @@ struct Candidate {
   double flow = kInf;  // goal flow at the predicted rest
   bool on_floor = false;
   bool graspable = false;
+  bool blocked = false;  // the hand gave up on one of its pushes
   Eigen::Isometry3d rest = Eigen::Isometry3d::Identity();
+  double nominal_cost = kInf;  // in the first model, when `cost` is the ensemble's
 };
 
 Surface make_surface(const ObjectView& o, int max_points) {
@@ -138,11 +141,101 @@ class Sampler {
   std::mt19937_64 rng_;
 };
 
+// How decide() prices a candidate: where its rollout leaves the box, against the goal.
+class Scorer {
+ public:
+  Scorer(const ObjectView& object, const Eigen::Isometry3d& goal, const MpcParams& p, const GraspCheck& graspable)
+      : object_(object), goal_(goal), p_(p), graspable_(graspable),
+        points_(reposing::object_points(object.surface, object.pose)) {}
+
+  double flow_now() const { return reposing::goal_flow(points_, object_.pose, goal_at(object_.pose)); }
+
+  // Rolls `c` out in `d` from the state it saved and prices the end, all but the
+  // graspable bonus. Safe on any thread: it writes only `d` and `c`.
+  void roll(InternalModel::Data& d, const Surface& surface, Candidate& c) const {
+    d.restore();
+    c.blocked = false;
+    for (std::size_t k = 0; k < c.actions.size(); ++k)
+      c.blocked |= d.push(to_world(surface, c.actions[k], k == 0 ? object_.pose : d.box_pose()), p_.rollout);
+    c.rest = d.box_pose();
+    c.flow = reposing::goal_flow(points_, c.rest, goal_at(c.rest));
+    c.on_floor = on_floor(c.rest);
+    c.cost = c.flow + (c.on_floor ? 0.0 : kOffTheFloor) + (c.blocked ? p_.blocked_penalty_m : 0.0);
+    c.graspable = false;
+  }
+
+  // On the deciding thread: the bonus of an end where a grasp fits.
+  void credit_graspable(Candidate& c) const {
+    if (c.cost == kInf || !graspable_ || !c.on_floor || !graspable_(c.rest)) return;
+    c.graspable = true;
+    c.cost -= p_.graspable_bonus_m;
+  }
+
+ private:
+  Eigen::Isometry3d goal_at(const Eigen::Isometry3d& predicted) const {
+    return p_.goal_anywhere ? reposing::goal_at(goal_, predicted) : goal_;
+  }
+  // Its lowest corner is still on the floor it started on.
+  bool on_floor(const Eigen::Isometry3d& T) const {
+    double low = T.translation().z();
+    for (int i = 0; i < 3; ++i) low -= std::abs(T.linear()(2, i)) * object_.size(i) / 2;
+    return std::abs(low - object_.floor_z) < 0.015;
+  }
+
+  const ObjectView& object_;
+  const Eigen::Isometry3d goal_;
+  const MpcParams& p_;
+  const GraspCheck& graspable_;
+  const reposing::ObjectPoints points_;
+};
+
+void require_models(const std::vector<const InternalModel*>& models) {
+  if (models.empty() || std::find(models.begin(), models.end(), nullptr) != models.end())
+    throw std::invalid_argument("the reposer needs at least one model and no null ones");
+}
+
 }  // namespace
+
+double robust_cost(std::vector<double> costs, double quantile) {
+  if (costs.empty()) throw std::invalid_argument("robust_cost() needs at least one cost");
+  if (!(quantile >= 0 && quantile <= 1)) throw std::invalid_argument("robust_cost(): the quantile must be in [0, 1]");
+  std::sort(costs.begin(), costs.end());
+  const auto i = static_cast<std::size_t>(std::ceil(quantile * static_cast<double>(costs.size() - 1)));
+  return costs[i];
+}
+
+PushScore score_push(const std::vector<const InternalModel*>& models, const ObjectView& object,
+                     const Eigen::Isometry3d& goal, const PushAction& push, const MpcParams& p,
+                     const GraspCheck& graspable) {
+  require_models(models);
+  const Scorer scorer(object, goal, p, graspable);
+  const Eigen::Isometry3d X_BW = object.pose.inverse();
+  const Surface one{{X_BW * push.contact}, {X_BW.linear() * push.normal.normalized()}};
+  PushScore out;
+  for (const InternalModel* m : models) {
+    InternalModel::Data d(*m);
+    d.start(object.pose, 0.2);  // as decide() starts its rollouts
+    d.save();
+    Candidate c;
+    c.actions.push_back({0, push.motion});
+    scorer.roll(d, one, c);
+    scorer.credit_graspable(c);
+    out.costs.push_back(c.cost);
+  }
+  out.robust = robust_cost(out.costs, p.robust_quantile);
+  return out;
+}
 
 Decision decide(const InternalModel& model, const ObjectView& object, const Eigen::Isometry3d& goal,
                 const ReachCheck& reachable, const MpcParams& p, const ClearCheck& clear,
                 const GraspCheck& graspable) {
+  return decide(std::vector<const InternalModel*>{&model}, object, goal, reachable, p, clear, graspable);
+}
+
+Decision decide(const std::vector<const InternalModel*>& models, const ObjectView& object,
+                const Eigen::Isometry3d& goal, const ReachCheck& reachable, const MpcParams& p,
+                const ClearCheck& clear, const GraspCheck& graspable) {
+  require_models(models);
   const auto t0 = Clock::now();
   // Without a time budget the search is bounded by counts alone (rollouts, reach
   // checks), so a decision is a function of its inputs and seed, whatever the load.
@@ -152,17 +245,8 @@ Decision decide(const InternalModel& model, const ObjectView& object, const Eige
   const auto search_end = t0 + std::chrono::duration_cast<Clock::duration>(budget * (1 - p.reach_share));
   const auto end = t0 + budget;
   Decision out;
-  const reposing::ObjectPoints points = reposing::object_points(object.surface, object.pose);
-  auto goal_at = [&](const Eigen::Isometry3d& predicted) {
-    return p.goal_anywhere ? reposing::goal_at(goal, predicted) : goal;
-  };
-  out.goal_flow_now = reposing::goal_flow(points, object.pose, goal_at(object.pose));
-  // Its lowest corner is still on the floor it started on.
-  auto on_floor = [&](const Eigen::Isometry3d& T) {
-    double low = T.translation().z();
-    for (int i = 0; i < 3; ++i) low -= std::abs(T.linear()(2, i)) * object.size(i) / 2;
-    return std::abs(low - object.floor_z) < 0.015;
-  };
+  const Scorer scorer(object, goal, p, graspable);
+  out.goal_flow_now = scorer.flow_now();
   const Surface surface = make_surface(object, p.surface_points);
   auto finish = [&](Decision& d) -> Decision {
     d.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -174,43 +258,38 @@ Decision decide(const InternalModel& model, const ObjectView& object, const Eige
   }
 
   const int threads = std::max(1, p.threads > 0 ? p.threads : static_cast<int>(std::thread::hardware_concurrency()));
-  std::vector<std::unique_ptr<InternalModel::Data>> data;
-  for (int t = 0; t < threads; ++t) {
-    data.push_back(std::make_unique<InternalModel::Data>(model));
-    data.back()->start(object.pose, 0.2);  // let the fitted box settle on the model's floor
-    data.back()->save();
-  }
+  // data[m][t]: thread t's state in model m.
+  std::vector<std::vector<std::unique_ptr<InternalModel::Data>>> data(models.size());
+  for (std::size_t m = 0; m < models.size(); ++m)
+    for (int t = 0; t < threads; ++t) {
+      data[m].push_back(std::make_unique<InternalModel::Data>(*models[m]));
+      data[m].back()->start(object.pose, 0.2);  // let the fitted box settle on the model's floor
+      data[m].back()->save();
+    }
 
-  // Rolls `batch` out on all threads until done or the search time is up; every
-  // thread finishes at least one rollout so a tiny budget still decides something.
-  // Each candidate's result goes to its own slot, so which thread rolled it out does
-  // not matter: the batch reads back in its own order.
-  std::atomic<int> rollouts{0};
+  // Rolls `batch` out in model `m` on all threads until done or (clocked) `until`;
+  // every thread finishes at least one rollout so a tiny budget still decides
+  // something. Each candidate's result goes to its own slot, so which thread rolled it
+  // out does not matter: the batch reads back in its own order.
+  std::atomic<int> rollouts{0}, blocked{0};
   auto out_of_rollouts = [&] { return p.max_rollouts > 0 && rollouts.load() >= p.max_rollouts; };
-  auto evaluate = [&](std::vector<Candidate>& batch) {
+  auto evaluate = [&](std::vector<Candidate>& batch, std::size_t m, Clock::time_point until) {
     std::atomic<std::size_t> next{0};
     auto work = [&](InternalModel::Data& d) {
       bool first = true;
       for (std::size_t i; (i = next++) < batch.size();) {
-        if (!first && clocked && Clock::now() > search_end) break;
+        if (!first && clocked && Clock::now() > until) break;
         first = false;
-        d.restore();
-        for (std::size_t k = 0; k < batch[i].actions.size(); ++k)
-          d.push(to_world(surface, batch[i].actions[k], k == 0 ? object.pose : d.box_pose()), p.rollout);
-        Candidate& c = batch[i];
-        c.rest = d.box_pose();
-        c.flow = reposing::goal_flow(points, c.rest, goal_at(c.rest));
-        c.on_floor = on_floor(c.rest);
-        c.cost = c.flow + (c.on_floor ? 0.0 : kOffTheFloor);
+        scorer.roll(d, surface, batch[i]);
         ++rollouts;
+        if (batch[i].blocked) ++blocked;
       }
     };
     std::vector<std::thread> pool;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(work, std::ref(*data[t]));
-    work(*data[0]);
+    for (int t = 1; t < threads; ++t) pool.emplace_back(work, std::ref(*data[m][t]));
+    work(*data[m][0]);
     for (auto& th : pool) th.join();
   };
-
   Sampler sampler(surface, object.pose, p);
   const int horizon = std::max(1, p.horizon);
   std::vector<Candidate> evaluated, elites;
@@ -239,14 +318,11 @@ Decision decide(const InternalModel& model, const ObjectView& object, const Eige
         batch[b].actions.push_back(a);
       }
     }
-    evaluate(batch);
+    evaluate(batch, 0, search_end);
     for (auto& c : batch) {
       if (c.cost == kInf) continue;
-      if (graspable && c.on_floor && graspable(c.rest)) {
-        c.graspable = true;
-        c.cost -= p.graspable_bonus_m;
-        ++out.graspable_ends;
-      }
+      scorer.credit_graspable(c);
+      if (c.graspable) ++out.graspable_ends;
       if (p.keep_tried && horizon == 1)
         out.tried.push_back({to_world(surface, c.actions.front(), object.pose), c.rest, c.graspable});
       evaluated.push_back(std::move(c));
@@ -256,7 +332,34 @@ Decision decide(const InternalModel& model, const ObjectView& object, const Eige
     elites.assign(evaluated.begin(), evaluated.begin() + std::min<std::size_t>(evaluated.size(), std::max(1, p.elites)));
     out.iterations = iter + 1;
   }
+  for (auto& c : evaluated) c.nominal_cost = c.cost;
+
+  // The best few again in every other model; ranked by their robust cost, ahead of the
+  // rest (which keep the nominal order). Bounded by counts like the search: the same
+  // inputs, the same ranking.
+  const std::size_t robust = models.size() > 1 ? std::min<std::size_t>(evaluated.size(), std::max(0, p.robust_candidates)) : 0;
+  if (robust > 0) {
+    std::vector<std::vector<double>> costs(robust);
+    for (std::size_t i = 0; i < robust; ++i) costs[i].push_back(evaluated[i].cost);
+    const int before = rollouts.load();
+    for (std::size_t m = 1; m < models.size(); ++m) {
+      std::vector<Candidate> again(evaluated.begin(), evaluated.begin() + static_cast<std::ptrdiff_t>(robust));
+      for (auto& c : again) c.cost = kInf;
+      evaluate(again, m, end);
+      for (std::size_t i = 0; i < robust; ++i) {
+        if (again[i].cost == kInf) continue;  // out of time (a clocked decision)
+        scorer.credit_graspable(again[i]);
+        costs[i].push_back(again[i].cost);
+        evaluated[i].blocked |= again[i].blocked;
+      }
+    }
+    out.robust_rollouts = rollouts.load() - before;
+    for (std::size_t i = 0; i < robust; ++i) evaluated[i].cost = robust_cost(costs[i], p.robust_quantile);
+    std::stable_sort(evaluated.begin(), evaluated.begin() + static_cast<std::ptrdiff_t>(robust),
+                     [](const Candidate& a, const Candidate& b) { return a.cost < b.cost; });
+  }
   out.rollouts = rollouts.load();
+  out.blocked_rollouts = blocked.load();
 
   // The best candidates in turn, until one the arm can carry out. The search leaves
   // many near-copies of its best at the top: one like a push found unreachable (contact
@@ -279,6 +382,9 @@ Decision decide(const InternalModel& model, const ObjectView& object, const Eige
       out.action = a;
       out.predicted_goal_flow = evaluated[i].flow;
       out.predicted_graspable = evaluated[i].graspable;
+      out.predicted_blocked = evaluated[i].blocked;
+      out.predicted_cost = evaluated[i].cost;
+      out.nominal_cost = evaluated[i].nominal_cost;
       return finish(out);
     }
     ++out.reach_rejected;

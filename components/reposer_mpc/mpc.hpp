@@ -40,6 +40,16 @@ struct MpcParams {
   // goal flow alone a box stood up pressed against a wall scores as the goal reached,
   // though neither finger fits between box and wall.
   double graspable_bonus_m = 0.25;
+  // A push the model's hand gives up on (the arm would report it blocked) costs a step
+  // for what little it moved: this much goal flow on top of where it left the box.
+  double blocked_penalty_m = 0.05;
+  // Robustness to the physics perception cannot see. The search runs in the first
+  // model; the best `robust_candidates` it found are then rolled out again in every
+  // other model of the ensemble (other frictions and masses), and ranked by this
+  // quantile of their costs over all the models (1: the worst case, 0.5: the median).
+  // With one model, the nominal cost alone.
+  int robust_candidates = 12;
+  double robust_quantile = 1.0;
   uint64_t seed = 1;
   RolloutOptions rollout;
   // Keep every single-push rollout in Decision::tried (for training from the search's
@@ -71,6 +81,7 @@ struct Tried {
   PushAction action;
   Eigen::Isometry3d rest = Eigen::Isometry3d::Identity();
   bool graspable = false;  // a grasp fits it there (asked only with a GraspCheck)
+  bool blocked = false;    // the model's hand gave up on it
 };
 
 struct Decision {
@@ -80,21 +91,50 @@ struct Decision {
   double goal_flow_now = 0;       // m
   double predicted_goal_flow = 0; // m, after the whole candidate sequence in the model
   bool predicted_graspable = false;  // the box ends where a grasp fits, in the model
+  bool predicted_blocked = false;    // the arm would give up on the chosen push, in the model
+  double predicted_cost = 0;         // the chosen candidate's cost (robust over the ensemble)
+  double nominal_cost = 0;           // its cost in the first model alone
   int rollouts = 0;
   int iterations = 0;
   int reach_rejected = 0;
   int clear_rejected = 0;         // samples drawn again because the hand would hit the scene
   int graspable_ends = 0;         // rollouts that left the box where a grasp fits
+  int blocked_rollouts = 0;       // rollouts whose hand gave up
+  int robust_rollouts = 0;        // of `rollouts`, those re-scoring the best in the other models
   double seconds = 0;
   std::vector<Tried> tried;       // with MpcParams::keep_tried
 };
 
 // The cost of a candidate's predicted final pose: its goal flow (with the goal moved
 // over the floor to the predicted position when `goal_anywhere`), less
-// `graspable_bonus_m` where `graspable` finds a grasp there, plus a metre when the box
-// no longer rests on the floor (pushed over a wall or perched on its rim).
+// `graspable_bonus_m` where `graspable` finds a grasp there, plus `blocked_penalty_m`
+// when the hand gave up on the way, plus a metre when the box no longer rests on the
+// floor (pushed over a wall or perched on its rim).
+//
+// `models` is the ensemble: the search runs in models[0], the nominal physics; the
+// others re-score its best candidates (MpcParams::robust_*). All share the box's size.
+// @throws std::invalid_argument when `models` is empty or holds a null.
+Decision decide(const std::vector<const InternalModel*>& models, const ObjectView& object,
+                const Eigen::Isometry3d& goal, const ReachCheck& reachable, const MpcParams& params,
+                const ClearCheck& clear = nullptr, const GraspCheck& graspable = nullptr);
+// One model: the nominal cost alone.
 Decision decide(const InternalModel& model, const ObjectView& object, const Eigen::Isometry3d& goal,
                 const ReachCheck& reachable, const MpcParams& params, const ClearCheck& clear = nullptr,
                 const GraspCheck& graspable = nullptr);
+
+// One push priced in each of `models` as decide() prices its candidates (no reach
+// check), and the ensemble's cost of it.
+struct PushScore {
+  std::vector<double> costs;  // one per model, in order
+  double robust = 0;          // robust_cost(costs, params.robust_quantile)
+};
+PushScore score_push(const std::vector<const InternalModel*>& models, const ObjectView& object,
+                     const Eigen::Isometry3d& goal, const PushAction& push, const MpcParams& params,
+                     const GraspCheck& graspable = nullptr);
+
+// The ensemble's cost of one candidate from its cost in each model: the value at
+// `quantile` of the sorted costs (1: the largest; between two, the nearer above).
+// @throws std::invalid_argument for no costs or a quantile outside [0, 1].
+double robust_cost(std::vector<double> costs, double quantile);
 
 }  // namespace exg::reposer_mpc

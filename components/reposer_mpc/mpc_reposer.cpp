@@ -1,5 +1,6 @@
 #include "components/reposer_mpc/mpc_reposer.hpp"
 
+#include <memory>
 #include <stdexcept>
 
 #include <spdlog/fmt/fmt.h>
@@ -26,9 +27,13 @@ reposing::ReposeProposal MpcReposer::propose(const reposing::ReposeProblem& prob
   p.seed = reposing::mix_seed(params.seed, problem.rng_seed);
   p.rollout.speed_mps = problem.push_speed_mps;  // the push as the executive will carry it out
   const ObjectView view{problem.X_WB, problem.box_size, problem.surface, problem.surface_normals, problem.floor_z};
-  const InternalModel model(statics_, hand_, view.size, physics_, timestep_s);
+  std::vector<std::unique_ptr<InternalModel>> ensemble;
+  ensemble.push_back(std::make_unique<InternalModel>(statics_, hand_, view.size, physics_, timestep_s));
+  for (const auto& v : variants) ensemble.push_back(std::make_unique<InternalModel>(statics_, hand_, view.size, v, timestep_s));
+  std::vector<const InternalModel*> models;
+  for (const auto& m : ensemble) models.push_back(m.get());
   const PushChecks checks = push_checks(models_, problem);
-  const Decision d = decide(model, view, problem.X_WG, checks.reachable, p, checks.clear,
+  const Decision d = decide(models, view, problem.X_WG, checks.reachable, p, checks.clear,
                             p.graspable_bonus_m > 0 ? grasp_check(models_.hand, grasp_world_, view.size, grasp_sampler_) : nullptr);
   reposing::ReposeProposal out;
   out.found = d.found;
@@ -37,9 +42,12 @@ reposing::ReposeProposal MpcReposer::propose(const reposing::ReposeProblem& prob
   out.goal_flow_now = d.goal_flow_now;
   out.predicted_goal_flow = d.predicted_goal_flow;
   out.candidates = d.rollouts;
-  out.summary = fmt::format("goal flow {:.3f} m -> {:.3f} m predicted{} ({} rollouts, {} graspable, {} iterations)",
-                            d.goal_flow_now, d.predicted_goal_flow, d.predicted_graspable ? ", graspable" : "",
-                            d.rollouts, d.graspable_ends, d.iterations);
+  out.summary = fmt::format(
+      "goal flow {:.3f} m -> {:.3f} m predicted{}{}, cost {:.3f} m ({:.3f} nominal) ({} rollouts, {} re-scoring in {} "
+      "other models, {} graspable, {} blocked, {} iterations)",
+      d.goal_flow_now, d.predicted_goal_flow, d.predicted_graspable ? ", graspable" : "",
+      d.predicted_blocked ? ", blocked" : "", d.predicted_cost, d.nominal_cost, d.rollouts, d.robust_rollouts,
+      variants.size(), d.graspable_ends, d.blocked_rollouts, d.iterations);
   return out;
 }
 

@@ -23,11 +23,14 @@ class MpcReposer : public reposing::Reposer {
   // rollouts push at the problem's speed.
   MpcParams params;
   double timestep_s = 0.002;  // the model's physics step
+  // The ensemble's other models: the nominal physics with these frictions and
+  // densities, pairwise (MpcParams::robust_*). Empty: the nominal model alone.
+  std::vector<NominalPhysics> variants;
 
   reposing::ReposeProposal propose(const reposing::ReposeProblem& problem) override;
 
  private:
-  NominalPhysics physics_;
+  const NominalPhysics physics_;
   std::vector<StaticGeom> statics_;
   grasping::GraspModels models_;
   grasping::AntipodalParams grasp_sampler_;  // of the graspable check: the gripper's stroke and pads

@@ -70,6 +70,93 @@ TEST(InternalModel, APushSlidesTheBoxAlong) {
   EXPECT_NEAR(after.z(), before.z(), 0.003) << "still flat";
 }
 
+// The arm gives up a push that presses too hard (the sim's force limit) or falls behind
+// (a stall): the model's hand gives up the same way, so a push straight into a box
+// held by the wall is predicted blocked and leaves it where it was.
+TEST(InternalModel, TheHandGivesUpOnABoxHeldByAWallAsTheArmDoes) {
+  auto& f = fixture();
+  const Eigen::Vector3d size(0.16, 0.12, 0.05);
+  InternalModel model(f.statics, f.hand, size, {});
+  InternalModel::Data d(model);
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() = Eigen::Vector3d(0.5, 0.26 - size.y() / 2, 0.01 + size.z() / 2);  // against the +y wall
+  PushAction into_wall;
+  into_wall.contact = Eigen::Vector3d(0.5, 0.26 - size.y(), 0.035);
+  into_wall.normal = -Eigen::Vector3d::UnitY();
+  into_wall.motion = Eigen::Vector3d(0, 0.10, 0);
+  d.start(pose, 0.2);
+  const Eigen::Vector3d before = d.box_pose().translation();
+  EXPECT_TRUE(d.push(into_wall, {})) << "the arm would report this push blocked";
+  // Nowhere near the 10 cm asked (it springs back a little off the wall as the hand lifts).
+  EXPECT_LT((d.box_pose().translation() - before).norm(), 0.03);
+  // Told never to give up, the model's hand presses on through the whole push.
+  RolloutOptions never;
+  never.give_up_force_N = 0;
+  never.give_up_lag_m = 0;
+  d.start(pose, 0.2);
+  EXPECT_FALSE(d.push(into_wall, never));
+  // Along the wall the same box slides, and the push goes through.
+  PushAction along = into_wall;
+  along.contact = Eigen::Vector3d(0.5 - size.x() / 2, 0.26 - size.y() + 0.02, 0.035);  // the hand clear of the wall
+  along.normal = -Eigen::Vector3d::UnitX();
+  along.motion = Eigen::Vector3d(0.08, 0, 0);
+  d.start(pose, 0.2);
+  EXPECT_FALSE(d.push(along, {}));
+  EXPECT_GT(d.box_pose().translation().x() - before.x(), 0.04);
+}
+
+TEST(Mpc, RobustCostIsTheQuantileOfTheEnsemblesCosts) {
+  EXPECT_EQ(robust_cost({0.1, 0.3, 0.2}, 1.0), 0.3);
+  EXPECT_EQ(robust_cost({0.1, 0.3, 0.2}, 0.0), 0.1);
+  EXPECT_EQ(robust_cost({0.1, 0.3, 0.2}, 0.5), 0.2);
+  EXPECT_EQ(robust_cost({0.1, 0.3, 0.2, 0.4}, 0.5), 0.3) << "between two, the one above";
+  EXPECT_EQ(robust_cost({0.7}, 0.2), 0.7);
+  EXPECT_THROW(robust_cost({}, 1.0), std::invalid_argument);
+  EXPECT_THROW(robust_cost({0.1}, 1.5), std::invalid_argument);
+}
+
+// What the ensemble is for: a tilt against the wall that a short push completes only
+// where the floor grips (the box slides back at low friction) and a longer one
+// completes at either friction. The high-friction model alone cannot tell them apart;
+// the ensemble's worst case ranks the short push below the long one.
+TEST(Mpc, TheEnsembleRanksAPushThatWorksOnlyAtHighFrictionBelowOneThatWorksAtAll) {
+  auto& f = fixture();
+  const Eigen::Vector3d size(0.16, 0.12, 0.05);
+  NominalPhysics slippery, grippy;
+  slippery.friction = 0.35;
+  grippy.friction = 0.75;
+  const InternalModel high(f.statics, f.hand, size, grippy), low(f.statics, f.hand, size, slippery);
+  ObjectView box;
+  box.pose.translation() = Eigen::Vector3d(0.5, 0.26 - size.y() / 2, 0.01 + size.z() / 2);  // against the +y wall
+  box.size = size;
+  for (int i = -1; i <= 1; ++i)
+    for (int j = -1; j <= 1; ++j)
+      for (int k = -1; k <= 1; k += 2) {
+        const Eigen::Vector3d pt = box.pose * Eigen::Vector3d(i * size.x() / 2, j * size.y() / 2, k * size.z() / 2);
+        box.surface.insert(box.surface.end(), {float(pt.x()), float(pt.y()), float(pt.z())});
+        box.surface_normals.insert(box.surface_normals.end(), {0.f, 0.f, float(k)});
+      }
+  // Stood on its +y side against the wall.
+  Eigen::Isometry3d goal(Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitX()));
+  goal.translation() = Eigen::Vector3d(0.5, 0.26 - size.z() / 2, 0.01 + size.y() / 2);
+  // Low on the -y face, towards the wall and steeply up.
+  auto tilt = [&](double length) {
+    PushAction a;
+    a.contact = Eigen::Vector3d(0.5, 0.26 - size.y(), 0.02);
+    a.normal = -Eigen::Vector3d::UnitY();
+    a.motion = Eigen::Vector3d(0, std::cos(65 * M_PI / 180), std::sin(65 * M_PI / 180)) * length;
+    return a;
+  };
+  const MpcParams p;  // the worst case
+  const PushScore grippy_only = score_push({&high, &low}, box, goal, tilt(0.08), p);
+  const PushScore always = score_push({&high, &low}, box, goal, tilt(0.18), p);
+  EXPECT_LT(grippy_only.costs[0], 0.01) << "the short push stands the box up where the floor grips";
+  EXPECT_LT(always.costs[0], 0.01);
+  EXPECT_GT(grippy_only.costs[1], 0.04) << "and not where it is slippery";
+  EXPECT_LT(always.costs[1], 0.01);
+  EXPECT_GT(grippy_only.robust, always.robust + 0.03);
+}
+
 // The check that makes a graspable end worth more than goal flow alone: a thin box
 // lying flat has no grasp, stood up in the open it has, and stood up pressed against
 // a wall across its thin side it has none again (no finger fits between).
