@@ -32,10 +32,12 @@ class ReposerMpc : public reposing::ReposerComponent<MpcReposer> {
               "goal flow a push earns by leaving the box where a grasp fits (0: goal flow alone)", 0.0, 10.0);
     p.declare("blocked_penalty_m", 0.05,
               "goal flow added to a push the model's hand gives up on (where the arm would report it blocked)", 0.0, 10.0);
-    p.declare("max_push_force_N", 40.0, "contact force at which the model's hand gives up, as the sim's push does",
-              0.0, 500.0);
-    p.declare("give_up_lag_m", 0.04, "how far the model's hand may fall behind a push before it gives up, as the arm does (0: never)",
-              0.0, 1.0);
+    // Off by default: avoiding what the model's hand gave up on cost more boxes than it
+    // saved (README, "Re-posing under physics it does not know"); the arm's are 40 N, 4 cm.
+    p.declare("max_push_force_N", 0.0,
+              "contact force at which the model's hand gives up, as the arm does at the sim's limit (0: never)", 0.0, 500.0);
+    p.declare("give_up_lag_m", 0.0,
+              "how far the model's hand may fall behind a push before it gives up, as the arm does (0: never)", 0.0, 1.0);
     // The sim's friction range is 0.3-0.8 and its density 50-170 kg/m^3 (components/sim/episode.hpp).
     p.declare("ensemble_frictions", std::vector<double>{0.35, 0.75},
               "table and bin frictions of the ensemble's other models (empty: the nominal model alone)");

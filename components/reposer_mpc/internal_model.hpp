@@ -38,11 +38,13 @@ struct RolloutOptions {
   double retreat_m = 0.05;    // straight up after the push, as executed
   double settle_s = 0.5;      // physics after the hand has gone, before the pose is read
   // The arm's controller gives up a push when its contact force passes the sim's limit
-  // (`max_push_force_N`) or the hand falls this far behind the pushed path; the model's
-  // hand gives up as it does, so a push the arm would abort is predicted as aborted.
-  // 0: never.
-  double give_up_force_N = 40;
-  double give_up_lag_m = 0.04;
+  // (`max_push_force_N`, 40 N) or the hand falls 4 cm behind the pushed path. With these
+  // set the model's hand gives up the same way, so a push the arm would abort is
+  // predicted as aborted. 0: never, the default: on seeds 0-21 a reposer that avoided
+  // the pushes its model gave up on grasped 14 boxes where one that pressed on grasped
+  // 20 (README, "Re-posing under physics it does not know").
+  double give_up_force_N = 0;
+  double give_up_lag_m = 0;
   // Called every `observe_every` steps with the sim time, the box's pose and the TCP's
   // position, e.g. to trace a rollout; may be empty.
   std::function<void(double, const Eigen::Isometry3d&, const Eigen::Vector3d&)> observer;

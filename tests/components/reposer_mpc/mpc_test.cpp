@@ -84,24 +84,24 @@ TEST(InternalModel, TheHandGivesUpOnABoxHeldByAWallAsTheArmDoes) {
   into_wall.contact = Eigen::Vector3d(0.5, 0.26 - size.y(), 0.035);
   into_wall.normal = -Eigen::Vector3d::UnitY();
   into_wall.motion = Eigen::Vector3d(0, 0.10, 0);
+  RolloutOptions as_the_arm;
+  as_the_arm.give_up_force_N = 40;
+  as_the_arm.give_up_lag_m = 0.04;
   d.start(pose, 0.2);
   const Eigen::Vector3d before = d.box_pose().translation();
-  EXPECT_TRUE(d.push(into_wall, {})) << "the arm would report this push blocked";
+  EXPECT_TRUE(d.push(into_wall, as_the_arm)) << "the arm would report this push blocked";
   // Nowhere near the 10 cm asked (it springs back a little off the wall as the hand lifts).
   EXPECT_LT((d.box_pose().translation() - before).norm(), 0.03);
-  // Told never to give up, the model's hand presses on through the whole push.
-  RolloutOptions never;
-  never.give_up_force_N = 0;
-  never.give_up_lag_m = 0;
+  // Told never to give up (the default), the model's hand presses on through the whole push.
   d.start(pose, 0.2);
-  EXPECT_FALSE(d.push(into_wall, never));
+  EXPECT_FALSE(d.push(into_wall, {}));
   // Along the wall the same box slides, and the push goes through.
   PushAction along = into_wall;
   along.contact = Eigen::Vector3d(0.5 - size.x() / 2, 0.26 - size.y() + 0.02, 0.035);  // the hand clear of the wall
   along.normal = -Eigen::Vector3d::UnitX();
   along.motion = Eigen::Vector3d(0.08, 0, 0);
   d.start(pose, 0.2);
-  EXPECT_FALSE(d.push(along, {}));
+  EXPECT_FALSE(d.push(along, as_the_arm));
   EXPECT_GT(d.box_pose().translation().x() - before.x(), 0.04);
 }
 
