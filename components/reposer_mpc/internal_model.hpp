@@ -40,8 +40,8 @@ struct RolloutOptions {
   // The arm's controller gives up a push when its contact force passes the sim's limit
   // (`max_push_force_N`, 40 N) or the hand falls 4 cm behind the pushed path. With these
   // set the model's hand gives up the same way, so a push the arm would abort is
-  // predicted as aborted. 0: never, the default: on seeds 0-21 a reposer that avoided
-  // the pushes its model gave up on grasped 14 boxes where one that pressed on grasped
+  // predicted as aborted. 0: never, the default: on seeds 0-22 a reposer that avoided
+  // the pushes its model gave up on grasped 15 boxes where one that pressed on grasped
   // 20 (README, "Re-posing under physics it does not know").
   double give_up_force_N = 0;
   double give_up_lag_m = 0;
