@@ -258,9 +258,10 @@ Decision decide(const std::vector<const InternalModel*>& models, const ObjectVie
   }
 
   const int threads = std::max(1, p.threads > 0 ? p.threads : static_cast<int>(std::thread::hardware_concurrency()));
-  // data[m][t]: thread t's state in model m.
-  std::vector<std::vector<std::unique_ptr<InternalModel::Data>>> data(models.size());
-  for (std::size_t m = 0; m < models.size(); ++m)
+  // data[m][t]: thread t's state in model m; the other models only where they re-score.
+  const std::size_t in_use = p.robust_candidates > 0 ? models.size() : 1;
+  std::vector<std::vector<std::unique_ptr<InternalModel::Data>>> data(in_use);
+  for (std::size_t m = 0; m < in_use; ++m)
     for (int t = 0; t < threads; ++t) {
       data[m].push_back(std::make_unique<InternalModel::Data>(*models[m]));
       data[m].back()->start(object.pose, 0.2);  // let the fitted box settle on the model's floor
@@ -324,7 +325,7 @@ Decision decide(const std::vector<const InternalModel*>& models, const ObjectVie
       scorer.credit_graspable(c);
       if (c.graspable) ++out.graspable_ends;
       if (p.keep_tried && horizon == 1)
-        out.tried.push_back({to_world(surface, c.actions.front(), object.pose), c.rest, c.graspable});
+        out.tried.push_back({to_world(surface, c.actions.front(), object.pose), c.rest, c.graspable, c.blocked});
       evaluated.push_back(std::move(c));
     }
     std::stable_sort(evaluated.begin(), evaluated.end(),
