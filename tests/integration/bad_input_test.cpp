@@ -141,8 +141,9 @@ TEST_F(BadInput, EveryServiceAnswersBadRequestsWithAnErrorAndStaysUp) {
     // reposer_learned, swapped in, answers them the same way, and a surface without
     // normals (the policy reads one per point) too; then reposer_mpc again. Its
     // configure loads the policy: 12 s once under ASan on a loaded machine, past
-    // `lifecycle set`'s default 5 s, so each step may take a minute.
-    for (const char* step : {"component load eval_container reposer_learned::ReposerLearned --name reposer_learned",
+    // `lifecycle set`'s default 5 s, and loading the plugin (libtorch) took 9 s once
+    // beside td3_test and eval_test, so each step may take a minute.
+    for (const char* step : {"component load eval_container reposer_learned::ReposerLearned --name reposer_learned --timeout 60",
                              "lifecycle set reposer_learned configure --timeout 60",
                              "lifecycle set reposer_mpc deactivate --timeout 60",
                              "lifecycle set reposer_learned activate --timeout 60"}) {

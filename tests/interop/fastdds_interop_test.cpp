@@ -37,10 +37,11 @@ std::string text_of(const std::string& path) {
 
 // The relay between `from` and `to`, for `type` (chatter or cloud); its output in `log`.
 std::unique_ptr<Background> relay(const std::string& type, const std::string& from, const std::string& to,
-                                  bool reliable, int participant_id, const std::string& log) {
+                                  bool reliable, int participant_id, const std::string& log, bool report_acks = false) {
   std::vector<std::string> args{"--type", type, "--from", from, "--to", to, "--participant-id",
                                 std::to_string(participant_id)};
   if (reliable) args.push_back("--reliable");
+  if (report_acks) args.push_back("--report-acks");
   auto r = std::make_unique<Background>(std::string(FASTDDS_RELAY), args, log);
   EXPECT_TRUE(r->started());
   return r;
@@ -57,6 +58,31 @@ void wait_for_matches(const W& out, R& back, const std::string& log) {
     const std::string t = text_of(log);
     return t.find("reader matched 1\n") != std::string::npos && t.find("writer matched 1\n") != std::string::npos;
   }, 20s)) << text_of(log);
+}
+
+// Cyclone's reader of a writer it has just matched counts that writer's samples from
+// the first heartbeat it hears: a sample that is still missing fragments then is taken
+// for one written before the match and never repaired (seen with the relay as a cloud
+// that "did not come back", with 50% of large datagrams dropped in a network namespace
+// to make it happen at will). Fast DDS's first heartbeat can arrive before Cyclone has
+// discovered the writer, and the next comes a heartbeat period later, so an empty cloud
+// goes round until one comes back, and then the relay's writer must have been
+// acknowledged (Cyclone acknowledges only in answer to a heartbeat).
+void sync_with_relay(Writer<exg::msg::PointCloud>& out, Reader<exg::msg::PointCloud>& back, const std::string& log) {
+  exg::msg::PointCloud probe;
+  probe.header.frame_id = "probe";
+  bool came_back = false;
+  for (int attempt = 0; attempt < 20 && !came_back; ++attempt) {
+    out.write(probe);
+    came_back = eventually([&] {
+      for (const auto& m : back.take())
+        if (m.header.frame_id == "probe") return true;
+      return false;
+    }, 1s);
+  }
+  ASSERT_TRUE(came_back) << "no empty cloud came back in 20 tries\n" << text_of(log);
+  ASSERT_TRUE(eventually([&] { return text_of(log).find("acknowledged") != std::string::npos; }, 10s))
+      << "the relay's writer was never acknowledged\n" << text_of(log);
 }
 
 // A cloud as large as the fused one (~450 KB) with every field set.
@@ -110,8 +136,9 @@ TEST(FastDds, AFullPointCloudCrossesToFastDdsAndBackUnchanged) {
   Writer<exg::msg::PointCloud> out(pp, "exg/interop/points_out", QosProfile::command);
   Reader<exg::msg::PointCloud> back(pp, "exg/interop/points_back", QosProfile::command);
   const std::string log = temp("cloud.log");
-  auto r = relay("cloud", "exg/interop/points_out", "exg/interop/points_back", true, 51, log);
+  auto r = relay("cloud", "exg/interop/points_out", "exg/interop/points_back", true, 51, log, true);
   ASSERT_NO_FATAL_FAILURE(wait_for_matches(out, back, log));
+  ASSERT_NO_FATAL_FAILURE(sync_with_relay(out, back, log));
 
   // One cloud at a time, each written once. A cloud is seven 64 kB datagrams; when
   // one is lost, Fast DDS repairs it when Cyclone answers the writer's next heartbeat,

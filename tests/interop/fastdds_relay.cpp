@@ -5,7 +5,7 @@
 // writes. fastdds_interop_test drives it.
 //
 //   fastdds_relay --type chatter|cloud|heartbeat --from TOPIC --to TOPIC [--domain D]
-//                 [--reliable] [--participant-id N]
+//                 [--reliable] [--report-acks] [--participant-id N]
 //
 // Prints "reader matched N" and "writer matched N" as its reader and writer match
 // (so that a test writes only once both ends will take it) and "relayed N" after
@@ -49,12 +49,13 @@ struct Options {
   int domain = 0;
   int participant_id = 50;
   bool reliable = false;
+  bool report_acks = false;  // after each write, wait for the readers' acknowledgement and say so
 };
 
 [[noreturn]] void usage(const char* why) {
   std::fprintf(stderr,
                "fastdds_relay: %s\nusage: fastdds_relay --type chatter|cloud|heartbeat --from TOPIC --to TOPIC [--domain D] "
-               "[--reliable] [--participant-id N]\n",
+               "[--reliable] [--report-acks] [--participant-id N]\n",
                why);
   std::exit(2);
 }
@@ -74,6 +75,7 @@ Options parse(int argc, char** argv) {
     else if (a == "--domain") o.domain = std::stoi(value());
     else if (a == "--participant-id") o.participant_id = std::stoi(value());
     else if (a == "--reliable") o.reliable = true;
+    else if (a == "--report-acks") o.report_acks = true;
     else usage(("unknown argument " + a).c_str());
   }
   if (o.from.empty() || o.to.empty()) usage("--from and --to are required");
@@ -154,6 +156,10 @@ int relay(fdds::DomainParticipant& participant, const Options& o) {
         continue;
       }
       std::printf("relayed %ld\n", ++relayed);
+      // A reader acknowledges only in answer to a heartbeat, so an acknowledgement
+      // says the reader has heard one (the test waits for that: see its sync_with_relay).
+      if (o.report_acks && writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0)) == ReturnCode_t::RETCODE_OK)
+        std::printf("acknowledged %ld\n", relayed);
       std::fflush(stdout);
     }
   }

@@ -22,6 +22,8 @@ struct Options {
   std::string container, type, name, ns, param, value, transition, from, to, manager = "lifecycle_manager", file;
   std::vector<std::string> params, remaps, args;
   double timeout_s = 5.0;
+  // Loading a plugin may dlopen libtorch (reposer_learned): seconds on a busy machine.
+  double load_timeout_s = 30.0;
   double wait_s = 1.5;
   bool print_only = false;
   bool check_only = false;
@@ -100,7 +102,7 @@ void add_component(CLI::App& app, std::shared_ptr<Options> o) {
   load->add_option("--namespace", o->ns, "namespace");
   load->add_option("-p,--param", o->params, "parameter as name:=value (repeatable)");
   load->add_option("-r,--remap", o->remaps, "topic remap as from:=to (repeatable)");
-  add_timeout(load, *o);
+  load->add_option("--timeout", o->load_timeout_s, "seconds to wait for the reply")->capture_default_str()->check(positive());
   load->callback([o] {
     LoadComponentRequest req;
     req.type = o->type;
@@ -120,7 +122,9 @@ void add_component(CLI::App& app, std::shared_ptr<Options> o) {
       auto [k, v] = split_assign(r, "a remap");
       req.remaps.push_back(KeyValue{k, v});
     }
-    auto rep = call<LoadComponentRequest, LoadComponentReply>("exg/" + o->container + "/load_component", req, *o);
+    Options waits_longer = *o;
+    waits_longer.timeout_s = o->load_timeout_s;
+    auto rep = call<LoadComponentRequest, LoadComponentReply>("exg/" + o->container + "/load_component", req, waits_longer);
     std::cout << "loaded " << rep.full_name << " into " << o->container << "\n";
   });
   auto* unload = c->add_subcommand("unload", "shut down and unload a component");
