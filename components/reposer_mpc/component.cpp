@@ -46,11 +46,16 @@ class ReposerMpc : public reposing::ReposerComponent<MpcReposer> {
     p.declare("robust_candidates", int64_t{12}, "best candidates re-scored in every model of the ensemble", 0.0, 1000.0);
     p.declare("robust_quantile", 1.0, "quantile of a candidate's costs over the ensemble it is ranked by (1: worst)",
               0.0, 1.0);
+    p.declare("belief_sigma_m", 0.0,
+              "goal flow between a model's replay of the last push and what perception saw that makes the model "
+              "e^-1/2 times less likely (0: no belief, every model of the ensemble always in play)", 0.0, 1.0);
+    p.declare("belief_share", 0.1, "models less likely than this share of the likeliest sit a decision out", 0.0, 1.0);
     p.declare("seed", int64_t{1}, "random seed of the sampler (mixed with each request's rng_seed)", 0.0, 1e15);
     // Read for every decision: a new budget or sampler setting applies to the next one.
     for (const char* each_decision : {"rollouts", "time_budget_s", "threads", "samples", "elites", "horizon",
                                       "graspable_bonus_m", "seed", "timestep_s", "blocked_penalty_m",
-                                      "max_push_force_N", "give_up_lag_m", "robust_candidates", "robust_quantile"})
+                                      "max_push_force_N", "give_up_lag_m", "robust_candidates", "robust_quantile",
+                                      "belief_sigma_m", "belief_share"})
       live(each_decision);
     // A value that would cross the other is refused when set (and the old one kept).
     live("min_push_m", [this] { check_push_range(); });
@@ -101,6 +106,8 @@ class ReposerMpc : public reposing::ReposerComponent<MpcReposer> {
     p.rollout.give_up_lag_m = param<double>("give_up_lag_m");
     p.robust_candidates = param<int>("robust_candidates");
     p.robust_quantile = param<double>("robust_quantile");
+    r.belief_sigma_m = param<double>("belief_sigma_m");
+    r.belief_share = param<double>("belief_share");
   }
 
  private:

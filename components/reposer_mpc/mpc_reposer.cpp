@@ -6,6 +6,7 @@
 #include <spdlog/fmt/fmt.h>
 
 #include "components/reposer_mpc/reachability.hpp"
+#include "components/reposing/goal_flow.hpp"
 #include "components/reposing/seeds.hpp"
 
 namespace exg::reposer_mpc {
@@ -30,11 +31,23 @@ reposing::ReposeProposal MpcReposer::propose(const reposing::ReposeProblem& prob
   std::vector<std::unique_ptr<InternalModel>> ensemble;
   ensemble.push_back(std::make_unique<InternalModel>(statics_, hand_, view.size, physics_, timestep_s));
   for (const auto& v : variants) ensemble.push_back(std::make_unique<InternalModel>(statics_, hand_, view.size, v, timestep_s));
-  std::vector<const InternalModel*> models;
-  for (const auto& m : ensemble) models.push_back(m.get());
+  std::vector<const InternalModel*> all;
+  for (const auto& m : ensemble) all.push_back(m.get());
+  std::vector<const InternalModel*> models = all;
+  std::string belief;
+  if (belief_sigma_m > 0) {
+    learn_from_last_push(problem, all, p.rollout);
+    models.clear();
+    for (std::size_t i : belief_->plausible(belief_share)) models.push_back(all[i]);
+    belief = ", belief";
+    for (double w : belief_->weights()) belief += fmt::format(" {:.2f}", w);
+  }
   const PushChecks checks = push_checks(models_, problem);
   const Decision d = decide(models, view, problem.X_WG, checks.reachable, p, checks.clear,
                             p.graspable_bonus_m > 0 ? grasp_check(models_.hand, grasp_world_, view.size, grasp_sampler_) : nullptr);
+  last_step_ = problem.step;
+  last_push_.reset();
+  if (d.found) last_push_ = PushOutcome{view, d.action};
   reposing::ReposeProposal out;
   out.found = d.found;
   out.push = d.action;
@@ -44,11 +57,28 @@ reposing::ReposeProposal MpcReposer::propose(const reposing::ReposeProblem& prob
   out.candidates = d.rollouts;
   out.summary = fmt::format(
       "goal flow {:.3f} m -> {:.3f} m predicted{}{}, cost {:.3f} m ({:.3f} nominal) ({} rollouts, {} re-scoring in {} "
-      "other models, {} graspable, {} blocked, {} iterations)",
+      "other models, {} graspable, {} blocked, {} iterations{})",
       d.goal_flow_now, d.predicted_goal_flow, d.predicted_graspable ? ", graspable" : "",
       d.predicted_blocked ? ", blocked" : "", d.predicted_cost, d.nominal_cost, d.rollouts, d.robust_rollouts,
-      variants.size(), d.graspable_ends, d.blocked_rollouts, d.iterations);
+      models.size() - 1, d.graspable_ends, d.blocked_rollouts, d.iterations, belief);
   return out;
+}
+
+void MpcReposer::learn_from_last_push(const reposing::ReposeProblem& problem,
+                                      const std::vector<const InternalModel*>& models, const RolloutOptions& options) {
+  if (!belief_ || belief_->weights().size() != models.size()) belief_.emplace(models.size(), belief_sigma_m);
+  if (problem.step == 0) belief_->reset();
+  if (!last_push_ || problem.step != last_step_ + 1) return;
+  PushOutcome o = std::move(*last_push_);
+  last_push_.reset();
+  o.after = problem.X_WB;
+  o.after_size = problem.box_size;
+  // A box that did not move tells nothing here: the arm may not have made the push at
+  // all (no plan for it), which the request does not say.
+  const reposing::ObjectPoints points = reposing::object_points(o.before.surface, o.before.pose);
+  if (reposing::goal_flow(points, o.before.pose, reposing::align_axes(o.after, o.after_size, o.before.size)) < 0.005)
+    return;
+  belief_->update(replay_errors(models, o, options));
 }
 
 }  // namespace exg::reposer_mpc

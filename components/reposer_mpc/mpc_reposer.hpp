@@ -3,11 +3,13 @@
 // very plan (reachability.hpp). No DDS.
 #pragma once
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "components/grasping/antipodal.hpp"
 #include "components/reposer_mpc/mpc.hpp"
+#include "components/reposer_mpc/physics_belief.hpp"
 #include "components/reposing/reposer.hpp"
 
 namespace exg::reposer_mpc {
@@ -26,8 +28,15 @@ class MpcReposer : public reposing::Reposer {
   // The ensemble's other models: the nominal physics with these frictions and
   // densities, pairwise (MpcParams::robust_*). Empty: the nominal model alone.
   std::vector<NominalPhysics> variants;
+  // The belief over the ensemble's models (physics_belief.hpp), learnt within an
+  // episode from each push against what perception saw next. 0: none, every model
+  // always in play. Models less than `belief_share` as likely as the likeliest sit out.
+  double belief_sigma_m = 0;
+  double belief_share = 0.1;
 
   reposing::ReposeProposal propose(const reposing::ReposeProblem& problem) override;
+  // The belief's weights, nominal model first (empty without a belief).
+  std::vector<double> belief_weights() const { return belief_ ? belief_->weights() : std::vector<double>{}; }
 
  private:
   const NominalPhysics physics_;
@@ -36,6 +45,14 @@ class MpcReposer : public reposing::Reposer {
   grasping::AntipodalParams grasp_sampler_;  // of the graspable check: the gripper's stroke and pads
   planners::CollisionWorld grasp_world_;  // the grasp check's own: it moves its object
   std::vector<planners::PlacedShape> hand_;
+  // The belief and the last push it has not yet learnt from (the step it was chosen at).
+  // A reposer swapped in or restarted mid-episode starts from all models alike.
+  std::optional<PhysicsBelief> belief_;
+  std::optional<PushOutcome> last_push_;
+  int last_step_ = -1;
+  // Learns from the last push, if it was this episode's previous step and the box moved.
+  void learn_from_last_push(const reposing::ReposeProblem& problem, const std::vector<const InternalModel*>& models,
+                            const RolloutOptions& options);
 };
 
 }  // namespace exg::reposer_mpc

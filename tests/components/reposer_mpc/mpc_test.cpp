@@ -2,6 +2,7 @@
 // model moves a box the way a push should, its chosen action lowers goal flow in
 // that model, and a decision keeps to its time budget.
 #include "components/reposer_mpc/mpc.hpp"
+#include "components/reposer_mpc/physics_belief.hpp"
 #include "components/reposer_mpc/reachability.hpp"
 
 #include <gtest/gtest.h>
@@ -15,6 +16,7 @@
 #include "components/pose_reasoner/pose_reasoner.hpp"
 #include "components/sim/cameras.hpp"
 #include "components/sim/cloud.hpp"
+#include "components/sim/episode.hpp"
 #include "components/sim/world.hpp"
 #include "tests/support/observe.hpp"
 #include "tests/support/sim_plan.hpp"
@@ -155,6 +157,107 @@ TEST(Mpc, TheEnsembleRanksAPushThatWorksOnlyAtHighFrictionBelowOneThatWorksAtAll
   EXPECT_GT(grippy_only.costs[1], 0.04) << "and not where it is slippery";
   EXPECT_LT(always.costs[1], 0.01);
   EXPECT_GT(grippy_only.robust, always.robust + 0.03);
+}
+
+// The belief's arithmetic: likelier models for smaller replay errors, never below the
+// floor, and the likeliest first among the plausible.
+TEST(PhysicsBelief, WeighsModelsByTheirReplayErrors) {
+  PhysicsBelief b(3, 0.02, 0.02);
+  EXPECT_NEAR(b.mean({0.55, 0.35, 0.75}), 0.55, 1e-12) << "all alike at first";
+  b.update({0.03, 0.01, 0.08});
+  EXPECT_GT(b.weights()[1], b.weights()[0]);
+  EXPECT_GT(b.weights()[0], b.weights()[2]);
+  EXPECT_NEAR(b.weights()[2], 0.02, 1e-9) << "held at the floor";
+  EXPECT_NEAR(b.weights()[0] + b.weights()[1] + b.weights()[2], 1.0, 1e-12);
+  EXPECT_EQ(b.plausible(0.1), (std::vector<std::size_t>{1, 0}));
+  EXPECT_EQ(b.plausible(0.0), (std::vector<std::size_t>{1, 0, 2}));
+  b.reset();
+  EXPECT_EQ(b.plausible(0.5), (std::vector<std::size_t>{0, 1, 2}));
+  EXPECT_THROW(b.update({0.01}), std::invalid_argument);
+  EXPECT_THROW(PhysicsBelief(3, 0.0), std::invalid_argument);
+}
+
+// The test: the belief over the ensemble (reposer_mpc's default models, frictions
+// 0.55, 0.35 and 0.75) moves towards the sim's friction after pushes. The "world" is the
+// model at the physics of a seeded episode (its friction and density; the sim's own arm
+// cannot be pushed without the whole system), the box the wall case of the ensemble's test,
+// where a short steep tilt stands the box up only where the floor grips.
+TEST(PhysicsBelief, MovesTowardsTheSimsFrictionAfterPushes) {
+  auto& f = fixture();
+  const Eigen::Vector3d size(0.16, 0.12, 0.05);
+  const std::vector<double> frictions{0.55, 0.35, 0.75}, densities{110, 80, 140};
+  std::vector<std::unique_ptr<InternalModel>> owned;
+  std::vector<const InternalModel*> members;
+  for (std::size_t i = 0; i < frictions.size(); ++i) {
+    NominalPhysics p;
+    p.friction = frictions[i];
+    p.density = densities[i];
+    owned.push_back(std::make_unique<InternalModel>(f.statics, f.hand, size, p));
+    members.push_back(owned.back().get());
+  }
+  ObjectView box;
+  box.pose.translation() = Eigen::Vector3d(0.5, 0.26 - size.y() / 2, 0.01 + size.z() / 2);  // against the +y wall
+  box.size = size;
+  for (int i = -1; i <= 1; ++i)
+    for (int j = -1; j <= 1; ++j)
+      for (int k = -1; k <= 1; k += 2) {
+        const Eigen::Vector3d pt = box.pose * Eigen::Vector3d(i * size.x() / 2, j * size.y() / 2, k * size.z() / 2);
+        box.surface.insert(box.surface.end(), {float(pt.x()), float(pt.y()), float(pt.z())});
+        box.surface_normals.insert(box.surface_normals.end(), {0.f, 0.f, float(k)});
+      }
+  PushAction tilt;
+  tilt.contact = Eigen::Vector3d(0.5, 0.26 - size.y(), 0.02);
+  tilt.normal = -Eigen::Vector3d::UnitY();
+  tilt.motion = Eigen::Vector3d(0, std::cos(65 * M_PI / 180), std::sin(65 * M_PI / 180)) * 0.08;
+  PushAction along;  // then a slide along the wall from wherever the tilt left it
+  along.contact = Eigen::Vector3d(0.5 - size.x() / 2, 0.26 - size.y() + 0.02, 0.035);
+  along.normal = -Eigen::Vector3d::UnitX();
+  along.motion = Eigen::Vector3d(0.06, 0, 0);
+
+  // The first seeds whose friction is high and low.
+  auto seed_where = [](auto pred) {
+    for (uint64_t seed = 0;; ++seed)
+      if (const sim::EpisodeSpec e = sim::sample_episode(seed); pred(e.friction)) return e;
+  };
+  for (const sim::EpisodeSpec& e : {seed_where([](double mu) { return mu > 0.72; }),
+                                    seed_where([](double mu) { return mu < 0.38; })}) {
+    NominalPhysics truth;
+    truth.friction = e.friction;
+    truth.density = e.density;
+    const InternalModel world(f.statics, f.hand, size, truth);
+    InternalModel::Data w(world);
+    PhysicsBelief belief(members.size(), 0.01);
+    const double before = std::abs(belief.mean(frictions) - e.friction);
+    ObjectView seen = box;
+    w.start(box.pose, 0.2);
+    for (const PushAction& push : {tilt, along}) {
+      PushOutcome o{seen, push};
+      w.push(push, {});
+      o.after = w.box_pose();
+      o.after_size = size;
+      const std::vector<double> errors = replay_errors(members, o, {});
+      belief.update(errors);
+      std::printf("seed %llu (friction %.2f, density %.0f): replay errors %.3f %.3f %.3f m, belief %.2f %.2f %.2f\n",
+                  static_cast<unsigned long long>(e.seed), e.friction, e.density, errors[0], errors[1], errors[2],
+                  belief.weights()[0], belief.weights()[1], belief.weights()[2]);
+      // The next push starts where the world left the box (the surface moves with it).
+      const Eigen::Isometry3d moved = o.after * seen.pose.inverse();
+      for (std::size_t i = 0; i + 2 < seen.surface.size(); i += 3) {
+        const Eigen::Vector3d p = moved * Eigen::Vector3d(seen.surface[i], seen.surface[i + 1], seen.surface[i + 2]);
+        const Eigen::Vector3d n = moved.linear() * Eigen::Vector3d(seen.surface_normals[i], seen.surface_normals[i + 1],
+                                                                   seen.surface_normals[i + 2]);
+        for (int k = 0; k < 3; ++k) {
+          seen.surface[i + k] = static_cast<float>(p[k]);
+          seen.surface_normals[i + k] = static_cast<float>(n[k]);
+        }
+      }
+      seen.pose = o.after;
+    }
+    const double after = std::abs(belief.mean(frictions) - e.friction);
+    EXPECT_LT(after, before - 0.05) << "seed " << e.seed << ": the belief's friction moves towards the sim's";
+    const std::size_t nearest = e.friction > 0.55 ? 2 : 1;
+    EXPECT_EQ(belief.plausible(0.0).front(), nearest) << "seed " << e.seed;
+  }
 }
 
 // The check that makes a graspable end worth more than goal flow alone: a thin box
