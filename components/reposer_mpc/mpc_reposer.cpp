@@ -66,13 +66,16 @@ reposing::ReposeProposal MpcReposer::propose(const reposing::ReposeProblem& prob
 
 void MpcReposer::learn_from_last_push(const reposing::ReposeProblem& problem,
                                       const std::vector<const InternalModel*>& models, const RolloutOptions& options) {
-  if (!belief_ || belief_->weights().size() != models.size()) belief_.emplace(models.size(), belief_sigma_m);
+  if (!belief_ || belief_->weights().size() != models.size() || belief_->sigma_m() != belief_sigma_m)
+    belief_.emplace(models.size(), belief_sigma_m);
   if (problem.step == 0) belief_->reset();
   if (!last_push_ || problem.step != last_step_ + 1) return;
   PushOutcome o = std::move(*last_push_);
   last_push_.reset();
   o.after = problem.X_WB;
   o.after_size = problem.box_size;
+  // The models are built for this view's box: the earlier pose with its axes in this order.
+  o.before.pose = reposing::align_axes(o.before.pose, o.before.size, problem.box_size, &o.before.size);
   // A box that did not move tells nothing here: the arm may not have made the push at
   // all (no plan for it), which the request does not say.
   const reposing::ObjectPoints points = reposing::object_points(o.before.surface, o.before.pose);

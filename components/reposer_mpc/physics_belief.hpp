@@ -45,6 +45,7 @@ class PhysicsBelief {
   void reset();  // all models equally likely again (a new episode)
 
   const std::vector<double>& weights() const { return weights_; }  // sum to 1
+  double sigma_m() const { return sigma_m_; }
   // The weights' mean of one physical value given per model (e.g. each model's friction).
   double mean(const std::vector<double>& per_model) const;
   // The models to decide with: those at least `share` as likely as the likeliest, the
