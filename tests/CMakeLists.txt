@@ -81,7 +81,7 @@ exg_add_test(trainer_test SOURCES components/reposer_learned/trainer_test.cpp LI
   TIMEOUT 300)
 exg_add_test(learned_swap_test SOURCES integration/learned_swap_test.cpp LIBS exg_dds TIMEOUT 420)
 add_dependencies(learned_swap_test exg exg_train exg_container exg_sim exg_perception exg_grasping exg_pose_reasoner
-  exg_motion exg_reposer_mpc exg_reposer_learned exg_executive exg_lifecycle_manager)
+  exg_motion exg_reposer_mpc exg_reposer_learned exg_reposer_guided exg_executive exg_lifecycle_manager)
 # reposer_learned's plugin is the runtime alone: no training environment, no simulator.
 add_test(NAME reposer_learned_plugin_is_runtime_only
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/symbols.sh $<TARGET_FILE:exg_reposer_learned>
@@ -89,7 +89,7 @@ add_test(NAME reposer_learned_plugin_is_runtime_only
 
 # Every reposer against one contract (last, so that adding it moved no other test's domain).
 exg_add_test(reposer_contract_test SOURCES components/reposing/reposer_contract_test.cpp
-  LIBS exg_reposer_mpc_lib exg_reposer_policy_lib exg_pose_reasoner_lib exg_sim_lib exg_perception_lib TIMEOUT 300)
+  LIBS exg_reposer_mpc_lib exg_reposer_policy_lib exg_reposer_guided_lib exg_pose_reasoner_lib exg_sim_lib exg_perception_lib TIMEOUT 300)
 exg_add_test(facts_test SOURCES facts/facts_test.cpp LIBS exg_reposer_learned_lib exg_sim_lib exg_episode_machine_lib)
 exg_add_test(episode_machine_test SOURCES components/executive/episode_machine_test.cpp LIBS exg_episode_machine_lib)
 exg_add_test(mcap_test SOURCES runtime/mcap_test.cpp LIBS exg_mcap)

@@ -46,7 +46,7 @@ class Executive : public component::Component {
     service_ = make_service<RunEpisodeRequest, RunEpisodeReply>("run_episode", [this](const RunEpisodeRequest& r) {
       if (state() != component::State::ACTIVE) throw std::runtime_error("executive is not active");
       if (r.reposer.size() > 64 || r.reposer.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") != std::string::npos)
-        throw std::invalid_argument("reposer must be a kind name such as mpc, learned or none (got '" + r.reposer + "')");
+        throw std::invalid_argument("reposer must be a kind name such as mpc, learned, guided or none (got '" + r.reposer + "')");
       if (r.max_steps < 0 || r.max_steps > 100) throw std::invalid_argument("max_steps must be in [0, 100]");
       EpisodeOptions o;
       o.gripper = gripper_;

@@ -36,7 +36,13 @@ LearnedReposer::LearnedReposer(const std::string& checkpoint, const std::string&
 
 LearnedReposer::~LearnedReposer() = default;
 
-reposing::ReposeProposal LearnedReposer::propose(const reposing::ReposeProblem& problem) {
+struct LearnedReposer::Ranked {
+  Observation obs;
+  PointScores scores;
+  std::vector<int> order;
+};
+
+LearnedReposer::Ranked LearnedReposer::rank(const reposing::ReposeProblem& problem) {
   reposing::require_valid(problem);
   std::vector<Eigen::Vector3d> surface, normals;
   for (std::size_t i = 0; i + 2 < problem.surface.size(); i += 3) {
@@ -59,6 +65,30 @@ reposing::ReposeProposal LearnedReposer::propose(const reposing::ReposeProblem& 
   std::vector<int> order(scores.q.size());
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](int a, int b) { return key[a] > key[b]; });
+  return {obs, scores, std::move(order)};
+}
+
+std::vector<reposing::Push> LearnedReposer::ranked_pushes(const reposing::ReposeProblem& problem, int count,
+                                                          double spacing_m,
+                                                          const std::function<bool(const reposing::Push&)>& keep) {
+  const Ranked r = rank(problem);
+  std::vector<reposing::Push> out;
+  for (std::size_t k = 0; k < r.order.size() && static_cast<int>(out.size()) < count; ++k) {
+    const int i = r.order[k];
+    const reposing::Push push = push_of(r.obs, i, r.scores.motion[static_cast<std::size_t>(i)], policy_settings_.scale);
+    if (std::none_of(out.begin(), out.end(),
+                     [&](const reposing::Push& p) { return (p.contact - push.contact).norm() < spacing_m; }) &&
+        (!keep || keep(push)))
+      out.push_back(push);
+  }
+  return out;
+}
+
+reposing::ReposeProposal LearnedReposer::propose(const reposing::ReposeProblem& problem) {
+  const Ranked ranked = rank(problem);
+  const Observation& obs = ranked.obs;
+  const PointScores& scores = ranked.scores;
+  const std::vector<int>& order = ranked.order;
   planners::PlannerOptions planner = reposer_mpc::ReachOptions{}.planner;
   planner.max_iterations = settings.plan_iterations;
   const reposer_mpc::PushChecks checks = reposer_mpc::push_checks(models_, problem, planner);

@@ -6,8 +6,10 @@
 // stays inside td3.cpp.
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "components/grasping/antipodal.hpp"
 #include "components/reposer_learned/observation.hpp"
@@ -36,8 +38,18 @@ class LearnedReposer : public reposing::Reposer {
   LearnedSettings settings;  // read at each decision
 
   reposing::ReposeProposal propose(const reposing::ReposeProblem& problem) override;
+  // The pushes of the `count` best-scored points that `keep` accepts (all, when empty),
+  // best first, each contact at least `spacing_m` from those before it (the best points
+  // crowd together); fewer where too few points pass. What reposer_guided rolls out in
+  // reposer_mpc's model.
+  // @throws std::invalid_argument for a problem require_valid refuses.
+  std::vector<reposing::Push> ranked_pushes(const reposing::ReposeProblem& problem, int count, double spacing_m = 0,
+                                            const std::function<bool(const reposing::Push&)>& keep = nullptr);
 
  private:
+  struct Ranked;
+  // The observation, the policy's scores and the points in the order they are tried.
+  Ranked rank(const reposing::ReposeProblem& problem);
   std::unique_ptr<Td3> policy_;
   PolicySettings policy_settings_;
   ScenePoints scene_;

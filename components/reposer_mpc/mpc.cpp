@@ -58,6 +58,22 @@ Surface make_surface(const ObjectView& o, int max_points) {
   return s;
 }
 
+// The contacts of given pushes, in the frame of the box at X_WB.
+Surface surface_of(const std::vector<PushAction>& pushes, const Eigen::Isometry3d& X_WB) {
+  Surface s;
+  const Eigen::Isometry3d X_BW = X_WB.inverse();
+  for (const PushAction& a : pushes) {
+    s.point.push_back(X_BW * a.contact);
+    s.normal.push_back(X_BW.linear() * a.normal.normalized());
+  }
+  return s;
+}
+
+// decide() and decide_among(): with `given`, those pushes instead of the search's.
+Decision decide_impl(const std::vector<const InternalModel*>& models, const ObjectView& object,
+                     const Eigen::Isometry3d& goal, const ReachCheck& reachable, const MpcParams& p,
+                     const ClearCheck& clear, const GraspCheck& graspable, const std::vector<PushAction>* given);
+
 // A push on the box's surface, from its frame to the world's with the box at X_WB.
 PushAction to_world(const Surface& s, const LocalAction& a, const Eigen::Isometry3d& X_WB) {
   return {X_WB * s.point[a.point], X_WB.linear() * s.normal[a.point], a.motion};
@@ -235,25 +251,41 @@ Decision decide(const InternalModel& model, const ObjectView& object, const Eige
 Decision decide(const std::vector<const InternalModel*>& models, const ObjectView& object,
                 const Eigen::Isometry3d& goal, const ReachCheck& reachable, const MpcParams& p,
                 const ClearCheck& clear, const GraspCheck& graspable) {
+  return decide_impl(models, object, goal, reachable, p, clear, graspable, nullptr);
+}
+
+Decision decide_among(const std::vector<const InternalModel*>& models, const ObjectView& object,
+                      const Eigen::Isometry3d& goal, const std::vector<PushAction>& pushes,
+                      const ReachCheck& reachable, const MpcParams& params, const ClearCheck& clear,
+                      const GraspCheck& graspable) {
+  return decide_impl(models, object, goal, reachable, params, clear, graspable, &pushes);
+}
+
+namespace {
+
+Decision decide_impl(const std::vector<const InternalModel*>& models, const ObjectView& object,
+                     const Eigen::Isometry3d& goal, const ReachCheck& reachable, const MpcParams& p,
+                     const ClearCheck& clear, const GraspCheck& graspable, const std::vector<PushAction>* given) {
   require_models(models);
   const auto t0 = Clock::now();
   // Without a time budget the search is bounded by counts alone (rollouts, reach
   // checks), so a decision is a function of its inputs and seed, whatever the load.
   const bool clocked = p.time_budget_s > 0;
-  if (!clocked && p.max_rollouts <= 0) throw std::invalid_argument("decide() needs max_rollouts or a time budget");
+  if (!given && !clocked && p.max_rollouts <= 0) throw std::invalid_argument("decide() needs max_rollouts or a time budget");
   const auto budget = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(p.time_budget_s));
   const auto search_end = t0 + std::chrono::duration_cast<Clock::duration>(budget * (1 - p.reach_share));
   const auto end = t0 + budget;
   Decision out;
   const Scorer scorer(object, goal, p, graspable);
   out.goal_flow_now = scorer.flow_now();
-  const Surface surface = make_surface(object, p.surface_points);
+  // Given pushes are their own contacts; the search draws from the completed surface.
+  const Surface surface = given ? surface_of(*given, object.pose) : make_surface(object, p.surface_points);
   auto finish = [&](Decision& d) -> Decision {
     d.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
     return d;
   };
   if (surface.point.empty()) {
-    out.why_not = "the object has no surface points with normals to push on";
+    out.why_not = given ? "no pushes given" : "the object has no surface points with normals to push on";
     return finish(out);
   }
 
@@ -273,7 +305,7 @@ Decision decide(const std::vector<const InternalModel*>& models, const ObjectVie
   // something. Each candidate's result goes to its own slot, so which thread rolled it
   // out does not matter: the batch reads back in its own order.
   std::atomic<int> rollouts{0}, blocked{0};
-  auto out_of_rollouts = [&] { return p.max_rollouts > 0 && rollouts.load() >= p.max_rollouts; };
+  auto out_of_rollouts = [&] { return given || (p.max_rollouts > 0 && rollouts.load() >= p.max_rollouts); };
   auto evaluate = [&](std::vector<Candidate>& batch, std::size_t m, Clock::time_point until) {
     std::atomic<std::size_t> next{0};
     auto work = [&](InternalModel::Data& d) {
@@ -299,8 +331,16 @@ Decision decide(const std::vector<const InternalModel*>& models, const ObjectVie
     // The last batch is cut to the rollouts left, so a decision makes exactly max_rollouts.
     int size = std::max(1, p.samples);
     if (p.max_rollouts > 0) size = std::max(1, std::min(size, p.max_rollouts - rollouts.load()));
-    std::vector<Candidate> batch(static_cast<std::size_t>(size));
-    for (std::size_t b = 0; b < batch.size(); ++b) {
+    std::vector<Candidate> batch(given ? 0 : static_cast<std::size_t>(size));
+    if (given)  // one batch: every given push the hand can start, in order
+      for (std::size_t i = 0; i < given->size(); ++i) {
+        if (clear && !clear((*given)[i])) {
+          ++out.clear_rejected;
+          continue;
+        }
+        batch.emplace_back().actions.push_back({static_cast<int>(i), (*given)[i].motion});
+      }
+    for (std::size_t b = 0; b < batch.size() && !given; ++b) {
       // A quarter stays fresh so the search keeps looking elsewhere.
       const bool fresh = elites.empty() || b % 4 == 3;
       const Candidate* e = fresh ? nullptr : &elites[b % elites.size()];
@@ -392,9 +432,11 @@ Decision decide(const std::vector<const InternalModel*>& models, const ObjectVie
     unreachable.push_back(a);
     last_why = why;
   }
-  out.why_not = evaluated.empty() ? "no rollout finished in the time budget"
+  out.why_not = evaluated.empty() ? (given ? "no given push the hand can start" : "no rollout finished in the time budget")
                                   : "none of the best candidates is reachable: " + last_why;
   return finish(out);
 }
+
+}  // namespace
 
 }  // namespace exg::reposer_mpc

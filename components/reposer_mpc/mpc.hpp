@@ -122,6 +122,17 @@ Decision decide(const InternalModel& model, const ObjectView& object, const Eige
                 const ReachCheck& reachable, const MpcParams& params, const ClearCheck& clear = nullptr,
                 const GraspCheck& graspable = nullptr);
 
+// decide() without the search: `pushes` (e.g. a policy's best) are rolled out once each
+// in models[0] (those the hand cannot start, by `clear`, are skipped), the best
+// `params.robust_candidates` re-scored in the other models, and the best the arm can
+// reach is the decision. Its rollouts: one per push rolled out, plus the re-scoring;
+// max_rollouts, samples, elites and horizon do not apply.
+// @throws std::invalid_argument when `models` is empty or holds a null.
+Decision decide_among(const std::vector<const InternalModel*>& models, const ObjectView& object,
+                      const Eigen::Isometry3d& goal, const std::vector<PushAction>& pushes,
+                      const ReachCheck& reachable, const MpcParams& params, const ClearCheck& clear = nullptr,
+                      const GraspCheck& graspable = nullptr);
+
 // One push priced in each of `models` as decide() prices its candidates (no reach
 // check), and the ensemble's cost of it.
 struct PushScore {

@@ -23,7 +23,7 @@ MpcReposer::MpcReposer(const std::string& scene_xml, const NominalPhysics& physi
 reposing::ReposeProposal MpcReposer::propose(const reposing::ReposeProblem& problem) {
   reposing::require_valid(problem);
   MpcParams p = params;
-  if (p.max_rollouts <= 0 && p.time_budget_s <= 0)
+  if (!guide && p.max_rollouts <= 0 && p.time_budget_s <= 0)
     throw std::invalid_argument("rollouts and time_budget_s are both 0: a decision needs one of them");
   p.seed = reposing::mix_seed(params.seed, problem.rng_seed);
   p.rollout.speed_mps = problem.push_speed_mps;  // the push as the executive will carry it out
@@ -43,8 +43,10 @@ reposing::ReposeProposal MpcReposer::propose(const reposing::ReposeProblem& prob
     for (double w : belief_->weights()) belief += fmt::format(" {:.2f}", w);
   }
   const PushChecks checks = push_checks(models_, problem);
-  const Decision d = decide(models, view, problem.X_WG, checks.reachable, p, checks.clear,
-                            p.graspable_bonus_m > 0 ? grasp_check(models_.hand, grasp_world_, view.size, grasp_sampler_) : nullptr);
+  const GraspCheck graspable =
+      p.graspable_bonus_m > 0 ? grasp_check(models_.hand, grasp_world_, view.size, grasp_sampler_) : nullptr;
+  const Decision d = guide ? decide_among(models, view, problem.X_WG, guide(problem, checks.clear), checks.reachable, p, checks.clear, graspable)
+                           : decide(models, view, problem.X_WG, checks.reachable, p, checks.clear, graspable);
   last_step_ = problem.step;
   last_push_.reset();
   if (d.found) last_push_ = PushOutcome{view, d.action};

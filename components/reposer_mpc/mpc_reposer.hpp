@@ -2,6 +2,7 @@
 // loaded once, then a decision (mpc.hpp's decide) per problem, checked by the arm's
 // very plan (reachability.hpp). No DDS.
 #pragma once
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -33,6 +34,9 @@ class MpcReposer : public reposing::Reposer {
   // always in play. Models less than `belief_share` as likely as the likeliest sit out.
   double belief_sigma_m = 0;
   double belief_share = 0.1;
+  // When set, each decision is among the pushes it gives (decide_among: e.g. a policy's
+  // best, reposer_guided) instead of the search's; `clear` tells those the hand can start.
+  std::function<std::vector<PushAction>(const reposing::ReposeProblem&, const ClearCheck& clear)> guide;
 
   reposing::ReposeProposal propose(const reposing::ReposeProblem& problem) override;
   // The belief's weights, nominal model first (empty without a belief).

@@ -1,6 +1,6 @@
-# The system with both reposers, reposer_mpc serving and reposer_learned (with the
-# policy in $(var checkpoint)) inactive: the lifecycle manager swaps them at runtime
-# (tests/integration/learned_swap_test.cpp).
+# The system with three reposers, reposer_mpc serving, reposer_learned (with the policy
+# in $(var checkpoint)) and reposer_guided (its critic) inactive: the lifecycle manager
+# swaps them at runtime (tests/integration/learned_swap_test.cpp).
 launch:
   - arg: {name: checkpoint, description: the trained policy reposer_learned loads}
   - container:
@@ -15,6 +15,8 @@ launch:
         - {type: reposer_mpc::ReposerMpc, name: reposer_mpc, params: {rollouts: 64}}
         - {type: reposer_learned::ReposerLearned, name: reposer_learned, state: inactive,
            params: {checkpoint: $(var checkpoint)}}
+        - {type: reposer_guided::ReposerGuided, name: reposer_guided, state: inactive,
+           params: {checkpoint: $(var checkpoint), candidates: 4, robust_candidates: 2}}
         - type: lifecycle_manager::LifecycleManager
           name: lifecycle_manager
           state: active

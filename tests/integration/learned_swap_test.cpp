@@ -1,7 +1,8 @@
-// reposer_learned and reposer_mpc swap while the system runs: a policy trained for a
-// few steps by `exg train` (its quality is not the point here) is loaded by
-// reposer_learned, and the executive's re-posing steps are proposed by whichever
-// reposer is active, through the same exg/reposer/propose service, in both directions.
+// reposer_mpc, reposer_learned and reposer_guided swap while the system runs: a policy
+// trained for a few steps by `exg train` (its quality is not the point here) is loaded
+// by reposer_learned and by reposer_guided (its critic), and the executive's re-posing
+// steps are proposed by whichever reposer is active, through the same
+// exg/reposer/propose service, each in turn and back to reposer_mpc.
 #include <filesystem>
 
 #include <gtest/gtest.h>
@@ -41,10 +42,12 @@ class LearnedSwap : public ::testing::Test {
   void SetUp() override { ASSERT_TRUE(launch_.started()); }
 };
 
-TEST_F(LearnedSwap, BothReposersKeepAnsweringAcrossSwaps) {
+TEST_F(LearnedSwap, AllThreeReposersKeepAnsweringAcrossSwaps) {
   ASSERT_TRUE(eventually([] { return state_of("reposer_mpc") == "active\n"; }, 60s)) << state_of("reposer_mpc");
   ASSERT_TRUE(eventually([] { return state_of("reposer_learned") == "inactive\n"; }, 60s))
       << state_of("reposer_learned");
+  ASSERT_TRUE(eventually([] { return state_of("reposer_guided") == "inactive\n"; }, 60s))
+      << state_of("reposer_guided");
 
   exg::dds::Participant pp("learned_swap_test");
   exg::dds::Client<RunEpisodeRequest, RunEpisodeReply> run(pp, "exg/executive/run_episode");
@@ -65,7 +68,12 @@ TEST_F(LearnedSwap, BothReposersKeepAnsweringAcrossSwaps) {
   EXPECT_EQ(first_step_by(0, "learned"), "reposer_learned");
   EXPECT_EQ(first_step_by(1, "learned"), "reposer_learned");
 
-  ASSERT_EQ(exg::testing::run_exg("lifecycle swap reposer_learned reposer_mpc").first, 0);
+  ASSERT_EQ(exg::testing::run_exg("lifecycle swap reposer_learned reposer_guided").first, 0);
+  EXPECT_EQ(state_of("reposer_learned"), "inactive\n");
+  EXPECT_EQ(state_of("reposer_guided"), "active\n");
+  EXPECT_EQ(first_step_by(0, "guided"), "reposer_guided");
+
+  ASSERT_EQ(exg::testing::run_exg("lifecycle swap reposer_guided reposer_mpc").first, 0);
   EXPECT_EQ(first_step_by(1, "mpc"), "reposer_mpc");
 }
 

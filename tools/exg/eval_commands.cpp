@@ -120,7 +120,8 @@ struct EvalOptions {
 const std::map<std::string, std::string>& known_reposers() {
   static const std::map<std::string, std::string> k{{"none", EXG_SOURCE_DIR "/bringup/demo.yaml"},
                                                     {"mpc", EXG_SOURCE_DIR "/bringup/demo.yaml"},
-                                                    {"learned", EXG_SOURCE_DIR "/bringup/learned.yaml"}};
+                                                    {"learned", EXG_SOURCE_DIR "/bringup/learned.yaml"},
+                                                    {"guided", EXG_SOURCE_DIR "/bringup/guided.yaml"}};
   return k;
 }
 
@@ -599,7 +600,7 @@ void add_eval_commands(CLI::App& app) {
           return std::string(bad.what());
         }
       });
-  e->add_option("--reposer", o->reposer, "reposer to use: none (grasp at once), mpc or learned")->capture_default_str();
+  e->add_option("--reposer", o->reposer, "reposer to use: none (grasp at once), mpc, learned or guided")->capture_default_str();
   e->add_option("--jobs", o->jobs, "episodes at a time, each with its own system and DDS domain")
       ->capture_default_str()->check(CLI::Range(1, 16));
   e->add_option("--out", o->out, "results file (JSON lines)")->capture_default_str();

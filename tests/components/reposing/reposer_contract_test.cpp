@@ -11,6 +11,7 @@
 #include <functional>
 #include <memory>
 
+#include "components/reposer_guided/guided_reposer.hpp"
 #include "components/reposer_learned/learned_reposer.hpp"
 #include "components/reposer_mpc/mpc_reposer.hpp"
 #include "components/reposer_mpc/reachability.hpp"
@@ -20,6 +21,15 @@ namespace exg::reposing {
 namespace {
 
 const std::string kScene = EXG_SOURCE_DIR "/models/scene.xml";
+
+// reposer_guided with the committed policy over a model at `physics` and an ensemble of `others`.
+std::unique_ptr<reposer_guided::GuidedReposer> guided(const reposer_mpc::NominalPhysics& physics,
+                                                      const std::vector<reposer_mpc::NominalPhysics>& others) {
+  auto model = std::make_unique<reposer_mpc::MpcReposer>(kScene, physics);
+  model->variants = others;
+  return std::make_unique<reposer_guided::GuidedReposer>(std::move(model), EXG_SOURCE_DIR "/models/policies/learned.pt",
+                                                         kScene, planners::default_gripper());
+}
 
 struct NamedReposer {
   std::string name;
@@ -38,6 +48,8 @@ const NamedReposer kReposers[] = {
        return std::unique_ptr<Reposer>(
            std::make_unique<reposer_learned::LearnedReposer>(EXG_SOURCE_DIR "/models/policies/learned.pt", kScene));
      }},
+    {"guided",
+     [] { return std::unique_ptr<Reposer>(guided(reposer_mpc::NominalPhysics{}, {})); }},
 };
 
 // Episode `seed` as the executive would ask about it: perception's box and surface
@@ -131,6 +143,32 @@ TEST_P(Contract, AMalformedProblemIsRefused) {
     wrong(p);
     EXPECT_THROW(reposer().propose(p), std::invalid_argument) << what;
   }
+}
+
+// The test: reposer_guided rolls out as many pushes as its `candidates` says,
+// and re-scores as many of them as `robust_candidates` says in each other model.
+TEST(Guided, ADecisionsRolloutsAreWhatItsParametersSay) {
+  reposer_mpc::NominalPhysics slippery, grippy;
+  slippery.friction = 0.35;
+  grippy.friction = 0.75;
+  auto r = guided(reposer_mpc::NominalPhysics{}, {slippery, grippy});
+  r->tip_angles_deg.clear();  // the actor's push alone at each point
+  for (const auto& [candidates, robust] : {std::pair{6, 0}, std::pair{6, 3}, std::pair{3, 12}}) {
+    r->candidates = candidates;
+    r->model().params.robust_candidates = robust;
+    const ReposeProposal p = r->propose(problem());
+    std::printf("candidates %d, robust %d: %d rollouts, %s\n", candidates, robust, p.candidates, p.summary.c_str());
+    EXPECT_EQ(p.candidates, candidates + 2 * std::min(candidates, robust)) << p.why_not;
+  }
+  // With two tips at each point besides: at most three pushes a point (tips only from
+  // side faces, and only where the hand can start them).
+  r->tip_angles_deg = {30, 60};
+  r->candidates = 6;
+  r->model().params.robust_candidates = 0;
+  const ReposeProposal tipped = r->propose(problem());
+  std::printf("6 points with tips: %d rollouts\n", tipped.candidates);
+  EXPECT_GE(tipped.candidates, 6);
+  EXPECT_LE(tipped.candidates, 18);
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryReposer, Contract, ::testing::ValuesIn(kReposers),

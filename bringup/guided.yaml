@@ -1,0 +1,31 @@
+# bringup/demo.yaml with reposer_guided re-posing in place of reposer_mpc: the critic of
+# the policy in $(var checkpoint) ranks the pushes, reposer_mpc's model checks the best
+# $(var candidates).
+#   exg eval --reposer guided --episodes 200          (exg eval takes this file for it)
+#   exg eval --launch bringup/guided.yaml --launch-arg candidates:=16 --reposer guided
+launch:
+  - arg: {name: cell_host, default: "true", description: "run the robot cell's share: sim, executive, lifecycle manager"}
+  - arg: {name: compute_host, default: "true", description: "run the seeing and planning share: perception, grasping, pose reasoner, motion, the reposer"}
+  - arg: {name: checkpoint, default: "$(dirname)/../models/policies/learned.pt", description: the policy whose critic reposer_guided asks}
+  - arg: {name: candidates, default: "8", description: "the critic's best pushes rolled out in the model"}
+  - arg: {name: respawn, default: "true", description: restart a process that dies}
+  - arg: {name: respawn_window, default: "10.0", description: seconds a process must run to count as started well (five deaths in a row each sooner and it is not started again)}
+  - arg: {name: heartbeat_timeout, default: "2.0", description: seconds without a heartbeat before a component is lost}
+  - arg: {name: watchdog_timeout, default: "10.0", description: seconds without a heartbeat before the manager kills a stalled process so that it is respawned (0 never)}
+  - arg: {name: respawn_timeout, default: "30.0", description: seconds the manager waits for a lost component to come back}
+  - arg: {name: variation, default: default, description: "the sim's ranges of box size, density and friction: a file in params/variations/ (default, low_friction, large_boxes, heavy, thin)"}
+  - arg: {name: depth_sensor, default: "$(dirname)/params/depth_sensor.yaml", description: the cameras' sensor model (params/depth_perfect.yaml for perfect depth)}
+  - arg: {name: service_timeout, default: "30.0", description: seconds the executive waits for any other component's answer}
+  - container:
+      name: reposer_guided_container
+      if: $(var compute_host)
+      respawn: $(var respawn)
+      respawn_window: $(var respawn_window)
+      components:
+        - {type: reposer_guided::ReposerGuided, name: reposer_guided, params: {checkpoint: $(var checkpoint), candidates: $(var candidates)}}
+  - include:
+      file: $(dirname)/system.yaml
+      args: {reposer: reposer_guided, respawn: $(var respawn), respawn_window: $(var respawn_window), heartbeat_timeout: $(var heartbeat_timeout),
+             watchdog_timeout: $(var watchdog_timeout),
+             respawn_timeout: $(var respawn_timeout), service_timeout: $(var service_timeout),
+             depth_sensor: $(var depth_sensor), variation: $(var variation), cell_host: $(var cell_host), compute_host: $(var compute_host)}
