@@ -36,7 +36,7 @@ add_dependencies(launch_test exg_demo)
 # --check constructs every component of the shipped launch files.
 exg_add_test(launch_check_test SOURCES integration/launch_check_test.cpp LIBS exg_launch TIMEOUT 120)
 add_dependencies(launch_check_test exg_demo exg_lifecycle_manager exg_sim exg_perception exg_grasping exg_pose_reasoner
-                 exg_motion exg_executive exg_reposer_mpc exg_reposer_learned)
+                 exg_motion exg_executive exg_reposer_mpc exg_reposer_learned exg_reposer_guided)
 exg_add_test(sim_world_test SOURCES components/sim/world_test.cpp LIBS exg_sim_lib exg_perception_lib TIMEOUT 300)
 exg_add_test(depth_noise_test SOURCES components/sim/depth_noise_test.cpp LIBS exg_sim_lib Eigen3::Eigen TIMEOUT 300)
 exg_add_test(sim_component_test SOURCES components/sim/sim_component_test.cpp LIBS exg_container_lib TIMEOUT 300)

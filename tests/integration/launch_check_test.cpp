@@ -10,7 +10,7 @@ namespace exg::launch {
 namespace {
 
 TEST(LaunchCheck, PassesTheShippedLaunchFiles) {
-  for (const char* f : {"talker_demo.yaml", "sim.yaml", "demo.yaml", "learned.yaml", "eval.yaml"}) {
+  for (const char* f : {"talker_demo.yaml", "sim.yaml", "demo.yaml", "learned.yaml", "guided.yaml", "eval.yaml"}) {
     const auto problems = check_launch(parse_launch_file(std::string(EXG_SOURCE_DIR) + "/bringup/" + f));
     EXPECT_TRUE(problems.empty()) << f << ": " << ::testing::PrintToString(problems);
   }
