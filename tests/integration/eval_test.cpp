@@ -69,7 +69,7 @@ TEST(Eval, ResultLinesAndResume) {
   const std::string never = out + ".never";
   std::tie(rc, text) = exg("eval --reposer nonsense --out " + never + base);
   EXPECT_NE(rc, 0);
-  EXPECT_NE(text.find("unknown reposer 'nonsense' (known: learned, mpc, none)"), std::string::npos) << text;
+  EXPECT_NE(text.find("unknown reposer 'nonsense' (known: guided, learned, mpc, none)"), std::string::npos) << text;
   std::tie(rc, text) = exg("eval --seed -1 --out " + never + base);
   EXPECT_NE(rc, 0);
   EXPECT_NE(text.find("--seed"), std::string::npos) << text;
