@@ -117,6 +117,21 @@ TEST(Mpc, RobustCostIsTheQuantileOfTheEnsemblesCosts) {
   EXPECT_THROW(robust_cost({0.1}, 1.5), std::invalid_argument);
 }
 
+// A box of `size` lying flat against the +y wall, its top and bottom faces as points.
+ObjectView box_at_the_wall(const Eigen::Vector3d& size) {
+  ObjectView box;
+  box.pose.translation() = Eigen::Vector3d(0.5, 0.26 - size.y() / 2, 0.01 + size.z() / 2);
+  box.size = size;
+  for (int i = -1; i <= 1; ++i)
+    for (int j = -1; j <= 1; ++j)
+      for (int k = -1; k <= 1; k += 2) {
+        const Eigen::Vector3d pt = box.pose * Eigen::Vector3d(i * size.x() / 2, j * size.y() / 2, k * size.z() / 2);
+        box.surface.insert(box.surface.end(), {float(pt.x()), float(pt.y()), float(pt.z())});
+        box.surface_normals.insert(box.surface_normals.end(), {0.f, 0.f, float(k)});
+      }
+  return box;
+}
+
 // What the ensemble is for: a tilt against the wall that a short push completes only
 // where the floor grips (the box slides back at low friction) and a longer one
 // completes at either friction. The high-friction model alone cannot tell them apart;
@@ -128,16 +143,7 @@ TEST(Mpc, TheEnsembleRanksAPushThatWorksOnlyAtHighFrictionBelowOneThatWorksAtAll
   slippery.friction = 0.35;
   grippy.friction = 0.75;
   const InternalModel high(f.statics, f.hand, size, grippy), low(f.statics, f.hand, size, slippery);
-  ObjectView box;
-  box.pose.translation() = Eigen::Vector3d(0.5, 0.26 - size.y() / 2, 0.01 + size.z() / 2);  // against the +y wall
-  box.size = size;
-  for (int i = -1; i <= 1; ++i)
-    for (int j = -1; j <= 1; ++j)
-      for (int k = -1; k <= 1; k += 2) {
-        const Eigen::Vector3d pt = box.pose * Eigen::Vector3d(i * size.x() / 2, j * size.y() / 2, k * size.z() / 2);
-        box.surface.insert(box.surface.end(), {float(pt.x()), float(pt.y()), float(pt.z())});
-        box.surface_normals.insert(box.surface_normals.end(), {0.f, 0.f, float(k)});
-      }
+  const ObjectView box = box_at_the_wall(size);
   // Stood on its +y side against the wall.
   Eigen::Isometry3d goal(Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitX()));
   goal.translation() = Eigen::Vector3d(0.5, 0.26 - size.z() / 2, 0.01 + size.y() / 2);
@@ -195,16 +201,7 @@ TEST(PhysicsBelief, MovesTowardsTheSimsFrictionAfterPushes) {
     owned.push_back(std::make_unique<InternalModel>(f.statics, f.hand, size, p));
     members.push_back(owned.back().get());
   }
-  ObjectView box;
-  box.pose.translation() = Eigen::Vector3d(0.5, 0.26 - size.y() / 2, 0.01 + size.z() / 2);  // against the +y wall
-  box.size = size;
-  for (int i = -1; i <= 1; ++i)
-    for (int j = -1; j <= 1; ++j)
-      for (int k = -1; k <= 1; k += 2) {
-        const Eigen::Vector3d pt = box.pose * Eigen::Vector3d(i * size.x() / 2, j * size.y() / 2, k * size.z() / 2);
-        box.surface.insert(box.surface.end(), {float(pt.x()), float(pt.y()), float(pt.z())});
-        box.surface_normals.insert(box.surface_normals.end(), {0.f, 0.f, float(k)});
-      }
+  const ObjectView box = box_at_the_wall(size);
   PushAction tilt;
   tilt.contact = Eigen::Vector3d(0.5, 0.26 - size.y(), 0.02);
   tilt.normal = -Eigen::Vector3d::UnitY();
