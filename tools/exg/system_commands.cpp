@@ -30,20 +30,29 @@ struct Options {
   bool at_configure = false;
 };
 
-milliseconds timeout_of(const Options& o) { return milliseconds(static_cast<int64_t>(o.timeout_s * 1000)); }
-milliseconds wait_of(const Options& o) { return milliseconds(static_cast<int64_t>(o.wait_s * 1000)); }
+milliseconds to_ms(double seconds) { return milliseconds(static_cast<int64_t>(seconds * 1000)); }
+milliseconds timeout_of(const Options& o) { return to_ms(o.timeout_s); }
+milliseconds wait_of(const Options& o) { return to_ms(o.wait_s); }
 
-// --timeout on a command that calls services.
+// --timeout on a command that calls services, into `seconds` (Options::timeout_s, or
+// a command's own where it waits longer).
+void add_timeout(CLI::App* c, double& seconds, const char* what = "seconds to wait for the reply") {
+  c->add_option("--timeout", seconds, what)->capture_default_str()->check(positive());
+}
 void add_timeout(CLI::App* c, Options& o, const char* what = "seconds to wait for the reply") {
-  c->add_option("--timeout", o.timeout_s, what)->capture_default_str()->check(positive());
+  add_timeout(c, o.timeout_s, what);
 }
 
 template <class Req, class Rep>
-Rep call(const std::string& service, Req req, const Options& o) {
+Rep call(const std::string& service, Req req, milliseconds timeout) {
   dds::Client<Req, Rep> client(*participant(), service);
-  Rep rep = client.call(std::move(req), timeout_of(o));
+  Rep rep = client.call(std::move(req), timeout);
   if (!rep.status.ok) throw CliError(rep.status.message);
   return rep;
+}
+template <class Req, class Rep>
+Rep call(const std::string& service, Req req, const Options& o) {
+  return call<Req, Rep>(service, std::move(req), timeout_of(o));
 }
 
 std::pair<std::string, std::string> split_assign(const std::string& s, const char* what) {
@@ -102,7 +111,7 @@ void add_component(CLI::App& app, std::shared_ptr<Options> o) {
   load->add_option("--namespace", o->ns, "namespace");
   load->add_option("-p,--param", o->params, "parameter as name:=value (repeatable)");
   load->add_option("-r,--remap", o->remaps, "topic remap as from:=to (repeatable)");
-  load->add_option("--timeout", o->load_timeout_s, "seconds to wait for the reply")->capture_default_str()->check(positive());
+  add_timeout(load, o->load_timeout_s);
   load->callback([o] {
     LoadComponentRequest req;
     req.type = o->type;
@@ -122,9 +131,8 @@ void add_component(CLI::App& app, std::shared_ptr<Options> o) {
       auto [k, v] = split_assign(r, "a remap");
       req.remaps.push_back(KeyValue{k, v});
     }
-    Options waits_longer = *o;
-    waits_longer.timeout_s = o->load_timeout_s;
-    auto rep = call<LoadComponentRequest, LoadComponentReply>("exg/" + o->container + "/load_component", req, waits_longer);
+    auto rep = call<LoadComponentRequest, LoadComponentReply>("exg/" + o->container + "/load_component", req,
+                                                              to_ms(o->load_timeout_s));
     std::cout << "loaded " << rep.full_name << " into " << o->container << "\n";
   });
   auto* unload = c->add_subcommand("unload", "shut down and unload a component");
