@@ -35,12 +35,11 @@ class MpcReposer : public reposing::Reposer {
   double belief_sigma_m = 0;
   double belief_share = 0.1;
   // When set, each decision is among the pushes it gives (decide_among: e.g. a policy's
-  // best, reposer_guided) instead of the search's; `clear` tells those the hand can start.
+  // best, reposer_guided) instead of the search's. It gives only pushes the hand can
+  // start, by `clear`, which it is handed.
   std::function<std::vector<PushAction>(const reposing::ReposeProblem&, const ClearCheck& clear)> guide;
 
   reposing::ReposeProposal propose(const reposing::ReposeProblem& problem) override;
-  // The belief's weights, nominal model first (empty without a belief).
-  std::vector<double> belief_weights() const { return belief_ ? belief_->weights() : std::vector<double>{}; }
 
  private:
   const NominalPhysics physics_;
