@@ -50,9 +50,9 @@ LearnedReposer::Ranked LearnedReposer::rank(const reposing::ReposeProblem& probl
     normals.emplace_back(problem.surface_normals[i], problem.surface_normals[i + 1], problem.surface_normals[i + 2]);
   }
   std::mt19937_64 rng(reposing::mix_seed(settings.seed, problem.rng_seed));
-  const Observation obs =
+  Observation obs =
       make_observation(surface, normals, problem.X_WB, problem.X_WG, scene_, policy_settings_.observation, rng);
-  const PointScores scores = policy_->evaluate(obs.features, obs.object_points);
+  PointScores scores = policy_->evaluate(obs.features, obs.object_points);
 
   // The best points first; the first whose push the arm can carry out is the action.
   // With a temperature, Q/T plus Gumbel noise sorts them as a draw from softmax(Q/T)
@@ -65,7 +65,7 @@ LearnedReposer::Ranked LearnedReposer::rank(const reposing::ReposeProblem& probl
   std::vector<int> order(scores.q.size());
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](int a, int b) { return key[a] > key[b]; });
-  return {obs, scores, std::move(order)};
+  return {std::move(obs), std::move(scores), std::move(order)};
 }
 
 std::vector<reposing::Push> LearnedReposer::ranked_pushes(const reposing::ReposeProblem& problem, int count,
