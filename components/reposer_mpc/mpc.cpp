@@ -328,11 +328,8 @@ Decision decide_impl(const std::vector<const InternalModel*>& models, const Obje
   std::vector<Candidate> evaluated, elites;
   for (int iter = 0; iter == 0 || ((!clocked || Clock::now() < search_end) && !out_of_rollouts()); ++iter) {
     const double shrink = std::pow(0.6, iter);
-    // The last batch is cut to the rollouts left, so a decision makes exactly max_rollouts.
-    int size = std::max(1, p.samples);
-    if (p.max_rollouts > 0) size = std::max(1, std::min(size, p.max_rollouts - rollouts.load()));
-    std::vector<Candidate> batch(given ? 0 : static_cast<std::size_t>(size));
-    if (given)  // one batch: every given push the hand can start, in order
+    std::vector<Candidate> batch;
+    if (given) {  // one batch: every given push the hand can start, in order
       for (std::size_t i = 0; i < given->size(); ++i) {
         if (clear && !clear((*given)[i])) {
           ++out.clear_rejected;
@@ -340,23 +337,29 @@ Decision decide_impl(const std::vector<const InternalModel*>& models, const Obje
         }
         batch.emplace_back().actions.push_back({static_cast<int>(i), (*given)[i].motion});
       }
-    for (std::size_t b = 0; b < batch.size() && !given; ++b) {
-      // A quarter stays fresh so the search keeps looking elsewhere.
-      const bool fresh = elites.empty() || b % 4 == 3;
-      const Candidate* e = fresh ? nullptr : &elites[b % elites.size()];
-      for (int k = 0; k < horizon; ++k) {
-        auto draw = [&] {
-          return sampler.above_floor(fresh ? sampler.fresh()
-                                           : sampler.near(e->actions[k], std::max(0.005, 0.04 * shrink),
-                                                          std::max(0.01, 0.04 * shrink)));
-        };
-        LocalAction a = draw();
-        // Later pushes of a sequence start from a pose only the rollout knows.
-        for (int tries = 0; k == 0 && clear && tries < 20 && !clear(to_world(surface, a, object.pose)); ++tries) {
-          ++out.clear_rejected;
-          a = draw();
+    } else {
+      // The last batch is cut to the rollouts left, so a decision makes exactly max_rollouts.
+      int size = std::max(1, p.samples);
+      if (p.max_rollouts > 0) size = std::max(1, std::min(size, p.max_rollouts - rollouts.load()));
+      batch.resize(static_cast<std::size_t>(size));
+      for (std::size_t b = 0; b < batch.size(); ++b) {
+        // A quarter stays fresh so the search keeps looking elsewhere.
+        const bool fresh = elites.empty() || b % 4 == 3;
+        const Candidate* e = fresh ? nullptr : &elites[b % elites.size()];
+        for (int k = 0; k < horizon; ++k) {
+          auto draw = [&] {
+            return sampler.above_floor(fresh ? sampler.fresh()
+                                             : sampler.near(e->actions[k], std::max(0.005, 0.04 * shrink),
+                                                            std::max(0.01, 0.04 * shrink)));
+          };
+          LocalAction a = draw();
+          // Later pushes of a sequence start from a pose only the rollout knows.
+          for (int tries = 0; k == 0 && clear && tries < 20 && !clear(to_world(surface, a, object.pose)); ++tries) {
+            ++out.clear_rejected;
+            a = draw();
+          }
+          batch[b].actions.push_back(a);
         }
-        batch[b].actions.push_back(a);
       }
     }
     evaluate(batch, 0, search_end);
