@@ -25,9 +25,13 @@ class ReposerGuided : public reposing::ReposerComponent<GuidedReposer> {
     p.declare("tip_angles_deg", std::vector<double>{30.0, 60.0},
               "besides the actor's push, tips into the face and up at these angles at each point (empty: none)");
     p.declare("tip_length_m", 0.15, "how long those tips are", 0.01, 0.5);
+    p.declare("search_rollouts", int64_t{0},
+              "rollouts in all of a search that goes on from those pushes (0: no search, the critic's pushes alone)",
+              0.0, 10000.0);
     p.declare("torch_threads", int64_t{1}, "torch threads for the policy's forward pass", 1.0, 64.0);
     for (const char* each_decision : reposer_mpc::live_model_parameters()) live(each_decision);
-    for (const char* each_decision : {"candidates", "spacing_m", "tip_angles_deg", "tip_length_m"}) live(each_decision);
+    for (const char* each_decision : {"candidates", "spacing_m", "tip_angles_deg", "tip_length_m", "search_rollouts"})
+      live(each_decision);
   }
 
  protected:
@@ -45,6 +49,9 @@ class ReposerGuided : public reposing::ReposerComponent<GuidedReposer> {
     r.spacing_m = param<double>("spacing_m");
     r.tip_angles_deg = param<std::vector<double>>("tip_angles_deg");
     r.tip_length_m = param<double>("tip_length_m");
+    const int search = param<int>("search_rollouts");
+    r.model().guide_starts_search = search > 0;
+    if (search > 0) r.model().params.max_rollouts = search;
   }
 };
 

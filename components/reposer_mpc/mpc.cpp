@@ -69,10 +69,18 @@ Surface surface_of(const std::vector<PushAction>& pushes, const Eigen::Isometry3
   return s;
 }
 
-// decide() and decide_among(): with `given`, those pushes instead of the search's.
+// What decide_impl does with the pushes it is given.
+enum class Given {
+  kNone,   // decide(): none, the search alone
+  kOnly,   // decide_among(): those pushes instead of the search's
+  kFirst,  // decide_from(): those pushes as the search's first batch
+};
+
+// decide(), decide_among() and decide_from().
 Decision decide_impl(const std::vector<const InternalModel*>& models, const ObjectView& object,
                      const Eigen::Isometry3d& goal, const ReachCheck& reachable, const MpcParams& p,
-                     const ClearCheck& clear, const GraspCheck& graspable, const std::vector<PushAction>* given);
+                     const ClearCheck& clear, const GraspCheck& graspable, const std::vector<PushAction>& given,
+                     Given use);
 
 // A push on the box's surface, from its frame to the world's with the box at X_WB.
 PushAction to_world(const Surface& s, const LocalAction& a, const Eigen::Isometry3d& X_WB) {
@@ -251,41 +259,58 @@ Decision decide(const InternalModel& model, const ObjectView& object, const Eige
 Decision decide(const std::vector<const InternalModel*>& models, const ObjectView& object,
                 const Eigen::Isometry3d& goal, const ReachCheck& reachable, const MpcParams& p,
                 const ClearCheck& clear, const GraspCheck& graspable) {
-  return decide_impl(models, object, goal, reachable, p, clear, graspable, nullptr);
+  return decide_impl(models, object, goal, reachable, p, clear, graspable, {}, Given::kNone);
 }
 
 Decision decide_among(const std::vector<const InternalModel*>& models, const ObjectView& object,
                       const Eigen::Isometry3d& goal, const std::vector<PushAction>& pushes,
                       const ReachCheck& reachable, const MpcParams& params, const ClearCheck& clear,
                       const GraspCheck& graspable) {
-  return decide_impl(models, object, goal, reachable, params, clear, graspable, &pushes);
+  return decide_impl(models, object, goal, reachable, params, clear, graspable, pushes, Given::kOnly);
+}
+
+Decision decide_from(const std::vector<const InternalModel*>& models, const ObjectView& object,
+                     const Eigen::Isometry3d& goal, const std::vector<PushAction>& pushes,
+                     const ReachCheck& reachable, const MpcParams& params, const ClearCheck& clear,
+                     const GraspCheck& graspable) {
+  return decide_impl(models, object, goal, reachable, params, clear, graspable, pushes, Given::kFirst);
 }
 
 namespace {
 
 Decision decide_impl(const std::vector<const InternalModel*>& models, const ObjectView& object,
                      const Eigen::Isometry3d& goal, const ReachCheck& reachable, const MpcParams& p,
-                     const ClearCheck& clear, const GraspCheck& graspable, const std::vector<PushAction>* given) {
+                     const ClearCheck& clear, const GraspCheck& graspable, const std::vector<PushAction>& given,
+                     Given use) {
   require_models(models);
+  const bool only_given = use == Given::kOnly;
   const auto t0 = Clock::now();
   // Without a time budget the search is bounded by counts alone (rollouts, reach
   // checks), so a decision is a function of its inputs and seed, whatever the load.
   const bool clocked = p.time_budget_s > 0;
-  if (!given && !clocked && p.max_rollouts <= 0) throw std::invalid_argument("decide() needs max_rollouts or a time budget");
+  if (!only_given && !clocked && p.max_rollouts <= 0)
+    throw std::invalid_argument("decide() needs max_rollouts or a time budget");
   const auto budget = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(p.time_budget_s));
   const auto search_end = t0 + std::chrono::duration_cast<Clock::duration>(budget * (1 - p.reach_share));
   const auto end = t0 + budget;
   Decision out;
   const Scorer scorer(object, goal, p, graspable);
   out.goal_flow_now = scorer.flow_now();
-  // Given pushes are their own contacts; the search draws from the completed surface.
-  const Surface surface = given ? surface_of(*given, object.pose) : make_surface(object, p.surface_points);
+  // Given pushes are their own contacts, after the completed surface's when the search
+  // goes on from them.
+  Surface surface = only_given ? Surface{} : make_surface(object, p.surface_points);
+  const int first_given = static_cast<int>(surface.point.size());
+  if (use != Given::kNone) {
+    const Surface g = surface_of(given, object.pose);
+    surface.point.insert(surface.point.end(), g.point.begin(), g.point.end());
+    surface.normal.insert(surface.normal.end(), g.normal.begin(), g.normal.end());
+  }
   auto finish = [&](Decision& d) -> Decision {
     d.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
     return d;
   };
   if (surface.point.empty()) {
-    out.why_not = given ? "no pushes given" : "the object has no surface points with normals to push on";
+    out.why_not = only_given ? "no pushes given" : "the object has no surface points with normals to push on";
     return finish(out);
   }
 
@@ -305,7 +330,7 @@ Decision decide_impl(const std::vector<const InternalModel*>& models, const Obje
   // something. Each candidate's result goes to its own slot, so which thread rolled it
   // out does not matter: the batch reads back in its own order.
   std::atomic<int> rollouts{0}, blocked{0};
-  auto out_of_rollouts = [&] { return given || (p.max_rollouts > 0 && rollouts.load() >= p.max_rollouts); };
+  auto out_of_rollouts = [&] { return only_given || (p.max_rollouts > 0 && rollouts.load() >= p.max_rollouts); };
   auto evaluate = [&](std::vector<Candidate>& batch, std::size_t m, Clock::time_point until) {
     std::atomic<std::size_t> next{0};
     auto work = [&](InternalModel::Data& d) {
@@ -329,14 +354,16 @@ Decision decide_impl(const std::vector<const InternalModel*>& models, const Obje
   for (int iter = 0; iter == 0 || ((!clocked || Clock::now() < search_end) && !out_of_rollouts()); ++iter) {
     const double shrink = std::pow(0.6, iter);
     std::vector<Candidate> batch;
-    if (given) {  // one batch: every given push the hand can start, in order
-      for (std::size_t i = 0; i < given->size(); ++i) {
-        if (clear && !clear((*given)[i])) {
+    if (use != Given::kNone && iter == 0) {  // every given push the hand can start, in order
+      for (std::size_t i = 0; i < given.size(); ++i) {
+        if (clear && !clear(given[i])) {
           ++out.clear_rejected;
           continue;
         }
-        batch.emplace_back().actions.push_back({static_cast<int>(i), (*given)[i].motion});
+        batch.emplace_back().actions.push_back({first_given + static_cast<int>(i), given[i].motion});
       }
+      if (p.max_rollouts > 0 && use == Given::kFirst && static_cast<int>(batch.size()) > p.max_rollouts)
+        batch.resize(static_cast<std::size_t>(p.max_rollouts));
     } else {
       // The last batch is cut to the rollouts left, so a decision makes exactly max_rollouts.
       int size = std::max(1, p.samples);
@@ -347,8 +374,10 @@ Decision decide_impl(const std::vector<const InternalModel*>& models, const Obje
         const bool fresh = elites.empty() || b % 4 == 3;
         const Candidate* e = fresh ? nullptr : &elites[b % elites.size()];
         for (int k = 0; k < horizon; ++k) {
+          // An elite from a given push has one push; a longer sequence goes on fresh.
+          const bool fresh_k = fresh || static_cast<std::size_t>(k) >= e->actions.size();
           auto draw = [&] {
-            return sampler.above_floor(fresh ? sampler.fresh()
+            return sampler.above_floor(fresh_k ? sampler.fresh()
                                              : sampler.near(e->actions[k], std::max(0.005, 0.04 * shrink),
                                                             std::max(0.01, 0.04 * shrink)));
           };
@@ -435,7 +464,7 @@ Decision decide_impl(const std::vector<const InternalModel*>& models, const Obje
     unreachable.push_back(a);
     last_why = why;
   }
-  out.why_not = evaluated.empty() ? (given ? "no given push the hand can start" : "no rollout finished in the time budget")
+  out.why_not = evaluated.empty() ? (only_given ? "no given push the hand can start" : "no rollout finished in the time budget")
                                   : "none of the best candidates is reachable: " + last_why;
   return finish(out);
 }

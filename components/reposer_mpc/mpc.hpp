@@ -133,6 +133,15 @@ Decision decide_among(const std::vector<const InternalModel*>& models, const Obj
                       const ReachCheck& reachable, const MpcParams& params, const ClearCheck& clear = nullptr,
                       const GraspCheck& graspable = nullptr);
 
+// decide() with a head start: `pushes` (e.g. a policy's best) are the search's first
+// batch (those the hand cannot start, by `clear`, left out), and the cross-entropy
+// search goes on from the best of them, over the whole surface, to max_rollouts in all.
+// @throws std::invalid_argument when `models` is empty or holds a null.
+Decision decide_from(const std::vector<const InternalModel*>& models, const ObjectView& object,
+                     const Eigen::Isometry3d& goal, const std::vector<PushAction>& pushes,
+                     const ReachCheck& reachable, const MpcParams& params, const ClearCheck& clear = nullptr,
+                     const GraspCheck& graspable = nullptr);
+
 // One push priced in each of `models` as decide() prices its candidates (no reach
 // check), and the ensemble's cost of it.
 struct PushScore {

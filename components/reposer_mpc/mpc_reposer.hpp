@@ -38,6 +38,9 @@ class MpcReposer : public reposing::Reposer {
   // best, reposer_guided) instead of the search's. It gives only pushes the hand can
   // start, by `clear`, which it is handed.
   std::function<std::vector<PushAction>(const reposing::ReposeProblem&, const ClearCheck& clear)> guide;
+  // With a guide: its pushes are the search's first batch and the search goes on from
+  // them to params.max_rollouts (decide_from), instead of being all there is.
+  bool guide_starts_search = false;
 
   reposing::ReposeProposal propose(const reposing::ReposeProblem& problem) override;
 

@@ -297,6 +297,40 @@ TEST(Mpc, TheChosenActionLowersGoalFlowInTheModel) {
               d.predicted_goal_flow, 0.01);
 }
 
+// decide_from() starts the search at the pushes it is given: with rollouts for those
+// alone it decides among them as decide_among() does; with more, the search goes on
+// from them and never ends worse (one model, no reach check), in exactly the rollouts asked.
+TEST(Mpc, ASearchFromGivenPushesStartsAtTheirBestAndOnlyImprovesOnIt) {
+  auto& f = fixture();
+  const Seen s = observe(3);
+  InternalModel model(f.statics, f.hand, s.view.size, {});
+  MpcParams p;
+  p.max_rollouts = 24;
+  p.seed = 7;
+  const Decision searched = decide(model, s.view, s.goal, nullptr, p);
+  ASSERT_TRUE(searched.found) << searched.why_not;
+  // A deliberately poor set: pushes straight down on the box's top, and one fair push.
+  std::vector<PushAction> given;
+  for (int i = 0; i < 5; ++i) {
+    const Eigen::Vector3d top = s.view.pose * Eigen::Vector3d(0.01 * i, 0, s.view.size.z() / 2);
+    given.push_back({top, Eigen::Vector3d::UnitZ(), Eigen::Vector3d(0, 0, -0.03)});
+  }
+  given.push_back(searched.action);
+  p.max_rollouts = static_cast<int>(given.size());
+  const Decision among = decide_among({&model}, s.view, s.goal, given, nullptr, p);
+  const Decision from_given = decide_from({&model}, s.view, s.goal, given, nullptr, p);
+  ASSERT_TRUE(among.found && from_given.found);
+  EXPECT_EQ(from_given.rollouts, static_cast<int>(given.size()));
+  EXPECT_EQ(from_given.action.contact, among.action.contact);
+  EXPECT_EQ(from_given.action.motion, among.action.motion);
+  p.max_rollouts = static_cast<int>(given.size()) + p.samples;
+  const Decision further = decide_from({&model}, s.view, s.goal, given, nullptr, p);
+  ASSERT_TRUE(further.found) << further.why_not;
+  EXPECT_EQ(further.rollouts, p.max_rollouts);
+  EXPECT_EQ(further.iterations, 2) << "the given pushes, then one batch of the search";
+  EXPECT_LE(further.predicted_cost, among.predicted_cost);
+}
+
 // Bounded by rollouts (the default), a decision is a function of its inputs and seed:
 // the same on one thread or two, with exactly the rollouts asked for.
 TEST(Mpc, ADecisionByRolloutsIsTheSameOnAnyNumberOfThreads) {

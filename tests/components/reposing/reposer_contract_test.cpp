@@ -169,6 +169,13 @@ TEST(Guided, ADecisionsRolloutsAreWhatItsParametersSay) {
   std::printf("6 points with tips: %d rollouts\n", tipped.candidates);
   EXPECT_GE(tipped.candidates, 6);
   EXPECT_LE(tipped.candidates, 18);
+  // A search that goes on from those pushes: its rollouts in all, and the re-scoring.
+  r->model().guide_starts_search = true;
+  r->model().params.max_rollouts = 30;
+  r->model().params.robust_candidates = 3;
+  const ReposeProposal searched = r->propose(problem());
+  std::printf("a search of 30 from them: %d rollouts, %s\n", searched.candidates, searched.summary.c_str());
+  EXPECT_EQ(searched.candidates, 30 + 2 * 3) << searched.why_not;
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryReposer, Contract, ::testing::ValuesIn(kReposers),
