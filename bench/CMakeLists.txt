@@ -35,6 +35,10 @@ target_include_directories(exg_bench_box_fit PRIVATE ${PROJECT_SOURCE_DIR})
 add_executable(exg_bench_reposer reposer_bench.cpp)
 target_link_libraries(exg_bench_reposer PRIVATE exg_reposer_mpc_lib exg_pose_reasoner_lib exg_sim_lib exg_perception_lib exg_warnings)
 
+add_executable(exg_bench_rollout rollout_bench.cpp)
+target_link_libraries(exg_bench_rollout PRIVATE exg_reposer_mpc_lib exg_grasping_lib exg_bench_support)
+target_include_directories(exg_bench_rollout PRIVATE ${PROJECT_SOURCE_DIR})
+
 add_executable(exg_bench_table table.cpp)
 target_link_libraries(exg_bench_table PRIVATE exg_bench_table_lib CLI11::CLI11 exg_warnings)
 

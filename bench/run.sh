@@ -3,13 +3,13 @@
 # under out/bench/ (bench/rows.hpp); exg_bench_table prints them together and merges
 # them into out/bench/bench.json. Medians throughout; a figure with a natural baseline
 # has it run in the same command, and the table gives the ratio.
-#   bash bench/run.sh [GROUP...]    groups: dds security cloud sim perception sensor planners episode record bridge hosts cli (default: all)
+#   bash bench/run.sh [GROUP...]    groups: dds security cloud sim perception sensor planners rollout episode record bridge hosts cli (default: all)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD=${BUILD:-build}
 OUT=${OUT:-out/bench}
 groups=("$@")
-[ ${#groups[@]} -gt 0 ] || groups=(dds security cloud sim perception sensor planners episode record bridge hosts cli)
+[ ${#groups[@]} -gt 0 ] || groups=(dds security cloud sim perception sensor planners rollout episode record bridge hosts cli)
 mkdir -p "$OUT"
 export CYCLONEDDS_URI=${CYCLONEDDS_URI:-file://$PWD/bringup/cyclonedds.xml}
 start=$(date +%s)
@@ -28,6 +28,7 @@ for g in "${groups[@]}"; do
     perception) "$BUILD/bin/exg_bench_perception" --json "$rows" >"$OUT/perception.log" 2>&1 ;;
     sensor) "$BUILD/bin/exg_bench_box_fit" --seeds 0:200 --json "$rows" >"$OUT/sensor.log" 2>&1 ;;
     planners) "$BUILD/bin/exg_bench_planners" --json "$rows" >"$OUT/planners.log" 2>&1 ;;
+    rollout) "$BUILD/bin/exg_bench_rollout" --json "$rows" >"$OUT/rollout.log" 2>&1 ;;
     episode) BUILD=$BUILD bash bench/episodes.sh "$rows" ;;
     record) BUILD=$BUILD bash bench/record.sh "$rows" ;;
     bridge) BUILD=$BUILD bash bench/bridge.sh "$rows" ;;
