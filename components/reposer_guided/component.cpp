@@ -1,5 +1,5 @@
 // reposer_guided::ReposerGuided — the learned critic picks the pushes, reposer_mpc's
-// model checks them (guided_reposer.hpp); served as every reposer is
+// model checks them and searches on from the best (guided_reposer.hpp); served as every reposer is
 // (reposing::ReposerComponent), so the lifecycle manager swaps it with reposer_mpc and
 // reposer_learned at runtime.
 #include "components/reposer_guided/guided_reposer.hpp"
@@ -25,7 +25,7 @@ class ReposerGuided : public reposing::ReposerComponent<GuidedReposer> {
     p.declare("tip_angles_deg", std::vector<double>{30.0, 60.0},
               "besides the actor's push, tips into the face and up at these angles at each point (empty: none)");
     p.declare("tip_length_m", 0.15, "how long those tips are", 0.01, 0.5);
-    p.declare("search_rollouts", int64_t{0},
+    p.declare("search_rollouts", int64_t{40},
               "rollouts in all of a search that goes on from those pushes (0: no search, the critic's pushes alone)",
               0.0, 10000.0);
     p.declare("torch_threads", int64_t{1}, "torch threads for the policy's forward pass", 1.0, 64.0);

@@ -79,7 +79,11 @@ void choose_dds_config() {
     setenv("CYCLONEDDS_URI", "file://" EXG_SOURCE_DIR "/bringup/cyclonedds.xml", /*overwrite=*/0);
 }
 
+bool g_announce_topics = true;
+
 }  // namespace
+
+void stop_announcing_topics() { g_announce_topics = false; }
 
 void ensure_dds_config() {
   choose_dds_config();
@@ -90,7 +94,7 @@ void ensure_dds_config() {
       "<Discovery><EnableTopicDiscoveryEndpoints>false</EnableTopicDiscoveryEndpoints></Discovery>";
   const char* keystore = std::getenv("EXG_SECURITY");
   const std::string uri = std::getenv("CYCLONEDDS_URI");
-  if (keystore && *keystore && uri.find(kNoTopicDiscovery) == std::string::npos)
+  if (((keystore && *keystore) || !g_announce_topics) && uri.find(kNoTopicDiscovery) == std::string::npos)
     setenv("CYCLONEDDS_URI", (uri + "," + kNoTopicDiscovery).c_str(), /*overwrite=*/1);
 }
 

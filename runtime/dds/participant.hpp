@@ -48,6 +48,15 @@ std::string enclave_for(const std::string& participant_name);
 // otherwise (the exg command line's: "cli").
 void set_process_enclave(const std::string& name);
 
+// This process's topics are not announced in discovery (DCPSTopic), whatever the
+// configuration says; before its first participant. For a process that makes topics
+// as discovery finds writers (the recorder): Cyclone 0.10 computes an announced
+// topic's type information from the type library that discovery is filling at the
+// same moment, and ASan caught it reading out of bounds there once
+// (ddsi_type_pair_complete_info under dds_create_topic). Nothing needs a recorder's
+// topics announced: DCPSTopic serves `exg topic hz|bw` on types exgrasp does not know.
+void stop_announcing_topics();
+
 // Sets CYCLONEDDS_URI unless the user set it: to network_config_uri(EXG_PEERS,
 // EXG_INTERFACE) when EXG_PEERS is set, else to the bundled bringup/cyclonedds.xml.
 // @throws std::runtime_error for an EXG_PEERS or EXG_INTERFACE that cannot be used.

@@ -58,6 +58,7 @@ void record(const BagOptions& o) {
   wo.compression = o.compression == "none" ? "" : o.compression;
   bag::McapWriter out(path, wo);
   install_interrupt_handler();
+  dds::stop_announcing_topics();  // it makes topics while discovery is busy (participant.hpp)
   bag::Recorder recorder(*participant(), out, {o.all, o.topics}, warn);
   std::cerr << "recording to " << path << (o.all ? " (every topic)" : "") << "; Ctrl-C stops" << std::endl;
   const auto start = steady_clock::now();
