@@ -6,16 +6,15 @@
 #include <fcntl.h>
 #include <filesystem>
 #include <fstream>
-#include <spawn.h>
 #include <string>
 #include <thread>
 #include <utility>
 #include <vector>
+#include <sys/prctl.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include "tests/support/wait.hpp"
-
-extern char** environ;
 
 namespace exg::testing {
 
@@ -43,14 +42,23 @@ class Background {
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
+    const pid_t parent = getpid();
+    pid_ = fork();
+    if (pid_ != 0) return;  // the test (or -1: no child)
+    // Stopped as stop() would if the test dies first (a ctest timeout's SIGKILL): one
+    // left running answers on the test's DDS domain and breaks the next test there.
+    // Only async-signal-safe calls from here to exec.
+    // A test started from a shell's background job inherits SIGINT ignored; the child
+    // must still hear stop()'s.
+    signal(SIGINT, SIG_DFL);
+    prctl(PR_SET_PDEATHSIG, SIGINT);
+    if (getppid() != parent) _exit(127);
     if (!log.empty()) {
-      posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      posix_spawn_file_actions_adddup2(&fa, 1, 2);
+      const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (fd >= 0) dup2(fd, 1), dup2(fd, 2), close(fd);
     }
-    if (posix_spawn(&pid_, exe.c_str(), &fa, nullptr, argv.data(), environ) != 0) pid_ = -1;
-    posix_spawn_file_actions_destroy(&fa);
+    execv(exe.c_str(), argv.data());
+    _exit(127);
   }
   ~Background() { stop(); }
   Background(const Background&) = delete;
