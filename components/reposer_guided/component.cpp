@@ -1,7 +1,7 @@
 // reposer_guided::ReposerGuided — the learned critic picks the pushes, reposer_mpc's
-// model checks them and searches on from the best (guided_reposer.hpp); served as every reposer is
-// (reposing::ReposerComponent), so the lifecycle manager swaps it with reposer_mpc and
-// reposer_learned at runtime.
+// model checks them and searches on from the best (guided_reposer.hpp); served as every
+// reposer is (reposing::ReposerComponent), so the lifecycle manager swaps it with
+// reposer_mpc and reposer_learned at runtime.
 #include "components/reposer_guided/guided_reposer.hpp"
 #include "components/reposer_learned/td3.hpp"
 #include "components/reposer_mpc/model_parameters.hpp"

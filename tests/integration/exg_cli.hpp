@@ -45,11 +45,10 @@ class Background {
     const pid_t parent = getpid();
     pid_ = fork();
     if (pid_ != 0) return;  // the test (or -1: no child)
-    // Stopped as stop() would if the test dies first (a ctest timeout's SIGKILL): one
-    // left running answers on the test's DDS domain and breaks the next test there.
-    // Only async-signal-safe calls from here to exec.
-    // A test started from a shell's background job inherits SIGINT ignored; the child
-    // must still hear stop()'s.
+    // The child: only async-signal-safe calls from here to exec. It is stopped as stop()
+    // would if the test dies first (a ctest timeout's SIGKILL): one left running answers
+    // on the test's DDS domain and breaks the next test there. A test started from a
+    // shell's background job inherits SIGINT ignored; the child must still hear stop()'s.
     signal(SIGINT, SIG_DFL);
     prctl(PR_SET_PDEATHSIG, SIGINT);
     if (getppid() != parent) _exit(127);
