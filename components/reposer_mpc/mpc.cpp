@@ -356,7 +356,7 @@ Decision decide_impl(const std::vector<const InternalModel*>& models, const Obje
     std::vector<Candidate> batch;
     if (use != Given::kNone && iter == 0) {  // every given push the hand can start, in order
       for (std::size_t i = 0; i < given.size(); ++i) {
-        if (clear && !clear(given[i])) {
+        if (use == Given::kOnly && clear && !clear(given[i])) {  // decide_from's are checked already
           ++out.clear_rejected;
           continue;
         }

@@ -133,9 +133,10 @@ Decision decide_among(const std::vector<const InternalModel*>& models, const Obj
                       const ReachCheck& reachable, const MpcParams& params, const ClearCheck& clear = nullptr,
                       const GraspCheck& graspable = nullptr);
 
-// decide() with a head start: `pushes` (e.g. a policy's best) are the search's first
-// batch (those the hand cannot start, by `clear`, left out), and the cross-entropy
-// search goes on from the best of them, over the whole surface, to max_rollouts in all.
+// decide() with a head start: `pushes` (e.g. a policy's best, each one the hand can
+// start: they are not checked again) are the search's first batch, and the
+// cross-entropy search goes on from the best of them, over the whole surface, to
+// max_rollouts in all; `clear` checks the search's own samples.
 // @throws std::invalid_argument when `models` is empty or holds a null.
 Decision decide_from(const std::vector<const InternalModel*>& models, const ObjectView& object,
                      const Eigen::Isometry3d& goal, const std::vector<PushAction>& pushes,

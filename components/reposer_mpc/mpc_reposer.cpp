@@ -45,14 +45,17 @@ reposing::ReposeProposal MpcReposer::propose(const reposing::ReposeProblem& prob
   const PushChecks checks = push_checks(models_, problem);
   const GraspCheck graspable =
       p.graspable_bonus_m > 0 ? grasp_check(models_.hand, grasp_world_, view.size, grasp_sampler_) : nullptr;
-  // The guide checks its pushes itself (it must give `candidates` the hand can start);
-  // a search that goes on from them checks its own.
-  const Decision d =
-      !guide                ? decide(models, view, problem.X_WG, checks.reachable, p, checks.clear, graspable)
-      : guide_starts_search ? decide_from(models, view, problem.X_WG, guide(problem, checks.clear), checks.reachable,
-                                          p, checks.clear, graspable)
-                            : decide_among(models, view, problem.X_WG, guide(problem, checks.clear),
-                                           checks.reachable, p, nullptr, graspable);
+  Decision d;
+  if (!guide) {
+    d = decide(models, view, problem.X_WG, checks.reachable, p, checks.clear, graspable);
+  } else {
+    // The guide checks its pushes itself (it must give `candidates` the hand can start);
+    // a search that goes on from them checks its own samples.
+    const std::vector<PushAction> pushes = guide(problem, checks.clear);
+    d = guide_starts_search
+            ? decide_from(models, view, problem.X_WG, pushes, checks.reachable, p, checks.clear, graspable)
+            : decide_among(models, view, problem.X_WG, pushes, checks.reachable, p, nullptr, graspable);
+  }
   last_step_ = problem.step;
   last_push_.reset();
   if (d.found && belief_sigma_m > 0) last_push_ = PushOutcome{view, d.action};  // kept only for a belief to learn from
