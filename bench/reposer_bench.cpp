@@ -3,11 +3,15 @@
 // in the sim, observe again. Prints per step the goal flow predicted by the
 // internal model and the one measured after the real push, the decision time and
 // where prediction and outcome part. A tool to tune the internal model by; the
-// benchmark figures of the whole system come from `exg eval`.
-//   exg_bench_reposer [episodes] [steps] [budget_s] [model_timestep_s]
+// benchmark figures of the whole system come from `exg eval`. With `other_timestep_s`
+// every chosen push is also replayed in a model at that physics step, from the same
+// perceived start, and its prediction error is reported beside the deciding model's:
+// what a coarser (cheaper) step costs against the sim itself.
+//   exg_bench_reposer [episodes] [steps] [budget_s] [model_timestep_s] [other_timestep_s]
 //   exg_bench_reposer stiffness      how hard the arm presses past a contact
 #include <algorithm>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -79,6 +83,7 @@ int main(int argc, char** argv) {
   const int steps = argc > 2 ? std::atoi(argv[2]) : 3;
   const double budget = argc > 3 ? std::atof(argv[3]) : 1.0;
   const double timestep = argc > 4 ? std::atof(argv[4]) : 0.002;
+  const double other_timestep = argc > 5 ? std::atof(argv[5]) : 0.0;
   grasping::GraspModels models;
   const auto statics = planners::load_scene_statics(kScene);
   const auto hand = models.hand.at(Eigen::Isometry3d::Identity(), 0.0);
@@ -99,7 +104,7 @@ int main(int argc, char** argv) {
     return std::acos(std::min(1.0, std::abs(T.linear().col(thin).z()))) * 180 / M_PI;
   };
   const Eigen::Vector3d z_thin(1, 1, 0);  // the sim's box: z is its thinnest edge
-  std::vector<double> decision_s, flow_error;
+  std::vector<double> decision_s, flow_error, other_flow_error;
   int tilted_model = 0, tilted_real = 0, tilted_both = 0;
   for (int e = 0; e < episodes; ++e) {
     const auto spec = sim::sample_episode(static_cast<uint64_t>(e));
@@ -142,6 +147,15 @@ int main(int argc, char** argv) {
         replay.push(d.action, p.rollout);
         model_tilt = tilt_deg(replay.box_pose(), obj.box_size);
       }
+      std::optional<Eigen::Isometry3d> other_rest;  // the push in the model at the other step
+      if (other_timestep > 0) {
+        const reposer_mpc::InternalModel other(statics, hand, obj.box_size, {}, other_timestep);
+        reposer_mpc::InternalModel::Data replay(other);
+        replay.start(obj.box_pose, 0.2);
+        replay.push(d.action, p.rollout);
+        other_rest = replay.box_pose();
+      }
+      const auto points_before = reposing::object_points(obj.completed, obj.box_pose);
       planners::PushRequest r;
       r.contact = d.action.contact;
       r.normal = d.action.normal;
@@ -167,6 +181,11 @@ int main(int argc, char** argv) {
       // The reposer scores the goal's resting pose where the box ends up: compare like with like.
       const Eigen::Isometry3d goal_there = reposing::goal_at(goal.goal.pose, obj.box_pose);
       flow_error.push_back(std::abs(reposing::goal_flow(pts, obj.box_pose, goal_there) - d.predicted_goal_flow));
+      if (other_rest) {
+        const double predicted = reposing::goal_flow(points_before, *other_rest, reposing::goal_at(goal.goal.pose, *other_rest));
+        other_flow_error.push_back(std::abs(reposing::goal_flow(pts, obj.box_pose, goal_there) - predicted));
+        std::printf("    at a %.3f s step the model predicts %.3f\n", other_timestep, predicted);
+      }
       const bool mt = model_tilt > 45, rt = tilt_deg(truth(), z_thin) > 45;
       tilted_model += mt;
       tilted_real += rt;
@@ -185,4 +204,8 @@ int main(int argc, char** argv) {
     std::printf("|predicted - measured goal flow (goal where the box is)| median %.4f m, p90 %.4f m over %zu pushes; tilted > 45 deg: "
                 "model %d, sim %d, both %d\n", flow_error[flow_error.size() / 2], flow_error[flow_error.size() * 9 / 10],
                 flow_error.size(), tilted_model, tilted_real, tilted_both);
+  std::sort(other_flow_error.begin(), other_flow_error.end());
+  if (!other_flow_error.empty())
+    std::printf("the same pushes in the model at a %.3f s step: median %.4f m, p90 %.4f m\n", other_timestep,
+                other_flow_error[other_flow_error.size() / 2], other_flow_error[other_flow_error.size() * 9 / 10]);
 }
