@@ -239,7 +239,7 @@ int main(int argc, char** argv) {
                   : at_demonstrated ? (evaluate + " at the demonstrator's points").c_str()
                   : sampled         ? (evaluate + ", its points drawn from softmax(Q / T)").c_str()
                                     : evaluate.c_str(),
-                  static_cast<unsigned long long>(p.episode_seed), e.successes, e.episodes, e.graspable,
+                  static_cast<unsigned long long>(eval_seed), e.successes, e.episodes, e.graspable,
                   100 * p.env.success_flow_m, e.initial_flow, e.final_flow, e.blocked);
     } catch (const std::exception& ex) {
       std::cerr << "error: " << ex.what() << "\n";
