@@ -32,12 +32,18 @@ class Parser {
 
   void parse_file(const std::string& path, const std::map<std::string, std::string>& overrides, const std::string& ns,
                   const std::string& included_from) {
+    // The overloads that report errors instead of throwing them: a path the system
+    // refuses (too long, say) is a launch file that cannot be read, not a crash.
     std::error_code ec;
-    const fs::path abs = fs::weakly_canonical(fs::absolute(path), ec);
-    if (!fs::exists(abs)) throw LaunchError(included_from + "launch file '" + path + "' does not exist");
+    fs::path abs = fs::absolute(path, ec);
+    if (!ec) abs = fs::weakly_canonical(abs, ec);
+    const fs::file_status status = ec ? fs::file_status{} : fs::status(abs, ec);
+    if (!fs::exists(status))
+      throw LaunchError(included_from + "launch file '" + path + "' does not exist" +
+                        (ec && ec != std::errc::no_such_file_or_directory ? " (" + ec.message() + ")" : ""));
     // yaml-cpp reading a directory ends the process (the stream's error escapes a
     // noexcept frame), so say what it is first.
-    if (!fs::is_regular_file(abs)) throw LaunchError(included_from + "launch file '" + path + "' is not a file");
+    if (!fs::is_regular_file(status)) throw LaunchError(included_from + "launch file '" + path + "' is not a file");
     for (const auto& f : stack_)
       if (f == abs.string()) {
         std::string chain;
@@ -288,7 +294,8 @@ class Parser {
         if (c["params_file"]) {
           std::string file = subst(s, c["params_file"]);
           if (fs::path(file).is_relative()) file = (fs::path(s.dirname) / file).string();
-          if (!fs::exists(file)) fail(s, c["params_file"], "parameter file '" + file + "' does not exist");
+          if (std::error_code ec; !fs::exists(file, ec))
+            fail(s, c["params_file"], "parameter file '" + file + "' does not exist");
           YAML::Node loaded;
           try {
             loaded = YAML::LoadFile(file);

@@ -117,6 +117,10 @@ TEST_F(LaunchFiles, EveryKindOfInvalidFile) {
   EXPECT_EQ(error_of(write("dir_include.yaml", "launch:\n  - include: {file: $(dirname)/..}\n")),
             "dir_include.yaml:2:21: launch file '..' is not a file")
       << "found by the fuzzer: reading a directory ended the process";
+  const std::string long_name(300, 'x');  // longer than a file name may be (NAME_MAX, 255)
+  EXPECT_EQ(error_of(write("long_include.yaml", "launch:\n  - include: {file: " + long_name + ".yaml}\n")),
+            "long_include.yaml:2:21: launch file '" + long_name + ".yaml' does not exist (File name too long)")
+      << "found by the fuzzer: a name the system refuses threw from std::filesystem and ended the process";
   EXPECT_EQ(error_of(dir_.string()), "launch file '" + dir_.string() + "' is not a file");
   write("a.yaml", "launch:\n  - include: {file: b.yaml}\n");
   write("b.yaml", "launch:\n  - include: {file: a.yaml}\n");
