@@ -180,10 +180,11 @@ int main(int argc, char** argv) {
       const double true_flow = reposing::goal_flow(pts, truth(), goal.goal.pose);
       // The reposer scores the goal's resting pose where the box ends up: compare like with like.
       const Eigen::Isometry3d goal_there = reposing::goal_at(goal.goal.pose, obj.box_pose);
-      flow_error.push_back(std::abs(reposing::goal_flow(pts, obj.box_pose, goal_there) - d.predicted_goal_flow));
+      const double measured_flow = reposing::goal_flow(pts, obj.box_pose, goal_there);
+      flow_error.push_back(std::abs(measured_flow - d.predicted_goal_flow));
       if (other_rest) {
         const double predicted = reposing::goal_flow(points_before, *other_rest, reposing::goal_at(goal.goal.pose, *other_rest));
-        other_flow_error.push_back(std::abs(reposing::goal_flow(pts, obj.box_pose, goal_there) - predicted));
+        other_flow_error.push_back(std::abs(measured_flow - predicted));
         std::printf("    at a %.3f s step the model predicts %.3f\n", other_timestep, predicted);
       }
       const bool mt = model_tilt > 45, rt = tilt_deg(truth(), z_thin) > 45;

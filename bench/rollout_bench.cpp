@@ -217,7 +217,7 @@ int main(int argc, char** argv) {
                        "ms"}});
   std::vector<bench::Row> steps;
   for (std::size_t i = 1; i < std::size(kSteps); ++i)
-    steps.push_back({"one model rollout at a " + std::to_string(kSteps[i] / 1000) + " ms step", 
+    steps.push_back({"one model rollout at a " + std::to_string(kSteps[i] / 1000) + " ms step",
                      bench::median_of(m, "BM_rollout/" + std::to_string(kSteps[i])).real_ms, "ms", "2 ms step",
                      one.real_ms});
   bench::append_rows(json, "rollout", steps);
