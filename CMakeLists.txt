@@ -37,6 +37,8 @@ set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(EXG_PLUGIN_DIR ${CMAKE_BINARY_DIR}/lib/exg_plugins)
 
 find_package(CycloneDDS REQUIRED)
+# Cyclone's shared-memory transport; Debian's CycloneDDSConfig.cmake does not find it itself.
+find_package(iceoryx_binding_c REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)

@@ -11,6 +11,7 @@
 
 #include "exg/msg/type_registry.hpp"
 #include "runtime/dds/error.hpp"
+#include "runtime/dds/shared_memory.hpp"
 
 namespace exg::bag {
 
@@ -57,7 +58,13 @@ const ddsi_sertype* sertype_of(dds_entity_t participant, dds_entity_t topic, con
   const ddsi_sertype* sertype = nullptr;
   try {
     const dds_entity_t reader = dds::check(dds_create_reader(sub, topic, nullptr, nullptr), "creating a reader");
-    const dds_entity_t writer = dds::check(dds_create_writer(pub, topic, nullptr, nullptr), "creating a writer");
+    // Keep-all: shared memory (EXG_SHM) carries only keep-last writers, and this sample
+    // must go the local way, in this process.
+    dds_qos_t* wq = dds_create_qos();
+    dds_qset_history(wq, DDS_HISTORY_KEEP_ALL, 0);
+    const dds_entity_t writer = dds_create_writer(pub, topic, wq, nullptr);
+    dds_delete_qos(wq);
+    dds::check(writer, "creating a writer");
     dds::check(type.write_yaml(writer, YAML::Node()), "writing a default sample");
     ddsi_serdata* sample = nullptr;
     dds_sample_info_t info;
@@ -115,6 +122,7 @@ void Player::open_channels() {
     const dds_entity_t topic = participant_.topic(ch.topic, type->descriptor);
     Channel c{ch.topic, 0, sertype_of(participant_.handle(), topic, *type)};
     dds_qos_t* q = recorded_qos(ch.metadata);
+    dds::keep_keyed_writer_off_shared_memory(q, type->descriptor);
     c.writer = dds_create_writer(participant_.handle(), topic, q, nullptr);
     dds_delete_qos(q);
     if (c.writer < 0) {
@@ -180,6 +188,10 @@ std::size_t Player::play(const std::function<bool()>& stop) {
             "': its bytes are not valid CDR of its type");
       return true;
     }
+    if (!dds::attach_shared_memory_copy(it->second.writer, sample,
+                                        reinterpret_cast<const uint8_t*>(m.data.data()), m.data.size()))
+      warn_("message " + std::to_string(m.sequence) + " on '" + it->second.topic +
+            "' goes to no shared-memory reader: iox-roudi had no chunk to lend (see bringup/roudi.toml)");
     // A subscriber too slow for a reliable writer times it out: say so and go on.
     if (const dds_return_t rc = dds_writecdr(it->second.writer, sample); rc != DDS_RETCODE_OK) {
       warn_("message " + std::to_string(m.sequence) + " on '" + it->second.topic + "' was not published: " +

@@ -17,7 +17,9 @@ namespace exg::dds {
 
 // A taken sample's CDR bytes, in Cyclone's buffer: holding one keeps the bytes (a
 // reference on Cyclone's sample), so a view into them stays valid as long as it.
-// Move-only.
+// A sample that came over shared memory (iceoryx) is read in the chunk it came in:
+// its payload is there, serialised by the writer, and only the encapsulation header
+// is in Cyclone's sample. Move-only.
 class ReceivedCdr {
  public:
   explicit ReceivedCdr(ddsi_serdata* sample);  // takes a reference of its own
@@ -31,13 +33,22 @@ class ReceivedCdr {
   const char* problem() const;
   // A reader over the payload (after the encapsulation header); only when !problem().
   msg::CdrReader reader() const;
-  size_t size() const { return size_; }
+  // The serialised size, encapsulation header included (0 when nothing is held).
+  size_t size() const { return payload_ ? 4 + payload_size_ : 0; }
+  // Whether the payload is read where it came, in a shared-memory chunk.
+  bool in_shared_memory() const { return sample_ != nullptr; }
+  // The whole serialised sample, header and payload, as it would go on the wire.
+  void copy_to(std::string& out) const;
 
  private:
   void release();
-  ddsi_serdata* held_ = nullptr;
-  const uint8_t* bytes_ = nullptr;
-  size_t size_ = 0;
+  ddsi_serdata* held_ = nullptr;     // the reference to_ser_ref gave, for the header (and payload)
+  ddsi_serdata* sample_ = nullptr;   // a reference on the sample whose chunk holds the payload
+  ddsi_serdata* derived_ = nullptr;  // a sample serialised here from a chunk holding idlc's C struct
+  const uint8_t* header_ = nullptr;
+  const uint8_t* payload_ = nullptr;
+  size_t payload_size_ = 0;
+  const char* problem_ = nullptr;  // set when the bytes could not be found at all
 };
 
 // Takes every available sample of `reader` and calls read(its bytes) for each valid

@@ -11,6 +11,7 @@
 #include "runtime/dds/error.hpp"
 #include "runtime/dds/participant.hpp"
 #include "runtime/dds/qos.hpp"
+#include "runtime/dds/shared_memory.hpp"
 
 namespace exg::dds {
 
@@ -24,6 +25,7 @@ class Writer {
       : topic_name_(topic) {
     Qos qos(profile);
     if (depth > 0) dds_qset_history(qos.get(), DDS_HISTORY_KEEP_LAST, depth);
+    keep_keyed_writer_off_shared_memory(qos.get(), Tr::descriptor());
     handle_ = check(dds_create_writer(participant.handle(), participant.topic(topic, Tr::descriptor()), qos.get(),
                                       nullptr),
                     "creating writer on '" + topic + "'");

@@ -2,6 +2,7 @@
 
 #include <dds/ddsi/ddsi_serdata.h>
 
+#include "runtime/dds/cdr_take.hpp"
 #include "runtime/dds/error.hpp"
 
 namespace exg::graph {
@@ -84,8 +85,7 @@ std::size_t TopicTap::take_from(Tap& tap, const Visit& visit) {
     try {
       for (; i < n; ++i) {
         if (infos[i].valid_data) {
-          buffer_.resize(ddsi_serdata_size(samples[i]));
-          ddsi_serdata_to_ser(samples[i], 0, buffer_.size(), buffer_.data());
+          dds::ReceivedCdr(samples[i]).copy_to(buffer_);  // its payload may be in a shared-memory chunk
           visit(tap.topic, buffer_, infos[i].source_timestamp);
           ++taken;
         }

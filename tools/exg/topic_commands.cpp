@@ -7,8 +7,10 @@
 
 #include <dds/ddsi/ddsi_serdata.h>
 
+#include "runtime/dds/cdr_take.hpp"
 #include "runtime/dds/error.hpp"
 #include "runtime/dds/qos.hpp"
+#include "runtime/dds/shared_memory.hpp"
 #include "tools/exg/cli_common.hpp"
 
 namespace exg::cli {
@@ -237,7 +239,8 @@ void measure(const TopicOptions& o, bool bandwidth) {
     const dds_return_t n = dds_takecdr(r.reader, buf, 64, infos, DDS_ANY_STATE);
     const auto now = steady_clock::now();
     for (dds_return_t i = 0; i < n; ++i) {
-      if (infos[i].valid_data) window.emplace_back(now, ddsi_serdata_size(buf[i]));
+      if (infos[i].valid_data)  // the size with a payload that came in a shared-memory chunk
+        window.emplace_back(now, static_cast<uint32_t>(dds::ReceivedCdr(buf[i]).size()));
       ddsi_serdata_unref(buf[i]);
     }
     while (window.size() > static_cast<std::size_t>(o.window)) window.pop_front();
@@ -308,6 +311,7 @@ void pub(const TopicOptions& o) {
                      " (see `exg topic info " + o.topic + "`)");
   }
   dds::Qos qos(*profile);
+  dds::keep_keyed_writer_off_shared_memory(qos.get(), type->descriptor);
   const dds_entity_t topic = participant()->topic(o.topic, type->descriptor);
   const dds_entity_t writer =
       dds::check(dds_create_writer(participant()->handle(), topic, qos.get(), nullptr), "creating writer");
