@@ -142,3 +142,27 @@ for size in "${sizes[@]}"; do
   row "throughput $(label "$size"), fixed type, shared memory" "$ours" samples/s "same over loopback" "$base" "" "" "$mbs"
   echo "  throughput $(label "$size") fixed: shared memory $ours/s, loopback $base/s" >&2
 done
+
+# The cloud path: a sequence type (not fixed-size, as clouds are) taken in place
+# (dds::Borrowed, as perception takes clouds), with EXG_SHM=1 (shared memory turned on
+# as a user turns it on) against loopback. Cyclone serialises the sample into the
+# chunk and the reader reads it there; the memcpy rows above give the copy bandwidth.
+loopback_seq_rtt() { CYCLONEDDS_URI=$LOOPBACK exg_rtt "$1" --borrowed; }
+shm_seq_rtt() { EXG_SHM=1 CYCLONEDDS_URI=$LOOPBACK exg_rtt "$1" --borrowed; }
+loopback_seq_rate() { CYCLONEDDS_URI=$LOOPBACK exg_rate "$1" --borrowed; }
+shm_seq_rate() { EXG_SHM=1 CYCLONEDDS_URI=$LOOPBACK exg_rate "$1" --borrowed; }
+echo "dds: a sequence type (as clouds), borrowed, over shared memory (EXG_SHM=1) against loopback" >&2
+for size in 65536 409600 4194304; do
+  take_turns "$LAT_ROUNDS" loopback_seq_rtt shm_seq_rtt "$size"
+  limit=""  # the goal: a 4 MiB round trip under 2 ms
+  [ "$size" = 4194304 ] && limit=2000
+  row "round trip $(label "$size"), sequence type (as clouds), shared memory" "$ours" us "same over loopback" "$base" \
+    "${limit:+max}" "$limit"
+  echo "  round trip $(label "$size") sequence: shared memory $ours us, loopback $base us" >&2
+done
+for size in 409600 4194304; do
+  take_turns "$ROUNDS" loopback_seq_rate shm_seq_rate "$size"
+  mbs=$(awk -v r="$ours" -v s="$size" 'BEGIN { if (r == "NaN") print "stalled: samples came in one burst"; else printf "%.0f MB/s", r * s / 1e6 }')
+  row "throughput $(label "$size"), sequence type (as clouds), shared memory" "$ours" samples/s "same over loopback" "$base" "" "" "$mbs"
+  echo "  throughput $(label "$size") sequence: shared memory $ours/s, loopback $base/s" >&2
+done

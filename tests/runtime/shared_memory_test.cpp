@@ -5,6 +5,7 @@
 // and shared memory stays off, saying why, where it cannot serve.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -109,10 +110,35 @@ TEST(SharedMemory, CloudsAndHeartbeatsCrossBetweenProcesses) {
     ASSERT_TRUE(exg::testing::eventually([&] { return !(hb = beats.take()).empty(); }, 10s));
     EXPECT_EQ(hb.back().component, "shm_peer");
 
+    // Recorded from shared memory (exg bag record copies each sample out of its chunk)
+    // and played back into it (exg bag play lends each replayed sample a chunk: without
+    // one, readers in other processes that take the topic that way get nothing).
+    const std::string bag = dir + "/shm_test_" + std::to_string(getpid()) + ".mcap";
+    const auto [rc, out] = exg::testing::run_exg("bag record -o " + bag + " --duration 1.5 exg/test/shm/points");
+    ASSERT_EQ(rc, 0) << out;
+
     EXPECT_EQ(peer.stop(), 0);
     const std::string said = slurp(dir + "/shm_peer.log");
     EXPECT_NE(said.find("clouds shared memory: 1"), std::string::npos) << said;
     EXPECT_NE(said.find("heartbeats shared memory: 0"), std::string::npos) << said;
+
+    clouds.take();  // what the peer wrote; from here on only the replay writes
+    exg::testing::Background play({"bag", "play", bag}, dir + "/shm_play.log");
+    ASSERT_TRUE(exg::testing::eventually(
+        [&] {
+          take_cdr(clouds.handle(), "exg/test/shm/points", "PointCloud", [&](ReceivedCdr& bytes) -> const char* {
+            in_chunk = bytes.in_shared_memory();
+            return kept.read(bytes);
+          });
+          return bool(kept);
+        },
+        20s))
+        << "nothing replayed: " << slurp(dir + "/shm_play.log");
+    EXPECT_TRUE(in_chunk);
+    const msg::PointCloud replayed = msg::Traits<msg::PointCloud>::message(*kept);
+    EXPECT_EQ(replayed, exg::testing::shm_cloud(static_cast<uint32_t>(replayed.header.stamp.sec), kPoints));
+    kept.reset();
+    std::remove(bag.c_str());
   }
   unsetenv("EXG_SHM");
 }
