@@ -89,3 +89,31 @@ for estimate in false true; do
   row "perception CPU per cloud at $RATE Hz, $what (default mmap threshold)" "$f" ms "${BASE_BUILD:-}" "$b" "" "" "$note"
   echo "  $what: $a ms per cloud as bringup/sim.yaml, $f ms at the default threshold; baseline ${BASE_BUILD:-none} $b ms" >&2
 done
+
+# Received only, over Cyclone's shared memory (EXG_SHM=1, iox-roudi with
+# bringup/roudi.toml) against loopback, taking turns: the source serialises each cloud
+# into a chunk and perception reads it there.
+if ! command -v iox-roudi >/dev/null; then
+  row "perception CPU per cloud at $RATE Hz, received over shared memory" NaN ms "" NaN "" "" "not run: iox-roudi missing (Debian package iceoryx)"
+  exit 0
+fi
+roudi_log=$(mktemp)
+iox-roudi -c bringup/roudi.toml >"$roudi_log" 2>&1 &
+roudi=$!
+trap 'stop $roudi; rm -f "$roudi_log"' EXIT
+until grep -q "ready for clients" "$roudi_log"; do
+  if ! kill -0 $roudi 2>/dev/null; then
+    row "perception CPU per cloud at $RATE Hz, received over shared memory" NaN ms "" NaN "" "" "not run: iox-roudi did not start"
+    exit 0
+  fi
+  sleep 0.1
+done
+loopback=() shm=()
+for _ in $(seq "$ROUNDS"); do
+  loopback+=("$(per_cloud_ms "$BUILD" false adaptive)")
+  shm+=("$(EXG_SHM=1 per_cloud_ms "$BUILD" false adaptive)")
+done
+l=$(printf '%s\n' "${loopback[@]}" | { grep -v NaN || true; } | median)
+s=$(printf '%s\n' "${shm[@]}" | { grep -v NaN || true; } | median)
+row "perception CPU per cloud at $RATE Hz, received over shared memory (EXG_SHM=1)" "$s" ms "same over loopback" "$l" "" ""
+echo "  received over shared memory: $s ms per cloud, over loopback $l ms" >&2

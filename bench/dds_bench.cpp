@@ -193,6 +193,7 @@ int cloud_source(const Options& o) {
     std::lock_guard lock(m);
     if (first) {
       cloud = msg::Traits<msg::PointCloud>::message(*first);
+      first.reset();  // before its reader goes: under shared memory its chunk is the reader's
       break;
     }
     if (steady_clock::now() > deadline) {

@@ -76,6 +76,7 @@ class Perception : public component::Component {
     return CallbackReturn::SUCCESS;
   }
   CallbackReturn on_deactivate() override {
+    last_.reset();  // before its reader: under shared memory its chunk is the reader's
     points_.reset();
     return CallbackReturn::SUCCESS;
   }
@@ -86,6 +87,7 @@ class Perception : public component::Component {
     return CallbackReturn::SUCCESS;
   }
   CallbackReturn on_shutdown() override {
+    last_.reset();
     points_.reset();
     return on_cleanup();
   }

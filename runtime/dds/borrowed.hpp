@@ -5,7 +5,9 @@
 // valid for as long as the Borrowed that holds them, which may be kept past the
 // callback (perception keeps the last cloud this way): what is kept is Cyclone's
 // reassembled copy of the sample, not its receive buffers, so keeping one holds
-// nothing up. Release it before the participant it came from. Move-only.
+// nothing up. Over shared memory (EXG_SHM) what is kept is the chunk the sample came
+// in, which belongs to the reader: release it before the Reader it came from (Cyclone
+// frees the chunk through the reader's iceoryx subscriber). Move-only.
 #pragma once
 #include <optional>
 #include <utility>

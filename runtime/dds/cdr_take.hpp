@@ -19,7 +19,8 @@ namespace exg::dds {
 // reference on Cyclone's sample), so a view into them stays valid as long as it.
 // A sample that came over shared memory (iceoryx) is read in the chunk it came in:
 // its payload is there, serialised by the writer, and only the encapsulation header
-// is in Cyclone's sample. Move-only.
+// is in Cyclone's sample, and the chunk is the reader's: keep one no longer than the
+// reader it was taken from. Move-only.
 class ReceivedCdr {
  public:
   explicit ReceivedCdr(ddsi_serdata* sample);  // takes a reference of its own
