@@ -98,17 +98,15 @@ void ensure_dds_config() {
   if (((keystore && *keystore) || !g_announce_topics) && uri.find(kNoTopicDiscovery) == std::string::npos)
     setenv("CYCLONEDDS_URI", (uri + "," + kNoTopicDiscovery).c_str(), /*overwrite=*/1);
   // EXG_SHM=1: Cyclone's iceoryx transport on top of whichever configuration is in
-  // force, once a process, when iox-roudi runs (Cyclone would wait for one forever).
+  // force, decided once a process, when iox-roudi runs (Cyclone would wait for one forever).
   static bool shm_decided = false;
   if (!shm_decided) {
     shm_decided = true;
-    std::string why_not;
-    const std::string fragment = shared_memory_fragment(why_not);
-    if (!fragment.empty())
+    if (const std::string fragment = decide_shared_memory(); !fragment.empty())
       setenv("CYCLONEDDS_URI", (std::string(std::getenv("CYCLONEDDS_URI")) + "," + fragment).c_str(), 1);
-    else if (!why_not.empty())
+    else if (!shared_memory_why_off().empty())
       std::fprintf(stderr, "warning: EXG_SHM is set but shared memory stays off: %s; DDS goes over the network\n",
-                   why_not.c_str());
+                   shared_memory_why_off().c_str());
   }
 }
 

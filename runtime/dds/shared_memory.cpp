@@ -17,7 +17,10 @@
 namespace exg::dds {
 
 namespace {
-bool g_shared_memory_on = false;  // set once, before the first participant
+// Set once, by decide_shared_memory before the process's first participant.
+bool g_decided = false;
+bool g_shared_memory_on = false;
+std::string g_why_off;
 }  // namespace
 
 bool roudi_running(const std::string& path) {
@@ -52,12 +55,22 @@ std::string shared_memory_fragment(std::string& why_not) {
     why_not = "iox-roudi is not running (start it with `iox-roudi -c bringup/roudi.toml`)";
     return "";
   }
-  g_shared_memory_on = true;
-  return "<SharedMemory><Enable>true</Enable><LogLevel>warn</LogLevel></SharedMemory>";
+  // iceoryx warns, for every transient-local reader, that Cyclone asks it for more
+  // history than the reader's queue holds (and clamps it, as it should): errors only.
+  return "<SharedMemory><Enable>true</Enable><LogLevel>error</LogLevel></SharedMemory>";
 #endif
 }
 
+std::string decide_shared_memory() {
+  if (g_decided) return "";
+  g_decided = true;
+  std::string fragment = shared_memory_fragment(g_why_off);
+  g_shared_memory_on = !fragment.empty();
+  return fragment;
+}
+
 bool shared_memory_on() { return g_shared_memory_on; }
+const std::string& shared_memory_why_off() { return g_why_off; }
 
 void keep_keyed_writer_off_shared_memory(dds_qos_t* qos, const dds_topic_descriptor_t* type) {
   const bool fixed_size = (type->m_flagset & DDS_TOPIC_FIXED_SIZE) != 0;

@@ -24,9 +24,12 @@ bool roudi_running(const std::string& socket = "/tmp/roudi");
 // @throws std::runtime_error for an EXG_SHM that is not 0/1/off/on.
 std::string shared_memory_fragment(std::string& why_not);
 
-// Whether this process turned shared memory on (EXG_SHM=1 with iox-roudi running);
-// decided with its first participant.
+// Decides for this process, on the first call (its first participant's), whether
+// shared memory is on, and returns the fragment to append; later calls return "".
+std::string decide_shared_memory();
+// What that decided: on, or off and why (empty when EXG_SHM did not ask for it).
 bool shared_memory_on();
+const std::string& shared_memory_why_off();
 
 // Keeps a writer of a keyed type that is not fixed-size (Heartbeat, LifecycleState:
 // a string key) off shared memory, when it is on: Cyclone 0.10.2 reads the key of

@@ -6,6 +6,7 @@
 #include <regex>
 
 #include "runtime/dds/service.hpp"
+#include "runtime/dds/shared_memory.hpp"
 #include "runtime/security/keystore.hpp"
 #include "tools/exg/cli_common.hpp"
 
@@ -53,6 +54,12 @@ int doctor(double wait_s) {
     std::cout << "security: off (EXG_SECURITY is not set: any participant on the domain reads and writes every "
                  "topic)\n";
   }
+  if (dds::shared_memory_on())
+    std::cout << "shared memory: on (EXG_SHM=1, iox-roudi running): keep-last topics between processes here\n";
+  else if (!dds::shared_memory_why_off().empty())
+    std::cout << "shared memory: off: " << dds::shared_memory_why_off() << "\n";
+  else
+    std::cout << "shared memory: off (EXG_SHM is not set)\n";
   const auto [limit, from] = participant_limit();
   const std::size_t count = participants.size() + 1;  // and this one
   std::cout << "participants on domain " << participant()->domain() << ": " << count << " of at most " << limit
