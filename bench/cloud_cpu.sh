@@ -83,9 +83,9 @@ for estimate in false true; do
   b=NaN
   [ -n "${BASE_BUILD:-}" ] && b=$(m "${base[@]}")
   a=$(m "${adaptive[@]}") f=$(m "${fixed[@]}")
-  note="no baseline: BASE_BUILD names one"
-  [ -n "${BASE_BUILD:-}" ] && note=""
-  row "perception CPU per cloud at $RATE Hz, $what (as bringup/sim.yaml)" "$a" ms "${BASE_BUILD:-}" "$b" ratio_max 0.5 "$note"
+  note="no baseline: BASE_BUILD names one" goal=""
+  [ -n "${BASE_BUILD:-}" ] && note="" goal=ratio_max  # the goal is against a baseline: none, none to meet
+  row "perception CPU per cloud at $RATE Hz, $what (as bringup/sim.yaml)" "$a" ms "${BASE_BUILD:-}" "$b" "$goal" 0.5 "$note"
   row "perception CPU per cloud at $RATE Hz, $what (default mmap threshold)" "$f" ms "${BASE_BUILD:-}" "$b" "" "" "$note"
   echo "  $what: $a ms per cloud as bringup/sim.yaml, $f ms at the default threshold; baseline ${BASE_BUILD:-none} $b ms" >&2
 done

@@ -69,6 +69,10 @@ done
 for size in "${sizes[@]}"; do
   take_turns "$ROUNDS" ddsperf_rate exg_rate "$size"
   mbs=$(awk -v r="$ours" -v s="$size" 'BEGIN { printf "%.0f MB/s", r * s / 1e6 }')
+  # What separates the typed row from ddsperf's sub, which counts samples without
+  # reading them: each sample is read into a message, one copy more (the borrowed rows
+  # below read in place, as ddsperf does).
+  [ "$size" -ge 65536 ] && mbs="$mbs; read into a message: a copy of each that ddsperf's sub does not make"
   row "throughput $(label "$size")" "$ours" samples/s ddsperf "$base" ratio_min 0.9 "$mbs"
   echo "  throughput $(label "$size"): exgrasp $ours/s ($mbs), ddsperf $base/s" >&2
 done
