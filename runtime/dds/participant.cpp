@@ -99,15 +99,7 @@ void ensure_dds_config() {
     setenv("CYCLONEDDS_URI", (uri + "," + kNoTopicDiscovery).c_str(), /*overwrite=*/1);
   // EXG_SHM=1: Cyclone's iceoryx transport on top of whichever configuration is in
   // force, decided once a process, when iox-roudi runs (Cyclone would wait for one forever).
-  static bool shm_decided = false;
-  if (!shm_decided) {
-    shm_decided = true;
-    if (const std::string fragment = decide_shared_memory(); !fragment.empty())
-      setenv("CYCLONEDDS_URI", (std::string(std::getenv("CYCLONEDDS_URI")) + "," + fragment).c_str(), 1);
-    else if (!shared_memory_why_off().empty())
-      std::fprintf(stderr, "warning: EXG_SHM is set but shared memory stays off: %s; DDS goes over the network\n",
-                   shared_memory_why_off().c_str());
-  }
+  apply_shared_memory();
 }
 
 int Participant::domain_from_env() {

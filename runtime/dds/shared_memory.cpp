@@ -1,5 +1,6 @@
 #include "runtime/dds/shared_memory.hpp"
 
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <stdexcept>
@@ -17,7 +18,7 @@
 namespace exg::dds {
 
 namespace {
-// Set once, by decide_shared_memory before the process's first participant.
+// Set once, by apply_shared_memory before the process's first participant.
 bool g_decided = false;
 bool g_shared_memory_on = false;
 std::string g_why_off;
@@ -61,12 +62,16 @@ std::string shared_memory_fragment(std::string& why_not) {
 #endif
 }
 
-std::string decide_shared_memory() {
-  if (g_decided) return "";
+void apply_shared_memory() {
+  if (g_decided) return;
   g_decided = true;
-  std::string fragment = shared_memory_fragment(g_why_off);
+  const std::string fragment = shared_memory_fragment(g_why_off);
   g_shared_memory_on = !fragment.empty();
-  return fragment;
+  if (g_shared_memory_on)
+    setenv("CYCLONEDDS_URI", (std::string(std::getenv("CYCLONEDDS_URI")) + "," + fragment).c_str(), 1);
+  else if (!g_why_off.empty())
+    std::fprintf(stderr, "warning: EXG_SHM is set but shared memory stays off: %s; DDS goes over the network\n",
+                 g_why_off.c_str());
 }
 
 bool shared_memory_on() { return g_shared_memory_on; }

@@ -25,8 +25,9 @@ bool roudi_running(const std::string& socket = "/tmp/roudi");
 std::string shared_memory_fragment(std::string& why_not);
 
 // Decides for this process, on the first call (its first participant's), whether
-// shared memory is on, and returns the fragment to append; later calls return "".
-std::string decide_shared_memory();
+// shared memory is on: appends the fragment to CYCLONEDDS_URI, or warns why it stays
+// off when EXG_SHM asked for it. Later calls do nothing.
+void apply_shared_memory();
 // What that decided: on, or off and why (empty when EXG_SHM did not ask for it).
 bool shared_memory_on();
 const std::string& shared_memory_why_off();

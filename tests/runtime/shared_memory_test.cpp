@@ -37,6 +37,26 @@ std::string slurp(const std::string& path) {
   return s.str();
 }
 
+// The cloud the peer wrote with the stamp `c` has.
+msg::PointCloud as_sent(const msg::PointCloud& c) {
+  return exg::testing::shm_cloud(static_cast<uint32_t>(c.header.stamp.sec), kPoints);
+}
+
+// Takes clouds in place until one is kept in `kept` or `limit` passes; `in_chunk` says
+// whether its payload was in a shared-memory chunk.
+bool borrow_cloud(Reader<msg::PointCloud>& clouds, Borrowed<msg::PointCloud>& kept, bool& in_chunk,
+                  std::chrono::seconds limit) {
+  return exg::testing::eventually(
+      [&] {
+        take_cdr(clouds.handle(), clouds.topic(), "PointCloud", [&](ReceivedCdr& bytes) -> const char* {
+          in_chunk = bytes.in_shared_memory();
+          return kept.read(bytes);
+        });
+        return bool(kept);
+      },
+      limit);
+}
+
 TEST(SharedMemory, StaysOffAndSaysWhy) {
   std::string why;
   setenv("EXG_SHM", "1", 1);
@@ -87,23 +107,15 @@ TEST(SharedMemory, CloudsAndHeartbeatsCrossBetweenProcesses) {
     std::vector<msg::PointCloud> got;
     ASSERT_TRUE(exg::testing::eventually([&] { return !(got = clouds.take()).empty(); }, 30s))
         << "no cloud; the peer said: " << slurp(dir + "/shm_peer.log");
-    EXPECT_EQ(got.back(), exg::testing::shm_cloud(static_cast<uint32_t>(got.back().header.stamp.sec), kPoints));
+    EXPECT_EQ(got.back(), as_sent(got.back()));
 
     // Borrowed: viewed in the chunk, which the Borrowed keeps.
     Borrowed<msg::PointCloud> kept;
     bool in_chunk = false;
-    ASSERT_TRUE(exg::testing::eventually(
-        [&] {
-          take_cdr(clouds.handle(), "exg/test/shm/points", "PointCloud", [&](ReceivedCdr& bytes) -> const char* {
-            in_chunk = bytes.in_shared_memory();
-            return kept.read(bytes);
-          });
-          return bool(kept);
-        },
-        10s));
+    ASSERT_TRUE(borrow_cloud(clouds, kept, in_chunk, 10s));
     EXPECT_TRUE(in_chunk);
     const msg::PointCloud viewed = msg::Traits<msg::PointCloud>::message(*kept);
-    EXPECT_EQ(viewed, exg::testing::shm_cloud(static_cast<uint32_t>(viewed.header.stamp.sec), kPoints));
+    EXPECT_EQ(viewed, as_sent(viewed));
     kept.reset();
 
     std::vector<msg::Heartbeat> hb;
@@ -124,19 +136,10 @@ TEST(SharedMemory, CloudsAndHeartbeatsCrossBetweenProcesses) {
 
     clouds.take();  // what the peer wrote; from here on only the replay writes
     exg::testing::Background play({"bag", "play", bag}, dir + "/shm_play.log");
-    ASSERT_TRUE(exg::testing::eventually(
-        [&] {
-          take_cdr(clouds.handle(), "exg/test/shm/points", "PointCloud", [&](ReceivedCdr& bytes) -> const char* {
-            in_chunk = bytes.in_shared_memory();
-            return kept.read(bytes);
-          });
-          return bool(kept);
-        },
-        20s))
-        << "nothing replayed: " << slurp(dir + "/shm_play.log");
+    ASSERT_TRUE(borrow_cloud(clouds, kept, in_chunk, 20s)) << "nothing replayed: " << slurp(dir + "/shm_play.log");
     EXPECT_TRUE(in_chunk);
     const msg::PointCloud replayed = msg::Traits<msg::PointCloud>::message(*kept);
-    EXPECT_EQ(replayed, exg::testing::shm_cloud(static_cast<uint32_t>(replayed.header.stamp.sec), kPoints));
+    EXPECT_EQ(replayed, as_sent(replayed));
     kept.reset();
     std::remove(bag.c_str());
   }
