@@ -45,3 +45,8 @@ target_link_libraries(exg_bench_table PRIVATE exg_bench_table_lib CLI11::CLI11 e
 add_executable(exg_bench_learned learned_bench.cpp)
 target_link_libraries(exg_bench_learned PRIVATE exg_reposer_learned_lib exg_bench_support)
 target_include_directories(exg_bench_learned PRIVATE ${PROJECT_SOURCE_DIR})
+
+add_executable(exg_bench_decision decision_bench.cpp)
+target_link_libraries(exg_bench_decision PRIVATE exg_reposer_guided_lib exg_component exg_pose_reasoner_lib exg_sim_lib exg_perception_lib
+                      CLI11::CLI11 exg_bench_support)
+target_include_directories(exg_bench_decision PRIVATE ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,145 @@
+// What one re-posing decision costs, each reposer on the same problems: the sim's
+// episodes observed as the system observes them (render, perception, the pose
+// reasoner's goal), then reposer_mpc, reposer_guided (its search and the critic's pushes
+// alone) and reposer_learned each propose the first push, one after another on each
+// seed, so the machine's load falls on them alike. Medians, and ratios against
+// reposer_mpc's decisions in the same command. The reposers are built as their
+// components build them, with their components' defaults.
+//   exg_bench_decision [--seeds N] [--seed S] [--json PATH]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "bench/rows.hpp"
+#include "components/perception/perception.hpp"
+#include "components/pose_reasoner/pose_reasoner.hpp"
+#include "components/reposer_guided/guided_reposer.hpp"
+#include "components/reposer_learned/learned_reposer.hpp"
+#include "components/reposer_mpc/model_parameters.hpp"
+#include "components/reposing/seeds.hpp"
+#include "components/sim/cameras.hpp"
+#include "components/sim/cloud.hpp"
+#include "components/sim/world.hpp"
+#include "tests/support/sim_plan.hpp"
+
+using namespace exg;
+
+namespace {
+
+const std::string kScene = EXG_SOURCE_DIR "/models/scene.xml";
+const std::string kPolicy = EXG_SOURCE_DIR "/models/policies/learned.pt";
+
+double median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+std::unique_ptr<reposer_mpc::MpcReposer> mpc_as_component(int robust_candidates) {
+  component::Parameters p;
+  reposer_mpc::declare_model_parameters(p, robust_candidates);
+  auto r = reposer_mpc::make_mpc_reposer(p);
+  reposer_mpc::apply_model_parameters(p, *r);
+  return r;
+}
+
+struct Contender {
+  std::string name;
+  std::unique_ptr<reposing::Reposer> reposer;
+  std::vector<double> seconds;
+  int found = 0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"What one re-posing decision of each reposer costs, on the sim's own first observations"};
+  int seeds = 10;
+  uint64_t first_seed = 0;
+  std::string json;
+  app.add_option("--seeds", seeds, "episodes whose first decision is timed")->check(CLI::Range(1, 1000));
+  app.add_option("--seed", first_seed, "the first episode's seed");
+  std::string only;
+  app.add_option("--json", json, "append the figures to this file (bench/rows.hpp)");
+  app.add_option("--only", only, "time only the reposers whose name holds this (e.g. \"alone\", to profile one)");
+  CLI11_PARSE(app, argc, argv);
+
+  grasping::GraspModels models;
+  const planners::GripperFacts gripper = planners::default_gripper();
+  std::vector<Contender> contenders;
+  contenders.push_back({"reposer_mpc", mpc_as_component(12), {}, 0});
+  {
+    auto guided = std::make_unique<reposer_guided::GuidedReposer>(mpc_as_component(4), kPolicy, kScene, gripper);
+    guided->model().guide_starts_search = true;
+    guided->model().params.max_rollouts = 40;
+    contenders.push_back({"reposer_guided, searching on (40 rollouts)", std::move(guided), {}, 0});
+  }
+  {
+    auto guided = std::make_unique<reposer_guided::GuidedReposer>(mpc_as_component(4), kPolicy, kScene, gripper);
+    guided->model().guide_starts_search = false;
+    contenders.push_back({"reposer_guided, the critic's pushes alone", std::move(guided), {}, 0});
+  }
+  contenders.push_back(
+      {"reposer_learned", std::make_unique<reposer_learned::LearnedReposer>(kPolicy, kScene, gripper), {}, 0});
+
+  if (!only.empty())
+    std::erase_if(contenders, [&](const Contender& c) { return c.name.find(only) == std::string::npos; });
+  if (contenders.empty()) {
+    std::fprintf(stderr, "no reposer's name holds \"%s\"\n", only.c_str());
+    return 2;
+  }
+  sim::World world(kScene);
+  sim::DepthCameras cams(world.model(), 640, 480);
+  int problems = 0;
+  for (int e = 0; e < seeds; ++e) {
+    const uint64_t seed = first_seed + static_cast<uint64_t>(e);
+    world.reset(sim::sample_episode(seed));
+    perception::ObjectEstimate obj;
+    try {
+      obj = perception::estimate_object(sim::fuse_cloud(cams.render(world.data()), {}).xyz);
+    } catch (const perception::PerceptionError& err) {
+      std::printf("seed %llu: not seen (%s)\n", static_cast<unsigned long long>(seed), err.what());
+      continue;
+    }
+    const auto goal = pose_reasoner::reason_goal(obj.box_pose, obj.box_size, models.robot, models.world, models.hand);
+    if (!goal.found) continue;
+    reposing::ReposeProblem problem;
+    problem.X_WB = obj.box_pose;
+    problem.box_size = obj.box_size;
+    problem.surface = obj.completed;
+    problem.surface_normals = obj.completed_normals;
+    problem.floor_z = obj.floor_z;
+    problem.X_WG = goal.goal.pose;
+    problem.joints = testing::arm_joints(world);
+    problem.push_speed_mps = 0.08;  // the executive's
+    problem.rng_seed = reposing::mix_seed(seed, 0);
+    ++problems;
+    std::printf("seed %llu:", static_cast<unsigned long long>(seed));
+    for (Contender& c : contenders) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const reposing::ReposeProposal p = c.reposer->propose(problem);
+      c.seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      c.found += p.found;
+      std::printf("  %.3f s%s", c.seconds.back(), p.found ? "" : " (none)");
+    }
+    std::printf("\n");
+  }
+  std::vector<bench::Row> rows;
+  const double mpc = median(contenders.front().seconds);
+  for (const Contender& c : contenders) {
+    bench::Row r{"first decision, " + c.name + ", median of " + std::to_string(problems), median(c.seconds), "s"};
+    if (&c != &contenders.front() && contenders.front().name == "reposer_mpc") r.baseline = "reposer_mpc", r.baseline_value = mpc;
+    std::printf("%-70s %7.3f s  (%d found)", r.figure.c_str(), r.value, c.found);
+    if (!r.baseline.empty()) std::printf("  %.2f x reposer_mpc", r.value / mpc);
+    std::printf("\n");
+    rows.push_back(r);
+  }
+  bench::append_rows(json, "decision", rows);
+  return 0;
+}
