@@ -41,9 +41,9 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-std::unique_ptr<reposer_mpc::MpcReposer> mpc_as_component(int robust_candidates) {
+std::unique_ptr<reposer_mpc::MpcReposer> mpc_as_component(int robust_candidates, bool skip_unmoved_repeat = false) {
   component::Parameters p;
-  reposer_mpc::declare_model_parameters(p, robust_candidates);
+  reposer_mpc::declare_model_parameters(p, robust_candidates, skip_unmoved_repeat);
   auto r = reposer_mpc::make_mpc_reposer(p);
   reposer_mpc::apply_model_parameters(p, *r);
   return r;
@@ -75,14 +75,15 @@ int main(int argc, char** argv) {
   std::vector<Contender> contenders;
   contenders.push_back({"reposer_mpc", mpc_as_component(12), {}, 0});
   {
-    auto guided = std::make_unique<reposer_guided::GuidedReposer>(mpc_as_component(4), kPolicy, kScene, gripper);
+    auto guided = std::make_unique<reposer_guided::GuidedReposer>(mpc_as_component(4, true), kPolicy, kScene, gripper);
     guided->model().guide_starts_search = true;
     guided->model().params.max_rollouts = 40;
     contenders.push_back({"reposer_guided, searching on (40 rollouts)", std::move(guided), {}, 0});
   }
   {
-    auto guided = std::make_unique<reposer_guided::GuidedReposer>(mpc_as_component(4), kPolicy, kScene, gripper);
+    auto guided = std::make_unique<reposer_guided::GuidedReposer>(mpc_as_component(4, true), kPolicy, kScene, gripper);
     guided->model().guide_starts_search = false;
+    guided->model().fallback_rollouts = 40;  // the component's default
     contenders.push_back({"reposer_guided, the critic's pushes alone", std::move(guided), {}, 0});
   }
   contenders.push_back(

@@ -9,6 +9,7 @@ launch:
   - arg: {name: checkpoint, default: "$(dirname)/../models/policies/learned.pt", description: the policy whose critic reposer_guided asks}
   - arg: {name: candidates, default: "8", description: "the critic's best pushes rolled out in the model"}
   - arg: {name: search_rollouts, default: "40", description: "rollouts in all of a search that goes on from the critic's pushes (0: none, those pushes alone)"}
+  - arg: {name: fallback_rollouts, default: "40", description: "without the search: rollouts of a search when none of the critic's pushes can be carried out (0: none)"}
   - arg: {name: respawn, default: "true", description: restart a process that dies}
   - arg: {name: respawn_window, default: "10.0", description: seconds a process must run to count as started well (five deaths in a row each sooner and it is not started again)}
   - arg: {name: heartbeat_timeout, default: "2.0", description: seconds without a heartbeat before a component is lost}
@@ -23,7 +24,7 @@ launch:
       respawn: $(var respawn)
       respawn_window: $(var respawn_window)
       components:
-        - {type: reposer_guided::ReposerGuided, name: reposer_guided, params: {checkpoint: $(var checkpoint), candidates: $(var candidates), search_rollouts: $(var search_rollouts)}}
+        - {type: reposer_guided::ReposerGuided, name: reposer_guided, params: {checkpoint: $(var checkpoint), candidates: $(var candidates), search_rollouts: $(var search_rollouts), fallback_rollouts: $(var fallback_rollouts)}}
   - include:
       file: $(dirname)/system.yaml
       args: {reposer: reposer_guided, respawn: $(var respawn), respawn_window: $(var respawn_window), heartbeat_timeout: $(var heartbeat_timeout),

@@ -14,8 +14,9 @@ class ReposerGuided : public reposing::ReposerComponent<GuidedReposer> {
  public:
   explicit ReposerGuided(const component::ComponentOptions& o) : ReposerComponent(o, "guided") {
     auto& p = params();
-    // The ensemble re-scores the best 4 pushes in its two other models.
-    reposer_mpc::declare_model_parameters(p, 4);
+    // The ensemble re-scores the best 4 pushes in its two other models; the critic
+    // would rank a push that left the box where it was first again.
+    reposer_mpc::declare_model_parameters(p, 4, true);
     p.declare("checkpoint", std::string(EXG_SOURCE_DIR "/models/policies/learned.pt"),
               "the trained policy whose critic ranks the pushes (exg train's checkpoint.pt)");
     p.declare("candidates", int64_t{8},
@@ -28,9 +29,14 @@ class ReposerGuided : public reposing::ReposerComponent<GuidedReposer> {
     p.declare("search_rollouts", int64_t{40},
               "rollouts in all of a search that goes on from those pushes (0: no search, the critic's pushes alone)",
               0.0, 10000.0);
+    p.declare("fallback_rollouts", int64_t{40},
+              "without the search: rollouts of reposer_mpc's search when none of the critic's pushes can be carried "
+              "out (0: none, the decision finds nothing)",
+              0.0, 10000.0);
     p.declare("torch_threads", int64_t{1}, "torch threads for the policy's forward pass", 1.0, 64.0);
     for (const char* each_decision : reposer_mpc::live_model_parameters()) live(each_decision);
-    for (const char* each_decision : {"candidates", "spacing_m", "tip_angles_deg", "tip_length_m", "search_rollouts"})
+    for (const char* each_decision : {"candidates", "spacing_m", "tip_angles_deg", "tip_length_m", "search_rollouts",
+                                      "fallback_rollouts"})
       live(each_decision);
   }
 
@@ -52,6 +58,7 @@ class ReposerGuided : public reposing::ReposerComponent<GuidedReposer> {
     const int search = param<int>("search_rollouts");
     r.model().guide_starts_search = search > 0;
     if (search > 0) r.model().params.max_rollouts = search;
+    r.model().fallback_rollouts = param<int>("fallback_rollouts");
   }
 };
 

@@ -19,11 +19,13 @@ inline const std::vector<const char*>& live_model_parameters() {
   static const std::vector<const char*> names{"threads", "graspable_bonus_m", "seed", "timestep_s",
                                               "blocked_penalty_m", "max_push_force_N", "give_up_lag_m",
                                               "robust_candidates", "robust_quantile", "belief_sigma_m",
-                                              "belief_share", "max_reach_checks"};
+                                              "belief_share", "max_reach_checks", "skip_unmoved_repeat"};
   return names;
 }
 
-inline void declare_model_parameters(component::Parameters& p, int64_t robust_candidates = 12) {
+// reposer_guided's defaults differ from reposer_mpc's where its own measurements say so.
+inline void declare_model_parameters(component::Parameters& p, int64_t robust_candidates = 12,
+                                     bool skip_unmoved_repeat = false) {
   p.declare("scene", std::string(planners::kSceneFile), "MJCF of the static scene");
   p.declare("gripper_file", std::string(planners::kGripperFile), "the gripper's facts");
   p.declare("threads", int64_t{0}, "rollout threads (0: one per core)", 0.0, 64.0);
@@ -54,6 +56,10 @@ inline void declare_model_parameters(component::Parameters& p, int64_t robust_ca
             "e^-1/2 times less likely (0: no belief, every model of the ensemble always in play)", 0.0, 1.0);
   p.declare("belief_share", 0.1, "models less likely than this share of the likeliest sit a decision out", 0.0, 1.0);
   p.declare("max_reach_checks", int64_t{12}, "best candidates whose push is checked for the arm's reach", 1.0, 1000.0);
+  // Off for reposer_mpc: its search draws anew at every step, and it was not measured
+  // with it; reposer_guided's critic sees the same box and ranks the same push again.
+  p.declare("skip_unmoved_repeat", skip_unmoved_repeat,
+            "do not propose the last push again when it left the box where it was (under 5 mm of goal flow)");
   p.declare("seed", int64_t{1}, "random seed of the sampler (mixed with each request's rng_seed)", 0.0, 1e15);
 }
 
@@ -97,6 +103,7 @@ inline void apply_model_parameters(const component::Parameters& p, MpcReposer& r
   m.max_reach_checks = p.get<int>("max_reach_checks");
   r.belief_sigma_m = p.get<double>("belief_sigma_m");
   r.belief_share = p.get<double>("belief_share");
+  r.skip_unmoved_repeat = p.get<bool>("skip_unmoved_repeat");
 }
 
 }  // namespace exg::reposer_mpc

@@ -11,6 +11,19 @@
 
 namespace exg::reposer_mpc {
 
+namespace {
+
+// m of goal flow under which a push left the box where it was: perception's jitter.
+constexpr double kUnmoved = 0.005;
+
+// How far the box moved through a push (goal flow between before and after).
+double box_moved(const PushOutcome& o) {
+  const reposing::ObjectPoints points = reposing::object_points(o.before.surface, o.before.pose);
+  return reposing::goal_flow(points, o.before.pose, reposing::align_axes(o.after, o.after_size, o.before.size));
+}
+
+}  // namespace
+
 MpcReposer::MpcReposer(const std::string& scene_xml, const NominalPhysics& physics,
                        const planners::GripperFacts& gripper)
     : physics_(physics),
@@ -34,31 +47,50 @@ reposing::ReposeProposal MpcReposer::propose(const reposing::ReposeProblem& prob
   std::vector<const InternalModel*> all;
   for (const auto& m : ensemble) all.push_back(m.get());
   std::vector<const InternalModel*> models = all;
+  const std::optional<PushOutcome> outcome = last_outcome(problem);
   std::string belief;
   if (belief_sigma_m > 0) {
-    learn_from_last_push(problem, all, p.rollout);
+    learn_from(problem, outcome, all, p.rollout);
     models.clear();
     for (std::size_t i : belief_->plausible(belief_share)) models.push_back(all[i]);
     belief = ", belief";
     for (double w : belief_->weights()) belief += fmt::format(" {:.2f}", w);
   }
   const PushChecks checks = push_checks(models_, problem);
+  ReachCheck reachable = checks.reachable;
+  if (skip_unmoved_repeat && outcome && box_moved(*outcome) < kUnmoved) {
+    reachable = [last = outcome->push, reach = checks.reachable](const PushAction& a) {
+      if ((a.contact - last.contact).norm() < 0.02 && (a.motion - last.motion).norm() < 0.03)
+        return std::string("it is the last push again, which left the box where it was");
+      return reach(a);
+    };
+  }
   const GraspCheck graspable =
       p.graspable_bonus_m > 0 ? grasp_check(models_.hand, grasp_world_, view.size, grasp_sampler_) : nullptr;
   Decision d;
+  std::string fallback;
   if (!guide) {
-    d = decide(models, view, problem.X_WG, checks.reachable, p, checks.clear, graspable);
+    d = decide(models, view, problem.X_WG, reachable, p, checks.clear, graspable);
   } else {
     // The guide checks its pushes itself (it must give `candidates` the hand can start);
     // a search that goes on from them checks its own samples.
     const std::vector<PushAction> pushes = guide(problem, checks.clear);
     d = guide_starts_search
-            ? decide_from(models, view, problem.X_WG, pushes, checks.reachable, p, checks.clear, graspable)
-            : decide_among(models, view, problem.X_WG, pushes, checks.reachable, p, nullptr, graspable);
+            ? decide_from(models, view, problem.X_WG, pushes, reachable, p, checks.clear, graspable)
+            : decide_among(models, view, problem.X_WG, pushes, reachable, p, nullptr, graspable);
+    if (!d.found && !guide_starts_search && fallback_rollouts > 0) {
+      MpcParams search = p;
+      search.max_rollouts = fallback_rollouts;
+      const Decision among = d;
+      d = decide(models, view, problem.X_WG, reachable, search, checks.clear, graspable);
+      d.rollouts += among.rollouts;
+      d.seconds += among.seconds;
+      fallback = fmt::format("; searched, the guide's pushes failing ({})", among.why_not);
+    }
   }
   last_step_ = problem.step;
   last_push_.reset();
-  if (d.found && belief_sigma_m > 0) last_push_ = PushOutcome{view, d.action};  // kept only for a belief to learn from
+  if (d.found) last_push_ = PushOutcome{view, d.action};
   reposing::ReposeProposal out;
   out.found = d.found;
   out.push = d.action;
@@ -68,31 +100,31 @@ reposing::ReposeProposal MpcReposer::propose(const reposing::ReposeProblem& prob
   out.candidates = d.rollouts;
   out.summary = fmt::format(
       "goal flow {:.3f} m -> {:.3f} m predicted{}{}, cost {:.3f} m ({:.3f} nominal) ({} rollouts, {} re-scoring in {} "
-      "other models, {} graspable, {} blocked, {} iterations{})",
+      "other models, {} graspable, {} blocked, {} iterations{}){}",
       d.goal_flow_now, d.predicted_goal_flow, d.predicted_graspable ? ", graspable" : "",
       d.predicted_blocked ? ", blocked" : "", d.predicted_cost, d.nominal_cost, d.rollouts, d.robust_rollouts,
-      models.size() - 1, d.graspable_ends, d.blocked_rollouts, d.iterations, belief);
+      models.size() - 1, d.graspable_ends, d.blocked_rollouts, d.iterations, belief, fallback);
   return out;
 }
 
-void MpcReposer::learn_from_last_push(const reposing::ReposeProblem& problem,
-                                      const std::vector<const InternalModel*>& models, const RolloutOptions& options) {
+std::optional<PushOutcome> MpcReposer::last_outcome(const reposing::ReposeProblem& problem) const {
+  if (!last_push_ || problem.step != last_step_ + 1) return std::nullopt;
+  PushOutcome o = *last_push_;
+  o.after = problem.X_WB;
+  o.after_size = problem.box_size;
+  o.before.pose = reposing::align_axes(o.before.pose, o.before.size, problem.box_size, &o.before.size);
+  return o;
+}
+
+void MpcReposer::learn_from(const reposing::ReposeProblem& problem, const std::optional<PushOutcome>& outcome,
+                            const std::vector<const InternalModel*>& models, const RolloutOptions& options) {
   if (!belief_ || belief_->weights().size() != models.size() || belief_->sigma_m() != belief_sigma_m)
     belief_.emplace(models.size(), belief_sigma_m);
   if (problem.step == 0) belief_->reset();
-  if (!last_push_ || problem.step != last_step_ + 1) return;
-  PushOutcome o = std::move(*last_push_);
-  last_push_.reset();
-  o.after = problem.X_WB;
-  o.after_size = problem.box_size;
-  // The models are built for this view's box: the earlier pose with its axes in this order.
-  o.before.pose = reposing::align_axes(o.before.pose, o.before.size, problem.box_size, &o.before.size);
   // A box that did not move tells nothing here: the arm may not have made the push at
   // all (no plan for it), which the request does not say.
-  const reposing::ObjectPoints points = reposing::object_points(o.before.surface, o.before.pose);
-  if (reposing::goal_flow(points, o.before.pose, reposing::align_axes(o.after, o.after_size, o.before.size)) < 0.005)
-    return;
-  belief_->update(replay_errors(models, o, options));
+  if (!outcome || box_moved(*outcome) < kUnmoved) return;
+  belief_->update(replay_errors(models, *outcome, options));
 }
 
 }  // namespace exg::reposer_mpc

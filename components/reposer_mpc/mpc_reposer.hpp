@@ -41,6 +41,16 @@ class MpcReposer : public reposing::Reposer {
   // With a guide: its pushes are the search's first batch and the search goes on from
   // them to params.max_rollouts (decide_from), instead of being all there is.
   bool guide_starts_search = false;
+  // With a guide whose pushes are all there is: when none of them can be carried out,
+  // a search of this many rollouts (decide) makes the decision instead. The guide's
+  // pushes come from the observation alone, so the next step would ask the same of them
+  // again. 0: none, the decision finds nothing.
+  int fallback_rollouts = 0;
+  // A push like the last one (contact within 2 cm, motion within 3 cm) is not proposed
+  // again when the last one left the box where it was (under 5 mm of goal flow: the arm
+  // gave up on it, or it slid past): the observation, and so the best push, would be
+  // the same, and the episode would spend its steps on it.
+  bool skip_unmoved_repeat = false;
 
   reposing::ReposeProposal propose(const reposing::ReposeProblem& problem) override;
 
@@ -51,14 +61,18 @@ class MpcReposer : public reposing::Reposer {
   grasping::AntipodalParams grasp_sampler_;  // of the graspable check: the gripper's stroke and pads
   planners::CollisionWorld grasp_world_;  // the grasp check's own: it moves its object
   std::vector<planners::PlacedShape> hand_;
-  // The belief and the last push it has not yet learnt from (the step it was chosen at).
-  // A reposer swapped in or restarted mid-episode starts from all models alike.
+  // The belief, and the last push with the box it was chosen for (the step it was
+  // chosen at). A reposer swapped in or restarted mid-episode starts from all models
+  // alike and remembers no push.
   std::optional<PhysicsBelief> belief_;
   std::optional<PushOutcome> last_push_;
   int last_step_ = -1;
-  // Learns from the last push, if it was this episode's previous step and the box moved.
-  void learn_from_last_push(const reposing::ReposeProblem& problem, const std::vector<const InternalModel*>& models,
-                            const RolloutOptions& options);
+  // The last push and what perception sees now, if it was this episode's previous step;
+  // before's pose with its axes in the order of now's (the models are built for it).
+  std::optional<PushOutcome> last_outcome(const reposing::ReposeProblem& problem) const;
+  // Learns from the last push's outcome, if the box moved.
+  void learn_from(const reposing::ReposeProblem& problem, const std::optional<PushOutcome>& outcome,
+                  const std::vector<const InternalModel*>& models, const RolloutOptions& options);
 };
 
 }  // namespace exg::reposer_mpc

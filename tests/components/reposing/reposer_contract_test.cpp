@@ -178,6 +178,41 @@ TEST(Guided, ADecisionsRolloutsAreWhatItsParametersSay) {
   EXPECT_EQ(searched.candidates, 30 + 2 * 3) << searched.why_not;
 }
 
+// A guide with nothing the arm can carry out would give the same nothing at the next
+// step (it sees the same box): reposer_mpc's search decides instead, in the rollouts
+// `fallback_rollouts` says.
+TEST(Guided, WhenNoneOfTheCriticsPushesCanBeCarriedOutASearchDecides) {
+  auto r = guided(reposer_mpc::NominalPhysics{}, {});
+  r->model().guide = [](const ReposeProblem&, const reposer_mpc::ClearCheck&) { return std::vector<Push>{}; };
+  r->model().fallback_rollouts = 0;
+  const ReposeProposal none = r->propose(problem());
+  EXPECT_FALSE(none.found);
+  EXPECT_EQ(none.why_not, "no pushes given");
+  r->model().fallback_rollouts = 24;
+  const ReposeProposal searched = r->propose(problem());
+  ASSERT_TRUE(searched.found) << searched.why_not;
+  EXPECT_EQ(searched.candidates, 24);
+  EXPECT_NE(searched.summary.find("searched"), std::string::npos) << searched.summary;
+}
+
+// The critic ranks the same push first for the same box: after a push that left the box
+// where it was (the arm gave up on it), the next step proposes another.
+TEST(Guided, DoesNotProposeAgainAPushThatLeftTheBoxWhereItWas) {
+  auto r = guided(reposer_mpc::NominalPhysics{}, {});
+  auto like = [](const Push& a, const Push& b) {
+    return (a.contact - b.contact).norm() < 0.02 && (a.motion - b.motion).norm() < 0.03;
+  };
+  ReposeProblem first = problem(), again = problem();
+  first.step = 0;
+  again.step = 1;  // the box where it was, as perception sees it after a push that did nothing
+  for (const bool skip : {false, true}) {
+    r->model().skip_unmoved_repeat = skip;
+    const ReposeProposal a = r->propose(first), b = r->propose(again);
+    ASSERT_TRUE(a.found && b.found) << a.why_not << b.why_not;
+    EXPECT_EQ(like(a.push, b.push), !skip) << (skip ? "skipping" : "not skipping") << ": " << b.summary;
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(EveryReposer, Contract, ::testing::ValuesIn(kReposers),
                          [](const ::testing::TestParamInfo<NamedReposer>& i) { return i.param.name; });
 
