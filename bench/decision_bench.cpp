@@ -5,7 +5,7 @@
 // seed, so the machine's load falls on them alike. Medians, and ratios against
 // reposer_mpc's decisions in the same command. The reposers are built as their
 // components build them, with their components' defaults.
-//   exg_bench_decision [--seeds N] [--seed S] [--json PATH]
+//   exg_bench_decision [--seeds N] [--seed S] [--only NAME] [--speedup X] [--json PATH]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -15,6 +15,7 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <spdlog/fmt/fmt.h>
 
 #include "bench/rows.hpp"
 #include "components/perception/perception.hpp"
@@ -66,6 +67,10 @@ int main(int argc, char** argv) {
   app.add_option("--seeds", seeds, "episodes whose first decision is timed")->check(CLI::Range(1, 1000));
   app.add_option("--seed", first_seed, "the first episode's seed");
   std::string only;
+  double speedup = 0;
+  app.add_option("--speedup", speedup,
+                 "also time the critic's pushes alone with the model's hand pushing this many times faster")
+      ->check(CLI::Range(1.0, 8.0));
   app.add_option("--json", json, "append the figures to this file (bench/rows.hpp)");
   app.add_option("--only", only, "time only the reposers whose name holds this (e.g. \"alone\", to profile one)");
   CLI11_PARSE(app, argc, argv);
@@ -85,6 +90,14 @@ int main(int argc, char** argv) {
     guided->model().guide_starts_search = false;
     guided->model().fallback_rollouts = 40;  // the component's default
     contenders.push_back({"reposer_guided, the critic's pushes alone", std::move(guided), {}, 0});
+  }
+  if (speedup > 0) {
+    auto guided = std::make_unique<reposer_guided::GuidedReposer>(mpc_as_component(4, true), kPolicy, kScene, gripper);
+    guided->model().fallback_rollouts = 40;
+    guided->model().rollout_speedup = speedup;
+    contenders.push_back({"reposer_guided, the critic's pushes alone, the model's hand " + fmt::format("{:g}", speedup) +
+                              " times as fast",
+                          std::move(guided), {}, 0});
   }
   contenders.push_back(
       {"reposer_learned", std::make_unique<reposer_learned::LearnedReposer>(kPolicy, kScene, gripper), {}, 0});

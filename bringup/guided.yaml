@@ -10,6 +10,7 @@ launch:
   - arg: {name: candidates, default: "8", description: "the critic's best pushes rolled out in the model"}
   - arg: {name: search_rollouts, default: "40", description: "rollouts in all of a search that goes on from the critic's pushes (0: none, those pushes alone)"}
   - arg: {name: fallback_rollouts, default: "40", description: "without the search: rollouts of a search when none of the critic's pushes can be carried out (0: none)"}
+  - arg: {name: rollout_speedup, default: "1.0", description: "the model's hand pushes this many times faster than the executive will (1: as executed)"}
   - arg: {name: respawn, default: "true", description: restart a process that dies}
   - arg: {name: respawn_window, default: "10.0", description: seconds a process must run to count as started well (five deaths in a row each sooner and it is not started again)}
   - arg: {name: heartbeat_timeout, default: "2.0", description: seconds without a heartbeat before a component is lost}
@@ -24,7 +25,8 @@ launch:
       respawn: $(var respawn)
       respawn_window: $(var respawn_window)
       components:
-        - {type: reposer_guided::ReposerGuided, name: reposer_guided, params: {checkpoint: $(var checkpoint), candidates: $(var candidates), search_rollouts: $(var search_rollouts), fallback_rollouts: $(var fallback_rollouts)}}
+        - {type: reposer_guided::ReposerGuided, name: reposer_guided, params: {checkpoint: $(var checkpoint), candidates: $(var candidates), search_rollouts: $(var search_rollouts), fallback_rollouts: $(var fallback_rollouts),
+                   rollout_speedup: $(var rollout_speedup)}}
   - include:
       file: $(dirname)/system.yaml
       args: {reposer: reposer_guided, respawn: $(var respawn), respawn_window: $(var respawn_window), heartbeat_timeout: $(var heartbeat_timeout),

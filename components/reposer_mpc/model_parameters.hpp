@@ -19,7 +19,8 @@ inline const std::vector<const char*>& live_model_parameters() {
   static const std::vector<const char*> names{"threads", "graspable_bonus_m", "seed", "timestep_s",
                                               "blocked_penalty_m", "max_push_force_N", "give_up_lag_m",
                                               "robust_candidates", "robust_quantile", "belief_sigma_m",
-                                              "belief_share", "max_reach_checks", "skip_unmoved_repeat"};
+                                              "belief_share", "max_reach_checks", "skip_unmoved_repeat",
+                                              "rollout_speedup"};
   return names;
 }
 
@@ -32,6 +33,8 @@ inline void declare_model_parameters(component::Parameters& p, int64_t robust_ca
   p.declare("density", 110.0, "nominal box density of the model (kg/m^3)", 1.0, 10000.0);
   p.declare("friction", 0.55, "nominal table and bin friction of the model", 0.0, 3.0);
   p.declare("timestep_s", 0.002, "physics step of the model", 0.0005, 0.01);
+  p.declare("rollout_speedup", 1.0,
+            "the model's hand pushes this many times faster than the executive will (1: as executed)", 1.0, 8.0);
   p.declare("graspable_bonus_m", 0.25,
             "goal flow a push earns by leaving the box where a grasp fits (0: goal flow alone)", 0.0, 10.0);
   p.declare("blocked_penalty_m", 0.05,
@@ -95,6 +98,7 @@ inline void apply_model_parameters(const component::Parameters& p, MpcReposer& r
   m.graspable_bonus_m = p.get<double>("graspable_bonus_m");
   m.seed = static_cast<uint64_t>(p.get<int64_t>("seed"));
   r.timestep_s = p.get<double>("timestep_s");
+  r.rollout_speedup = p.get<double>("rollout_speedup");
   m.blocked_penalty_m = p.get<double>("blocked_penalty_m");
   m.rollout.give_up_force_N = p.get<double>("max_push_force_N");
   m.rollout.give_up_lag_m = p.get<double>("give_up_lag_m");

@@ -39,7 +39,7 @@ reposing::ReposeProposal MpcReposer::propose(const reposing::ReposeProblem& prob
   if (!guide && p.max_rollouts <= 0 && p.time_budget_s <= 0)
     throw std::invalid_argument("rollouts and time_budget_s are both 0: a decision needs one of them");
   p.seed = reposing::mix_seed(params.seed, problem.rng_seed);
-  p.rollout.speed_mps = problem.push_speed_mps;  // the push as the executive will carry it out
+  p.rollout.speed_mps = problem.push_speed_mps * rollout_speedup;  // 1: the push as the executive will carry it out
   const ObjectView view{problem.X_WB, problem.box_size, problem.surface, problem.surface_normals, problem.floor_z};
   std::vector<std::unique_ptr<InternalModel>> ensemble;
   ensemble.push_back(std::make_unique<InternalModel>(statics_, hand_, view.size, physics_, timestep_s));

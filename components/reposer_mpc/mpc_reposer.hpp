@@ -26,6 +26,9 @@ class MpcReposer : public reposing::Reposer {
   // rollouts push at the problem's speed.
   MpcParams params;
   double timestep_s = 0.002;  // the model's physics step
+  // The model's hand pushes and retreats this many times faster than the executive
+  // will (1: as executed). Most of a rollout's cost is the sim time of its push.
+  double rollout_speedup = 1;
   // The ensemble's other models: the nominal physics with these frictions and
   // densities, pairwise (MpcParams::robust_*). Empty: the nominal model alone.
   std::vector<NominalPhysics> variants;
