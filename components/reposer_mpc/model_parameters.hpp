@@ -62,7 +62,7 @@ inline void declare_model_parameters(component::Parameters& p, int64_t robust_ca
   // Off for reposer_mpc: its search draws anew at every step, and it was not measured
   // with it; reposer_guided's critic sees the same box and ranks the same push again.
   p.declare("skip_unmoved_repeat", skip_unmoved_repeat,
-            "do not propose the last push again when it left the box where it was (under 5 mm of goal flow)");
+            "do not propose again a push that left the box where it was (under 5 mm of goal flow) until the box moves");
   p.declare("seed", int64_t{1}, "random seed of the sampler (mixed with each request's rng_seed)", 0.0, 1e15);
 }
 

@@ -58,10 +58,17 @@ reposing::ReposeProposal MpcReposer::propose(const reposing::ReposeProblem& prob
   }
   const PushChecks checks = push_checks(models_, problem);
   ReachCheck reachable = checks.reachable;
-  if (skip_unmoved_repeat && outcome && box_moved(*outcome) < kUnmoved) {
-    reachable = [last = outcome->push, reach = checks.reachable](const PushAction& a) {
-      if ((a.contact - last.contact).norm() < 0.02 && (a.motion - last.motion).norm() < 0.03)
-        return std::string("it is the last push again, which left the box where it was");
+  // A new episode, a step missed or a box that moved: nothing was tried on it as it
+  // lies now. (A step that proposed nothing moved nothing.)
+  if (problem.step == 0 || problem.step != last_step_ + 1 || (outcome && box_moved(*outcome) >= kUnmoved))
+    unmoved_.clear();
+  else if (outcome)
+    unmoved_.push_back(outcome->push);
+  if (skip_unmoved_repeat && !unmoved_.empty()) {
+    reachable = [tried = unmoved_, reach = checks.reachable](const PushAction& a) {
+      for (const PushAction& t : tried)
+        if ((a.contact - t.contact).norm() < 0.02 && (a.motion - t.motion).norm() < 0.03)
+          return std::string("it was made on the box as it lies and left it where it was");
       return reach(a);
     };
   }

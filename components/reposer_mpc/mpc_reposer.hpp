@@ -49,10 +49,11 @@ class MpcReposer : public reposing::Reposer {
   // pushes come from the observation alone, so the next step would ask the same of them
   // again. 0: none, the decision finds nothing.
   int fallback_rollouts = 0;
-  // A push like the last one (contact within 2 cm, motion within 3 cm) is not proposed
-  // again when the last one left the box where it was (under 5 mm of goal flow: the arm
-  // gave up on it, or it slid past): the observation, and so the best push, would be
-  // the same, and the episode would spend its steps on it.
+  // A push like one already made on the box as it lies (contact within 2 cm, motion
+  // within 3 cm) is not proposed again: pushes that left the box where it was (under
+  // 5 mm of goal flow: the arm gave up on them, or they slid past) are remembered until
+  // the box moves. The observation, and so the best push, would be the same, and the
+  // episode would spend its steps on them.
   bool skip_unmoved_repeat = false;
 
   reposing::ReposeProposal propose(const reposing::ReposeProblem& problem) override;
@@ -70,6 +71,7 @@ class MpcReposer : public reposing::Reposer {
   std::optional<PhysicsBelief> belief_;
   std::optional<PushOutcome> last_push_;
   int last_step_ = -1;
+  std::vector<PushAction> unmoved_;  // pushes made since the box last moved (skip_unmoved_repeat)
   // The last push and what perception sees now, if it was this episode's previous step;
   // before's pose with its axes in the order of now's (the models are built for it).
   std::optional<PushOutcome> last_outcome(const reposing::ReposeProblem& problem) const;

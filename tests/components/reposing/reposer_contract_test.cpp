@@ -195,21 +195,30 @@ TEST(Guided, WhenNoneOfTheCriticsPushesCanBeCarriedOutASearchDecides) {
   EXPECT_NE(searched.summary.find("searched"), std::string::npos) << searched.summary;
 }
 
-// The critic ranks the same push first for the same box: after a push that left the box
-// where it was (the arm gave up on it), the next step proposes another.
-TEST(Guided, DoesNotProposeAgainAPushThatLeftTheBoxWhereItWas) {
+// The critic ranks the same push first for the same box: after pushes that left the box
+// where it was (the arm gave up on them), the next step proposes none of them again.
+TEST(Guided, DoesNotProposeAgainPushesThatLeftTheBoxWhereItWas) {
   auto r = guided(reposer_mpc::NominalPhysics{}, {});
   auto like = [](const Push& a, const Push& b) {
     return (a.contact - b.contact).norm() < 0.02 && (a.motion - b.motion).norm() < 0.03;
   };
-  ReposeProblem first = problem(), again = problem();
-  first.step = 0;
-  again.step = 1;  // the box where it was, as perception sees it after a push that did nothing
+  // The box where it was at every step, as perception sees it after pushes that did nothing.
+  std::vector<ReposeProblem> steps(3, problem());
+  for (int i = 0; i < 3; ++i) steps[static_cast<std::size_t>(i)].step = i;
   for (const bool skip : {false, true}) {
     r->model().skip_unmoved_repeat = skip;
-    const ReposeProposal a = r->propose(first), b = r->propose(again);
-    ASSERT_TRUE(a.found && b.found) << a.why_not << b.why_not;
-    EXPECT_EQ(like(a.push, b.push), !skip) << (skip ? "skipping" : "not skipping") << ": " << b.summary;
+    std::vector<Push> made;
+    for (const ReposeProblem& s : steps) {
+      const ReposeProposal p = r->propose(s);
+      ASSERT_TRUE(p.found) << p.why_not;
+      made.push_back(p.push);
+    }
+    if (!skip) {
+      EXPECT_TRUE(like(made[0], made[1]) && like(made[0], made[2])) << "the same box, the same push";
+    } else {
+      EXPECT_FALSE(like(made[1], made[0]));
+      EXPECT_FALSE(like(made[2], made[0]) || like(made[2], made[1])) << "neither of the two before";
+    }
   }
 }
 
