@@ -1,11 +1,11 @@
 // What one re-posing decision costs, each reposer on the same problems: the sim's
 // episodes observed as the system observes them (render, perception, the pose
-// reasoner's goal), then reposer_mpc, reposer_guided (its search and the critic's pushes
-// alone) and reposer_learned each propose the first push, one after another on each
-// seed, so the machine's load falls on them alike. Medians, and ratios against
-// reposer_mpc's decisions in the same command. The reposers are built as their
-// components build them, with their components' defaults.
-//   exg_bench_decision [--seeds N] [--seed S] [--only NAME] [--speedup X] [--json PATH]
+// reasoner's goal), then reposer_mpc, reposer_guided (as its component makes it, and
+// with the model's hand at the executive's speed, and searching on as it once did) and
+// reposer_learned each propose the first push, one after another on each seed, so the
+// machine's load falls on them alike. Medians, and ratios against reposer_mpc's
+// decisions in the same command. The reposers are built with their components' defaults.
+//   exg_bench_decision [--seeds N] [--seed S] [--only NAME] [--json PATH]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -15,7 +15,6 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
-#include <spdlog/fmt/fmt.h>
 
 #include "bench/rows.hpp"
 #include "components/perception/perception.hpp"
@@ -42,9 +41,9 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-std::unique_ptr<reposer_mpc::MpcReposer> mpc_as_component(int robust_candidates, bool skip_unmoved_repeat = false) {
+std::unique_ptr<reposer_mpc::MpcReposer> mpc_as_component(const reposer_mpc::ModelDefaults& defaults = {}) {
   component::Parameters p;
-  reposer_mpc::declare_model_parameters(p, robust_candidates, skip_unmoved_repeat);
+  reposer_mpc::declare_model_parameters(p, defaults);
   auto r = reposer_mpc::make_mpc_reposer(p);
   reposer_mpc::apply_model_parameters(p, *r);
   return r;
@@ -67,10 +66,6 @@ int main(int argc, char** argv) {
   app.add_option("--seeds", seeds, "episodes whose first decision is timed")->check(CLI::Range(1, 1000));
   app.add_option("--seed", first_seed, "the first episode's seed");
   std::string only;
-  double speedup = 0;
-  app.add_option("--speedup", speedup,
-                 "also time the critic's pushes alone with the model's hand pushing this many times faster")
-      ->check(CLI::Range(1.0, 8.0));
   app.add_option("--json", json, "append the figures to this file (bench/rows.hpp)");
   app.add_option("--only", only, "time only the reposers whose name holds this (e.g. \"alone\", to profile one)");
   CLI11_PARSE(app, argc, argv);
@@ -78,27 +73,20 @@ int main(int argc, char** argv) {
   grasping::GraspModels models;
   const planners::GripperFacts gripper = planners::default_gripper();
   std::vector<Contender> contenders;
-  contenders.push_back({"reposer_mpc", mpc_as_component(12), {}, 0});
-  {
-    auto guided = std::make_unique<reposer_guided::GuidedReposer>(mpc_as_component(4, true), kPolicy, kScene, gripper);
-    guided->model().guide_starts_search = true;
-    guided->model().params.max_rollouts = 40;
-    contenders.push_back({"reposer_guided, searching on (40 rollouts)", std::move(guided), {}, 0});
-  }
-  {
-    auto guided = std::make_unique<reposer_guided::GuidedReposer>(mpc_as_component(4, true), kPolicy, kScene, gripper);
-    guided->model().guide_starts_search = false;
-    guided->model().fallback_rollouts = 40;  // the component's default
-    contenders.push_back({"reposer_guided, the critic's pushes alone", std::move(guided), {}, 0});
-  }
-  if (speedup > 0) {
-    auto guided = std::make_unique<reposer_guided::GuidedReposer>(mpc_as_component(4, true), kPolicy, kScene, gripper);
-    guided->model().fallback_rollouts = 40;
-    guided->model().rollout_speedup = speedup;
-    contenders.push_back({"reposer_guided, the critic's pushes alone, the model's hand " + fmt::format("{:g}", speedup) +
-                              " times as fast",
-                          std::move(guided), {}, 0});
-  }
+  contenders.push_back({"reposer_mpc", mpc_as_component(), {}, 0});
+  // reposer_guided as its component makes it (its defaults: component.cpp), and as it was.
+  auto guided = [&](double speedup, int search_rollouts) {
+    auto r = std::make_unique<reposer_guided::GuidedReposer>(
+        mpc_as_component({.robust_candidates = 4, .skip_unmoved_repeat = true, .rollout_speedup = speedup}), kPolicy,
+        kScene, gripper);
+    r->model().fallback_rollouts = 40;
+    r->model().guide_starts_search = search_rollouts > 0;
+    if (search_rollouts > 0) r->model().params.max_rollouts = search_rollouts;
+    return r;
+  };
+  contenders.push_back({"reposer_guided (the critic's pushes alone, the model's hand twice as fast)", guided(2, 0), {}, 0});
+  contenders.push_back({"reposer_guided, the model's hand as fast as the executive's", guided(1, 0), {}, 0});
+  contenders.push_back({"reposer_guided, searching on from the critic's pushes (40 rollouts, hand as fast)", guided(1, 40), {}, 0});
   contenders.push_back(
       {"reposer_learned", std::make_unique<reposer_learned::LearnedReposer>(kPolicy, kScene, gripper), {}, 0});
 

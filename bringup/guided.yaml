@@ -8,9 +8,9 @@ launch:
   - arg: {name: compute_host, default: "true", description: "run the seeing and planning share: perception, grasping, pose reasoner, motion, the reposer"}
   - arg: {name: checkpoint, default: "$(dirname)/../models/policies/learned.pt", description: the policy whose critic reposer_guided asks}
   - arg: {name: candidates, default: "8", description: "the critic's best pushes rolled out in the model"}
-  - arg: {name: search_rollouts, default: "40", description: "rollouts in all of a search that goes on from the critic's pushes (0: none, those pushes alone)"}
+  - arg: {name: search_rollouts, default: "0", description: "rollouts in all of a search that goes on from the critic's pushes (0: none, those pushes alone)"}
   - arg: {name: fallback_rollouts, default: "40", description: "without the search: rollouts of a search when none of the critic's pushes can be carried out (0: none)"}
-  - arg: {name: rollout_speedup, default: "1.0", description: "the model's hand pushes this many times faster than the executive will (1: as executed)"}
+  - arg: {name: rollout_speedup, default: "2.0", description: "the model's hand pushes this many times faster than the executive will (1: as executed)"}
   - arg: {name: respawn, default: "true", description: restart a process that dies}
   - arg: {name: respawn_window, default: "10.0", description: seconds a process must run to count as started well (five deaths in a row each sooner and it is not started again)}
   - arg: {name: heartbeat_timeout, default: "2.0", description: seconds without a heartbeat before a component is lost}

@@ -15,8 +15,11 @@ class ReposerGuided : public reposing::ReposerComponent<GuidedReposer> {
   explicit ReposerGuided(const component::ComponentOptions& o) : ReposerComponent(o, "guided") {
     auto& p = params();
     // The ensemble re-scores the best 4 pushes in its two other models; the critic
-    // would rank a push that left the box where it was first again.
-    reposer_mpc::declare_model_parameters(p, 4, true);
+    // would rank a push that left the box where it was first again; the model's hand
+    // at twice the executive's speed costs no boxes on seeds 0-199 and 0.65 times the
+    // time (README, "reposer_guided").
+    reposer_mpc::declare_model_parameters(
+        p, {.robust_candidates = 4, .skip_unmoved_repeat = true, .rollout_speedup = 2.0});
     p.declare("checkpoint", std::string(EXG_SOURCE_DIR "/models/policies/learned.pt"),
               "the trained policy whose critic ranks the pushes (exg train's checkpoint.pt)");
     p.declare("candidates", int64_t{8},
@@ -26,7 +29,7 @@ class ReposerGuided : public reposing::ReposerComponent<GuidedReposer> {
     p.declare("tip_angles_deg", std::vector<double>{30.0, 60.0},
               "besides the actor's push, tips into the face and up at these angles at each point (empty: none)");
     p.declare("tip_length_m", 0.15, "how long those tips are", 0.01, 0.5);
-    p.declare("search_rollouts", int64_t{40},
+    p.declare("search_rollouts", int64_t{0},
               "rollouts in all of a search that goes on from those pushes (0: no search, the critic's pushes alone)",
               0.0, 10000.0);
     p.declare("fallback_rollouts", int64_t{40},

@@ -24,16 +24,22 @@ inline const std::vector<const char*>& live_model_parameters() {
   return names;
 }
 
-// reposer_guided's defaults differ from reposer_mpc's where its own measurements say so.
-inline void declare_model_parameters(component::Parameters& p, int64_t robust_candidates = 12,
-                                     bool skip_unmoved_repeat = false) {
+// The defaults that differ between the components: reposer_mpc's here; reposer_guided
+// sets its own where its measurements say so (README, "reposer_guided").
+struct ModelDefaults {
+  int64_t robust_candidates = 12;
+  bool skip_unmoved_repeat = false;
+  double rollout_speedup = 1;
+};
+
+inline void declare_model_parameters(component::Parameters& p, const ModelDefaults& defaults = {}) {
   p.declare("scene", std::string(planners::kSceneFile), "MJCF of the static scene");
   p.declare("gripper_file", std::string(planners::kGripperFile), "the gripper's facts");
   p.declare("threads", int64_t{0}, "rollout threads (0: one per core)", 0.0, 64.0);
   p.declare("density", 110.0, "nominal box density of the model (kg/m^3)", 1.0, 10000.0);
   p.declare("friction", 0.55, "nominal table and bin friction of the model", 0.0, 3.0);
   p.declare("timestep_s", 0.002, "physics step of the model", 0.0005, 0.01);
-  p.declare("rollout_speedup", 1.0,
+  p.declare("rollout_speedup", defaults.rollout_speedup,
             "the model's hand pushes this many times faster than the executive will (1: as executed)", 1.0, 8.0);
   p.declare("graspable_bonus_m", 0.25,
             "goal flow a push earns by leaving the box where a grasp fits (0: goal flow alone)", 0.0, 10.0);
@@ -50,7 +56,7 @@ inline void declare_model_parameters(component::Parameters& p, int64_t robust_ca
             "table and bin frictions of the ensemble's other models (empty: the nominal model alone)");
   p.declare("ensemble_densities", std::vector<double>{80.0, 140.0},
             "box densities of those models (kg/m^3), one per friction");
-  p.declare("robust_candidates", robust_candidates, "best candidates re-scored in every model of the ensemble", 0.0,
+  p.declare("robust_candidates", defaults.robust_candidates, "best candidates re-scored in every model of the ensemble", 0.0,
             1000.0);
   p.declare("robust_quantile", 1.0, "quantile of a candidate's costs over the ensemble it is ranked by (1: worst)",
             0.0, 1.0);
@@ -59,9 +65,9 @@ inline void declare_model_parameters(component::Parameters& p, int64_t robust_ca
             "e^-1/2 times less likely (0: no belief, every model of the ensemble always in play)", 0.0, 1.0);
   p.declare("belief_share", 0.1, "models less likely than this share of the likeliest sit a decision out", 0.0, 1.0);
   p.declare("max_reach_checks", int64_t{12}, "best candidates whose push is checked for the arm's reach", 1.0, 1000.0);
-  // Off for reposer_mpc: its search draws anew at every step, and it was not measured
-  // with it; reposer_guided's critic sees the same box and ranks the same push again.
-  p.declare("skip_unmoved_repeat", skip_unmoved_repeat,
+  // Off for reposer_mpc, which was not measured with it (its search draws anew at every
+  // step); reposer_guided's critic sees the same box and ranks the same push again.
+  p.declare("skip_unmoved_repeat", defaults.skip_unmoved_repeat,
             "do not propose again a push that left the box where it was (under 5 mm of goal flow) until the box moves");
   p.declare("seed", int64_t{1}, "random seed of the sampler (mixed with each request's rng_seed)", 0.0, 1e15);
 }
