@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include <malloc.h>
+
 #include <CLI/CLI.hpp>
 
 #include "bench/rows.hpp"
@@ -69,6 +71,9 @@ int main(int argc, char** argv) {
   app.add_option("--json", json, "append the figures to this file (bench/rows.hpp)");
   app.add_option("--only", only, "time only the reposers whose name holds this (e.g. \"alone\", to profile one)");
   CLI11_PARSE(app, argc, argv);
+  // As exg_container runs the reposers (runtime/container/main.cpp): blocks over 128 KiB
+  // mapped and unmapped with each allocation, so a decision pays for its fresh pages.
+  mallopt(M_MMAP_THRESHOLD, 128 * 1024);
 
   grasping::GraspModels models;
   const planners::GripperFacts gripper = planners::default_gripper();
