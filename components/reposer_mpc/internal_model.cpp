@@ -56,11 +56,7 @@ InternalModel::InternalModel(const std::vector<StaticGeom>& statics, const std::
   x.precision(9);
   x << "<mujoco model=\"reposer_internal\">\n"
     << "<option timestep=\"" << timestep_s << "\" gravity=\"0 0 -9.81\" cone=\"elliptic\" impratio=\"10\"/>\n"
-    // MuJoCo sizes the scratch stack for njmax constraints, all dense: 15 MB that
-    // mj_makeData clears, for every thread's data at every decision. Rollouts use under
-    // a thousand entries (78 constraints at most, seen over reposer_guided's decisions);
-    // 200 000 (1.6 MB) leaves room for every one of the 600.
-    << "<size njmax=\"600\" nconmax=\"200\" nstack=\"200000\"/>\n<worldbody>\n";
+    << "<size njmax=\"600\" nconmax=\"200\"/>\n<worldbody>\n";
   for (const auto& s : statics) write_geom(x, s.type, s.size, s.pose, physics.friction, "condim=\"3\"");
   // The box's own friction is low, as in models/scene.xml: MuJoCo takes the larger of
   // two geoms' frictions, so the floor's and the pads' decide.
