@@ -56,8 +56,8 @@ inline void declare_model_parameters(component::Parameters& p, const ModelDefaul
             "table and bin frictions of the ensemble's other models (empty: the nominal model alone)");
   p.declare("ensemble_densities", std::vector<double>{80.0, 140.0},
             "box densities of those models (kg/m^3), one per friction");
-  p.declare("robust_candidates", defaults.robust_candidates, "best candidates re-scored in every model of the ensemble", 0.0,
-            1000.0);
+  p.declare("robust_candidates", defaults.robust_candidates, "best candidates re-scored in every model of the ensemble",
+            0.0, 1000.0);
   p.declare("robust_quantile", 1.0, "quantile of a candidate's costs over the ensemble it is ranked by (1: worst)",
             0.0, 1.0);
   p.declare("belief_sigma_m", 0.0,

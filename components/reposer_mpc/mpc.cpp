@@ -220,6 +220,10 @@ void require_models(const std::vector<const InternalModel*>& models) {
 
 }  // namespace
 
+bool alike(const PushAction& a, const PushAction& b) {
+  return (a.contact - b.contact).norm() < 0.02 && (a.motion - b.motion).norm() < 0.03;
+}
+
 double robust_cost(std::vector<double> costs, double quantile) {
   if (costs.empty()) throw std::invalid_argument("robust_cost() needs at least one cost");
   if (!(quantile >= 0 && quantile <= 1)) throw std::invalid_argument("robust_cost(): the quantile must be in [0, 1]");
@@ -440,9 +444,7 @@ Decision decide_impl(const std::vector<const InternalModel*>& models, const Obje
   std::string last_why;
   std::vector<PushAction> unreachable;
   auto like_unreachable = [&](const PushAction& a) {
-    return std::any_of(unreachable.begin(), unreachable.end(), [&](const PushAction& u) {
-      return (u.contact - a.contact).norm() < 0.02 && (u.motion - a.motion).norm() < 0.03;
-    });
+    return std::any_of(unreachable.begin(), unreachable.end(), [&](const PushAction& u) { return alike(u, a); });
   };
   for (std::size_t i = 0, checks = 0; i < evaluated.size() && static_cast<int>(checks) < p.max_reach_checks; ++i) {
     if (checks > 0 && clocked && Clock::now() > end) break;

@@ -153,6 +153,11 @@ PushScore score_push(const std::vector<const InternalModel*>& models, const Obje
                      const Eigen::Isometry3d& goal, const PushAction& push, const MpcParams& params,
                      const GraspCheck& graspable = nullptr);
 
+// Two pushes the arm would make alike: contacts within 2 cm, motions within 3 cm. A
+// decision checks no push like one found unreachable; reposer_guided makes none like one
+// that left the box where it was.
+bool alike(const PushAction& a, const PushAction& b);
+
 // The ensemble's cost of one candidate from its cost in each model: the value at
 // `quantile` of the sorted costs (1: the largest; between two, the nearer above).
 // @throws std::invalid_argument for no costs or a quantile outside [0, 1].

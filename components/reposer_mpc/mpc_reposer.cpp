@@ -67,8 +67,7 @@ reposing::ReposeProposal MpcReposer::propose(const reposing::ReposeProblem& prob
   if (skip_unmoved_repeat && !unmoved_.empty()) {
     reachable = [tried = unmoved_, reach = checks.reachable](const PushAction& a) {
       for (const PushAction& t : tried)
-        if ((a.contact - t.contact).norm() < 0.02 && (a.motion - t.motion).norm() < 0.03)
-          return std::string("it was made on the box as it lies and left it where it was");
+        if (alike(a, t)) return std::string("it was made on the box as it lies and left it where it was");
       return reach(a);
     };
   }

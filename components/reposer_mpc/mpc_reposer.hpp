@@ -49,8 +49,8 @@ class MpcReposer : public reposing::Reposer {
   // pushes come from the observation alone, so the next step would ask the same of them
   // again. 0: none, the decision finds nothing.
   int fallback_rollouts = 0;
-  // A push like one already made on the box as it lies (contact within 2 cm, motion
-  // within 3 cm) is not proposed again: pushes that left the box where it was (under
+  // A push like one already made on the box as it lies (mpc.hpp's alike) is not
+  // proposed again: pushes that left the box where it was (under
   // 5 mm of goal flow: the arm gave up on them, or they slid past) are remembered until
   // the box moves. The observation, and so the best push, would be the same, and the
   // episode would spend its steps on them.

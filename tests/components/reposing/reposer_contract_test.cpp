@@ -199,9 +199,7 @@ TEST(Guided, WhenNoneOfTheCriticsPushesCanBeCarriedOutASearchDecides) {
 // where it was (the arm gave up on them), the next step proposes none of them again.
 TEST(Guided, DoesNotProposeAgainPushesThatLeftTheBoxWhereItWas) {
   auto r = guided(reposer_mpc::NominalPhysics{}, {});
-  auto like = [](const Push& a, const Push& b) {
-    return (a.contact - b.contact).norm() < 0.02 && (a.motion - b.motion).norm() < 0.03;
-  };
+  const auto like = reposer_mpc::alike;
   // The box where it was at every step, as perception sees it after pushes that did nothing.
   std::vector<ReposeProblem> steps(3, problem());
   for (int i = 0; i < 3; ++i) steps[static_cast<std::size_t>(i)].step = i;
