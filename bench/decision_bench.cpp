@@ -19,16 +19,11 @@
 #include <CLI/CLI.hpp>
 
 #include "bench/rows.hpp"
-#include "components/perception/perception.hpp"
-#include "components/pose_reasoner/pose_reasoner.hpp"
 #include "components/reposer_guided/guided_reposer.hpp"
 #include "components/reposer_learned/learned_reposer.hpp"
 #include "components/reposer_mpc/model_parameters.hpp"
 #include "components/reposing/seeds.hpp"
-#include "components/sim/cameras.hpp"
-#include "components/sim/cloud.hpp"
-#include "components/sim/world.hpp"
-#include "tests/support/sim_plan.hpp"
+#include "tests/support/observe.hpp"
 
 using namespace exg;
 
@@ -101,31 +96,18 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "no reposer's name holds \"%s\"\n", only.c_str());
     return 2;
   }
-  sim::World world(kScene);
-  sim::DepthCameras cams(world.model(), 640, 480);
   int problems = 0;
   for (int e = 0; e < seeds; ++e) {
     const uint64_t seed = first_seed + static_cast<uint64_t>(e);
-    world.reset(sim::sample_episode(seed));
-    perception::ObjectEstimate obj;
+    testing::Observed seen;
     try {
-      obj = perception::estimate_object(sim::fuse_cloud(cams.render(world.data()), {}).xyz);
+      seen = testing::observe_episode(seed, models);
     } catch (const perception::PerceptionError& err) {
       std::printf("seed %llu: not seen (%s)\n", static_cast<unsigned long long>(seed), err.what());
       continue;
     }
-    const auto goal = pose_reasoner::reason_goal(obj.box_pose, obj.box_size, models.robot, models.world, models.hand);
-    if (!goal.found) continue;
-    reposing::ReposeProblem problem;
-    problem.X_WB = obj.box_pose;
-    problem.box_size = obj.box_size;
-    problem.surface = obj.completed;
-    problem.surface_normals = obj.completed_normals;
-    problem.floor_z = obj.floor_z;
-    problem.X_WG = goal.goal.pose;
-    problem.joints = testing::arm_joints(world);
-    problem.push_speed_mps = 0.08;  // the executive's
-    problem.rng_seed = reposing::mix_seed(seed, 0);
+    if (!seen.goal.found) continue;
+    const reposing::ReposeProblem problem = testing::repose_problem(seen, reposing::mix_seed(seed, 0));
     ++problems;
     std::printf("seed %llu:", static_cast<unsigned long long>(seed));
     for (Contender& c : contenders) {

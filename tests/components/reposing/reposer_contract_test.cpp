@@ -56,20 +56,9 @@ const NamedReposer kReposers[] = {
 // from the three cameras, the pose reasoner's goal, the arm at home.
 ReposeProblem observe(uint64_t seed) {
   grasping::GraspModels models;
-  const auto [obj, goal] = testing::observe_episode(seed, models);
-  EXPECT_TRUE(goal.found);
-  ReposeProblem p;
-  p.X_WB = obj.box_pose;
-  p.box_size = obj.box_size;
-  p.surface = obj.completed;
-  p.surface_normals = obj.completed_normals;
-  p.floor_z = obj.floor_z;
-  p.X_WG = goal.goal.pose;
-  std::copy(sim::kHomeJoints.begin(), sim::kHomeJoints.end(), p.joints.begin());
-  p.push_speed_mps = 0.08;
-  p.push_standoff_m = 0.05;
-  p.rng_seed = seed;
-  return p;
+  const testing::Observed o = testing::observe_episode(seed, models);
+  EXPECT_TRUE(o.goal.found);
+  return testing::repose_problem(o, seed);
 }
 
 const ReposeProblem& problem() {
