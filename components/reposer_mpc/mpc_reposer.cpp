@@ -48,9 +48,10 @@ reposing::ReposeProposal MpcReposer::propose(const reposing::ReposeProblem& prob
   for (const auto& m : ensemble) all.push_back(m.get());
   std::vector<const InternalModel*> models = all;
   const std::optional<PushOutcome> outcome = last_outcome(problem);
+  const bool moved = outcome && box_moved(*outcome) >= kUnmoved;
   std::string belief;
   if (belief_sigma_m > 0) {
-    learn_from(problem, outcome, all, p.rollout);
+    learn_from(problem, moved ? &*outcome : nullptr, all, p.rollout);
     models.clear();
     for (std::size_t i : belief_->plausible(belief_share)) models.push_back(all[i]);
     belief = ", belief";
@@ -60,7 +61,7 @@ reposing::ReposeProposal MpcReposer::propose(const reposing::ReposeProblem& prob
   ReachCheck reachable = checks.reachable;
   // A new episode, a step missed or a box that moved: nothing was tried on it as it
   // lies now. (A step that proposed nothing moved nothing.)
-  if (problem.step == 0 || problem.step != last_step_ + 1 || (outcome && box_moved(*outcome) >= kUnmoved))
+  if (problem.step == 0 || problem.step != last_step_ + 1 || moved)
     unmoved_.clear();
   else if (outcome)
     unmoved_.push_back(outcome->push);
@@ -122,15 +123,12 @@ std::optional<PushOutcome> MpcReposer::last_outcome(const reposing::ReposeProble
   return o;
 }
 
-void MpcReposer::learn_from(const reposing::ReposeProblem& problem, const std::optional<PushOutcome>& outcome,
+void MpcReposer::learn_from(const reposing::ReposeProblem& problem, const PushOutcome* moved,
                             const std::vector<const InternalModel*>& models, const RolloutOptions& options) {
   if (!belief_ || belief_->weights().size() != models.size() || belief_->sigma_m() != belief_sigma_m)
     belief_.emplace(models.size(), belief_sigma_m);
   if (problem.step == 0) belief_->reset();
-  // A box that did not move tells nothing here: the arm may not have made the push at
-  // all (no plan for it), which the request does not say.
-  if (!outcome || box_moved(*outcome) < kUnmoved) return;
-  belief_->update(replay_errors(models, *outcome, options));
+  if (moved) belief_->update(replay_errors(models, *moved, options));
 }
 
 }  // namespace exg::reposer_mpc

@@ -75,8 +75,10 @@ class MpcReposer : public reposing::Reposer {
   // The last push and what perception sees now, if it was this episode's previous step;
   // before's pose with its axes in the order of now's (the models are built for it).
   std::optional<PushOutcome> last_outcome(const reposing::ReposeProblem& problem) const;
-  // Learns from the last push's outcome, if the box moved.
-  void learn_from(const reposing::ReposeProblem& problem, const std::optional<PushOutcome>& outcome,
+  // Learns from the last push's outcome, `moved`: null when there was none or the box
+  // did not move (which tells nothing: the arm may not have made the push at all, no
+  // plan for it, which the request does not say).
+  void learn_from(const reposing::ReposeProblem& problem, const PushOutcome* moved,
                   const std::vector<const InternalModel*>& models, const RolloutOptions& options);
 };
 
