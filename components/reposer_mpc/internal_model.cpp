@@ -15,6 +15,10 @@ namespace {
 constexpr double kHandMass = 1.0;          // kg; the servos, not the mass, set how it moves
 constexpr double kYawStiffness = 200;      // N m / rad
 const Eigen::Vector3d kHandAway(0.5, 0.0, 0.8);  // high above the bin, touching nothing
+// Contacts are the model's only constraints, each of at most condim 4 (the box's): 4 rows
+// (an elliptic cone's). mj_makeData clears arrays of njmax^2 for every thread's data in
+// every decision, so njmax is what contacts can use and no more (600 cost 9 ms a data).
+constexpr int kMaxConstraintRows = 4 * InternalModel::kMaxContacts;
 
 const char* geom_type_name(int type) {
   switch (type) {
@@ -56,7 +60,7 @@ InternalModel::InternalModel(const std::vector<StaticGeom>& statics, const std::
   x.precision(9);
   x << "<mujoco model=\"reposer_internal\">\n"
     << "<option timestep=\"" << timestep_s << "\" gravity=\"0 0 -9.81\" cone=\"elliptic\" impratio=\"10\"/>\n"
-    << "<size njmax=\"600\" nconmax=\"200\"/>\n<worldbody>\n";
+    << "<size njmax=\"" << kMaxConstraintRows << "\" nconmax=\"" << kMaxContacts << "\"/>\n<worldbody>\n";
   for (const auto& s : statics) write_geom(x, s.type, s.size, s.pose, physics.friction, "condim=\"3\"");
   // The box's own friction is low, as in models/scene.xml: MuJoCo takes the larger of
   // two geoms' frictions, so the floor's and the pads' decide.
@@ -102,6 +106,8 @@ InternalModel::~InternalModel() { mj_deleteModel(m_); }
 
 InternalModel::Data::Data(const InternalModel& model) : model_(model), d_(mj_makeData(model.m_)) {}
 InternalModel::Data::~Data() { mj_deleteData(d_); }
+
+int InternalModel::Data::most_contacts() const { return d_->maxuse_con; }
 
 void InternalModel::Data::hold_hand(const Eigen::Vector3d& tcp, double yaw) {
   target_ = tcp;

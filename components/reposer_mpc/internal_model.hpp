@@ -54,6 +54,10 @@ struct RolloutOptions {
 using planners::StaticGeom;  // planners::load_scene_statics gives the scene's
 class InternalModel {
  public:
+  // Room for contacts in one step: four times the most (27) seen in any rollout of the
+  // decision bench's seeds; the hand pressing a 0.30 m box into a corner uses under half.
+  static constexpr int kMaxContacts = 64;
+
   // `hand` is the closed hand's shapes with the TCP at the origin (grasping's HandModel).
   // @throws std::runtime_error when MuJoCo rejects the model (e.g. a non-positive size).
   InternalModel(const std::vector<StaticGeom>& statics, const std::vector<planners::PlacedShape>& hand,
@@ -76,6 +80,8 @@ class InternalModel {
     // hand gave up on the way (RolloutOptions::give_up_*): the arm would report "blocked".
     bool push(const PushAction& action, const RolloutOptions& options);
     Eigen::Isometry3d box_pose() const;
+    // The most contacts any step since this data was made had (kMaxContacts at most).
+    int most_contacts() const;
     // Saves / restores the whole physical state, so many rollouts share one start.
     void save();
     void restore();

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <random>
@@ -321,36 +322,52 @@ Decision decide_impl(const std::vector<const InternalModel*>& models, const Obje
   const int threads = std::max(1, p.threads > 0 ? p.threads : static_cast<int>(std::thread::hardware_concurrency()));
   // data[m][t]: thread t's state in model m; the other models only where they re-score.
   const std::size_t in_use = p.robust_candidates > 0 ? models.size() : 1;
+  // Runs `work(t)` for every thread t, t = 0 on this one.
+  auto on_threads = [threads](const std::function<void(int)>& work) {
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
+    work(0);
+    for (auto& th : pool) th.join();
+  };
   std::vector<std::vector<std::unique_ptr<InternalModel::Data>>> data(in_use);
-  for (std::size_t m = 0; m < in_use; ++m)
-    for (int t = 0; t < threads; ++t) {
-      data[m].push_back(std::make_unique<InternalModel::Data>(*models[m]));
-      data[m].back()->start(object.pose, 0.2);  // let the fitted box settle on the model's floor
-      data[m].back()->save();
+  for (auto& each : data) each.resize(static_cast<std::size_t>(threads));
+  on_threads([&](int t) {  // each thread its own, at once: making and settling them is a tenth of a decision
+    for (std::size_t m = 0; m < in_use; ++m) {
+      auto& d = data[m][static_cast<std::size_t>(t)];
+      d = std::make_unique<InternalModel::Data>(*models[m]);
+      d->start(object.pose, 0.2);  // let the fitted box settle on the model's floor
+      d->save();
     }
+  });
 
-  // Rolls `batch` out in model `m` on all threads until done or (clocked) `until`;
-  // every thread finishes at least one rollout so a tiny budget still decides
+  // Rolls each candidate out in its model on all threads until done or (clocked)
+  // `until`; every thread finishes at least one rollout so a tiny budget still decides
   // something. Each candidate's result goes to its own slot, so which thread rolled it
   // out does not matter: the batch reads back in its own order.
+  struct Rollout {
+    Candidate* candidate;
+    std::size_t model;
+  };
   std::atomic<int> rollouts{0}, blocked{0};
   auto out_of_rollouts = [&] { return only_given || (p.max_rollouts > 0 && rollouts.load() >= p.max_rollouts); };
-  auto evaluate = [&](std::vector<Candidate>& batch, std::size_t m, Clock::time_point until) {
+  auto evaluate = [&](const std::vector<Rollout>& batch, Clock::time_point until) {
     std::atomic<std::size_t> next{0};
-    auto work = [&](InternalModel::Data& d) {
+    on_threads([&](int t) {
       bool first = true;
       for (std::size_t i; (i = next++) < batch.size();) {
         if (!first && clocked && Clock::now() > until) break;
         first = false;
-        scorer.roll(d, surface, batch[i]);
+        Candidate& c = *batch[i].candidate;
+        scorer.roll(*data[batch[i].model][static_cast<std::size_t>(t)], surface, c);
         ++rollouts;
-        if (batch[i].blocked) ++blocked;
+        if (c.blocked) ++blocked;
       }
-    };
-    std::vector<std::thread> pool;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(work, std::ref(*data[m][t]));
-    work(*data[m][0]);
-    for (auto& th : pool) th.join();
+    });
+  };
+  auto in_model = [](std::vector<Candidate>& candidates, std::size_t m) {
+    std::vector<Rollout> batch;
+    for (Candidate& c : candidates) batch.push_back({&c, m});
+    return batch;
   };
   Sampler sampler(surface, object.pose, p);
   const int horizon = std::max(1, p.horizon);
@@ -395,7 +412,7 @@ Decision decide_impl(const std::vector<const InternalModel*>& models, const Obje
         }
       }
     }
-    evaluate(batch, 0, search_end);
+    evaluate(in_model(batch, 0), search_end);
     for (auto& c : batch) {
       if (c.cost == kInf) continue;
       scorer.credit_graspable(c);
@@ -419,17 +436,23 @@ Decision decide_impl(const std::vector<const InternalModel*>& models, const Obje
     std::vector<std::vector<double>> costs(robust);
     for (std::size_t i = 0; i < robust; ++i) costs[i].push_back(evaluated[i].cost);
     const int before = rollouts.load();
+    // again[m - 1]: the best in model m; all the models' rollouts in one batch, so no
+    // thread waits for another at the end of each model's few.
+    std::vector<std::vector<Candidate>> again(models.size() - 1);
+    std::vector<Rollout> batch;
     for (std::size_t m = 1; m < models.size(); ++m) {
-      std::vector<Candidate> again(evaluated.begin(), evaluated.begin() + static_cast<std::ptrdiff_t>(robust));
-      for (auto& c : again) c.cost = kInf;
-      evaluate(again, m, end);
-      for (std::size_t i = 0; i < robust; ++i) {
-        if (again[i].cost == kInf) continue;  // out of time (a clocked decision)
-        scorer.credit_graspable(again[i]);
-        costs[i].push_back(again[i].cost);
-        evaluated[i].blocked |= again[i].blocked;
-      }
+      again[m - 1].assign(evaluated.begin(), evaluated.begin() + static_cast<std::ptrdiff_t>(robust));
+      for (auto& c : again[m - 1]) c.cost = kInf;
+      for (const Rollout& r : in_model(again[m - 1], m)) batch.push_back(r);
     }
+    evaluate(batch, end);
+    for (auto& in_m : again)
+      for (std::size_t i = 0; i < robust; ++i) {
+        if (in_m[i].cost == kInf) continue;  // out of time (a clocked decision)
+        scorer.credit_graspable(in_m[i]);
+        costs[i].push_back(in_m[i].cost);
+        evaluated[i].blocked |= in_m[i].blocked;
+      }
     out.robust_rollouts = rollouts.load() - before;
     for (std::size_t i = 0; i < robust; ++i) evaluated[i].cost = robust_cost(costs[i], p.robust_quantile);
     std::stable_sort(evaluated.begin(), evaluated.begin() + static_cast<std::ptrdiff_t>(robust),

@@ -107,6 +107,31 @@ TEST(InternalModel, TheHandGivesUpOnABoxHeldByAWallAsTheArmDoes) {
   EXPECT_GT(d.box_pose().translation().x() - before.x(), 0.04);
 }
 
+// The model has room for kMaxContacts contacts a step (MuJoCo drops the rest): the
+// largest box the variations make, pressed into the bin's corner, tipped against the
+// wall and pressed from above, stays well inside it.
+TEST(InternalModel, HasRoomForEveryContactOfALargeBoxPressedIntoACorner) {
+  auto& f = fixture();
+  const Eigen::Vector3d size(0.30, 0.25, 0.06);
+  InternalModel model(f.statics, f.hand, size, {});
+  InternalModel::Data d(model);
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() = Eigen::Vector3d(0.715 - size.x() / 2, 0.26 - size.y() / 2, 0.01 + size.z() / 2);
+  const double x0 = pose.translation().x() - size.x() / 2, top = 0.01 + size.z();
+  PushAction into_corner{.contact = {x0, pose.translation().y(), 0.01 + size.z() / 2},
+                         .normal = -Eigen::Vector3d::UnitX(), .motion = {0.05, 0.02, 0}};
+  PushAction tip_up = into_corner;
+  tip_up.contact.z() = 0.015;
+  tip_up.motion = {0.05, 0, 0.10};
+  PushAction press{.contact = {0.70, 0.25, top}, .normal = Eigen::Vector3d::UnitZ(), .motion = {0, 0, -0.02}};
+  for (const PushAction& a : {into_corner, tip_up, press}) {
+    d.start(pose, 0.2);
+    d.push(a, {});
+  }
+  EXPECT_GT(d.most_contacts(), 4) << "the box touched the floor and walls";
+  EXPECT_LT(d.most_contacts(), InternalModel::kMaxContacts / 2);
+}
+
 TEST(Mpc, RobustCostIsTheQuantileOfTheEnsemblesCosts) {
   EXPECT_EQ(robust_cost({0.1, 0.3, 0.2}, 1.0), 0.3);
   EXPECT_EQ(robust_cost({0.1, 0.3, 0.2}, 0.0), 0.1);
