@@ -8,6 +8,7 @@ launch:
   - arg: {name: compute_host, default: "true", description: "run the seeing and planning share: perception, grasping, pose reasoner, motion, the reposer"}
   - arg: {name: checkpoint, default: "$(dirname)/../models/policies/learned.pt", description: the policy whose critic reposer_guided asks}
   - arg: {name: candidates, default: "8", description: "the critic's best pushes rolled out in the model"}
+  - arg: {name: robust_candidates, default: "4", description: "the best of those re-scored in the ensemble's other models"}
   - arg: {name: search_rollouts, default: "0", description: "rollouts in all of a search that goes on from the critic's pushes (0: none, those pushes alone)"}
   - arg: {name: fallback_rollouts, default: "40", description: "without the search: rollouts of a search when none of the critic's pushes can be carried out (0: none)"}
   - arg: {name: rollout_speedup, default: "2.0", description: "the model's hand pushes this many times faster than the executive will (1: as executed)"}
@@ -25,7 +26,7 @@ launch:
       respawn: $(var respawn)
       respawn_window: $(var respawn_window)
       components:
-        - {type: reposer_guided::ReposerGuided, name: reposer_guided, params: {checkpoint: $(var checkpoint), candidates: $(var candidates), search_rollouts: $(var search_rollouts), fallback_rollouts: $(var fallback_rollouts),
+        - {type: reposer_guided::ReposerGuided, name: reposer_guided, params: {checkpoint: $(var checkpoint), candidates: $(var candidates), robust_candidates: $(var robust_candidates), search_rollouts: $(var search_rollouts), fallback_rollouts: $(var fallback_rollouts),
                    rollout_speedup: $(var rollout_speedup)}}
   - include:
       file: $(dirname)/system.yaml

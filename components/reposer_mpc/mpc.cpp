@@ -189,7 +189,7 @@ class Scorer {
     c.graspable = false;
   }
 
-  // On the deciding thread: the bonus of an end where a grasp fits.
+  // The bonus of an end where a grasp fits. On any thread: the GraspCheck is safe on several.
   void credit_graspable(Candidate& c) const {
     if (c.cost == kInf || !graspable_ || !c.on_floor || !graspable_(c.rest)) return;
     c.graspable = true;
@@ -341,8 +341,8 @@ Decision decide_impl(const std::vector<const InternalModel*>& models, const Obje
   });
 
   // Rolls each candidate out in its model on all threads until done or (clocked)
-  // `until`; every thread finishes at least one rollout so a tiny budget still decides
-  // something. Each candidate's result goes to its own slot, so which thread rolled it
+  // `until`, and asks whether a grasp fits where it ends; every thread finishes at least
+  // one rollout so a tiny budget still decides something. Each candidate's result goes to its own slot, so which thread rolled it
   // out does not matter: the batch reads back in its own order.
   struct Rollout {
     Candidate* candidate;
@@ -359,6 +359,7 @@ Decision decide_impl(const std::vector<const InternalModel*>& models, const Obje
         first = false;
         Candidate& c = *batch[i].candidate;
         scorer.roll(*data[batch[i].model][static_cast<std::size_t>(t)], surface, c);
+        scorer.credit_graspable(c);
         ++rollouts;
         if (c.blocked) ++blocked;
       }
@@ -415,7 +416,6 @@ Decision decide_impl(const std::vector<const InternalModel*>& models, const Obje
     evaluate(in_model(batch, 0), search_end);
     for (auto& c : batch) {
       if (c.cost == kInf) continue;
-      scorer.credit_graspable(c);
       if (c.graspable) ++out.graspable_ends;
       if (p.keep_tried && horizon == 1)
         out.tried.push_back({to_world(surface, c.actions.front(), object.pose), c.rest, c.graspable, c.blocked});
@@ -449,7 +449,6 @@ Decision decide_impl(const std::vector<const InternalModel*>& models, const Obje
     for (auto& in_m : again)
       for (std::size_t i = 0; i < robust; ++i) {
         if (in_m[i].cost == kInf) continue;  // out of time (a clocked decision)
-        scorer.credit_graspable(in_m[i]);
         costs[i].push_back(in_m[i].cost);
         evaluated[i].blocked |= in_m[i].blocked;
       }

@@ -73,7 +73,7 @@ using ReachCheck = std::function<std::string(const PushAction& action)>;
 // Cheap: asked of every sample, so no rollout is spent on a push the hand cannot start.
 using ClearCheck = std::function<bool(const PushAction& action)>;
 // True when the box resting at `rest` could be grasped there. Asked of every rollout's
-// end, on the deciding thread.
+// end on the thread that rolled it out: it must be safe on several threads at once.
 using GraspCheck = std::function<bool(const Eigen::Isometry3d& rest)>;
 
 // A push the search rolled out and where it left the box.

@@ -2,6 +2,7 @@
 
 #include <memory>
 #include <stdexcept>
+#include <thread>
 
 #include <spdlog/fmt/fmt.h>
 
@@ -30,7 +31,7 @@ MpcReposer::MpcReposer(const std::string& scene_xml, const NominalPhysics& physi
       statics_(planners::load_scene_statics(scene_xml)),
       models_(gripper, scene_xml),
       grasp_sampler_{.gripper = gripper},
-      grasp_world_(scene_xml),
+      grasp_models_(gripper, scene_xml, static_cast<int>(std::thread::hardware_concurrency())),
       hand_(models_.hand.at(Eigen::Isometry3d::Identity(), 0.0)) {}
 
 reposing::ReposeProposal MpcReposer::propose(const reposing::ReposeProblem& problem) {
@@ -73,7 +74,7 @@ reposing::ReposeProposal MpcReposer::propose(const reposing::ReposeProblem& prob
     };
   }
   const GraspCheck graspable =
-      p.graspable_bonus_m > 0 ? grasp_check(models_.hand, grasp_world_, view.size, grasp_sampler_) : nullptr;
+      p.graspable_bonus_m > 0 ? grasp_check(grasp_models_, view.size, grasp_sampler_) : nullptr;
   Decision d;
   std::string fallback;
   if (!guide) {

@@ -11,6 +11,7 @@
 #include "components/grasping/antipodal.hpp"
 #include "components/reposer_mpc/mpc.hpp"
 #include "components/reposer_mpc/physics_belief.hpp"
+#include "components/reposer_mpc/reachability.hpp"
 #include "components/reposing/reposer.hpp"
 
 namespace exg::reposer_mpc {
@@ -63,7 +64,7 @@ class MpcReposer : public reposing::Reposer {
   std::vector<StaticGeom> statics_;
   grasping::GraspModels models_;
   grasping::AntipodalParams grasp_sampler_;  // of the graspable check: the gripper's stroke and pads
-  planners::CollisionWorld grasp_world_;  // the grasp check's own: it moves its object
+  GraspModelsPool grasp_models_;  // the grasp check's own, one per core: it moves their object
   std::vector<planners::PlacedShape> hand_;
   // The belief, and the last push with the box it was chosen for (the step it was
   // chosen at). A reposer swapped in or restarted mid-episode starts from all models

@@ -52,14 +52,70 @@ PushChecks push_checks(grasping::GraspModels& models, const reposing::ReposeProb
           push_plan_check(models.robot, models.world, start, reach)};
 }
 
+GraspModelsPool::GraspModelsPool(const planners::GripperFacts& gripper, const std::string& scene_xml, int count) {
+  for (int i = 0; i < std::max(1, count); ++i) {
+    all_.push_back(std::make_unique<grasping::GraspModels>(gripper, scene_xml));
+    free_.push_back(all_.back().get());
+  }
+}
+
+bool GraspModelsPool::with_models(const std::function<bool(grasping::GraspModels&)>& check) {
+  grasping::GraspModels* models = nullptr;
+  {
+    std::unique_lock lock(mutex_);
+    returned_.wait(lock, [this] { return !free_.empty(); });
+    models = free_.back();
+    free_.pop_back();
+  }
+  struct GiveBack {
+    GraspModelsPool& pool;
+    grasping::GraspModels* models;
+    ~GiveBack() {
+      {
+        std::lock_guard lock(pool.mutex_);
+        pool.free_.push_back(models);
+      }
+      pool.returned_.notify_one();
+    }
+  } give_back{*this, models};
+  return check(*models);
+}
+
+namespace {
+
+// The sampler's contacts on the box, once a decision: whether, not which.
+std::shared_ptr<const grasping::AntipodalContacts> grasp_contacts(const Eigen::Vector3d& size,
+                                                                  grasping::AntipodalParams& one) {
+  one.max_grasps = 1;
+  return std::make_shared<const grasping::AntipodalContacts>(pose_reasoner::box_contacts(size, one));
+}
+
+bool grasp_fits(const grasping::HandModel& hand, planners::CollisionWorld& world, const Eigen::Isometry3d& rest,
+                const Eigen::Vector3d& size, const grasping::AntipodalContacts& contacts,
+                const grasping::AntipodalParams& one) {
+  world.set_object({rest, size});
+  return !grasping::grasps_at(contacts, rest, hand, world, one).empty();
+}
+
+}  // namespace
+
+GraspCheck grasp_check(GraspModelsPool& pool, const Eigen::Vector3d& size, const grasping::AntipodalParams& sampler) {
+  grasping::AntipodalParams one = sampler;
+  auto contacts = grasp_contacts(size, one);
+  return [&pool, size, one, contacts](const Eigen::Isometry3d& rest) {
+    return pool.with_models(
+        [&](grasping::GraspModels& m) { return grasp_fits(m.hand, m.world, rest, size, *contacts, one); });
+  };
+}
+
 GraspCheck grasp_check(const grasping::HandModel& hand, planners::CollisionWorld& world, const Eigen::Vector3d& size,
                        const grasping::AntipodalParams& sampler) {
   grasping::AntipodalParams one = sampler;
-  one.max_grasps = 1;  // whether, not which
-  auto contacts = std::make_shared<const grasping::AntipodalContacts>(pose_reasoner::box_contacts(size, one));
-  return [&hand, &world, size, one, contacts](const Eigen::Isometry3d& rest) {
-    world.set_object({rest, size});
-    return !grasping::grasps_at(*contacts, rest, hand, world, one).empty();
+  auto contacts = grasp_contacts(size, one);
+  auto one_at_a_time = std::make_shared<std::mutex>();
+  return [&hand, &world, size, one, contacts, one_at_a_time](const Eigen::Isometry3d& rest) {
+    std::lock_guard lock(*one_at_a_time);
+    return grasp_fits(hand, world, rest, size, *contacts, one);
   };
 }
 

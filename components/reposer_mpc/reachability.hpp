@@ -2,6 +2,13 @@
 // component will make (planners' plan_push: free approach, move to contact, push,
 // retreat), with a short planning budget (iterations). No DDS.
 #pragma once
+#include <condition_variable>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
 #include "components/grasping/antipodal.hpp"
 #include "components/reposer_mpc/mpc.hpp"
 #include "components/reposing/reposer.hpp"
@@ -36,10 +43,29 @@ struct PushChecks {
 PushChecks push_checks(grasping::GraspModels& models, const reposing::ReposeProblem& problem,
                        const planners::PlannerOptions& planner = ReachOptions{}.planner);
 
+// The hand and the scene, several times over, each lent to one check at a time, so that
+// checks that move the object (and pose the hand: its robot model) can run on several
+// threads at once.
+class GraspModelsPool {
+ public:
+  // @throws std::runtime_error when the scene cannot be loaded.
+  GraspModelsPool(const planners::GripperFacts& gripper, const std::string& scene_xml, int count);
+  // Runs `check` on models no other thread holds, waiting for some if all are lent.
+  bool with_models(const std::function<bool(grasping::GraspModels&)>& check);
+
+ private:
+  std::vector<std::unique_ptr<grasping::GraspModels>> all_;
+  std::vector<grasping::GraspModels*> free_;
+  std::mutex mutex_;
+  std::condition_variable returned_;
+};
+
 // Whether a grasp fits the box (of `size`) resting at a pose: the pose reasoner's test
 // of a candidate pose, the antipodal sampler on the box's own surface with the hand
-// checked against `world`'s scene and the box there. `world` is the check's own: its
-// object is moved to each pose asked about.
+// checked against a world's scene and the box there. The worlds are the check's own:
+// their object is moved to each pose asked about. With a pool, safe on as many threads
+// at once as it holds models; with one `hand` and `world`, on any, one check at a time.
+GraspCheck grasp_check(GraspModelsPool& pool, const Eigen::Vector3d& size, const grasping::AntipodalParams& sampler = {});
 GraspCheck grasp_check(const grasping::HandModel& hand, planners::CollisionWorld& world, const Eigen::Vector3d& size,
                        const grasping::AntipodalParams& sampler = {});
 
