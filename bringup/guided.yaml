@@ -7,7 +7,7 @@ launch:
   - arg: {name: cell_host, default: "true", description: "run the robot cell's share: sim, executive, lifecycle manager"}
   - arg: {name: compute_host, default: "true", description: "run the seeing and planning share: perception, grasping, pose reasoner, motion, the reposer"}
   - arg: {name: checkpoint, default: "$(dirname)/../models/policies/learned.pt", description: the policy whose critic reposer_guided asks}
-  - arg: {name: candidates, default: "8", description: "the critic's best pushes rolled out in the model"}
+  - arg: {name: candidates, default: "6", description: "the critic's best pushes rolled out in the model"}
   - arg: {name: robust_candidates, default: "4", description: "the best of those re-scored in the ensemble's other models"}
   - arg: {name: search_rollouts, default: "0", description: "rollouts in all of a search that goes on from the critic's pushes (0: none, those pushes alone)"}
   - arg: {name: fallback_rollouts, default: "40", description: "without the search: rollouts of a search when none of the critic's pushes can be carried out (0: none)"}

@@ -22,7 +22,9 @@ class ReposerGuided : public reposing::ReposerComponent<GuidedReposer> {
         p, {.robust_candidates = 4, .skip_unmoved_repeat = true, .rollout_speedup = 2.0});
     p.declare("checkpoint", std::string(EXG_SOURCE_DIR "/models/policies/learned.pt"),
               "the trained policy whose critic ranks the pushes (exg train's checkpoint.pt)");
-    p.declare("candidates", int64_t{8},
+    // 6 grasped as many boxes as 8 did (268 and 267 of seeds 0-199 and 1000-1099) in
+    // 0.9 times the time (README, "reposer_guided").
+    p.declare("candidates", int64_t{6},
               "the critic's best points, each pushed in the model as the actor says and tipped at tip_angles_deg",
               1.0, 1000.0);
     p.declare("spacing_m", 0.02, "least distance between the contacts of those pushes", 0.0, 0.5);

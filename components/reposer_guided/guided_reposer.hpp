@@ -20,7 +20,7 @@ class GuidedReposer : public reposing::Reposer {
   GuidedReposer(std::unique_ptr<reposer_mpc::MpcReposer> mpc, const std::string& checkpoint,
                 const std::string& scene_xml, const planners::GripperFacts& gripper);
 
-  int candidates = 8;       // the critic's best points whose push the hand can start
+  int candidates = 6;       // the critic's best points whose push the hand can start
   double spacing_m = 0.02;  // between their contacts (the best points crowd together)
   // Pushes rolled out at each of those points: the actor's motion, then tips (into the
   // face and up at `tip_angles_deg`, `tip_length_m` long) as reposer_mpc's sampler draws
