@@ -341,9 +341,10 @@ Decision decide_impl(const std::vector<const InternalModel*>& models, const Obje
   });
 
   // Rolls each candidate out in its model on all threads until done or (clocked)
-  // `until`, and asks whether a grasp fits where it ends; every thread finishes at least
-  // one rollout so a tiny budget still decides something. Each candidate's result goes to its own slot, so which thread rolled it
-  // out does not matter: the batch reads back in its own order.
+  // `until`, and asks whether a grasp fits where it ends; every thread finishes at
+  // least one rollout so a tiny budget still decides something. Each candidate's result
+  // goes to its own slot, so which thread rolled it out does not matter: the batch
+  // reads back in its own order.
   struct Rollout {
     Candidate* candidate;
     std::size_t model;

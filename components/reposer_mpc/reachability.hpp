@@ -63,8 +63,10 @@ class GraspModelsPool {
 // Whether a grasp fits the box (of `size`) resting at a pose: the pose reasoner's test
 // of a candidate pose, the antipodal sampler on the box's own surface with the hand
 // checked against a world's scene and the box there. The worlds are the check's own:
-// their object is moved to each pose asked about. With a pool, safe on as many threads
-// at once as it holds models; with one `hand` and `world`, on any, one check at a time.
+// their object is moved to each pose asked about. Safe on several threads at once: with
+// a pool, as many checks at a time as it holds models (one per core in MpcReposer, about
+// 3.5 MB each); with one `hand` and `world`, one check at a time, so long as nothing
+// else uses them meanwhile.
 GraspCheck grasp_check(GraspModelsPool& pool, const Eigen::Vector3d& size, const grasping::AntipodalParams& sampler = {});
 GraspCheck grasp_check(const grasping::HandModel& hand, planners::CollisionWorld& world, const Eigen::Vector3d& size,
                        const grasping::AntipodalParams& sampler = {});
