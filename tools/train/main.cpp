@@ -74,15 +74,19 @@ void plot(const std::string& dir) {
   gnuplot(dir + "/curve.gp", dir + "/gnuplot.log");
 }
 
-// This run's success against training time beside other runs' (their curve.csv), in
-// compare.png: runs with and without demonstrations, on the budget that counts.
-void plot_comparison(const std::string& dir, const std::vector<std::string>& others) {
+// This run's success beside other runs' (their curve.csv), in compare.png, against
+// training time (runs with and without demonstrations, on the budget that counts) or
+// environment steps (runs of one recipe under different seeds, whose times depend on
+// what else the machine ran).
+void plot_comparison(const std::string& dir, const std::vector<std::string>& others, bool by_steps) {
   std::ofstream gp(dir + "/compare.gp");
   gnuplot_preamble(gp, dir + "/compare.png");
-  gp << "set xlabel 'training time, minutes (2 cores)'\n"
+  const char* x = by_steps ? "1" : "4";
+  gp << "set xlabel '" << (by_steps ? "environment steps" : "training time, minutes (2 cores)") << "'\n"
      << "set title 'reposer_learned: success (a grasp fits, or goal flow under 3 cm) during training'\n"
-     << "plot '" << dir << "/curve.csv' every ::1 using 4:2 with lines lw 2 title '" << dir << "'";
-  for (const auto& o : others) gp << ", '" << o << "/curve.csv' every ::1 using 4:2 with lines lw 2 title '" << o << "'";
+     << "plot '" << dir << "/curve.csv' every ::1 using " << x << ":2 with lines lw 2 title '" << dir << "'";
+  for (const auto& o : others)
+    gp << ", '" << o << "/curve.csv' every ::1 using " << x << ":2 with lines lw 2 title '" << o << "'";
   gp << "\n";
   gp.close();
   gnuplot(dir + "/compare.gp", dir + "/gnuplot.log");
@@ -96,6 +100,7 @@ int main(int argc, char** argv) {
   std::string out = "out/train";
   bool resume = false, plot_only = false;
   std::vector<std::string> compare;
+  std::string compare_by = "minutes";
   std::string evaluate;
   uint64_t eval_seed = 5000;  // the validation seeds the checkpoints are chosen on
   int eval_episodes = 50;
@@ -125,7 +130,11 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_flag("--plot", plot_only, "only draw OUT's curve (and --compare) from its train.csv, no training");
   app.add_option("--compare", compare, "other runs' directories: OUT/compare.png has their success beside OUT's, "
-                                       "against training time");
+                                       "against --compare-by");
+  app.add_option("--compare-by", compare_by,
+                 "x axis of compare.png: 'minutes' of training (recipes on one budget) or environment 'steps' "
+                 "(one recipe, several --seed)")
+      ->capture_default_str()->check(CLI::IsMember({"minutes", "steps"}));
   app.add_option("--steps", p.steps, "environment steps in all")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--envs", p.envs, "environments stepping at once (0: one per core)")->capture_default_str();
   app.add_option("--batch", p.batch, "TD3 batch size")->capture_default_str()->check(CLI::Range(1, 4096));
@@ -250,7 +259,7 @@ int main(int argc, char** argv) {
   auto draw = [&] {
     plot(out);
     for (const auto& o : compare) plot(o);
-    if (!compare.empty()) plot_comparison(out, compare);
+    if (!compare.empty()) plot_comparison(out, compare, compare_by == "steps");
   };
   if (plot_only) {
     if (!std::filesystem::exists(out + "/train.csv")) {
