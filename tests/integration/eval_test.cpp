@@ -7,10 +7,14 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <atomic>
 #include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
+#include "runtime/dds/writer.hpp"
 #include "tests/integration/exg_cli.hpp"
 
 namespace {
@@ -159,6 +163,34 @@ TEST(Eval, TheSameSeedGivesTheSameLineWithAnyJobs) {
   EXPECT_EQ(count("<div class='strip'>"), 2u);
   EXPECT_EQ(count("<figure><img"), 2 + moments);
   EXPECT_NE(html.find("<figcaption>push, step 1"), std::string::npos);
+}
+
+// A domain another system of this host is using is refused, with the components heard,
+// and the refused run leaves no results file that the next would be refused for.
+TEST(Eval, RefusesABusyDomainAndLeavesNoEmptyResultsFile) {
+  exg::dds::Participant pp("eval_test");
+  exg::dds::Writer<exg::msg::Heartbeat> heartbeats(pp, "exg/heartbeat", exg::dds::QosProfile::sensor);
+  std::atomic<bool> stop{false};
+  std::thread beating([&] {
+    exg::msg::Heartbeat hb;
+    hb.component = "executive";
+    hb.pid = getpid();
+    char host[256] = {};
+    gethostname(host, sizeof host - 1);
+    hb.host = host;
+    while (!stop) {
+      heartbeats.write(hb);
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+  });
+  const std::string out = std::filesystem::temp_directory_path() / ("exg_busy_" + std::to_string(getpid()) + ".jsonl");
+  std::filesystem::remove(out);
+  const auto [rc, text] = exg("eval --episodes 1 --reposer none --out " + out + " --domain-base " + std::getenv("EXG_DOMAIN"));
+  stop = true;
+  beating.join();
+  EXPECT_NE(rc, 0) << text;
+  EXPECT_NE(text.find("is in use by another system (heartbeats from executive)"), std::string::npos) << text;
+  EXPECT_FALSE(std::filesystem::exists(out)) << "a refused run left " << out;
 }
 
 }  // namespace

@@ -552,6 +552,7 @@ void eval(const EvalOptions& o) {
   std::filesystem::create_directories(std::filesystem::path(o.out).parent_path().empty()
                                           ? "." : std::filesystem::path(o.out).parent_path());
   if (!o.record_dir.empty()) std::filesystem::create_directories(o.record_dir);
+  const bool fresh = !std::filesystem::exists(o.out);
   std::ofstream out(o.out, std::ios::app);
   std::unique_ptr<std::ofstream> memory;
   if (!o.memory.empty()) memory = std::make_unique<std::ofstream>(o.memory, o.resume ? std::ios::app : std::ios::trunc);
@@ -571,8 +572,14 @@ void eval(const EvalOptions& o) {
     });
   for (auto& t : jobs) t.join();
   std::fprintf(stderr, "\n");
-  for (const auto& e : errors)
-    if (!e.empty()) throw CliError(e);
+  for (const auto& e : errors) {
+    if (e.empty()) continue;
+    // A run that wrote nothing (refused a busy domain, say) leaves no file behind that
+    // the next run would be refused for ("exists; use --resume").
+    out.close();
+    if (fresh && std::filesystem::file_size(o.out) == 0) std::filesystem::remove(o.out);
+    throw CliError(e);
+  }
 
   // Summary over the whole file (resumed runs included).
   std::fputs(results::format_summary(results::summarize(results::read_results(o.out).lines)).c_str(), stdout);
