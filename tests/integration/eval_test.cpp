@@ -171,16 +171,15 @@ TEST(Eval, RefusesABusyDomainAndLeavesNoEmptyResultsFile) {
   exg::dds::Participant pp("eval_test");
   exg::dds::Writer<exg::msg::Heartbeat> heartbeats(pp, "exg/heartbeat", exg::dds::QosProfile::sensor);
   std::atomic<bool> stop{false};
+  // An executive's beats: a component the eval's own launch starts, so they count
+  // wherever they come from.
   std::thread beating([&] {
     exg::msg::Heartbeat hb;
     hb.component = "executive";
     hb.pid = getpid();
-    char host[256] = {};
-    gethostname(host, sizeof host - 1);
-    hb.host = host;
     while (!stop) {
       heartbeats.write(hb);
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));  // a heartbeat's period, not a wait
     }
   });
   const std::string out = std::filesystem::temp_directory_path() / ("exg_busy_" + std::to_string(getpid()) + ".jsonl");

@@ -572,13 +572,13 @@ void eval(const EvalOptions& o) {
     });
   for (auto& t : jobs) t.join();
   std::fprintf(stderr, "\n");
-  for (const auto& e : errors) {
-    if (e.empty()) continue;
+  if (const auto failed = std::find_if(errors.begin(), errors.end(), [](const std::string& e) { return !e.empty(); });
+      failed != errors.end()) {
     // A run that wrote nothing (refused a busy domain, say) leaves no file behind that
     // the next run would be refused for ("exists; use --resume").
     out.close();
     if (fresh && std::filesystem::file_size(o.out) == 0) std::filesystem::remove(o.out);
-    throw CliError(e);
+    throw CliError(*failed);
   }
 
   // Summary over the whole file (resumed runs included).
