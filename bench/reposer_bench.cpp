@@ -9,6 +9,9 @@
 // what a coarser (cheaper) step costs against the sim itself.
 //   exg_bench_reposer [episodes] [steps] [budget_s] [model_timestep_s] [other_timestep_s]
 //   exg_bench_reposer stiffness      how hard the arm presses past a contact
+//   exg_bench_reposer push SEED cx cy cz nx ny nz mx my mz
+//                                    one push (e.g. from a results file's actions) on
+//                                    that episode's box, in the model and in the sim
 #include <algorithm>
 #include <cstdio>
 #include <optional>
@@ -74,7 +77,65 @@ int stiffness(grasping::GraspModels& models) {
   return 0;
 }
 
+// Where one push leaves the box in the model (traced) and in the sim, from the episode's
+// start as perception sees it: the tool for a push the model mispredicts.
+int replay_push(uint64_t seed, const reposing::Push& push) {
+  grasping::GraspModels models;
+  sim::World world(kScene);
+  sim::DepthCameras cams(world.model(), 640, 480);
+  world.reset(sim::sample_episode(seed));
+  const auto obj = perception::estimate_object(sim::fuse_cloud(cams.render(world.data()), {}).xyz);
+  auto print_pose = [](const char* what, const Eigen::Isometry3d& T) {
+    const Eigen::Vector3d p = T.translation(), z = T.linear().col(2);
+    std::printf("%s at %.3f %.3f %.3f, its z axis %.2f %.2f %.2f\n", what, p.x(), p.y(), p.z(), z.x(), z.y(), z.z());
+  };
+  print_pose("perceived", obj.box_pose);
+  const auto truth = world.box_truth();
+  std::printf("true size %.3f %.3f %.3f, friction %.2f, mass %.3f kg\n", truth.size[0], truth.size[1], truth.size[2],
+              world.episode().friction, truth.mass);
+  const reposer_mpc::InternalModel model(planners::load_scene_statics(kScene), models.hand.at(Eigen::Isometry3d::Identity(), 0.0),
+                                         obj.box_size, {});
+  reposer_mpc::InternalModel::Data d(model);
+  d.start(obj.box_pose, 0.2);
+  print_pose("model, settled,", d.box_pose());
+  reposer_mpc::RolloutOptions o;
+  o.speed_mps = kPushSpeed;
+  o.observe_every = 100;
+  o.observer = [&](double t, const Eigen::Isometry3d& T, const Eigen::Vector3d& tcp) {
+    const Eigen::Vector3d p = T.translation();
+    std::printf("  model t %.2f: box %.3f %.3f %.3f, z axis up %.2f; tcp %.3f %.3f %.3f\n", t, p.x(), p.y(), p.z(),
+                T.linear().col(2).z(), tcp.x(), tcp.y(), tcp.z());
+  };
+  d.push(push, o);
+  print_pose("model, after the push,", d.box_pose());
+  models.world.set_object({obj.box_pose, obj.box_size});
+  planners::PushRequest r{push.contact, push.normal, push.motion};
+  r.speed_mps = kPushSpeed;
+  const auto plan = planners::plan_push(models.robot, models.world, testing::arm_joints(world), r, {});
+  if (!plan.ok()) {
+    std::printf("no plan: %s\n", plan.message.c_str());
+    return 1;
+  }
+  for (const auto& seg : plan.segments) {
+    const std::string why = testing::run_segments(world, {seg});
+    const auto b = world.box_truth();
+    const auto& q = b.quaternion;
+    const Eigen::Matrix3d R = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).toRotationMatrix();
+    std::printf("  sim after %s: box %.3f %.3f %.3f, z axis up %.2f; tcp %.3f %.3f %.3f; contact force %.1f N %s\n",
+                seg.label.c_str(), b.position[0], b.position[1], b.position[2], R.col(2).z(),
+                world.robot_state().ee_position[0], world.robot_state().ee_position[1],
+                world.robot_state().ee_position[2], world.robot_contact_force(), why.c_str());
+  }
+  return 0;
+}
+
 int main(int argc, char** argv) {
+  if (argc == 12 && std::string(argv[1]) == "push") {
+    double v[9];
+    for (int i = 0; i < 9; ++i) v[i] = std::atof(argv[3 + i]);
+    return replay_push(std::strtoull(argv[2], nullptr, 10),
+                       {Eigen::Vector3d(v[0], v[1], v[2]), Eigen::Vector3d(v[3], v[4], v[5]), Eigen::Vector3d(v[6], v[7], v[8])});
+  }
   if (argc > 1 && std::string(argv[1]) == "stiffness") {
     grasping::GraspModels models;
     return stiffness(models);

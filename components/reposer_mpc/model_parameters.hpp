@@ -20,7 +20,7 @@ inline const std::vector<const char*>& live_model_parameters() {
                                               "blocked_penalty_m", "max_push_force_N", "give_up_lag_m",
                                               "robust_candidates", "robust_quantile", "belief_sigma_m",
                                               "belief_share", "max_reach_checks", "skip_unmoved_repeat",
-                                              "rollout_speedup"};
+                                              "rollout_speedup", "two_push_rollouts"};
   return names;
 }
 
@@ -30,6 +30,7 @@ struct ModelDefaults {
   int64_t robust_candidates = 12;
   bool skip_unmoved_repeat = false;
   double rollout_speedup = 1;
+  int64_t two_push_rollouts = 0;
 };
 
 inline void declare_model_parameters(component::Parameters& p, const ModelDefaults& defaults = {}) {
@@ -69,6 +70,10 @@ inline void declare_model_parameters(component::Parameters& p, const ModelDefaul
   // step); reposer_guided's critic sees the same box and ranks the same push again.
   p.declare("skip_unmoved_repeat", defaults.skip_unmoved_repeat,
             "do not propose again a push that left the box where it was (under 5 mm of goal flow) until the box moves");
+  p.declare("two_push_rollouts", defaults.two_push_rollouts,
+            "two-push sequences searched when the decided push gets the box no nearer the goal and leaves it "
+            "ungraspable (0: none)",
+            0.0, 10000.0);
   p.declare("seed", int64_t{1}, "random seed of the sampler (mixed with each request's rng_seed)", 0.0, 1e15);
 }
 
@@ -114,6 +119,7 @@ inline void apply_model_parameters(const component::Parameters& p, MpcReposer& r
   r.belief_sigma_m = p.get<double>("belief_sigma_m");
   r.belief_share = p.get<double>("belief_share");
   r.skip_unmoved_repeat = p.get<bool>("skip_unmoved_repeat");
+  r.two_push_rollouts = p.get<int>("two_push_rollouts");
 }
 
 }  // namespace exg::reposer_mpc

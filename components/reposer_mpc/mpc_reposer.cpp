@@ -1,5 +1,6 @@
 #include "components/reposer_mpc/mpc_reposer.hpp"
 
+#include <algorithm>
 #include <memory>
 #include <stdexcept>
 #include <thread>
@@ -96,7 +97,27 @@ reposing::ReposeProposal MpcReposer::propose(const reposing::ReposeProblem& prob
       fallback = fmt::format("; searched, the guide's pushes failing ({})", among.why_not);
     }
   }
+  // One push that gets nowhere, after a step that got nowhere: plans of two.
+  const bool stuck = problem.step > 0 && problem.step == last_step_ + 1 && d.goal_flow_now > last_flow_now_ - kUnmoved;
+  if (two_push_rollouts > 0 && stuck && p.horizon == 1 && !(guide && guide_starts_search) && d.found &&
+      !d.predicted_graspable && d.predicted_cost > d.goal_flow_now - kUnmoved) {
+    MpcParams plan = p;
+    plan.max_rollouts = two_push_rollouts;
+    plan.horizon = 2;
+    Decision two = decide(models, view, problem.X_WG, reachable, plan, checks.clear, graspable);
+    const bool nearer = two.found && two.predicted_cost < std::min(d.predicted_cost, d.goal_flow_now) - kUnmoved;
+    fallback += fmt::format("; two-push plans {} (cost {:.3f} m)", nearer ? "chosen" : "no nearer", two.predicted_cost);
+    two.rollouts += d.rollouts;
+    two.seconds += d.seconds;
+    if (nearer) {
+      d = two;
+    } else {
+      d.rollouts = two.rollouts;
+      d.seconds = two.seconds;
+    }
+  }
   last_step_ = problem.step;
+  last_flow_now_ = d.goal_flow_now;
   last_push_.reset();
   if (d.found) last_push_ = PushOutcome{view, d.action};
   reposing::ReposeProposal out;

@@ -50,6 +50,14 @@ class MpcReposer : public reposing::Reposer {
   // pushes come from the observation alone, so the next step would ask the same of them
   // again. 0: none, the decision finds nothing.
   int fallback_rollouts = 0;
+  // When the last step got the box no nearer the goal (by 5 mm of goal flow), and the
+  // decided push would leave it no nearer either and where no grasp fits, a search of this many two-push sequences (decide with
+  // horizon 2: to a wall, say, then a tip against it) decides instead where it finds a
+  // sequence that ends nearer; its first push is made, and the next step decides again.
+  // A large box in the open has no one push that stands it up, and the reposer would
+  // slide it about for ten steps. Not with a guide whose pushes start a search, nor a
+  // horizon of its own. 0: none.
+  int two_push_rollouts = 0;
   // A push like one already made on the box as it lies (mpc.hpp's alike) is not
   // proposed again: pushes that left the box where it was (under
   // 5 mm of goal flow: the arm gave up on them, or they slid past) are remembered until
@@ -72,6 +80,7 @@ class MpcReposer : public reposing::Reposer {
   std::optional<PhysicsBelief> belief_;
   std::optional<PushOutcome> last_push_;
   int last_step_ = -1;
+  double last_flow_now_ = -1;  // the goal flow the last step started from (two_push_rollouts)
   std::vector<PushAction> unmoved_;  // pushes made since the box last moved (skip_unmoved_repeat)
   // The last push and what perception sees now, if it was this episode's previous step;
   // before's pose with its axes in the order of now's (the models are built for it).

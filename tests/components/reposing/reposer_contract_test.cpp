@@ -184,6 +184,35 @@ TEST(Guided, WhenNoneOfTheCriticsPushesCanBeCarriedOutASearchDecides) {
   EXPECT_NE(searched.summary.find("searched"), std::string::npos) << searched.summary;
 }
 
+// A large box lying in the open has no one push that stands it up: the critic's best
+// only slide it about. Once a step has got the box no nearer the goal, a search of
+// two-push sequences (to a wall, then a tip against it) finds a way nearer, in the
+// rollouts `two_push_rollouts` says, and its first push is the proposal. Not at the
+// first step, nor where one push gets nearer.
+TEST(Guided, WhenOnePushAtATimeGetsNowhereATwoPushPlanDecides) {
+  ReposeProblem large = observe(86);  // 0.24 x 0.14 x 0.03 m, flat, in the open
+  auto r = guided(reposer_mpc::NominalPhysics{}, {});
+  r->model().two_push_rollouts = 32;
+  const ReposeProposal first = r->propose(large);
+  ASSERT_TRUE(first.found) << first.why_not;
+  std::printf("step 0: %s\n", first.summary.c_str());
+  EXPECT_GT(first.predicted_goal_flow, first.goal_flow_now - 0.005) << "the critic's best gets no nearer";
+  EXPECT_EQ(first.summary.find("two-push"), std::string::npos) << "no step has got nowhere yet";
+  large.step = 1;  // the box where it was: the push got nowhere
+  const ReposeProposal two = r->propose(large);
+  std::printf("step 1: %s\n", two.summary.c_str());
+  ASSERT_TRUE(two.found) << two.why_not;
+  EXPECT_NE(two.summary.find("two-push plans chosen"), std::string::npos) << two.summary;
+  EXPECT_EQ(two.candidates, first.candidates + 32);
+  EXPECT_LT(two.predicted_goal_flow, two.goal_flow_now - 0.005) << "nearer after the two pushes";
+  // Seed 3's box lies against a wall, where the critic's tips get it nearer.
+  ReposeProblem near_wall = problem();
+  ASSERT_TRUE(r->propose(near_wall).found);
+  near_wall.step = 1;
+  const ReposeProposal tip = r->propose(near_wall);
+  EXPECT_EQ(tip.summary.find("two-push"), std::string::npos) << tip.summary;
+}
+
 // The critic ranks the same push first for the same box: after pushes that left the box
 // where it was (the arm gave up on them), the next step proposes none of them again.
 TEST(Guided, DoesNotProposeAgainPushesThatLeftTheBoxWhereItWas) {
