@@ -11,7 +11,7 @@ launch:
   - arg: {name: robust_candidates, default: "4", description: "the best of those re-scored in the ensemble's other models"}
   - arg: {name: search_rollouts, default: "0", description: "rollouts in all of a search that goes on from the critic's pushes (0: none, those pushes alone)"}
   - arg: {name: fallback_rollouts, default: "40", description: "without the search: rollouts of a search when none of the critic's pushes can be carried out (0: none)"}
-  - arg: {name: two_push_rollouts, default: "0", description: "two-push sequences searched when the best of the critic's pushes gets the box no nearer the goal (0: none)"}
+  - arg: {name: two_push_rollouts, default: "48", description: "two-push sequences searched once a step got the box no nearer the goal and the best of the critic's pushes would not either (0: none)"}
   - arg: {name: rollout_speedup, default: "2.0", description: "the model's hand pushes this many times faster than the executive will (1: as executed)"}
   - arg: {name: respawn, default: "true", description: restart a process that dies}
   - arg: {name: respawn_window, default: "10.0", description: seconds a process must run to count as started well (five deaths in a row each sooner and it is not started again)}

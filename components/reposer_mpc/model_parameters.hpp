@@ -71,8 +71,8 @@ inline void declare_model_parameters(component::Parameters& p, const ModelDefaul
   p.declare("skip_unmoved_repeat", defaults.skip_unmoved_repeat,
             "do not propose again a push that left the box where it was (under 5 mm of goal flow) until the box moves");
   p.declare("two_push_rollouts", defaults.two_push_rollouts,
-            "two-push sequences searched when the decided push gets the box no nearer the goal and leaves it "
-            "ungraspable (0: none)",
+            "two-push sequences searched once a step got the box no nearer the goal, where the decided push would "
+            "not either and leaves it ungraspable (0: none)",
             0.0, 10000.0);
   p.declare("seed", int64_t{1}, "random seed of the sampler (mixed with each request's rng_seed)", 0.0, 1e15);
 }
