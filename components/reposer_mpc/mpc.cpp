@@ -35,6 +35,7 @@ struct Candidate {
   std::vector<LocalAction> actions;
   double cost = kInf;
   double flow = kInf;  // goal flow at the predicted rest
+  double first_flow = kInf;  // after its first push (the one made), where it has more
   bool on_floor = false;
   bool graspable = false;
   bool blocked = false;  // the hand gave up on one of its pushes
@@ -173,17 +174,21 @@ class Scorer {
       : object_(object), goal_(goal), p_(p), graspable_(graspable),
         points_(reposing::object_points(object.surface, object.pose)) {}
 
-  double flow_now() const { return reposing::goal_flow(points_, object_.pose, goal_at(object_.pose)); }
+  double flow_now() const { return flow_at(object_.pose); }
+  double flow_at(const Eigen::Isometry3d& pose) const { return reposing::goal_flow(points_, pose, goal_at(pose)); }
 
   // Rolls `c` out in `d` from the state it saved and prices the end, all but the
   // graspable bonus. Safe on any thread: it writes only `d` and `c`.
   void roll(InternalModel::Data& d, const Surface& surface, Candidate& c) const {
     d.restore();
     c.blocked = false;
-    for (std::size_t k = 0; k < c.actions.size(); ++k)
+    for (std::size_t k = 0; k < c.actions.size(); ++k) {
       c.blocked |= d.push(to_world(surface, c.actions[k], k == 0 ? object_.pose : d.box_pose()), p_.rollout);
+      if (k == 0 && c.actions.size() > 1) c.first_flow = flow_at(d.box_pose());
+    }
     c.rest = d.box_pose();
-    c.flow = reposing::goal_flow(points_, c.rest, goal_at(c.rest));
+    c.flow = flow_at(c.rest);
+    if (c.actions.size() == 1) c.first_flow = c.flow;
     c.on_floor = on_floor(c.rest);
     c.cost = c.flow + (c.on_floor ? 0.0 : kOffTheFloor) + (c.blocked ? p_.blocked_penalty_m : 0.0);
     c.graspable = false;
@@ -479,6 +484,7 @@ Decision decide_impl(const std::vector<const InternalModel*>& models, const Obje
       out.found = true;
       out.action = a;
       out.predicted_goal_flow = evaluated[i].flow;
+      out.predicted_first_goal_flow = evaluated[i].first_flow;
       out.predicted_graspable = evaluated[i].graspable;
       out.predicted_blocked = evaluated[i].blocked;
       out.predicted_cost = evaluated[i].cost;

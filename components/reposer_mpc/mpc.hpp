@@ -25,7 +25,10 @@ struct MpcParams {
   int threads = 0;              // 0: one per core
   int samples = 32;             // candidates per CEM iteration
   int elites = 6;               // kept to shape the next iteration
-  int horizon = 1;              // pushes per candidate; only the first is executed
+  // Pushes per candidate; only the first is executed. The later ones start from where
+  // the rollout left the box, their contacts on it, their motions as drawn for the box
+  // as it lies now, and neither the clear check nor the reach check asks about them.
+  int horizon = 1;
   double min_push_m = 0.03;
   double max_push_m = 0.25;
   double reach_share = 0.1;     // of the budget kept for the reachability checks
@@ -90,8 +93,9 @@ struct Decision {
   std::string why_not;            // when not found
   double goal_flow_now = 0;       // m
   double predicted_goal_flow = 0; // m, after the whole candidate sequence in the model
+  double predicted_first_goal_flow = 0;  // m, after its first push (the one to make)
   bool predicted_graspable = false;  // the box ends where a grasp fits, in the model
-  bool predicted_blocked = false;    // the arm would give up on the chosen push, in the model
+  bool predicted_blocked = false;    // the arm would give up on a push of the chosen sequence, in the model
   double predicted_cost = 0;         // the chosen candidate's cost (robust over the ensemble)
   double nominal_cost = 0;           // its cost in the first model alone
   int rollouts = 0;

@@ -104,9 +104,13 @@ reposing::ReposeProposal MpcReposer::propose(const reposing::ReposeProblem& prob
     MpcParams plan = p;
     plan.max_rollouts = two_push_rollouts;
     plan.horizon = 2;
+    if (p.time_budget_s > 0) plan.time_budget_s = std::max(0.01, p.time_budget_s - d.seconds);  // what is left of it
     Decision two = decide(models, view, problem.X_WG, reachable, plan, checks.clear, graspable);
     const bool nearer = two.found && two.predicted_cost < std::min(d.predicted_cost, d.goal_flow_now) - kUnmoved;
-    fallback += fmt::format("; two-push plans {} (cost {:.3f} m)", nearer ? "chosen" : "no nearer", two.predicted_cost);
+    fallback += !two.found ? "; two-push plans: " + two.why_not
+                           : fmt::format("; two-push plans {} (cost {:.3f} m after both, {:.3f} m after the first)",
+                                         nearer ? "chosen" : "no nearer", two.predicted_cost,
+                                         two.predicted_first_goal_flow);
     two.rollouts += d.rollouts;
     two.seconds += d.seconds;
     if (nearer) {
@@ -125,7 +129,7 @@ reposing::ReposeProposal MpcReposer::propose(const reposing::ReposeProblem& prob
   out.push = d.action;
   out.why_not = d.why_not;
   out.goal_flow_now = d.goal_flow_now;
-  out.predicted_goal_flow = d.predicted_goal_flow;
+  out.predicted_goal_flow = d.predicted_first_goal_flow;  // after the push proposed, not a plan's second
   out.candidates = d.rollouts;
   out.summary = fmt::format(
       "goal flow {:.3f} m -> {:.3f} m predicted{}{}, cost {:.3f} m ({:.3f} nominal) ({} rollouts, {} re-scoring in {} "

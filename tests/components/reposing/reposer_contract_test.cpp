@@ -198,18 +198,24 @@ TEST(Guided, WhenOnePushAtATimeGetsNowhereATwoPushPlanDecides) {
   std::printf("step 0: %s\n", first.summary.c_str());
   EXPECT_GT(first.predicted_goal_flow, first.goal_flow_now - 0.005) << "the critic's best gets no nearer";
   EXPECT_EQ(first.summary.find("two-push"), std::string::npos) << "no step has got nowhere yet";
-  large.step = 1;  // the box where it was: the push got nowhere
+  large.step = 2;  // a step missed: nothing is known of the one before
+  EXPECT_EQ(r->propose(large).summary.find("two-push"), std::string::npos);
+  large.step = 3;  // the box where it was: the push got nowhere
   const ReposeProposal two = r->propose(large);
-  std::printf("step 1: %s\n", two.summary.c_str());
+  std::printf("step 3: %s\n", two.summary.c_str());
   ASSERT_TRUE(two.found) << two.why_not;
   EXPECT_NE(two.summary.find("two-push plans chosen"), std::string::npos) << two.summary;
   EXPECT_EQ(two.candidates, first.candidates + 32);
-  EXPECT_LT(two.predicted_goal_flow, two.goal_flow_now - 0.005) << "nearer after the two pushes";
+  EXPECT_FALSE(reposer_mpc::alike(two.push, first.push)) << "the plan's first push, not the critic's";
+  EXPECT_TRUE(std::isfinite(two.predicted_goal_flow)) << "after the push proposed";
   // Seed 3's box lies against a wall, where the critic's tips get it nearer.
   ReposeProblem near_wall = problem();
   ASSERT_TRUE(r->propose(near_wall).found);
   near_wall.step = 1;
   const ReposeProposal tip = r->propose(near_wall);
+  ASSERT_TRUE(tip.found) << tip.why_not;
+  EXPECT_TRUE(tip.predicted_goal_flow < tip.goal_flow_now - 0.005 || tip.summary.find(", graspable") != std::string::npos)
+      << "one push gets it nearer, or where a grasp fits: " << tip.summary;
   EXPECT_EQ(tip.summary.find("two-push"), std::string::npos) << tip.summary;
 }
 
