@@ -79,8 +79,7 @@ int main(int argc, char** argv) {
     auto r = std::make_unique<reposer_guided::GuidedReposer>(
         mpc_as_component({.robust_candidates = 4, .skip_unmoved_repeat = true, .rollout_speedup = speedup,
                           .two_push_rollouts = 48}),
-        kPolicy,
-        kScene, gripper);
+        kPolicy, kScene, gripper);
     r->model().fallback_rollouts = 40;
     r->model().guide_starts_search = search_rollouts > 0;
     if (search_rollouts > 0) r->model().params.max_rollouts = search_rollouts;

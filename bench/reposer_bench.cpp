@@ -39,6 +39,20 @@ reposer_mpc::ObjectView view_of(const perception::ObjectEstimate& o) {
   return {o.box_pose, o.box_size, o.completed, o.completed_normals, o.floor_z};
 }
 
+// The box as perception sees it in the three cameras' render.
+perception::ObjectEstimate observe(const sim::World& world, sim::DepthCameras& cams) {
+  return perception::estimate_object(sim::fuse_cloud(cams.render(world.data()), {}).xyz);
+}
+
+// The box's true pose (the sim's, for judging the model against it).
+Eigen::Isometry3d true_pose(const sim::World& world) {
+  const auto b = world.box_truth();
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = Eigen::Vector3d(b.position[0], b.position[1], b.position[2]);
+  T.linear() = Eigen::Quaterniond(b.quaternion[0], b.quaternion[1], b.quaternion[2], b.quaternion[3]).toRotationMatrix();
+  return T;
+}
+
 }  // namespace
 
 // How hard the arm presses when commanded `depth` past a contact: the pads pushed
@@ -84,7 +98,7 @@ int replay_push(uint64_t seed, const reposing::Push& push) {
   sim::World world(kScene);
   sim::DepthCameras cams(world.model(), 640, 480);
   world.reset(sim::sample_episode(seed));
-  const auto obj = perception::estimate_object(sim::fuse_cloud(cams.render(world.data()), {}).xyz);
+  const auto obj = observe(world, cams);
   auto print_pose = [](const char* what, const Eigen::Isometry3d& T) {
     const Eigen::Vector3d p = T.translation(), z = T.linear().col(2);
     std::printf("%s at %.3f %.3f %.3f, its z axis %.2f %.2f %.2f\n", what, p.x(), p.y(), p.z(), z.x(), z.y(), z.z());
@@ -118,13 +132,13 @@ int replay_push(uint64_t seed, const reposing::Push& push) {
   }
   for (const auto& seg : plan.segments) {
     const std::string why = testing::run_segments(world, {seg});
-    const auto b = world.box_truth();
-    const auto& q = b.quaternion;
-    const Eigen::Matrix3d R = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).toRotationMatrix();
+    const Eigen::Isometry3d T = true_pose(world);
+    const Eigen::Vector3d p = T.translation();
+    const sim::RobotStateData state = world.robot_state();
+    const double* tcp = state.ee_position;
     std::printf("  sim after %s: box %.3f %.3f %.3f, z axis up %.2f; tcp %.3f %.3f %.3f; contact force %.1f N %s\n",
-                seg.label.c_str(), b.position[0], b.position[1], b.position[2], R.col(2).z(),
-                world.robot_state().ee_position[0], world.robot_state().ee_position[1],
-                world.robot_state().ee_position[2], world.robot_contact_force(), why.c_str());
+                seg.label.c_str(), p.x(), p.y(), p.z(), T.linear().col(2).z(), tcp[0], tcp[1], tcp[2],
+                world.robot_contact_force(), why.c_str());
   }
   return 0;
 }
@@ -150,14 +164,7 @@ int main(int argc, char** argv) {
   const auto hand = models.hand.at(Eigen::Isometry3d::Identity(), 0.0);
   sim::World world(kScene);
   sim::DepthCameras cams(world.model(), 640, 480);
-  auto observe = [&] { return perception::estimate_object(sim::fuse_cloud(cams.render(world.data()), {}).xyz); };
-  auto truth = [&] {
-    const auto b = world.box_truth();
-    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    T.translation() = Eigen::Vector3d(b.position[0], b.position[1], b.position[2]);
-    T.linear() = Eigen::Quaterniond(b.quaternion[0], b.quaternion[1], b.quaternion[2], b.quaternion[3]).toRotationMatrix();
-    return T;
-  };
+
   // Angle of the box's thinnest axis from the vertical: 0 flat, 90 on its side.
   auto tilt_deg = [](const Eigen::Isometry3d& T, const Eigen::Vector3d& size) {
     int thin = 0;
@@ -170,7 +177,7 @@ int main(int argc, char** argv) {
   for (int e = 0; e < episodes; ++e) {
     const auto spec = sim::sample_episode(static_cast<uint64_t>(e));
     world.reset(spec);
-    auto obj = observe();
+    auto obj = observe(world, cams);
     const auto goal = pose_reasoner::reason_goal(obj.box_pose, obj.box_size, models.robot, models.world, models.hand);
     std::printf("seed %d: %.3f x %.3f x %.3f, friction %.2f, %s, goal %s\n", e, spec.size[0], spec.size[1],
                 spec.size[2], spec.friction, spec.placement.c_str(), goal.found ? goal.goal.face.c_str() : "none");
@@ -224,21 +231,21 @@ int main(int argc, char** argv) {
       r.speed_mps = kPushSpeed;
       const auto plan = planners::plan_push(models.robot, models.world, start, r, {});
       std::string why = plan.ok() ? testing::run_segments(world, plan.segments) : "plan: " + plan.message;
-      const double pushed_tilt = tilt_deg(truth(), z_thin);
+      const double pushed_tilt = tilt_deg(true_pose(world), z_thin);
       if (const auto w = testing::return_home(world, models.robot, models.world); !w.empty())
         std::printf("    return: %s\n", w.c_str());
-      obj = observe();
+      obj = observe(world, cams);
       Eigen::Vector3d size;
       obj.box_pose = reposing::align_axes(obj.box_pose, obj.box_size, first_size, &size);
       obj.box_size = size;
       const auto pts = reposing::object_points(obj.completed, obj.box_pose);
-      const Eigen::Vector3d tp = truth().translation();
+      const Eigen::Vector3d tp = true_pose(world).translation();
       std::printf("    perceived %s size %.3f %.3f %.3f at %.3f %.3f %.3f tilt %.0f (true %.3f %.3f %.3f) residual %.4f\n",
                   obj.method.c_str(), obj.box_size.x(), obj.box_size.y(), obj.box_size.z(), obj.box_pose.translation().x(),
                   obj.box_pose.translation().y(), obj.box_pose.translation().z(), tilt_deg(obj.box_pose, obj.box_size), tp.x(), tp.y(),
                   tp.z(), obj.fit_residual_m);
       const double measured = reposing::goal_flow(pts, obj.box_pose, goal.goal.pose);
-      const double true_flow = reposing::goal_flow(pts, truth(), goal.goal.pose);
+      const double true_flow = reposing::goal_flow(pts, true_pose(world), goal.goal.pose);
       // The reposer scores the goal's resting pose where the box ends up: compare like with like.
       const Eigen::Isometry3d goal_there = reposing::goal_at(goal.goal.pose, obj.box_pose);
       const double measured_flow = reposing::goal_flow(pts, obj.box_pose, goal_there);
@@ -248,13 +255,13 @@ int main(int argc, char** argv) {
         other_flow_error.push_back(std::abs(measured_flow - predicted));
         std::printf("    at a %.3f s step the model predicts %.3f\n", other_timestep, predicted);
       }
-      const bool mt = model_tilt > 45, rt = tilt_deg(truth(), z_thin) > 45;
+      const bool mt = model_tilt > 45, rt = tilt_deg(true_pose(world), z_thin) > 45;
       tilted_model += mt;
       tilted_real += rt;
       tilted_both += mt && rt;
       std::printf("  step %d: flow %.3f -> predicted %.3f, measured %.3f (truth %.3f); tilt model %.0f, after push %.0f, at rest %.0f deg; "
                   "%d rollouts (%d redrawn, %d unreachable) %.2f s; contact (%.3f %.3f %.3f) n (%.2f %.2f %.2f) motion (%.3f %.3f %.3f) %s\n",
-                  s, d.goal_flow_now, d.predicted_goal_flow, measured, true_flow, model_tilt, pushed_tilt, tilt_deg(truth(), z_thin), d.rollouts, d.clear_rejected, d.reach_rejected,
+                  s, d.goal_flow_now, d.predicted_goal_flow, measured, true_flow, model_tilt, pushed_tilt, tilt_deg(true_pose(world), z_thin), d.rollouts, d.clear_rejected, d.reach_rejected,
                   d.seconds, r.contact.x(), r.contact.y(), r.contact.z(), r.normal.x(), r.normal.y(), r.normal.z(),
                   r.motion.x(), r.motion.y(), r.motion.z(), why.c_str());
     }

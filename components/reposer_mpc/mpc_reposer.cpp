@@ -111,14 +111,11 @@ reposing::ReposeProposal MpcReposer::propose(const reposing::ReposeProblem& prob
                            : fmt::format("; two-push plans {} (cost {:.3f} m after both, {:.3f} m after the first)",
                                          nearer ? "chosen" : "no nearer", two.predicted_cost,
                                          two.predicted_first_goal_flow);
-    two.rollouts += d.rollouts;
-    two.seconds += d.seconds;
-    if (nearer) {
-      d = two;
-    } else {
-      d.rollouts = two.rollouts;
-      d.seconds = two.seconds;
-    }
+    const int rollouts = d.rollouts + two.rollouts;
+    const double seconds = d.seconds + two.seconds;
+    if (nearer) d = two;
+    d.rollouts = rollouts;
+    d.seconds = seconds;
   }
   last_step_ = problem.step;
   last_flow_now_ = d.goal_flow_now;

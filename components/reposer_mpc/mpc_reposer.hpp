@@ -51,9 +51,10 @@ class MpcReposer : public reposing::Reposer {
   // again. 0: none, the decision finds nothing.
   int fallback_rollouts = 0;
   // When the last step got the box no nearer the goal (by 5 mm of goal flow), and the
-  // decided push would leave it no nearer either and where no grasp fits, a search of this many two-push sequences (decide with
-  // horizon 2: to a wall, say, then a tip against it) decides instead where it finds a
-  // sequence that ends nearer; its first push is made, and the next step decides again.
+  // decided push would leave it no nearer either and where no grasp fits, a search of
+  // this many two-push sequences (decide with horizon 2: to a wall, say, then a tip
+  // against it) decides instead where it finds a sequence that ends nearer; its first
+  // push is made, and the next step decides again.
   // A large box in the open has no one push that stands it up, and the reposer would
   // slide it about for ten steps. Not with a guide whose pushes start a search, nor a
   // horizon of its own. 0: none.

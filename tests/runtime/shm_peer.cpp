@@ -40,7 +40,7 @@ int main(int argc, char** argv) {
     hb.component = "shm_peer";
     hb.incarnation = n;
     beats.write(hb);
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));  // a publisher's period, not a wait
   }
   return 0;
 }
