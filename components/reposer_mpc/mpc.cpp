@@ -36,6 +36,7 @@ struct Candidate {
   double cost = kInf;
   double flow = kInf;  // goal flow at the predicted rest
   double first_flow = kInf;  // after its first push (the one made), where it has more
+  Eigen::Isometry3d first_rest = Eigen::Isometry3d::Identity();  // and where the box rests then
   bool on_floor = false;
   bool graspable = false;
   bool blocked = false;  // the hand gave up on one of its pushes
@@ -184,7 +185,10 @@ class Scorer {
     c.blocked = false;
     for (std::size_t k = 0; k < c.actions.size(); ++k) {
       c.blocked |= d.push(to_world(surface, c.actions[k], k == 0 ? object_.pose : d.box_pose()), p_.rollout);
-      if (k == 0 && c.actions.size() > 1) c.first_flow = flow_at(d.box_pose());
+      if (k == 0 && c.actions.size() > 1) {
+        c.first_rest = d.box_pose();
+        c.first_flow = flow_at(c.first_rest);
+      }
     }
     c.rest = d.box_pose();
     c.flow = flow_at(c.rest);
@@ -485,6 +489,10 @@ Decision decide_impl(const std::vector<const InternalModel*>& models, const Obje
       out.action = a;
       out.predicted_goal_flow = evaluated[i].flow;
       out.predicted_first_goal_flow = evaluated[i].first_flow;
+      if (evaluated[i].actions.size() > 1) {
+        out.then = to_world(surface, evaluated[i].actions[1], evaluated[i].first_rest);
+        out.then_from = evaluated[i].first_rest;
+      }
       out.predicted_graspable = evaluated[i].graspable;
       out.predicted_blocked = evaluated[i].blocked;
       out.predicted_cost = evaluated[i].cost;

@@ -9,6 +9,7 @@
 #pragma once
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -94,6 +95,10 @@ struct Decision {
   double goal_flow_now = 0;       // m
   double predicted_goal_flow = 0; // m, after the whole candidate sequence in the model
   double predicted_first_goal_flow = 0;  // m, after its first push (the one to make)
+  // With a horizon over 1: the chosen sequence's second push, where the model (the first
+  // of the ensemble) left the box after the first, `then_from`.
+  std::optional<PushAction> then;
+  Eigen::Isometry3d then_from = Eigen::Isometry3d::Identity();
   bool predicted_graspable = false;  // the box ends where a grasp fits, in the model
   bool predicted_blocked = false;    // the arm would give up on a push of the chosen sequence, in the model
   double predicted_cost = 0;         // the chosen candidate's cost (robust over the ensemble)

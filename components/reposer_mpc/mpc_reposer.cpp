@@ -74,16 +74,25 @@ reposing::ReposeProposal MpcReposer::propose(const reposing::ReposeProblem& prob
       return reach(a);
     };
   }
+  // The plan the last step chose goes on, if the model still thinks it good.
+  std::optional<PushAction> carried;
+  if (planned_ && problem.step == last_step_ + 1) {
+    carried = carry_over(planned_->push, planned_->from, planned_->size, problem);
+    if (!checks.clear(*carried)) carried.reset();
+  }
+  planned_.reset();
   const GraspCheck graspable =
       p.graspable_bonus_m > 0 ? grasp_check(grasp_models_, view.size, grasp_sampler_) : nullptr;
   Decision d;
   std::string fallback;
   if (!guide) {
-    d = decide(models, view, problem.X_WG, reachable, p, checks.clear, graspable);
+    d = carried ? decide_from(models, view, problem.X_WG, {*carried}, reachable, p, checks.clear, graspable)
+                : decide(models, view, problem.X_WG, reachable, p, checks.clear, graspable);
   } else {
     // The guide checks its pushes itself (it must give `candidates` the hand can start);
     // a search that goes on from them checks its own samples.
-    const std::vector<PushAction> pushes = guide(problem, checks.clear);
+    std::vector<PushAction> pushes = guide(problem, checks.clear);
+    if (carried) pushes.push_back(*carried);
     d = guide_starts_search
             ? decide_from(models, view, problem.X_WG, pushes, reachable, p, checks.clear, graspable)
             : decide_among(models, view, problem.X_WG, pushes, reachable, p, nullptr, graspable);
@@ -97,6 +106,7 @@ reposing::ReposeProposal MpcReposer::propose(const reposing::ReposeProblem& prob
       fallback = fmt::format("; searched, the guide's pushes failing ({})", among.why_not);
     }
   }
+  if (carried && d.found && alike(d.action, *carried)) fallback += "; the last plan's second push";
   // One push that gets nowhere, after a step that got nowhere: plans of two.
   const bool stuck = problem.step > 0 && problem.step == last_step_ + 1 && d.goal_flow_now > last_flow_now_ - kUnmoved;
   if (two_push_rollouts > 0 && stuck && p.horizon == 1 && !(guide && guide_starts_search) && d.found &&
@@ -113,7 +123,10 @@ reposing::ReposeProposal MpcReposer::propose(const reposing::ReposeProblem& prob
                                          two.predicted_first_goal_flow);
     const int rollouts = d.rollouts + two.rollouts;
     const double seconds = d.seconds + two.seconds;
-    if (nearer) d = two;
+    if (nearer) {
+      d = two;
+      if (d.then) planned_ = Planned{*d.then, d.then_from, view.size};
+    }
     d.rollouts = rollouts;
     d.seconds = seconds;
   }
@@ -135,6 +148,19 @@ reposing::ReposeProposal MpcReposer::propose(const reposing::ReposeProblem& prob
       d.predicted_blocked ? ", blocked" : "", d.predicted_cost, d.nominal_cost, d.rollouts, d.robust_rollouts,
       models.size() - 1, d.graspable_ends, d.blocked_rollouts, d.iterations, belief, fallback);
   return out;
+}
+
+PushAction carry_over(const PushAction& push, const Eigen::Isometry3d& from, const Eigen::Vector3d& size,
+                      const reposing::ReposeProblem& problem) {
+  Eigen::Isometry3d seen = reposing::align_axes(problem.X_WB, problem.box_size, size);
+  seen = reposing::nearest_goal(reposing::object_points(problem.surface, seen), from, seen);
+  const Eigen::Isometry3d moved = seen * from.inverse();
+  PushAction p = push;
+  p.contact = moved * push.contact;
+  p.normal = moved.linear() * push.normal;
+  const Eigen::Vector3d x = moved.linear().col(0);
+  p.motion = Eigen::AngleAxisd(std::atan2(x.y(), x.x()), Eigen::Vector3d::UnitZ()) * push.motion;
+  return p;
 }
 
 std::optional<PushOutcome> MpcReposer::last_outcome(const reposing::ReposeProblem& problem) const {

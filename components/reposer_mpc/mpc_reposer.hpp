@@ -16,6 +16,13 @@
 
 namespace exg::reposer_mpc {
 
+// `push`, planned for the box at `from` (its axes in the order of `size`'s), moved with
+// the box to where perception sees it in `problem`: its contact and normal rigidly, its
+// motion turned about the vertical alone (drawn against the floor, which does not turn).
+// Of the fitted box's symmetric poses, the one nearest `from` is the box moved.
+PushAction carry_over(const PushAction& push, const Eigen::Isometry3d& from, const Eigen::Vector3d& size,
+                      const reposing::ReposeProblem& problem);
+
 class MpcReposer : public reposing::Reposer {
  public:
   // The hand in `models_` is `gripper`'s; the model's pads have `physics.pad_friction`.
@@ -54,7 +61,9 @@ class MpcReposer : public reposing::Reposer {
   // decided push would leave it no nearer either and where no grasp fits, a search of
   // this many two-push sequences (decide with horizon 2: to a wall, say, then a tip
   // against it) decides instead where it finds a sequence that ends nearer; its first
-  // push is made, and the next step decides again.
+  // push is made, and at the next step its second push, moved with the box from where
+  // the model left it to where perception sees it, is one more candidate: the model
+  // judges it as the box lies then, and the search runs only if it too gets nowhere.
   // A large box in the open has no one push that stands it up, and the reposer would
   // slide it about for ten steps. Not with a guide whose pushes start a search, nor a
   // horizon of its own. 0: none.
@@ -83,6 +92,14 @@ class MpcReposer : public reposing::Reposer {
   int last_step_ = -1;
   double last_flow_now_ = -1;  // the goal flow the last step started from (two_push_rollouts)
   std::vector<PushAction> unmoved_;  // pushes made since the box last moved (skip_unmoved_repeat)
+  // The second push of the plan the last step chose, and where the model left the box
+  // before it (its axes in the order of `size`'s): one more candidate at the next step.
+  struct Planned {
+    PushAction push;
+    Eigen::Isometry3d from;
+    Eigen::Vector3d size;
+  };
+  std::optional<Planned> planned_;
   // The last push and what perception sees now, if it was this episode's previous step;
   // before's pose with its axes in the order of now's (the models are built for it).
   std::optional<PushOutcome> last_outcome(const reposing::ReposeProblem& problem) const;

@@ -2,6 +2,7 @@
 // model moves a box the way a push should, its chosen action lowers goal flow in
 // that model, and a decision keeps to its time budget.
 #include "components/reposer_mpc/mpc.hpp"
+#include "components/reposer_mpc/mpc_reposer.hpp"
 #include "components/reposer_mpc/physics_belief.hpp"
 #include "components/reposer_mpc/reachability.hpp"
 
@@ -155,6 +156,34 @@ ObjectView box_at_the_wall(const Eigen::Vector3d& size) {
         box.surface_normals.insert(box.surface_normals.end(), {0.f, 0.f, float(k)});
       }
   return box;
+}
+
+// A plan's second push goes where the box went: from where the model left it to where
+// perception sees it, 2 cm along and turned 10 degrees, though perception fits the box
+// turned a quarter about its height (its x and y edges swapped) and a half more.
+TEST(MpcReposer, APlansSecondPushMovesWithTheBox) {
+  const Eigen::Vector3d size(0.24, 0.14, 0.03);
+  const Eigen::Isometry3d from = box_at_the_wall(size).pose;
+  const PushAction push{from * Eigen::Vector3d(-0.12, 0.02, -0.005), -Eigen::Vector3d::UnitX(),
+                        Eigen::Vector3d(0.10, 0.0, 0.05)};
+  const Eigen::AngleAxisd turn(10 * M_PI / 180, Eigen::Vector3d::UnitZ());
+  Eigen::Isometry3d went = from;
+  went.linear() = turn * from.linear();
+  went.translation() += Eigen::Vector3d(0.02, -0.01, 0);
+  reposing::ReposeProblem seen;
+  seen.X_WB = went * Eigen::AngleAxisd(1.5 * M_PI, Eigen::Vector3d::UnitZ());
+  seen.box_size = Eigen::Vector3d(size.y(), size.x(), size.z());
+  const ObjectView there = box_at_the_wall(size);  // its points, moved as the box went
+  for (std::size_t i = 0; i + 2 < there.surface.size(); i += 3) {
+    const Eigen::Vector3d p = went * from.inverse() *
+                              Eigen::Vector3d(there.surface[i], there.surface[i + 1], there.surface[i + 2]);
+    seen.surface.insert(seen.surface.end(), {float(p.x()), float(p.y()), float(p.z())});
+  }
+  const PushAction carried = carry_over(push, from, size, seen);
+  EXPECT_LT((carried.contact - went * from.inverse() * push.contact).norm(), 1e-6);
+  EXPECT_LT((carried.normal - turn * push.normal).norm(), 1e-6);
+  EXPECT_LT((carried.motion - turn * push.motion).norm(), 1e-6);
+  EXPECT_NEAR(carried.motion.z(), push.motion.z(), 1e-9) << "the motion turns about the vertical alone";
 }
 
 // What the ensemble is for: a tilt against the wall that a short push completes only

@@ -208,6 +208,13 @@ TEST(Guided, WhenOnePushAtATimeGetsNowhereATwoPushPlanDecides) {
   EXPECT_EQ(two.candidates, first.candidates + 32);
   EXPECT_FALSE(reposer_mpc::alike(two.push, first.push)) << "the plan's first push, not the critic's";
   EXPECT_TRUE(std::isfinite(two.predicted_goal_flow)) << "after the push proposed";
+  // The plan's first push got nowhere either: its second, moved with the box, is one
+  // more candidate besides the critic's (and a search follows where it gets nowhere).
+  large.step = 4;
+  const ReposeProposal then = r->propose(large);
+  std::printf("step 4: %s\n", then.summary.c_str());
+  ASSERT_TRUE(then.found) << then.why_not;
+  EXPECT_EQ((then.candidates - first.candidates) % 32, 1) << then.summary;
   // Seed 3's box lies against a wall, where the critic's tips get it nearer.
   ReposeProblem near_wall = problem();
   ASSERT_TRUE(r->propose(near_wall).found);
