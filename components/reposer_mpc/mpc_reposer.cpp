@@ -8,6 +8,7 @@
 #include <spdlog/fmt/fmt.h>
 
 #include "components/reposer_mpc/reachability.hpp"
+#include "planners/primitives.hpp"
 #include "components/reposing/goal_flow.hpp"
 #include "components/reposing/seeds.hpp"
 
@@ -74,9 +75,9 @@ reposing::ReposeProposal MpcReposer::propose(const reposing::ReposeProblem& prob
       return reach(a);
     };
   }
-  // The plan the last step chose goes on, if the model still thinks it good.
+  // The plan the last step chose: its second push is one more candidate.
   std::optional<PushAction> carried;
-  if (planned_ && problem.step == last_step_ + 1) {
+  if (planned_ && problem.step > 0 && problem.step == last_step_ + 1) {
     carried = carry_over(planned_->push, planned_->from, planned_->size, problem);
     if (!checks.clear(*carried)) carried.reset();
   }
@@ -86,8 +87,15 @@ reposing::ReposeProposal MpcReposer::propose(const reposing::ReposeProblem& prob
   Decision d;
   std::string fallback;
   if (!guide) {
-    d = carried ? decide_from(models, view, problem.X_WG, {*carried}, reachable, p, checks.clear, graspable)
-                : decide(models, view, problem.X_WG, reachable, p, checks.clear, graspable);
+    d = decide(models, view, problem.X_WG, reachable, p, checks.clear, graspable);
+    if (carried) {  // priced as the search prices its best, ensemble and reach check alike
+      const Decision plan = decide_among(models, view, problem.X_WG, {*carried}, reachable, p, nullptr, graspable);
+      const int rollouts = d.rollouts + plan.rollouts;
+      const double seconds = d.seconds + plan.seconds;
+      if (plan.found && (!d.found || plan.predicted_cost < d.predicted_cost)) d = plan;
+      d.rollouts = rollouts;
+      d.seconds = seconds;
+    }
   } else {
     // The guide checks its pushes itself (it must give `candidates` the hand can start);
     // a search that goes on from them checks its own samples.
@@ -106,7 +114,6 @@ reposing::ReposeProposal MpcReposer::propose(const reposing::ReposeProblem& prob
       fallback = fmt::format("; searched, the guide's pushes failing ({})", among.why_not);
     }
   }
-  if (carried && d.found && alike(d.action, *carried)) fallback += "; the last plan's second push";
   // One push that gets nowhere, after a step that got nowhere: plans of two.
   const bool stuck = problem.step > 0 && problem.step == last_step_ + 1 && d.goal_flow_now > last_flow_now_ - kUnmoved;
   if (two_push_rollouts > 0 && stuck && p.horizon == 1 && !(guide && guide_starts_search) && d.found &&
@@ -130,6 +137,9 @@ reposing::ReposeProposal MpcReposer::propose(const reposing::ReposeProblem& prob
     d.rollouts = rollouts;
     d.seconds = seconds;
   }
+  if (carried && d.found && (d.action.contact - carried->contact).norm() < 1e-9 &&
+      (d.action.motion - carried->motion).norm() < 1e-9)
+    fallback += "; the last plan's second push";
   last_step_ = problem.step;
   last_flow_now_ = d.goal_flow_now;
   last_push_.reset();
@@ -158,8 +168,13 @@ PushAction carry_over(const PushAction& push, const Eigen::Isometry3d& from, con
   PushAction p = push;
   p.contact = moved * push.contact;
   p.normal = moved.linear() * push.normal;
-  const Eigen::Vector3d x = moved.linear().col(0);
-  p.motion = Eigen::AngleAxisd(std::atan2(x.y(), x.x()), Eigen::Vector3d::UnitZ()) * push.motion;
+  // Its turn about the vertical (the twist of the quaternion's swing-twist split), which
+  // stays defined however the box tilted.
+  const Eigen::Quaterniond q(moved.linear());
+  p.motion = Eigen::AngleAxisd(2 * std::atan2(q.z(), q.w()), Eigen::Vector3d::UnitZ()) * push.motion;
+  // The fingertips stay above the floor, as every sampled push's do.
+  const double start_z = planners::push_contact_tcp(p.contact, p.motion).translation().z();
+  p.motion.z() = std::max(p.motion.z(), planners::lowest_push_tcp_z() - start_z);
   return p;
 }
 

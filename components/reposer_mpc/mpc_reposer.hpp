@@ -18,8 +18,9 @@ namespace exg::reposer_mpc {
 
 // `push`, planned for the box at `from` (its axes in the order of `size`'s), moved with
 // the box to where perception sees it in `problem`: its contact and normal rigidly, its
-// motion turned about the vertical alone (drawn against the floor, which does not turn).
-// Of the fitted box's symmetric poses, the one nearest `from` is the box moved.
+// motion turned about the vertical alone (drawn against the floor, which does not turn)
+// and kept from taking the fingertips below the floor. Of the fitted box's symmetric
+// poses, the one nearest `from` is the box moved.
 PushAction carry_over(const PushAction& push, const Eigen::Isometry3d& from, const Eigen::Vector3d& size,
                       const reposing::ReposeProblem& problem);
 
@@ -62,8 +63,10 @@ class MpcReposer : public reposing::Reposer {
   // this many two-push sequences (decide with horizon 2: to a wall, say, then a tip
   // against it) decides instead where it finds a sequence that ends nearer; its first
   // push is made, and at the next step its second push, moved with the box from where
-  // the model left it to where perception sees it, is one more candidate: the model
-  // judges it as the box lies then, and the search runs only if it too gets nowhere.
+  // the model left it to where perception sees it, is one more candidate, priced in
+  // the model as the box lies then (with a guide, among its pushes; without, against
+  // the search's best): the plans are searched again only if the decision still gets
+  // nowhere.
   // A large box in the open has no one push that stands it up, and the reposer would
   // slide it about for ten steps. Not with a guide whose pushes start a search, nor a
   // horizon of its own. 0: none.

@@ -158,32 +158,40 @@ ObjectView box_at_the_wall(const Eigen::Vector3d& size) {
   return box;
 }
 
-// A plan's second push goes where the box went: from where the model left it to where
-// perception sees it, 2 cm along and turned 10 degrees, though perception fits the box
-// turned a quarter about its height (its x and y edges swapped) and a half more.
+// A plan's second push goes where the box went: from where the model left it (turned
+// and a little tilted) to where perception sees it, 2 cm along and turned 10 degrees
+// more, whether perception fits the box turned a half about its height, or a quarter
+// and a half (its x and y edges swapped).
 TEST(MpcReposer, APlansSecondPushMovesWithTheBox) {
   const Eigen::Vector3d size(0.24, 0.14, 0.03);
-  const Eigen::Isometry3d from = box_at_the_wall(size).pose;
-  const PushAction push{from * Eigen::Vector3d(-0.12, 0.02, -0.005), -Eigen::Vector3d::UnitX(),
+  Eigen::Isometry3d from = box_at_the_wall(size).pose;
+  from.linear() = (Eigen::AngleAxisd(30 * M_PI / 180, Eigen::Vector3d::UnitZ()) *
+                   Eigen::AngleAxisd(5 * M_PI / 180, Eigen::Vector3d::UnitX()))
+                      .toRotationMatrix();
+  const PushAction push{from * Eigen::Vector3d(-0.12, 0.02, -0.005), from.linear() * -Eigen::Vector3d::UnitX(),
                         Eigen::Vector3d(0.10, 0.0, 0.05)};
   const Eigen::AngleAxisd turn(10 * M_PI / 180, Eigen::Vector3d::UnitZ());
   Eigen::Isometry3d went = from;
   went.linear() = turn * from.linear();
   went.translation() += Eigen::Vector3d(0.02, -0.01, 0);
-  reposing::ReposeProblem seen;
-  seen.X_WB = went * Eigen::AngleAxisd(1.5 * M_PI, Eigen::Vector3d::UnitZ());
-  seen.box_size = Eigen::Vector3d(size.y(), size.x(), size.z());
+  const Eigen::Isometry3d moved = went * from.inverse();
   const ObjectView there = box_at_the_wall(size);  // its points, moved as the box went
+  std::vector<float> surface;
   for (std::size_t i = 0; i + 2 < there.surface.size(); i += 3) {
-    const Eigen::Vector3d p = went * from.inverse() *
+    const Eigen::Vector3d p = went * there.pose.inverse() *
                               Eigen::Vector3d(there.surface[i], there.surface[i + 1], there.surface[i + 2]);
-    seen.surface.insert(seen.surface.end(), {float(p.x()), float(p.y()), float(p.z())});
+    surface.insert(surface.end(), {float(p.x()), float(p.y()), float(p.z())});
   }
-  const PushAction carried = carry_over(push, from, size, seen);
-  EXPECT_LT((carried.contact - went * from.inverse() * push.contact).norm(), 1e-6);
-  EXPECT_LT((carried.normal - turn * push.normal).norm(), 1e-6);
-  EXPECT_LT((carried.motion - turn * push.motion).norm(), 1e-6);
-  EXPECT_NEAR(carried.motion.z(), push.motion.z(), 1e-9) << "the motion turns about the vertical alone";
+  for (const double quarters : {2.0, 3.0}) {
+    reposing::ReposeProblem seen;
+    seen.X_WB = went * Eigen::AngleAxisd(quarters * M_PI / 2, Eigen::Vector3d::UnitZ());
+    seen.box_size = quarters == 2 ? size : Eigen::Vector3d(size.y(), size.x(), size.z());
+    seen.surface = surface;
+    const PushAction carried = carry_over(push, from, size, seen);
+    EXPECT_LT((carried.contact - moved * push.contact).norm(), 1e-6) << quarters << " quarters";
+    EXPECT_LT((carried.normal - moved.linear() * push.normal).norm(), 1e-6) << quarters << " quarters";
+    EXPECT_LT((carried.motion - turn * push.motion).norm(), 1e-6) << quarters << " quarters";
+  }
 }
 
 // What the ensemble is for: a tilt against the wall that a short push completes only

@@ -215,6 +215,8 @@ TEST(Guided, WhenOnePushAtATimeGetsNowhereATwoPushPlanDecides) {
   std::printf("step 4: %s\n", then.summary.c_str());
   ASSERT_TRUE(then.found) << then.why_not;
   EXPECT_EQ((then.candidates - first.candidates) % 32, 1) << then.summary;
+  large.step = 6;  // a step missed: no plan goes on, and none is searched
+  EXPECT_EQ(r->propose(large).candidates, first.candidates);
   // Seed 3's box lies against a wall, where the critic's tips get it nearer.
   ReposeProblem near_wall = problem();
   ASSERT_TRUE(r->propose(near_wall).found);
