@@ -77,8 +77,7 @@ int main(int argc, char** argv) {
   // reposer_guided as its component makes it (its defaults: component.cpp), and as it was.
   auto guided = [&](double speedup, int search_rollouts) {
     auto r = std::make_unique<reposer_guided::GuidedReposer>(
-        mpc_as_component({.robust_candidates = 4, .skip_unmoved_repeat = true, .rollout_speedup = speedup,
-                          .two_push_rollouts = 48}),
+        mpc_as_component({.robust_candidates = 4, .skip_unmoved_repeat = true, .rollout_speedup = speedup}),
         kPolicy, kScene, gripper);
     r->model().fallback_rollouts = 40;
     r->model().guide_starts_search = search_rollouts > 0;

@@ -18,10 +18,8 @@ class ReposerGuided : public reposing::ReposerComponent<GuidedReposer> {
     // would rank a push that left the box where it was first again; the model's hand
     // at twice the executive's speed costs no boxes on seeds 0-199 and 0.65 times the
     // time (README, "reposer_guided").
-    // Plans of two pushes once one at a time gets nowhere: 188 of seeds 0-199 against 181,
-    // 93 of 1000-1099 against 87, at a higher median decision (README, "reposer_guided").
-    reposer_mpc::declare_model_parameters(
-        p, {.robust_candidates = 4, .skip_unmoved_repeat = true, .rollout_speedup = 2.0, .two_push_rollouts = 48});
+    // Plans of two pushes once one at a time gets nowhere are reposer_mpc's default too.
+    reposer_mpc::declare_model_parameters(p, {.robust_candidates = 4, .skip_unmoved_repeat = true, .rollout_speedup = 2.0});
     p.declare("checkpoint", std::string(EXG_SOURCE_DIR "/models/policies/learned.pt"),
               "the trained policy whose critic ranks the pushes (exg train's checkpoint.pt)");
     // 6 grasped as many boxes as 8 did (268 and 267 of seeds 0-199 and 1000-1099) in

@@ -30,7 +30,10 @@ struct ModelDefaults {
   int64_t robust_candidates = 12;
   bool skip_unmoved_repeat = false;
   double rollout_speedup = 1;
-  int64_t two_push_rollouts = 0;
+  // Plans of two pushes once one at a time gets nowhere: reposer_mpc 184 of seeds 0-199
+  // against 182, reposer_guided 192 against 181, 94 of 1000-1099 against 87 (README,
+  // "reposer_mpc", "reposer_guided").
+  int64_t two_push_rollouts = 48;
 };
 
 inline void declare_model_parameters(component::Parameters& p, const ModelDefaults& defaults = {}) {
