@@ -65,6 +65,10 @@ int main(int argc, char** argv) {
   std::string only;
   app.add_option("--json", json, "append the figures to this file (bench/rows.hpp)");
   app.add_option("--only", only, "time only the reposers whose name holds this (e.g. \"alone\", to profile one)");
+  bool actions = false;
+  app.add_flag("--actions", actions,
+               "print each push decided (contact and motion, nine decimals): a change that should only make decisions "
+               "faster must print the same");
   CLI11_PARSE(app, argc, argv);
   // As exg_container runs the reposers (runtime/container/main.cpp): blocks over 128 KiB
   // mapped and unmapped with each allocation, so a decision pays for its fresh pages.
@@ -116,6 +120,9 @@ int main(int argc, char** argv) {
       c.seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
       c.found += p.found;
       std::printf("  %.3f s%s", c.seconds.back(), p.found ? "" : " (none)");
+      if (actions && p.found)
+        std::printf(" [%.9f %.9f %.9f | %.9f %.9f %.9f]", p.push.contact.x(), p.push.contact.y(), p.push.contact.z(),
+                    p.push.motion.x(), p.push.motion.y(), p.push.motion.z());
     }
     std::printf("\n");
   }

@@ -31,6 +31,16 @@ struct Obstacle {
   std::unique_ptr<fcl::CollisionObjectd> object;
 };
 
+// fcl::collide goes straight to the shapes' narrow phase; two objects whose bounding
+// boxes (computed when each was placed) are apart cannot touch, and most pairs a check
+// asks about are (a finger and the far wall), so those are answered without it.
+bool collide(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b) {
+  if (!a.getAABB().overlap(b.getAABB())) return false;
+  const fcl::CollisionRequestd request;
+  fcl::CollisionResultd result;
+  return fcl::collide(&a, &b, request, result) > 0;
+}
+
 }  // namespace
 
 struct CollisionWorld::Impl {
@@ -80,7 +90,6 @@ std::vector<std::string> CollisionWorld::obstacle_names() const {
 }
 
 CollisionCheck CollisionWorld::check(const RobotModel& robot, Allowed allowed) const {
-  fcl::CollisionRequestd request;
   for (const CollisionGeom& g : robot.collision_geoms()) {
     auto& obj = impl_->robot[g.geom];
     if (!obj) {
@@ -94,35 +103,26 @@ CollisionCheck CollisionWorld::check(const RobotModel& robot, Allowed allowed) c
     T.translation() = P.translation();
     obj->setTransform(T);
     obj->computeAABB();
-    for (const auto& s : impl_->statics) {
-      fcl::CollisionResultd result;
-      if (fcl::collide(obj.get(), s.object.get(), request, result) > 0) return {true, g.name + " / " + s.name};
-    }
-    if (impl_->object && allowed != Allowed::object_ignored && !(g.fingertip && allowed == Allowed::fingertips_on_object)) {
-      fcl::CollisionResultd result;
-      if (fcl::collide(obj.get(), impl_->object.get(), request, result) > 0) return {true, g.name + " / object"};
-    }
+    for (const auto& s : impl_->statics)
+      if (collide(*obj, *s.object)) return {true, g.name + " / " + s.name};
+    if (impl_->object && allowed != Allowed::object_ignored && !(g.fingertip && allowed == Allowed::fingertips_on_object) &&
+        collide(*obj, *impl_->object))
+      return {true, g.name + " / object"};
   }
   return {};
 }
 
 CollisionCheck CollisionWorld::check_shapes(const std::vector<PlacedShape>& shapes, bool with_object) const {
-  fcl::CollisionRequestd request;
   for (const PlacedShape& p : shapes) {
     auto shape = shape_of(p.type, p.size, impl_->padding);
     if (!shape) continue;
     fcl::Transform3d T = fcl::Transform3d::Identity();
     T.linear() = p.pose.linear();
     T.translation() = p.pose.translation();
-    fcl::CollisionObjectd obj(shape, T);
-    for (const auto& s : impl_->statics) {
-      fcl::CollisionResultd result;
-      if (fcl::collide(&obj, s.object.get(), request, result) > 0) return {true, p.name + " / " + s.name};
-    }
-    if (with_object && impl_->object) {
-      fcl::CollisionResultd result;
-      if (fcl::collide(&obj, impl_->object.get(), request, result) > 0) return {true, p.name + " / object"};
-    }
+    const fcl::CollisionObjectd obj(shape, T);  // its bounding box computed here
+    for (const auto& s : impl_->statics)
+      if (collide(obj, *s.object)) return {true, p.name + " / " + s.name};
+    if (with_object && impl_->object && collide(obj, *impl_->object)) return {true, p.name + " / object"};
   }
   return {};
 }

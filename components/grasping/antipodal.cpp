@@ -64,12 +64,14 @@ GraspModels::GraspModels(const planners::GripperFacts& gripper, const std::strin
     : robot(planners::kRobotFile, gripper), world(scene_xml), hand(robot) {}
 
 std::vector<planners::PlacedShape> HandModel::at(const Eigen::Isometry3d& X_WT, double width) const {
-  if (width != cached_width_) {
+  auto cached = relative_.find(width);
+  if (cached == relative_.end()) {
+    if (relative_.size() >= kCachedWidths) relative_.clear();
     // Each shape's pose in the TCP's frame (T), from the robot at home (base frame R).
     robot_.set(planners::RobotModel::kHome, width);
     const Eigen::Isometry3d X_TR = robot_.tcp().inverse();
     const int hand = mj_name2id(robot_.model(), mjOBJ_BODY, "hand");
-    relative_.clear();
+    std::vector<planners::PlacedShape> relative;
     for (const auto& g : robot_.collision_geoms()) {
       // The hand and the fingers: bodies in the hand's subtree.
       int b = g.body;
@@ -81,11 +83,11 @@ std::vector<planners::PlacedShape> HandModel::at(const Eigen::Isometry3d& X_WT, 
       s.fingertip = g.fingertip;
       std::copy(g.size, g.size + 3, s.size);
       s.pose = X_TR * robot_.geom_pose(g.geom);  // X_TS
-      relative_.push_back(s);
+      relative.push_back(s);
     }
-    cached_width_ = width;
+    cached = relative_.emplace(width, std::move(relative)).first;
   }
-  std::vector<planners::PlacedShape> out = relative_;
+  std::vector<planners::PlacedShape> out = cached->second;
   for (auto& s : out) s.pose = X_WT * s.pose;  // X_WS = X_WT X_TS
   return out;
 }
@@ -144,6 +146,7 @@ std::vector<Grasp6D> grasps_at(const AntipodalContacts& contacts, const Eigen::I
   // Every grasp first, scored; the hand's collision check (the expensive part) then
   // runs best first, and stops once max_grasps are found.
   std::vector<Grasp6D> scored;
+  scored.reserve(contacts.pairs.size() * static_cast<std::size_t>(std::max(0, p.approaches)));
   for (const ContactPair& c : contacts.pairs) {
     const Eigen::Vector3d pi = object_pose * c.first, pj = object_pose * c.second;
     const Eigen::Vector3d axis = (pj - pi).normalized();

@@ -4,6 +4,7 @@
 // No DDS.
 #pragma once
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -25,10 +26,12 @@ class HandModel {
 
  private:
   planners::RobotModel& robot_;
-  // The shapes relative to the TCP for the last width asked for: the sampler asks for
-  // the same width at every approach around a contact pair.
-  mutable double cached_width_ = -1;
-  mutable std::vector<planners::PlacedShape> relative_;
+  // The shapes relative to the TCP by finger width, for the last few widths asked for:
+  // the sampler asks for the same width at every approach around a contact pair, and a
+  // box's pairs have one of its three sizes (the grasp check of reposer_mpc's
+  // rollouts asks for them in score order, so one width alone was posed again and again).
+  static constexpr std::size_t kCachedWidths = 8;
+  mutable std::map<double, std::vector<planners::PlacedShape>> relative_;
 };
 
 // The robot, the static scene and the hand, from models/ (one source of truth), as

@@ -60,7 +60,8 @@ InternalModel::InternalModel(const std::vector<StaticGeom>& statics, const std::
   x.precision(9);
   x << "<mujoco model=\"reposer_internal\">\n"
     << "<option timestep=\"" << timestep_s << "\" gravity=\"0 0 -9.81\" cone=\"elliptic\" impratio=\"10\"/>\n"
-    << "<size njmax=\"" << kMaxConstraintRows << "\" nconmax=\"" << kMaxContacts << "\"/>\n<worldbody>\n";
+    << "<size njmax=\"" << kMaxConstraintRows << "\" nconmax=\"" << kMaxContacts << "\" nstack=\"" << kStack
+    << "\"/>\n<worldbody>\n";
   for (const auto& s : statics) write_geom(x, s.type, s.size, s.pose, physics.friction, "condim=\"3\"");
   // The box's own friction is low, as in models/scene.xml: MuJoCo takes the larger of
   // two geoms' frictions, so the floor's and the pads' decide.
@@ -108,6 +109,7 @@ InternalModel::Data::Data(const InternalModel& model) : model_(model), d_(mj_mak
 InternalModel::Data::~Data() { mj_deleteData(d_); }
 
 int InternalModel::Data::most_contacts() const { return d_->maxuse_con; }
+int InternalModel::Data::most_stack() const { return d_->maxuse_stack; }
 
 void InternalModel::Data::hold_hand(const Eigen::Vector3d& tcp, double yaw) {
   target_ = tcp;

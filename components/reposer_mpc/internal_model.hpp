@@ -57,6 +57,11 @@ class InternalModel {
   // Room for contacts in one step: four times the most (27) seen in any rollout of the
   // decision bench's seeds; the hand pressing a 0.30 m box into a corner uses under half.
   static constexpr int kMaxContacts = 64;
+  // mjtNums of MuJoCo's stack in each data. Its default (5 (njmax + nv)^2, 2.8 MB) is
+  // room for the dense matrices of the dual solvers, and a decision makes six data;
+  // the Newton solver used under a thousand for the box pressed into a corner
+  // (InternalModel.HasRoomForEveryContactOfALargeBoxPressedIntoACorner).
+  static constexpr int kStack = 32768;
 
   // `hand` is the closed hand's shapes with the TCP at the origin (grasping's HandModel).
   // @throws std::runtime_error when MuJoCo rejects the model (e.g. a non-positive size).
@@ -80,8 +85,10 @@ class InternalModel {
     // hand gave up on the way (RolloutOptions::give_up_*): the arm would report "blocked".
     bool push(const PushAction& action, const RolloutOptions& options);
     Eigen::Isometry3d box_pose() const;
-    // The most contacts any step since this data was made had (kMaxContacts at most).
+    // The most contacts any step since this data was made had (kMaxContacts at most),
+    // and the most of its stack a step used (kStack at most: more stops the process).
     int most_contacts() const;
+    int most_stack() const;
     // Saves / restores the whole physical state, so many rollouts share one start.
     void save();
     void restore();

@@ -131,6 +131,7 @@ TEST(InternalModel, HasRoomForEveryContactOfALargeBoxPressedIntoACorner) {
   }
   EXPECT_GT(d.most_contacts(), 4) << "the box touched the floor and walls";
   EXPECT_LT(d.most_contacts(), InternalModel::kMaxContacts / 2);
+  EXPECT_LT(d.most_stack(), InternalModel::kStack / 4);
 }
 
 TEST(Mpc, RobustCostIsTheQuantileOfTheEnsemblesCosts) {
