@@ -4,8 +4,12 @@
 
 #include <random>
 
+#include <fcl/fcl.h>
+#include <mujoco/mujoco.h>
+
 #include "components/sim/commands.hpp"
 #include "planners/primitives.hpp"
+#include "planners/scene_statics.hpp"
 
 namespace exg::planners {
 namespace {
@@ -202,6 +206,51 @@ TEST(CollisionWorld, ObjectAsAnOctreeOfItsCloud) {
   EXPECT_FALSE(world.check(robot, Allowed::object_ignored).collides);
   world.clear_object();
   EXPECT_FALSE(world.check(robot, Allowed::nothing).collides);
+}
+
+// The world skips the narrow phase where bounding boxes are apart: its answers must be
+// the narrow phase's own, for turned boxes and capsules all about the bin's walls and floor.
+TEST(CollisionWorld, AnswersAsTheNarrowPhaseAlone) {
+  CollisionWorld world(kScene, 0.0);
+  const ObjectBox object = box_in_bin();
+  world.set_object(object);
+  auto fcl_object = [](std::shared_ptr<fcl::CollisionGeometryd> shape, const Eigen::Isometry3d& pose) {
+    fcl::Transform3d T = fcl::Transform3d::Identity();
+    T.linear() = pose.linear();
+    T.translation() = pose.translation();
+    return fcl::CollisionObjectd(shape, T);
+  };
+  std::vector<fcl::CollisionObjectd> obstacles;
+  for (const StaticGeom& g : load_scene_statics(kScene))
+    if (g.type == mjGEOM_BOX)
+      obstacles.push_back(fcl_object(std::make_shared<fcl::Boxd>(2 * g.size[0], 2 * g.size[1], 2 * g.size[2]), g.pose));
+  ASSERT_GE(obstacles.size(), 5u) << "the floor and the bin's four walls";
+  obstacles.push_back(fcl_object(std::make_shared<fcl::Boxd>(object.size.x(), object.size.y(), object.size.z()), object.pose));
+
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> x(0.2, 0.8), y(-0.35, 0.35), z(-0.05, 0.2), half(0.005, 0.05), turn(-M_PI, M_PI);
+  int hits = 0, misses = 0;
+  for (int i = 0; i < 3000; ++i) {
+    PlacedShape s;
+    s.type = i % 2 ? mjGEOM_BOX : mjGEOM_CAPSULE;
+    s.size[0] = half(rng), s.size[1] = half(rng), s.size[2] = half(rng);
+    s.pose = Eigen::Translation3d(x(rng), y(rng), z(rng)) *
+             Eigen::AngleAxisd(turn(rng), Eigen::Vector3d(x(rng), y(rng), z(rng)).normalized());
+    const auto shape = s.type == mjGEOM_BOX
+                           ? std::shared_ptr<fcl::CollisionGeometryd>(
+                                 std::make_shared<fcl::Boxd>(2 * s.size[0], 2 * s.size[1], 2 * s.size[2]))
+                           : std::make_shared<fcl::Capsuled>(s.size[0], 2 * s.size[1]);
+    const fcl::CollisionObjectd placed = fcl_object(shape, s.pose);
+    bool narrow = false;
+    for (const auto& o : obstacles) {
+      fcl::CollisionResultd result;
+      narrow |= fcl::collide(&placed, &o, fcl::CollisionRequestd(), result) > 0;
+    }
+    ASSERT_EQ(world.check_shapes({s}, true).collides, narrow) << "shape " << i;
+    (narrow ? hits : misses)++;
+  }
+  EXPECT_GT(hits, 300);
+  EXPECT_GT(misses, 300);
 }
 
 TEST(Primitives, BadRequestsAreTyped) {
