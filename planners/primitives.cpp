@@ -138,6 +138,12 @@ Eigen::Isometry3d push_contact_tcp(const Eigen::Vector3d& contact, const Eigen::
   return downward_tcp(at, heading);
 }
 
+Eigen::Vector3d motion_above_floor(const Eigen::Vector3d& contact, Eigen::Vector3d motion) {
+  const double start_z = push_contact_tcp(contact, motion).translation().z();
+  motion.z() = std::max(motion.z(), lowest_push_tcp_z() - start_z);
+  return motion;
+}
+
 Plan plan_push(RobotModel& robot, const CollisionWorld& world, const Joints& start, const PushRequest& r,
                const PlannerOptions& options) {
   const auto t0 = Clock::now();

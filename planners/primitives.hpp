@@ -69,5 +69,8 @@ double lowest_push_tcp_z();
 // along `motion`: pointing down, a pad face on the point, never below the bin floor.
 // Reposers that model a push use it too, so model and execution agree.
 Eigen::Isometry3d push_contact_tcp(const Eigen::Vector3d& contact, const Eigen::Vector3d& motion);
+// `motion` from `contact` with its end no lower than lowest_push_tcp_z(): the fingertips
+// cannot go through the floor. Every reposer keeps its pushes so.
+Eigen::Vector3d motion_above_floor(const Eigen::Vector3d& contact, Eigen::Vector3d motion);
 
 }  // namespace exg::planners

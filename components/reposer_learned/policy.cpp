@@ -38,10 +38,7 @@ reposer_mpc::PushAction push_of(const Observation& obs, int point, const std::ar
   a.contact = obs.contacts[static_cast<std::size_t>(point)];
   a.normal = obs.normals[static_cast<std::size_t>(point)];
   for (int i = 0; i < 3; ++i) a.motion[i] = scale.motion_m * std::clamp<double>(motion[static_cast<std::size_t>(i)], -1, 1);
-  // The fingertips cannot go through the floor: the push ends no lower than the lowest
-  // TCP a push may have (as reposer_mpc keeps its pushes).
-  const double start_z = planners::push_contact_tcp(a.contact, a.motion).translation().z();
-  a.motion.z() = std::max(a.motion.z(), planners::lowest_push_tcp_z() - start_z);
+  a.motion = planners::motion_above_floor(a.contact, a.motion);
   return a;
 }
 

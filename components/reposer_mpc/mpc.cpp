@@ -142,9 +142,7 @@ class Sampler {
 
   // Keeps the end of the push above the floor: the fingertips cannot go through it.
   LocalAction above_floor(LocalAction a) const {
-    const Eigen::Vector3d c = pose_ * s_.point[a.point];
-    const double start_z = planners::push_contact_tcp(c, a.motion).translation().z();
-    a.motion.z() = std::max(a.motion.z(), planners::lowest_push_tcp_z() - start_z);
+    a.motion = planners::motion_above_floor(pose_ * s_.point[a.point], a.motion);
     return a;
   }
 

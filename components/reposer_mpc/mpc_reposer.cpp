@@ -8,9 +8,9 @@
 #include <spdlog/fmt/fmt.h>
 
 #include "components/reposer_mpc/reachability.hpp"
-#include "planners/primitives.hpp"
 #include "components/reposing/goal_flow.hpp"
 #include "components/reposing/seeds.hpp"
+#include "planners/primitives.hpp"
 
 namespace exg::reposer_mpc {
 
@@ -23,6 +23,15 @@ constexpr double kUnmoved = 0.005;
 double box_moved(const PushOutcome& o) {
   const reposing::ObjectPoints points = reposing::object_points(o.before.surface, o.before.pose);
   return reposing::goal_flow(points, o.before.pose, reposing::align_axes(o.after, o.after_size, o.before.size));
+}
+
+// `kept`, or `other` where `take`, counting the rollouts and seconds of both: a decision
+// made of two reports all it cost.
+Decision either(Decision kept, Decision other, bool take) {
+  Decision& out = take ? other : kept;
+  out.rollouts = kept.rollouts + other.rollouts;
+  out.seconds = kept.seconds + other.seconds;
+  return out;
 }
 
 }  // namespace
@@ -90,11 +99,7 @@ reposing::ReposeProposal MpcReposer::propose(const reposing::ReposeProblem& prob
     d = decide(models, view, problem.X_WG, reachable, p, checks.clear, graspable);
     if (carried) {  // priced as the search prices its best, ensemble and reach check alike
       const Decision plan = decide_among(models, view, problem.X_WG, {*carried}, reachable, p, nullptr, graspable);
-      const int rollouts = d.rollouts + plan.rollouts;
-      const double seconds = d.seconds + plan.seconds;
-      if (plan.found && (!d.found || plan.predicted_cost < d.predicted_cost)) d = plan;
-      d.rollouts = rollouts;
-      d.seconds = seconds;
+      d = either(d, plan, plan.found && (!d.found || plan.predicted_cost < d.predicted_cost));
     }
   } else {
     // The guide checks its pushes itself (it must give `candidates` the hand can start);
@@ -107,11 +112,8 @@ reposing::ReposeProposal MpcReposer::propose(const reposing::ReposeProblem& prob
     if (!d.found && !guide_starts_search && fallback_rollouts > 0) {
       MpcParams search = p;
       search.max_rollouts = fallback_rollouts;
-      const Decision among = d;
-      d = decide(models, view, problem.X_WG, reachable, search, checks.clear, graspable);
-      d.rollouts += among.rollouts;
-      d.seconds += among.seconds;
-      fallback = fmt::format("; searched, the guide's pushes failing ({})", among.why_not);
+      fallback = fmt::format("; searched, the guide's pushes failing ({})", d.why_not);
+      d = either(d, decide(models, view, problem.X_WG, reachable, search, checks.clear, graspable), true);
     }
   }
   // One push that gets nowhere, after a step that got nowhere: plans of two.
@@ -128,14 +130,8 @@ reposing::ReposeProposal MpcReposer::propose(const reposing::ReposeProblem& prob
                            : fmt::format("; two-push plans {} (cost {:.3f} m after both, {:.3f} m after the first)",
                                          nearer ? "chosen" : "no nearer", two.predicted_cost,
                                          two.predicted_first_goal_flow);
-    const int rollouts = d.rollouts + two.rollouts;
-    const double seconds = d.seconds + two.seconds;
-    if (nearer) {
-      d = two;
-      if (d.then) planned_ = Planned{*d.then, d.then_from, view.size};
-    }
-    d.rollouts = rollouts;
-    d.seconds = seconds;
+    d = either(d, two, nearer);
+    if (nearer && d.then) planned_ = Planned{*d.then, d.then_from, view.size};
   }
   if (carried && d.found && (d.action.contact - carried->contact).norm() < 1e-9 &&
       (d.action.motion - carried->motion).norm() < 1e-9)
@@ -172,9 +168,7 @@ PushAction carry_over(const PushAction& push, const Eigen::Isometry3d& from, con
   // stays defined however the box tilted.
   const Eigen::Quaterniond q(moved.linear());
   p.motion = Eigen::AngleAxisd(2 * std::atan2(q.z(), q.w()), Eigen::Vector3d::UnitZ()) * push.motion;
-  // The fingertips stay above the floor, as every sampled push's do.
-  const double start_z = planners::push_contact_tcp(p.contact, p.motion).translation().z();
-  p.motion.z() = std::max(p.motion.z(), planners::lowest_push_tcp_z() - start_z);
+  p.motion = planners::motion_above_floor(p.contact, p.motion);  // as every sampled push's
   return p;
 }
 
