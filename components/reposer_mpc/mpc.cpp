@@ -7,6 +7,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <thread>
@@ -436,37 +437,83 @@ Decision decide_impl(const std::vector<const InternalModel*>& models, const Obje
   }
   for (auto& c : evaluated) c.nominal_cost = c.cost;
 
-  // The best few again in every other model; ranked by their robust cost, ahead of the
-  // rest (which keep the nominal order). Bounded by counts like the search: the same
-  // inputs, the same ranking.
+  // The best few again in every other model, ranked by their robust cost ahead of the
+  // rest (which keep the nominal order), and checked for the arm's reach in that order.
+  // Bounded by counts like the search: the same inputs, the same ranking. A candidate is
+  // re-scored only once it could come next: with the worst case (quantile 1) its robust
+  // cost is at least its nominal one, so one whose nominal cost is already above a
+  // re-scored candidate's robust cost cannot come before it, and is re-scored only if
+  // every candidate before it turns out unreachable. The order, and so the decision, is
+  // the one re-scoring them all would give.
   const std::size_t robust = models.size() > 1 ? std::min<std::size_t>(evaluated.size(), std::max(0, p.robust_candidates)) : 0;
-  if (robust > 0) {
-    std::vector<std::vector<double>> costs(robust);
-    for (std::size_t i = 0; i < robust; ++i) costs[i].push_back(evaluated[i].cost);
-    const int before = rollouts.load();
-    // again[m - 1]: the best in model m; all the models' rollouts in one batch, so no
-    // thread waits for another at the end of each model's few.
-    std::vector<std::vector<Candidate>> again(models.size() - 1);
+  const bool worst_case = p.robust_quantile >= 1;
+  std::vector<char> rescored(robust, 0), done(evaluated.size(), 0);
+  // Re-scores the first `count` of `robust` not yet re-scored, every other model of
+  // each in one batch: as many at once as keep every thread busy.
+  auto rescore = [&](std::size_t count) {
+    std::vector<std::size_t> which;
+    for (std::size_t i = 0; i < robust && which.size() < count; ++i)
+      if (!rescored[i]) which.push_back(i);
+    // again[k][m - 1]: candidate which[k] in model m.
+    std::vector<std::vector<Candidate>> again(which.size());
     std::vector<Rollout> batch;
-    for (std::size_t m = 1; m < models.size(); ++m) {
-      again[m - 1].assign(evaluated.begin(), evaluated.begin() + static_cast<std::ptrdiff_t>(robust));
-      for (auto& c : again[m - 1]) c.cost = kInf;
-      for (const Rollout& r : in_model(again[m - 1], m)) batch.push_back(r);
-    }
-    evaluate(batch, end);
-    for (auto& in_m : again)
-      for (std::size_t i = 0; i < robust; ++i) {
-        if (in_m[i].cost == kInf) continue;  // out of time (a clocked decision)
-        costs[i].push_back(in_m[i].cost);
-        evaluated[i].blocked |= in_m[i].blocked;
+    for (std::size_t k = 0; k < which.size(); ++k) {
+      again[k].assign(models.size() - 1, evaluated[which[k]]);
+      for (std::size_t m = 1; m < models.size(); ++m) {
+        again[k][m - 1].cost = kInf;
+        batch.push_back({&again[k][m - 1], m});
       }
-    out.robust_rollouts = rollouts.load() - before;
-    for (std::size_t i = 0; i < robust; ++i) evaluated[i].cost = robust_cost(costs[i], p.robust_quantile);
-    std::stable_sort(evaluated.begin(), evaluated.begin() + static_cast<std::ptrdiff_t>(robust),
-                     [](const Candidate& a, const Candidate& b) { return a.cost < b.cost; });
-  }
-  out.rollouts = rollouts.load();
-  out.blocked_rollouts = blocked.load();
+    }
+    const int before = rollouts.load();
+    evaluate(batch, end);
+    out.robust_rollouts += rollouts.load() - before;
+    for (std::size_t k = 0; k < which.size(); ++k) {
+      Candidate& c = evaluated[which[k]];
+      std::vector<double> costs{c.cost};
+      for (const Candidate& in_m : again[k]) {
+        if (in_m.cost == kInf) continue;  // out of time (a clocked decision)
+        costs.push_back(in_m.cost);
+        c.blocked |= in_m.blocked;
+      }
+      c.cost = robust_cost(costs, p.robust_quantile);
+      rescored[which[k]] = 1;
+    }
+  };
+  const int others = static_cast<int>(models.size()) - 1;
+  const auto at_once = static_cast<std::size_t>(std::max(1, others > 0 ? (threads + others - 1) / others : 1));
+  // The next candidate in the order of the robust ranking, or none left.
+  auto next = [&]() -> std::optional<std::size_t> {
+    for (;;) {
+      // The re-scored one first in the ranking, and the first not yet re-scored, whose
+      // nominal cost bounds its robust one from below (ties keep the nominal order).
+      std::optional<std::size_t> known, unknown;
+      for (std::size_t i = 0; i < robust; ++i) {
+        if (done[i]) continue;
+        if (!rescored[i]) {
+          if (!unknown) unknown = i;
+        } else if (!known || evaluated[i].cost < evaluated[*known].cost) {
+          known = i;
+        }
+      }
+      const bool could_come_first =
+          unknown && (!known || !worst_case || evaluated[*unknown].nominal_cost < evaluated[*known].cost ||
+                      (evaluated[*unknown].nominal_cost == evaluated[*known].cost && *unknown < *known));
+      if (could_come_first && clocked && Clock::now() > end) {
+        // Out of time: the rest keep their nominal cost, as those whose re-scoring no
+        // model finished do.
+        std::fill(rescored.begin(), rescored.end(), 1);
+        continue;
+      }
+      if (could_come_first) {
+        rescore(at_once);
+        continue;
+      }
+      if (known) return known;
+      for (std::size_t i = robust; i < evaluated.size(); ++i)
+        if (!done[i]) return i;
+      return std::nullopt;
+    }
+  };
 
   // The best candidates in turn, until one the arm can carry out. The search leaves
   // many near-copies of its best at the top: one like a push found unreachable (contact
@@ -476,8 +523,16 @@ Decision decide_impl(const std::vector<const InternalModel*>& models, const Obje
   auto like_unreachable = [&](const PushAction& a) {
     return std::any_of(unreachable.begin(), unreachable.end(), [&](const PushAction& u) { return alike(u, a); });
   };
-  for (std::size_t i = 0, checks = 0; i < evaluated.size() && static_cast<int>(checks) < p.max_reach_checks; ++i) {
+  auto finish_counts = [&] {
+    out.rollouts = rollouts.load();
+    out.blocked_rollouts = blocked.load();
+  };
+  for (int checks = 0; checks < p.max_reach_checks;) {
     if (checks > 0 && clocked && Clock::now() > end) break;
+    const std::optional<std::size_t> at = next();
+    if (!at) break;
+    const std::size_t i = *at;
+    done[i] = 1;
     const PushAction a = to_world(surface, evaluated[i].actions.front(), object.pose);
     if (like_unreachable(a)) continue;
     ++checks;
@@ -495,12 +550,14 @@ Decision decide_impl(const std::vector<const InternalModel*>& models, const Obje
       out.predicted_blocked = evaluated[i].blocked;
       out.predicted_cost = evaluated[i].cost;
       out.nominal_cost = evaluated[i].nominal_cost;
+      finish_counts();
       return finish(out);
     }
     ++out.reach_rejected;
     unreachable.push_back(a);
     last_why = why;
   }
+  finish_counts();
   out.why_not = evaluated.empty() ? (only_given ? "no given push the hand can start" : "no rollout finished in the time budget")
                                   : "none of the best candidates is reachable: " + last_why;
   return finish(out);

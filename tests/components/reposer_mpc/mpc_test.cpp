@@ -421,6 +421,52 @@ TEST(Mpc, ADecisionByRolloutsIsTheSameOnAnyNumberOfThreads) {
   }
 }
 
+// The ensemble re-scores a candidate only once it could come next (with the worst case,
+// a robust cost is at least the nominal one), and decides as re-scoring them all does
+// (a quantile under 1 that still takes the largest of three costs re-scores them all):
+// the same push, its cost and the same reach checks, also when the first few the arm
+// is asked about are out of its reach and the order must go deeper.
+TEST(Mpc, TheEnsembleReScoresOnlyWhatCouldComeFirstAndDecidesAsReScoringThemAll) {
+  auto& f = fixture();
+  const Seen s = observe(5);
+  NominalPhysics slippery, grippy;
+  slippery.friction = 0.35;
+  slippery.density = 80;
+  grippy.friction = 0.75;
+  grippy.density = 140;
+  const InternalModel nominal(f.statics, f.hand, s.view.size, {}), low(f.statics, f.hand, s.view.size, slippery),
+      high(f.statics, f.hand, s.view.size, grippy);
+  for (int out_of_reach : {0, 3}) {
+    std::vector<Decision> d;
+    std::vector<std::vector<PushAction>> asked(2);
+    for (double quantile : {1.0, 0.99}) {
+      MpcParams p;
+      p.max_rollouts = 40;
+      p.robust_candidates = 12;
+      p.robust_quantile = quantile;
+      p.seed = 9;
+      auto& log = asked[d.size()];
+      const ReachCheck reach = [&log, out_of_reach](const PushAction& a) {
+        log.push_back(a);
+        return static_cast<int>(log.size()) <= out_of_reach ? std::string("out of reach") : std::string();
+      };
+      d.push_back(decide({&nominal, &low, &high}, s.view, s.goal, reach, p));
+      ASSERT_TRUE(d.back().found) << d.back().why_not;
+    }
+    std::printf("%d out of reach: %d re-scoring rollouts against %d\n", out_of_reach, d[0].robust_rollouts,
+                d[1].robust_rollouts);
+    EXPECT_EQ(d[1].robust_rollouts, 2 * 12);
+    EXPECT_LT(d[0].robust_rollouts, d[1].robust_rollouts);
+    EXPECT_EQ(d[0].rollouts - d[0].robust_rollouts, 40);
+    EXPECT_EQ(d[0].action.contact, d[1].action.contact);
+    EXPECT_EQ(d[0].action.motion, d[1].action.motion);
+    EXPECT_EQ(d[0].predicted_cost, d[1].predicted_cost);
+    EXPECT_EQ(d[0].reach_rejected, out_of_reach);
+    ASSERT_EQ(asked[0].size(), asked[1].size());
+    for (std::size_t i = 0; i < asked[0].size(); ++i) EXPECT_EQ(asked[0][i].contact, asked[1][i].contact) << i;
+  }
+}
+
 TEST(Mpc, KeepsToItsTimeBudget) {
   auto& f = fixture();
   const Seen s = observe(5);

@@ -135,7 +135,9 @@ TEST_P(Contract, AMalformedProblemIsRefused) {
 }
 
 // The test: reposer_guided rolls out as many pushes as its `candidates` says,
-// and re-scores as many of them as `robust_candidates` says in each other model.
+// and re-scores as many of them as `robust_candidates` says in each other model: all of
+// them with a quantile under 1, and with the worst case (the default) only those that
+// could come first, deciding the same.
 TEST(Guided, ADecisionsRolloutsAreWhatItsParametersSay) {
   reposer_mpc::NominalPhysics slippery, grippy;
   slippery.friction = 0.35;
@@ -145,9 +147,18 @@ TEST(Guided, ADecisionsRolloutsAreWhatItsParametersSay) {
   for (const auto& [candidates, robust] : {std::pair{6, 0}, std::pair{6, 3}, std::pair{3, 12}}) {
     r->candidates = candidates;
     r->model().params.robust_candidates = robust;
+    r->model().params.robust_quantile = 0.99;  // of three costs, the largest as well
+    const ReposeProposal all = r->propose(problem());
+    r->model().params.robust_quantile = 1.0;
     const ReposeProposal p = r->propose(problem());
-    std::printf("candidates %d, robust %d: %d rollouts, %s\n", candidates, robust, p.candidates, p.summary.c_str());
-    EXPECT_EQ(p.candidates, candidates + 2 * std::min(candidates, robust)) << p.why_not;
+    std::printf("candidates %d, robust %d: %d rollouts (%d re-scoring them all), %s\n", candidates, robust,
+                p.candidates, all.candidates, p.summary.c_str());
+    const int rescoring = 2 * std::min(candidates, robust);
+    EXPECT_EQ(all.candidates, candidates + rescoring) << all.why_not;
+    EXPECT_LE(p.candidates, candidates + rescoring);
+    EXPECT_GE(p.candidates, candidates + std::min(rescoring, 2)) << "the first at least";
+    EXPECT_EQ(p.push.contact, all.push.contact);
+    EXPECT_EQ(p.push.motion, all.push.motion);
   }
   // With two tips at each point besides: at most three pushes a point (tips only from
   // side faces, and only where the hand can start them).
@@ -162,6 +173,7 @@ TEST(Guided, ADecisionsRolloutsAreWhatItsParametersSay) {
   r->model().guide_starts_search = true;
   r->model().params.max_rollouts = 30;
   r->model().params.robust_candidates = 3;
+  r->model().params.robust_quantile = 0.99;  // re-scoring every one of the 3
   const ReposeProposal searched = r->propose(problem());
   std::printf("a search of 30 from them: %d rollouts, %s\n", searched.candidates, searched.summary.c_str());
   EXPECT_EQ(searched.candidates, 30 + 2 * 3) << searched.why_not;
