@@ -449,7 +449,7 @@ Decision decide_impl(const std::vector<const InternalModel*>& models, const Obje
   const bool worst_case = p.robust_quantile >= 1;
   std::vector<char> rescored(robust, 0), done(evaluated.size(), 0);
   // Re-scores the first `count` of `robust` not yet re-scored, every other model of
-  // each in one batch: as many at once as keep every thread busy.
+  // each in one batch.
   auto rescore = [&](std::size_t count) {
     std::vector<std::size_t> which;
     for (std::size_t i = 0; i < robust && which.size() < count; ++i)
@@ -479,8 +479,9 @@ Decision decide_impl(const std::vector<const InternalModel*>& models, const Obje
       rescored[which[k]] = 1;
     }
   };
-  const int others = static_cast<int>(models.size()) - 1;
-  const auto at_once = static_cast<std::size_t>(std::max(1, others > 0 ? (threads + others - 1) / others : 1));
+  // With the worst case one at a time, so that the rollouts a decision reports do not
+  // depend on the number of threads either; otherwise all at once, as each is needed.
+  const std::size_t at_once = worst_case ? 1 : robust;
   // The next candidate in the order of the robust ranking, or none left.
   auto next = [&]() -> std::optional<std::size_t> {
     for (;;) {

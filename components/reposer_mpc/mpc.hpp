@@ -51,6 +51,8 @@ struct MpcParams {
   // model; the best `robust_candidates` it found are then rolled out again in every
   // other model of the ensemble (other frictions and masses), and ranked by this
   // quantile of their costs over all the models (1: the worst case, 0.5: the median).
+  // With the worst case, one is rolled out again only once it could come next (its
+  // robust cost is at least its nominal one): the same ranking in fewer rollouts.
   // With one model, the nominal cost alone.
   int robust_candidates = 12;
   double robust_quantile = 1.0;

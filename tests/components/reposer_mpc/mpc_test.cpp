@@ -445,6 +445,7 @@ TEST(Mpc, TheEnsembleReScoresOnlyWhatCouldComeFirstAndDecidesAsReScoringThemAll)
       p.robust_candidates = 12;
       p.robust_quantile = quantile;
       p.seed = 9;
+      p.threads = 2;
       auto& log = asked[d.size()];
       const ReachCheck reach = [&log, out_of_reach](const PushAction& a) {
         log.push_back(a);
@@ -461,9 +462,15 @@ TEST(Mpc, TheEnsembleReScoresOnlyWhatCouldComeFirstAndDecidesAsReScoringThemAll)
     EXPECT_EQ(d[0].action.contact, d[1].action.contact);
     EXPECT_EQ(d[0].action.motion, d[1].action.motion);
     EXPECT_EQ(d[0].predicted_cost, d[1].predicted_cost);
+    EXPECT_EQ(d[0].nominal_cost, d[1].nominal_cost);
+    EXPECT_EQ(d[0].predicted_blocked, d[1].predicted_blocked);
+    EXPECT_EQ(d[0].predicted_graspable, d[1].predicted_graspable);
     EXPECT_EQ(d[0].reach_rejected, out_of_reach);
     ASSERT_EQ(asked[0].size(), asked[1].size());
-    for (std::size_t i = 0; i < asked[0].size(); ++i) EXPECT_EQ(asked[0][i].contact, asked[1][i].contact) << i;
+    for (std::size_t i = 0; i < asked[0].size(); ++i) {
+      EXPECT_EQ(asked[0][i].contact, asked[1][i].contact) << i;
+      EXPECT_EQ(asked[0][i].motion, asked[1][i].motion) << i;
+    }
   }
 }
 
