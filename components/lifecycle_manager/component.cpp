@@ -11,7 +11,6 @@
 // thread, so the manager's own services stay responsive while it waits.
 #include <csignal>
 #include <deque>
-#include <fstream>
 #include <future>
 #include <optional>
 #include <set>
@@ -20,6 +19,7 @@
 
 #include "components/lifecycle_manager/liveliness.hpp"
 #include "runtime/component/registry.hpp"
+#include "runtime/launch/proc_file.hpp"
 
 namespace exg::lifecycle_manager {
 
@@ -392,9 +392,8 @@ class LifecycleManager : public component::Component {
       if (now - at < std::chrono::duration<double>(limit) || killed_.count(hb.incarnation)) continue;
       killed_.insert(hb.incarnation);
       const pid_t pid = static_cast<pid_t>(hb.pid);
-      std::ifstream cmdline("/proc/" + std::to_string(pid) + "/cmdline");
-      std::string argv0;
-      std::getline(cmdline, argv0, '\0');
+      const std::string cmdline = launch::read_proc_file(pid, "cmdline");
+      const std::string argv0 = cmdline.substr(0, cmdline.find('\0'));
       if (hb.host == host_ && argv0.empty()) continue;  // it exited: the launcher respawns it or not
       if (hb.host != host_ || pid == getpid() || !argv0.ends_with("exg_container")) {
         log().warn("component '{}' silent for {}; its process (pid {} on {}) is not a container of this host: "

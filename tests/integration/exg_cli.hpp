@@ -14,6 +14,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "runtime/launch/proc_file.hpp"
 #include "tests/support/wait.hpp"
 
 namespace exg::testing {
@@ -107,8 +108,7 @@ class Launch : public Background {
 
 // The parent of process `pid` (0 if it is gone).
 inline pid_t parent_of(pid_t pid) {
-  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
-  std::string all((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
+  const std::string all = exg::launch::read_proc_file(pid, "stat");
   const auto close = all.rfind(')');  // the command name may hold spaces
   if (close == std::string::npos) return 0;
   char state = 0;
@@ -123,8 +123,7 @@ inline pid_t find_descendant(pid_t root, const std::string& part) {
     const std::string name = e.path().filename();
     if (name.find_first_not_of("0123456789") != std::string::npos) continue;
     const pid_t pid = std::stoi(name);
-    std::ifstream cmd(e.path() / "cmdline");
-    std::string line((std::istreambuf_iterator<char>(cmd)), std::istreambuf_iterator<char>());
+    std::string line = exg::launch::read_proc_file(pid, "cmdline");
     for (auto& c : line)
       if (c == '\0') c = ' ';
     if (line.find(part) == std::string::npos) continue;

@@ -2,6 +2,10 @@
 // kind of invalid one, each failing with file:line:column and what was expected.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -9,6 +13,7 @@
 #include "runtime/container/container.hpp"
 #include "runtime/launch/check.hpp"
 #include "runtime/launch/launch_file.hpp"
+#include "runtime/launch/proc_file.hpp"
 #include "runtime/launch/respawn_backoff.hpp"
 #include "runtime/launch/supervisor.hpp"
 #include "tests/support/wait.hpp"
@@ -286,6 +291,27 @@ TEST(Supervisor, GivesUpOnAProcessThatCannotStart) {
   for (std::string line; std::getline(in, line);) starts += line == "start";
   EXPECT_EQ(starts, 3);
   fs::remove(log);
+}
+
+// A process that ends between its /proc file's opening and reading reads as nothing.
+// An ifstream throws there instead ("No such process"), which once failed the
+// faults test while it looked for a container among processes that were exiting.
+TEST(ProcFile, AProcessGoneBetweenOpenAndReadReadsAsNothing) {
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    pause();
+    _exit(0);
+  }
+  EXPECT_NE(read_proc_file(child, "stat"), "");
+  const int fd = open(("/proc/" + std::to_string(child) + "/cmdline").c_str(), O_RDONLY | O_CLOEXEC);
+  ASSERT_GE(fd, 0);
+  kill(child, SIGKILL);
+  waitpid(child, nullptr, 0);
+  EXPECT_EQ(read_until_error(fd), "");
+  close(fd);
+  EXPECT_EQ(read_proc_file(child, "cmdline"), "");
+  EXPECT_EQ(read_proc_file(child, "stat"), "");
 }
 
 }  // namespace

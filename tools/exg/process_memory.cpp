@@ -1,20 +1,16 @@
 #include "tools/exg/process_memory.hpp"
 
 #include <filesystem>
-#include <fstream>
 #include <sstream>
+
+#include "runtime/launch/proc_file.hpp"
 
 namespace exg::cli {
 
 namespace {
 
-std::string read_all(const std::string& path) {
-  std::ifstream in(path);
-  return {(std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()};
-}
-
 std::string name_of(pid_t pid) {
-  std::string cmd = read_all("/proc/" + std::to_string(pid) + "/cmdline");
+  std::string cmd = launch::read_proc_file(pid, "cmdline");
   std::vector<std::string> argv;
   std::istringstream parts(cmd);
   for (std::string a; std::getline(parts, a, '\0');) argv.push_back(a);
@@ -27,7 +23,7 @@ std::string name_of(pid_t pid) {
 }
 
 long rss_kib(pid_t pid) {
-  std::istringstream status(read_all("/proc/" + std::to_string(pid) + "/status"));
+  std::istringstream status(launch::read_proc_file(pid, "status"));
   for (std::string line; std::getline(status, line);)
     if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
   return -1;
@@ -37,9 +33,12 @@ void collect(pid_t pid, std::vector<ProcessMemory>& out) {
   const long rss = rss_kib(pid);
   if (rss < 0) return;  // gone
   out.push_back({pid, name_of(pid), rss});
+  // Not a range-for: its increment throws if the process ends mid-listing.
   std::error_code ec;
-  for (const auto& task : std::filesystem::directory_iterator("/proc/" + std::to_string(pid) + "/task", ec)) {
-    std::istringstream children(read_all(task.path() / "children"));
+  for (std::filesystem::directory_iterator task("/proc/" + std::to_string(pid) + "/task", ec), end; !ec && task != end;
+       task.increment(ec)) {
+    std::istringstream children(
+        launch::read_proc_file(pid, "task/" + task->path().filename().string() + "/children"));
     for (pid_t child; children >> child;) collect(child, out);
   }
 }
