@@ -39,7 +39,7 @@ std::string text_of(const std::string& path) {
 TEST(BagReplay, PerceptionAloneRepliesToARecordedEpisodeAsItDidInIt) {
   const std::string dir = std::filesystem::temp_directory_path() / ("exg_bag_replay_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
-  const std::string domain = std::getenv("EXG_DOMAIN") ? std::getenv("EXG_DOMAIN") : "0";
+  const std::string domain = std::to_string(exg::testing::test_domain());
 
   // One whole episode, recorded: reposer_mpc pushes seed 5's box and grasps it.
   const auto [rc, out] = run_exg("eval --episodes 1 --seed 5 --reposer mpc --domain-base " + domain + " --record " +

@@ -28,6 +28,16 @@ std::size_t messages_in(const std::string& file) {
   return n;
 }
 
+// What a running recorder has written so far: 0 also in the moment between its
+// creating the file and writing MCAP's header, which the reader refuses.
+std::size_t messages_so_far(const std::string& file) {
+  try {
+    return messages_in(file);
+  } catch (const std::runtime_error&) {
+    return 0;
+  }
+}
+
 class Bag : public ::testing::Test {
  protected:
   exg::testing::Launch launch_{std::string(EXG_SOURCE_DIR) + "/bringup/talker_demo.yaml", {"rate_hz:=20"}};
@@ -94,7 +104,7 @@ TEST_F(Bag, ARecorderKilledWithSigkillLeavesAFileThatReadsToItsLastChunk) {
   exg::testing::Background recorder({"bag", "record", "exg/chatter", "-o", file}, dir_ + "/record.log");
   ASSERT_TRUE(recorder.started());
   // A chunk is written at least every second; wait for a few of them to be on disk.
-  ASSERT_TRUE(eventually([&] { return std::filesystem::exists(file) && messages_in(file) >= 30; }, 30s));
+  ASSERT_TRUE(eventually([&] { return messages_so_far(file) >= 30; }, 30s));
   recorder.signal_and_wait(SIGKILL);
 
   const std::size_t ours = messages_in(file);
@@ -125,7 +135,7 @@ TEST_F(Bag, APlayedRecordingEchoesItsMessagesInOrder) {
   ASSERT_GE(recorded["count"].get<int>(), 15) << out;
 
   // Played onto a domain of its own, where no talker runs.
-  const std::string domain = std::getenv("EXG_DOMAIN") ? std::getenv("EXG_DOMAIN") : "0";
+  const std::string domain = std::to_string(exg::testing::test_domain());
   setenv("EXG_DOMAIN", std::to_string(std::stoi(domain) + 70).c_str(), 1);
   struct RestoreDomain {
     std::string domain;

@@ -115,7 +115,7 @@ TEST(Bridge, AFoxgloveClientSeesEveryTopicTheSceneAndWhatASlowOneLost) {
   exg::dds::Participant pp("bridge_test");
   SceneSource scene(pp);
 
-  const int port = 20000 + std::atoi(std::getenv("EXG_DOMAIN"));
+  const int port = 20000 + exg::testing::test_domain();
   const std::string log = temp("view.log");
   auto view = std::make_unique<Background>(std::vector<std::string>{"view", "--port", std::to_string(port)}, log);
   ASSERT_TRUE(eventually([&] { return text_of(log).find("Foxglove bridge on ws://") != std::string::npos; }, 60s))

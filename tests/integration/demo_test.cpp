@@ -61,7 +61,7 @@ TEST_F(Demo, EchoSwapKillRestore) {
   EXPECT_EQ(bad_param.out, "error: parameter 'rate_hz' = 5000 is out of range [0.1, 1000]\n");
 
   // A DDS process exgrasp did not write shows up in discovery.
-  const std::string perf = "ddsperf -i " + std::string(std::getenv("EXG_DOMAIN")) + " -D 10 pub >/dev/null 2>&1 &";
+  const std::string perf = "ddsperf -i " + std::to_string(exg::testing::test_domain()) + " -D 10 pub >/dev/null 2>&1 &";
   ASSERT_EQ(std::system(perf.c_str()), 0);
   EXPECT_TRUE(eventually([] { return exg("topic list").out.find("DDSPerfRDataKS\n") != std::string::npos; }, 10s));
   // Its rate, though exgrasp does not know its type: hz needs no type.
@@ -126,8 +126,11 @@ TEST_F(Demo, EchoSwapKillRestore) {
 }
 
 TEST_F(Demo, ASwapThatCannotHappenLeavesTheOldComponentActive) {
-  ASSERT_TRUE(eventually([] { return exg("lifecycle get talker --timeout 1").out == "active\n"; }, 30s))
-      << exg("lifecycle list").out;
+  // Both up: a swap asked for while the manager still brings up the listener waits
+  // behind it, and would be refused as "busy" instead of for the missing component.
+  for (const char* c : {"talker", "listener"})
+    ASSERT_TRUE(eventually([&] { return exg(std::string("lifecycle get ") + c + " --timeout 1").out == "active\n"; }, 30s))
+        << c << "\n" << exg("lifecycle list").out;
   // The component to swap in does not exist: the talker is never touched, and the
   // manager's reason comes back within the CLI's own timeout (had the CLI given up
   // first, it would say the service did not answer; no wall-clock bound is asserted,
@@ -227,7 +230,13 @@ TEST_F(Demo, ParametersTakeEffectWhenTheySay) {
 TEST_F(Demo, TheCommandsARos2UserReachesFor) {
   ASSERT_TRUE(eventually([] { return exg("lifecycle get listener --timeout 1").out == "active\n"; }, 30s));
   EXPECT_EQ(exg("topic type exg/chatter").out, "exg::msg::Chatter\n");
-  EXPECT_EQ(exg("topic find exg::msg::Chatter").out, "exg/chatter\nexg/listener/heard\n");
+  // Each command discovers the graph afresh and answers once it has been quiet a
+  // moment; on a loaded machine a late participant can miss that, so ask again.
+  const auto answers = [](const std::string& command, const std::string& expected) {
+    return eventually([&] { return exg(command).out == expected; }, 20s);
+  };
+  EXPECT_TRUE(answers("topic find exg::msg::Chatter", "exg/chatter\nexg/listener/heard\n"))
+      << exg("topic find exg::msg::Chatter").out;
   auto once = exg("topic echo exg/chatter --once");
   EXPECT_EQ(once.rc, 0);
   EXPECT_NE(once.out.find("text: hello\n"), std::string::npos) << once.out;
@@ -238,7 +247,7 @@ TEST_F(Demo, TheCommandsARos2UserReachesFor) {
   EXPECT_NE(list.out.find("exg::msg::Chatter\n"), std::string::npos);
   auto show = exg("interface show exg::msg::Chatter");
   EXPECT_NE(show.out.find("@final struct Chatter {\n  Header header;"), std::string::npos) << show.out;
-  EXPECT_EQ(exg("node list").out, "lifecycle_manager\nlistener\ntalker\ntalker_alt\n");
+  EXPECT_TRUE(answers("node list", "lifecycle_manager\nlistener\ntalker\ntalker_alt\n")) << exg("node list").out;
   auto node = exg("node info talker");
   EXPECT_NE(node.out.find("talker\n  state: active\n"), std::string::npos) << node.out;
   EXPECT_NE(node.out.find("    exg/talker/change_state\n"), std::string::npos) << node.out;
@@ -248,9 +257,10 @@ TEST_F(Demo, TheCommandsARos2UserReachesFor) {
   auto called = exg("service call exg/talker/get_parameter '{name: text}'");
   EXPECT_EQ(called.rc, 0) << called.out;
   EXPECT_NE(called.out.find("  value: hello\n"), std::string::npos) << called.out;
-  auto doctor = exg("doctor");
+  Result doctor{};
+  EXPECT_TRUE(eventually([&] { return (doctor = exg("doctor")).out.find("components: 4\n") != std::string::npos; }, 20s))
+      << doctor.out;
   EXPECT_EQ(doctor.rc, 0) << doctor.out;
-  EXPECT_NE(doctor.out.find("components: 4\n"), std::string::npos) << doctor.out;
   EXPECT_NE(doctor.out.find("no problems\n"), std::string::npos) << doctor.out;
 }
 

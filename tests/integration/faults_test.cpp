@@ -43,7 +43,7 @@ std::string temp(const std::string& name) {
   return std::filesystem::temp_directory_path() / ("exg_faults_" + std::to_string(getpid()) + "_" + name);
 }
 
-std::string domain_base() { return std::to_string(std::atoi(std::getenv("EXG_DOMAIN")) + 60); }
+std::string domain_base() { return std::to_string(exg::testing::test_domain() + 60); }
 
 // Background `exg eval` of `episodes` episodes into a fresh results file.
 struct EvalRun {

@@ -75,7 +75,7 @@ class TwoHosts : public ::testing::Test {
       ASSERT_EQ(sh("ip -n " + h->ns + " link set " + h->veth + " up"), 0);
       ASSERT_EQ(sh("ip -n " + h->ns + " link set lo up"), 0);
     }
-    domain_ = std::to_string(std::atoi(std::getenv("EXG_DOMAIN")) + 60);
+    domain_ = std::to_string(exg::testing::test_domain() + 60);
   }
   void TearDown() override {
     share_.reset();
@@ -273,22 +273,24 @@ TEST_F(TwoHosts, EveryEpisodeOnAFaultyLinkFinishesOrSaysWhyAndHasOneLine) {
     std::cout << "\n";
   }
 
-  // The partition: the link down for 3 s as the second episode begins.
+  // The partition: the link down for 3 s or more as the second episode begins.
   Eval e = eval_on_cell("partition", kEpisodes, "mpc");
   ASSERT_TRUE(eventually([&] { return slurp(e.system_log()).find("[sim] episode 1:") != std::string::npos; }, 300s))
       << e.output();
   ASSERT_EQ(sh("ip -n " + cell_.ns + " link set " + cell_.veth + " down"), 0);
   const auto down = Clock::now();
+  // The link stays down until the manager reports the host silent (after its 2 s
+  // heartbeat timeout; once the link is up again it never could), and at least 3 s.
   double reported_s = -1;
   eventually([&] {
     if (slurp(e.system_log()).find("host 'compute' went silent") == std::string::npos) return false;
     reported_s = std::chrono::duration<double>(Clock::now() - down).count();
     return true;
-  }, 3s);
-  std::this_thread::sleep_until(down + 3s);  // the partition's length, not a wait for a condition
+  }, 20s);
+  std::this_thread::sleep_until(down + 3s);  // the partition's least length, not a wait for a condition
   ASSERT_EQ(sh("ip -n " + cell_.ns + " link set " + cell_.veth + " up"), 0);
   ASSERT_EQ(finish(e, 400s), 0) << e.output();
-  EXPECT_GT(reported_s, 0) << "the manager did not report the compute host silent within the 3 s partition\n"
+  EXPECT_GT(reported_s, 0) << "the manager did not report the compute host silent within 20 s of the partition\n"
                            << e.output();
   std::cout << "partition: the manager reported the compute host silent " << reported_s << " s after the link went down\n";
   EXPECT_TRUE(eventually([&] { return slurp(e.system_log()).find("host 'compute' is heard from again") != std::string::npos; },

@@ -441,7 +441,7 @@ void run_job(int job, const std::vector<uint64_t>& seeds, const EvalOptions& o, 
     const json record{{"provenance", provenance(pp, o)}};
     std::lock_guard lock(out_mutex);
     if (!provenance_written.exchange(true)) {
-      out << record.dump() << "\n";
+      out << record.dump() + "\n";
       out.flush();
     }
   }
@@ -500,7 +500,7 @@ void run_job(int job, const std::vector<uint64_t>& seeds, const EvalOptions& o, 
     for (auto& i : lost_executive) line["interruptions"].push_back(i);
     {
       std::lock_guard lock(out_mutex);
-      out << line.dump() << "\n";
+      out << line.dump() + "\n";  // one write: a kill cannot leave a line without its end
       out.flush();
     }
     std::lock_guard lock(tally.mutex);
