@@ -52,6 +52,11 @@ bool Recorder::matched() const { return tap_.matched(); }
 
 std::vector<std::string> Recorder::recording() const { return tap_.topics(); }
 
+uint32_t Recorder::messages_on(const std::string& topic) const {
+  const auto channel = channels_.find(topic);
+  return channel == channels_.end() ? 0 : channel->second.sequence;
+}
+
 std::vector<std::string> Recorder::missing() const {
   std::vector<std::string> out;
   for (const auto& t : options_.topics)
@@ -69,11 +74,22 @@ BackgroundRecording::BackgroundRecording(dds::Participant& participant, const st
   thread_ = std::thread([this] {
     try {
       while (!stop_) recorder_.spin_once(std::chrono::milliseconds(50));
+      const auto last_deadline = std::chrono::steady_clock::now() + last_limit_;
+      while (!last_topic_.empty() && recorder_.messages_on(last_topic_) == 0 && std::chrono::steady_clock::now() < last_deadline)
+        recorder_.spin_once(std::chrono::milliseconds(20));
       recorder_.spin_once(std::chrono::milliseconds(0));  // what arrived as it was told to stop
     } catch (const std::exception& e) {
       error_ = e.what();
     }
   });
+}
+
+std::string BackgroundRecording::finish_after(const std::string& last_topic, std::chrono::milliseconds limit) {
+  if (!finished_ && !stop_) {
+    last_topic_ = last_topic;
+    last_limit_ = limit;
+  }
+  return finish();
 }
 
 std::string BackgroundRecording::finish() {

@@ -50,6 +50,8 @@ class Recorder {
   // Topics being recorded, and requested topics not seen yet.
   std::vector<std::string> recording() const;
   std::vector<std::string> missing() const;
+  // Messages written on `topic` so far.
+  uint32_t messages_on(const std::string& topic) const;
 
  private:
   struct Channel {
@@ -83,11 +85,16 @@ class BackgroundRecording {
   // Stops recording and closes the file; why it failed ("" when it did not: a full
   // disk, say, ends the recording, never the caller). Later calls return the same.
   std::string finish();
+  // The same, once a message on `last_topic` is in or `limit` has passed: a reply
+  // the caller has had reaches this recording's own participant a moment later.
+  std::string finish_after(const std::string& last_topic, std::chrono::milliseconds limit);
 
  private:
   McapWriter file_;
   Recorder recorder_;
   std::atomic<bool> stop_{false};
+  std::string last_topic_;                  // set before stop_, read by the thread after
+  std::chrono::milliseconds last_limit_{0};
   std::string error_;  // written by the thread until it is joined
   bool finished_ = false;
   std::thread thread_;

@@ -409,7 +409,8 @@ void run_job(int job, const std::vector<uint64_t>& seeds, const EvalOptions& o, 
     }
   } stop_system{launcher};
 
-  dds::Client<msg::RunEpisodeRequest, msg::RunEpisodeReply> run(pp, "exg/executive/run_episode");
+  const std::string run_service = "exg/executive/run_episode";
+  dds::Client<msg::RunEpisodeRequest, msg::RunEpisodeReply> run(pp, run_service);
   TruthLog truth(pp);
   // The executive retries what other lost components interrupt; its own loss is ours
   // to see: a loss of it since `executive_losses` means the system is not whole.
@@ -489,7 +490,9 @@ void run_job(int job, const std::vector<uint64_t>& seeds, const EvalOptions& o, 
         truth.of(seed, rep.result.sim_end, started ? seconds(10) : milliseconds(500), incomplete);
     results::HoldVerdict hold = results::judge_hold(seen);
     if (!incomplete.empty()) hold = {false, 0, hold.max_height_m, "the ground truth is incomplete: " + incomplete};
-    const std::string recording_error = recording ? recording->finish() : "";  // closes the file
+    // Closes the file once the reply we have is in it too (it comes to the recorder's
+    // participant a moment later; up to 2 s, as an episode cut short has none).
+    const std::string recording_error = recording ? recording->finish_after(run_service + "/reply", seconds(2)) : "";
     recording.reset();
     const bool success = rep.result.certification == msg::Certification::UNGRASPABLE && hold.held &&
                          rep.result.failure_reason.empty();
