@@ -107,12 +107,12 @@ exg_add_test(reposer_contract_test SOURCES components/reposing/reposer_contract_
 exg_add_test(facts_test SOURCES facts/facts_test.cpp LIBS exg_reposer_learned_lib exg_sim_lib exg_episode_machine_lib)
 exg_add_test(episode_machine_test SOURCES components/executive/episode_machine_test.cpp LIBS exg_episode_machine_lib)
 exg_add_test(mcap_test SOURCES runtime/mcap_test.cpp LIBS exg_mcap)
-exg_add_test(bag_test SOURCES integration/bag_test.cpp LIBS exg_mcap nlohmann_json::nlohmann_json TIMEOUT 300)
-exg_add_test(bag_replay_test SOURCES integration/bag_replay_test.cpp LIBS exg_mcap nlohmann_json::nlohmann_json TIMEOUT 300)
+exg_add_test(bag_test SOURCES integration/bag_test.cpp LIBS exg_mcap exg_dds nlohmann_json::nlohmann_json TIMEOUT 300)
+exg_add_test(bag_replay_test SOURCES integration/bag_replay_test.cpp LIBS exg_mcap exg_dds nlohmann_json::nlohmann_json TIMEOUT 300)
 exg_add_test(bridge_test SOURCES integration/bridge_test.cpp LIBS exg_dds nlohmann_json::nlohmann_json TIMEOUT 300)
 add_dependencies(bridge_test exg exg_container exg_demo exg_foxglove_bridge)
 # Two hosts as network namespaces (root; skipped otherwise), faults on their link.
-exg_add_test(two_hosts_test SOURCES integration/two_hosts_test.cpp LIBS exg_results_lib nlohmann_json::nlohmann_json TIMEOUT 1500)
+exg_add_test(two_hosts_test SOURCES integration/two_hosts_test.cpp LIBS exg_dds exg_results_lib nlohmann_json::nlohmann_json TIMEOUT 1500)
 set_tests_properties(two_hosts_test PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")  # shown as skipped, not passed
 add_dependencies(two_hosts_test exg exg_container exg_sim exg_perception exg_grasping exg_pose_reasoner exg_motion
   exg_reposer_mpc exg_executive exg_lifecycle_manager)

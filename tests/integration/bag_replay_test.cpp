@@ -11,6 +11,7 @@
 #include <sys/wait.h>
 
 #include "runtime/bag/mcap_reader.hpp"
+#include "runtime/dds/participant.hpp"
 #include "tests/integration/exg_cli.hpp"
 #include "tests/integration/foxglove_readers.hpp"
 
@@ -39,7 +40,7 @@ std::string text_of(const std::string& path) {
 TEST(BagReplay, PerceptionAloneRepliesToARecordedEpisodeAsItDidInIt) {
   const std::string dir = std::filesystem::temp_directory_path() / ("exg_bag_replay_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
-  const std::string domain = std::to_string(exg::testing::test_domain());
+  const std::string domain = std::to_string(exg::dds::Participant::domain_from_env());
 
   // One whole episode, recorded: reposer_mpc pushes seed 5's box and grasps it.
   const auto [rc, out] = run_exg("eval --episodes 1 --seed 5 --reposer mpc --domain-base " + domain + " --record " +

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "runtime/bag/mcap_reader.hpp"
+#include "runtime/dds/participant.hpp"
 #include "tests/integration/exg_cli.hpp"
 #include "tests/integration/foxglove_readers.hpp"
 
@@ -135,7 +136,7 @@ TEST_F(Bag, APlayedRecordingEchoesItsMessagesInOrder) {
   ASSERT_GE(recorded["count"].get<int>(), 15) << out;
 
   // Played onto a domain of its own, where no talker runs.
-  const std::string domain = std::to_string(exg::testing::test_domain());
+  const std::string domain = std::to_string(exg::dds::Participant::domain_from_env());
   setenv("EXG_DOMAIN", std::to_string(std::stoi(domain) + 70).c_str(), 1);
   struct RestoreDomain {
     std::string domain;

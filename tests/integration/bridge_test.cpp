@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "exg/msg/types.hpp"
+#include "runtime/dds/participant.hpp"
 #include "runtime/dds/writer.hpp"
 #include "tests/integration/exg_cli.hpp"
 #include "tests/integration/foxglove_readers.hpp"
@@ -115,7 +116,7 @@ TEST(Bridge, AFoxgloveClientSeesEveryTopicTheSceneAndWhatASlowOneLost) {
   exg::dds::Participant pp("bridge_test");
   SceneSource scene(pp);
 
-  const int port = 20000 + exg::testing::test_domain();
+  const int port = 20000 + exg::dds::Participant::domain_from_env();
   const std::string log = temp("view.log");
   auto view = std::make_unique<Background>(std::vector<std::string>{"view", "--port", std::to_string(port)}, log);
   ASSERT_TRUE(eventually([&] { return text_of(log).find("Foxglove bridge on ws://") != std::string::npos; }, 60s))

@@ -12,6 +12,7 @@
 #include <spawn.h>
 #include <sys/wait.h>
 
+#include "runtime/dds/participant.hpp"
 #include "runtime/dds/reader.hpp"
 #include "tests/integration/exg_cli.hpp"
 
@@ -61,7 +62,7 @@ TEST_F(Demo, EchoSwapKillRestore) {
   EXPECT_EQ(bad_param.out, "error: parameter 'rate_hz' = 5000 is out of range [0.1, 1000]\n");
 
   // A DDS process exgrasp did not write shows up in discovery.
-  const std::string perf = "ddsperf -i " + std::to_string(exg::testing::test_domain()) + " -D 10 pub >/dev/null 2>&1 &";
+  const std::string perf = "ddsperf -i " + std::to_string(exg::dds::Participant::domain_from_env()) + " -D 10 pub >/dev/null 2>&1 &";
   ASSERT_EQ(std::system(perf.c_str()), 0);
   EXPECT_TRUE(eventually([] { return exg("topic list").out.find("DDSPerfRDataKS\n") != std::string::npos; }, 10s));
   // Its rate, though exgrasp does not know its type: hz needs no type.

@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "runtime/dds/participant.hpp"
 #include "runtime/dds/writer.hpp"
 #include "tests/integration/exg_cli.hpp"
 
@@ -33,7 +34,7 @@ std::vector<nlohmann::json> lines(const std::string& path) {
 TEST(Eval, ResultLinesAndResume) {
   const std::string out = std::filesystem::temp_directory_path() / ("exg_eval_" + std::to_string(getpid()) + ".jsonl");
   std::filesystem::remove(out);
-  const std::string base = " --domain-base " + std::to_string(exg::testing::test_domain() + 50);
+  const std::string base = " --domain-base " + std::to_string(exg::dds::Participant::domain_from_env() + 50);
   auto [rc, text] = exg("eval --episodes 2 --seed 10 --jobs 2 --out " + out + base);
   ASSERT_EQ(rc, 0) << text;
   EXPECT_NE(text.find("grasp success: 0/2"), std::string::npos) << text;
@@ -106,7 +107,7 @@ TEST(Eval, ResultLinesAndResume) {
 // A seed's line is a function of the seed and the code: re-posing episodes of
 // reposer_mpc give the same lines, timing aside, with one job and with two.
 TEST(Eval, TheSameSeedGivesTheSameLineWithAnyJobs) {
-  const std::string base = " --domain-base " + std::to_string(exg::testing::test_domain() + 70);
+  const std::string base = " --domain-base " + std::to_string(exg::dds::Participant::domain_from_env() + 70);
   std::string html;  // the one-job run's report
   auto run = [&](int jobs) {
     const std::string out =
@@ -184,7 +185,7 @@ TEST(Eval, RefusesABusyDomainAndLeavesNoEmptyResultsFile) {
   });
   const std::string out = std::filesystem::temp_directory_path() / ("exg_busy_" + std::to_string(getpid()) + ".jsonl");
   std::filesystem::remove(out);
-  const auto [rc, text] = exg("eval --episodes 1 --reposer none --out " + out + " --domain-base " + std::to_string(exg::testing::test_domain()));
+  const auto [rc, text] = exg("eval --episodes 1 --reposer none --out " + out + " --domain-base " + std::to_string(exg::dds::Participant::domain_from_env()));
   stop = true;
   beating.join();
   EXPECT_NE(rc, 0) << text;

@@ -3,7 +3,6 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
-#include <cstdlib>
 #include <fcntl.h>
 #include <filesystem>
 #include <fstream>
@@ -19,13 +18,6 @@
 #include "tests/support/wait.hpp"
 
 namespace exg::testing {
-
-// The DDS domain ctest gave this test (EXG_DOMAIN, each test its own), so that tests
-// run side by side do not hear each other; 0 for a test binary run by hand.
-inline int test_domain() {
-  const char* domain = std::getenv("EXG_DOMAIN");
-  return domain ? std::atoi(domain) : 0;
-}
 
 // `exg ARGS` with stderr merged into stdout: the exit code and the output. `env`
 // (VAR=value ...) is added to this process's environment for it.

@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "exg/msg/types.hpp"
+#include "runtime/dds/participant.hpp"
 #include "runtime/dds/reader.hpp"
 #include "tests/integration/exg_cli.hpp"
 #include "tools/exg/results.hpp"
@@ -43,7 +44,7 @@ std::string temp(const std::string& name) {
   return std::filesystem::temp_directory_path() / ("exg_faults_" + std::to_string(getpid()) + "_" + name);
 }
 
-std::string domain_base() { return std::to_string(exg::testing::test_domain() + 60); }
+std::string domain_base() { return std::to_string(exg::dds::Participant::domain_from_env() + 60); }
 
 // Background `exg eval` of `episodes` episodes into a fresh results file.
 struct EvalRun {

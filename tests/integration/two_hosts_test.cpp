@@ -21,6 +21,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "runtime/dds/participant.hpp"
 #include "tests/integration/exg_cli.hpp"
 #include "tools/exg/results.hpp"
 
@@ -75,7 +76,7 @@ class TwoHosts : public ::testing::Test {
       ASSERT_EQ(sh("ip -n " + h->ns + " link set " + h->veth + " up"), 0);
       ASSERT_EQ(sh("ip -n " + h->ns + " link set lo up"), 0);
     }
-    domain_ = std::to_string(exg::testing::test_domain() + 60);
+    domain_ = std::to_string(exg::dds::Participant::domain_from_env() + 60);
   }
   void TearDown() override {
     share_.reset();
