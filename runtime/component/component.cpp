@@ -60,13 +60,13 @@ std::string Component::resolve(const std::string& topic) const {
 }
 
 void Component::serves(const std::string& service) {
-  interfaces_.subscribe.insert(resolve(service) + "/request");
-  interfaces_.publish.insert(resolve(service) + "/reply");
+  interfaces_.subscribe.insert(dds::request_topic(resolve(service)));
+  interfaces_.publish.insert(dds::reply_topic(resolve(service)));
 }
 
 void Component::calls(const std::string& service) {
-  interfaces_.publish.insert(resolve(service) + "/request");
-  interfaces_.subscribe.insert(resolve(service) + "/reply");
+  interfaces_.publish.insert(dds::request_topic(resolve(service)));
+  interfaces_.subscribe.insert(dds::reply_topic(resolve(service)));
 }
 
 const std::string& Component::declared(const std::set<std::string>& names, const std::string& topic,

@@ -140,8 +140,8 @@ class Component {
   std::unique_ptr<dds::Service<Req, Rep>> make_service(const std::string& name,
                                                        typename dds::Service<Req, Rep>::Handler h) {
     const std::string resolved = resolve(name);
-    declared(interfaces_.subscribe, resolved + "/request", "serves");
-    declared(interfaces_.publish, resolved + "/reply", "serves");
+    declared(interfaces_.subscribe, dds::request_topic(resolved), "serves");
+    declared(interfaces_.publish, dds::reply_topic(resolved), "serves");
     return std::make_unique<dds::Service<Req, Rep>>(*participant_, executor_, resolved, std::move(h));
   }
 

@@ -97,8 +97,9 @@ component::ComponentOptions options_for(const ComponentSpec& spec, std::shared_p
 component::Interfaces container_interfaces(const std::string& name) {
   component::Interfaces i;
   for (const char* service : {"load_component", "unload_component", "list_components"}) {
-    i.subscribe.insert("exg/" + name + "/" + service + "/request");
-    i.publish.insert("exg/" + name + "/" + service + "/reply");
+    const std::string topic = "exg/" + name + "/" + service;
+    i.subscribe.insert(dds::request_topic(topic));
+    i.publish.insert(dds::reply_topic(topic));
   }
   return i;
 }

@@ -26,6 +26,10 @@ class ServiceError : public std::runtime_error {
   Kind kind_;
 };
 
+// The two topics of the service NAME (one place for the suffixes every side uses).
+inline std::string request_topic(const std::string& service) { return service + "/request"; }
+inline std::string reply_topic(const std::string& service) { return service + "/reply"; }
+
 // Replies are kept (transient local, last 16) so a client whose reply reader the
 // server discovers a moment after the request still gets its answer.
 constexpr int kReplyHistory = 16;
@@ -39,8 +43,8 @@ class Service {
 
   Service(Participant& participant, Executor& executor, const std::string& name, Handler handler)
       : name_(name),
-        replies_(participant, name + "/reply", QosProfile::state, kReplyHistory),
-        requests_(participant, executor, name + "/request", QosProfile::command,
+        replies_(participant, reply_topic(name), QosProfile::state, kReplyHistory),
+        requests_(participant, executor, request_topic(name), QosProfile::command,
                   [this, h = std::move(handler)](const Req& req) { serve(req, h); }) {}
 
   const std::string& name() const { return name_; }
@@ -74,8 +78,8 @@ class Client {
   Client(Participant& participant, const std::string& name)
       : name_(name),
         client_id_(make_client_id()),
-        requests_(participant, name + "/request", QosProfile::command),
-        replies_(participant, name + "/reply", QosProfile::state, kReplyHistory) {
+        requests_(participant, request_topic(name), QosProfile::command),
+        replies_(participant, reply_topic(name), QosProfile::state, kReplyHistory) {
     waitset_ = check(dds_create_waitset(participant.handle()), "creating waitset");
     condition_ = check(dds_create_readcondition(replies_.handle(), DDS_ANY_STATE), "creating read condition");
     check(dds_waitset_attach(waitset_, condition_, 0), "attaching read condition");

@@ -492,7 +492,7 @@ void run_job(int job, const std::vector<uint64_t>& seeds, const EvalOptions& o, 
     if (!incomplete.empty()) hold = {false, 0, hold.max_height_m, "the ground truth is incomplete: " + incomplete};
     // Closes the file once the reply we have is in it too (it comes to the recorder's
     // participant a moment later; up to 2 s, as an episode cut short has none).
-    const std::string recording_error = recording ? recording->finish_after(run_service + "/reply", seconds(2)) : "";
+    const std::string recording_error = recording ? recording->finish_after(dds::reply_topic(run_service), seconds(2)) : "";
     recording.reset();
     const bool success = rep.result.certification == msg::Certification::UNGRASPABLE && hold.held &&
                          rep.result.failure_reason.empty();

@@ -8,6 +8,7 @@
 
 #include "runtime/dds/error.hpp"
 #include "runtime/dds/qos.hpp"
+#include "runtime/dds/service.hpp"
 #include "tools/exg/cli_common.hpp"
 
 namespace exg::cli {
@@ -36,7 +37,7 @@ std::map<std::string, ServiceInfo> services(const ServiceOptions& o) {
     auto& info = out[service];
     info.request_type = t.types.front();
     info.served = !t.readers.empty();
-    if (auto r = topics.find(service + "/reply"); r != topics.end() && !r->second.types.empty())
+    if (auto r = topics.find(dds::reply_topic(service)); r != topics.end() && !r->second.types.empty())
       info.reply_type = r->second.types.front();
   }
   return out;
@@ -76,9 +77,9 @@ void call(const ServiceOptions& o) {
   dds::Qos reply_qos(dds::QosProfile::state);
   dds_qset_history(reply_qos.get(), DDS_HISTORY_KEEP_LAST, 16);
   const dds_entity_t replies = dds::check(
-      dds_create_reader(pp.handle(), pp.topic(o.name + "/reply", rep_type->descriptor), reply_qos.get(), nullptr),
+      dds_create_reader(pp.handle(), pp.topic(dds::reply_topic(o.name), rep_type->descriptor), reply_qos.get(), nullptr),
       "creating reply reader");
-  const dds_entity_t requests = dds::check(dds_create_writer(pp.handle(), pp.topic(o.name + "/request", req_type->descriptor),
+  const dds_entity_t requests = dds::check(dds_create_writer(pp.handle(), pp.topic(dds::request_topic(o.name), req_type->descriptor),
                                                              dds::Qos(dds::QosProfile::command).get(), nullptr),
                                            "creating request writer");
   const auto deadline = steady_clock::now() + milliseconds(static_cast<int64_t>(o.timeout_s * 1000));
