@@ -50,3 +50,8 @@ add_executable(exg_bench_decision decision_bench.cpp)
 target_link_libraries(exg_bench_decision PRIVATE exg_reposer_guided_lib exg_component exg_pose_reasoner_lib exg_sim_lib exg_perception_lib
                       CLI11::CLI11 exg_bench_support)
 target_include_directories(exg_bench_decision PRIVATE ${PROJECT_SOURCE_DIR})
+
+# A diagnostic rather than a benchmark: one seed's pushes again, with contacts and torques.
+add_executable(exg_push_replay push_replay.cpp)
+target_link_libraries(exg_push_replay PRIVATE exg_sim_lib exg_planners CLI11::CLI11 nlohmann_json::nlohmann_json yaml-cpp exg_warnings)
+target_include_directories(exg_push_replay PRIVATE ${PROJECT_SOURCE_DIR})

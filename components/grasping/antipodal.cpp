@@ -92,6 +92,23 @@ std::vector<planners::PlacedShape> HandModel::at(const Eigen::Isometry3d& X_WT, 
   return out;
 }
 
+std::vector<planners::PlacedShape> HandModel::wrist_at(const Eigen::Isometry3d& X_WT) const {
+  robot_.set(planners::RobotModel::kHome, 0.0);
+  const Eigen::Isometry3d X_TR = robot_.tcp().inverse();
+  const int wrist = robot_.model()->body_parentid[mj_name2id(robot_.model(), mjOBJ_BODY, "hand")];
+  std::vector<planners::PlacedShape> out;
+  for (const auto& g : robot_.collision_geoms()) {
+    if (g.body != wrist) continue;
+    planners::PlacedShape s;
+    s.name = g.name;
+    s.type = g.type;
+    std::copy(g.size, g.size + 3, s.size);
+    s.pose = X_WT * X_TR * robot_.geom_pose(g.geom);
+    out.push_back(s);
+  }
+  return out;
+}
+
 AntipodalContacts antipodal_contacts(const std::vector<float>& xyz, const std::vector<float>& normals,
                                      const AntipodalParams& p) {
   if (xyz.size() != normals.size() || xyz.size() % 3 != 0)

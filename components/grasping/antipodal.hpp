@@ -23,6 +23,9 @@ class HandModel {
   explicit HandModel(planners::RobotModel& robot);
   // Shapes of the hand with its TCP at X_WT (in the world) and fingers `width` apart.
   std::vector<planners::PlacedShape> at(const Eigen::Isometry3d& X_WT, double width) const;
+  // The last arm link's shapes (link7, the flange the hand is bolted to) with the TCP at
+  // X_WT: rigid with the hand, and what a box tipped up tall against the fingers meets.
+  std::vector<planners::PlacedShape> wrist_at(const Eigen::Isometry3d& X_WT) const;
 
  private:
   planners::RobotModel& robot_;

@@ -83,7 +83,14 @@ InternalModel::InternalModel(const std::vector<StaticGeom>& statics, const std::
   const Eigen::Isometry3d down(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()));
   for (const auto& s : hand) write_geom(x, s.type, s.size, down * s.pose, physics.pad_friction, "condim=\"3\"");
   x << "</body>\n</worldbody>\n<actuator>\n";
-  for (const auto& j : slides) x << "<position joint=\"" << j[0] << "\" kp=\"" << stiffness_ << "\"/>\n";
+  for (int i = 0; i < 3; ++i) {
+    x << "<position joint=\"" << slides[i][0] << "\" kp=\"" << stiffness_ << "\"";
+    // Sideways only: the arm presses down far harder than its wrist pushes sideways.
+    if (i < 2 && physics.pusher_max_force_N > 0)
+      x << " forcelimited=\"true\" forcerange=\"" << -physics.pusher_max_force_N << ' ' << physics.pusher_max_force_N
+        << "\"";
+    x << "/>\n";
+  }
   x << "<position joint=\"hand_yaw\" kp=\"" << kYawStiffness << "\"/>\n</actuator>\n</mujoco>\n";
   const std::string xml = x.str();
 

@@ -27,6 +27,12 @@ struct NominalPhysics {
   // N/m of the servos that move the hand: the arm presses about this hard past a contact
   // (`exg_bench_reposer stiffness`: 48 N at 4 cm into a box held by a wall).
   double pusher_stiffness = 1200;
+  // N the servos push with at most across the world's x and y (0: no limit). The arm's
+  // wrist does not push harder sideways: joint 6's 12 N m at a lever of about 0.2 m to
+  // the pads stalls it at 40-60 N (bench/push_replay: every blocked push of seeds 0-39
+  // of the large boxes it replayed had joint 6 at its limit); an unlimited model hand
+  // stands boxes up that the arm only presses on.
+  double pusher_max_force_N = 0;
 };
 
 // One push in the HACMan action space, world frame: what every reposer proposes.
@@ -85,6 +91,8 @@ class InternalModel {
     // hand gave up on the way (RolloutOptions::give_up_*): the arm would report "blocked".
     bool push(const PushAction& action, const RolloutOptions& options);
     Eigen::Isometry3d box_pose() const;
+    // The normal forces of every contact the hand is in, as the sim's robot_contact_force.
+    double hand_contact_force() const;
     // The most contacts any step since this data was made had (kMaxContacts at most),
     // and the most of its stack a step used (kStack at most: more stops the process).
     int most_contacts() const;
@@ -101,7 +109,6 @@ class InternalModel {
     // Moves the target in a straight line to `tcp` at the push speed, stepping physics.
     // With `guarded`, stops early and returns false where the arm would give up.
     bool run_to(const Eigen::Vector3d& tcp, double yaw, const RolloutOptions& o, bool guarded = false);
-    double hand_contact_force() const;
     void step(const RolloutOptions& o);
     const InternalModel& model_;
     mjData* d_;

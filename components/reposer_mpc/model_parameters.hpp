@@ -20,7 +20,7 @@ inline const std::vector<const char*>& live_model_parameters() {
                                               "blocked_penalty_m", "max_push_force_N", "give_up_lag_m",
                                               "robust_candidates", "robust_quantile", "belief_sigma_m",
                                               "belief_share", "max_reach_checks", "skip_unmoved_repeat",
-                                              "rollout_speedup", "two_push_rollouts"};
+                                              "rollout_speedup", "two_push_rollouts", "model_wrist"};
   return names;
 }
 
@@ -43,6 +43,9 @@ inline void declare_model_parameters(component::Parameters& p, const ModelDefaul
   p.declare("density", 110.0, "nominal box density of the model (kg/m^3)", 1.0, 10000.0);
   p.declare("friction", 0.55, "nominal table and bin friction of the model", 0.0, 3.0);
   p.declare("timestep_s", 0.002, "physics step of the model", 0.0005, 0.01);
+  p.declare("pusher_max_force_N", 45.0,
+            "most force the model's hand pushes with sideways, as the arm's wrist torque allows (0: no limit)", 0.0,
+            1000.0);
   p.declare("rollout_speedup", defaults.rollout_speedup,
             "the model's hand pushes this many times faster than the executive will (1: as executed)", 1.0, 8.0);
   p.declare("graspable_bonus_m", 0.25,
@@ -73,6 +76,8 @@ inline void declare_model_parameters(component::Parameters& p, const ModelDefaul
   // step); reposer_guided's critic sees the same box and ranks the same push again.
   p.declare("skip_unmoved_repeat", defaults.skip_unmoved_repeat,
             "do not propose again a push that left the box where it was (under 5 mm of goal flow) until the box moves");
+  p.declare("model_wrist", true,
+            "the model's hand carries the arm's last link (link7) above it, which a box tipped up tall meets");
   p.declare("two_push_rollouts", defaults.two_push_rollouts,
             "two-push sequences searched once a step got the box no nearer the goal, where the decided push would "
             "not either and leaves it ungraspable (0: none)",
@@ -88,6 +93,7 @@ inline std::unique_ptr<MpcReposer> make_mpc_reposer(const component::Parameters&
   physics.pad_friction = gripper.pad_friction;
   physics.density = p.get<double>("density");
   physics.friction = p.get<double>("friction");
+  physics.pusher_max_force_N = p.get<double>("pusher_max_force_N");
   auto r = std::make_unique<MpcReposer>(p.get<std::string>("scene"), physics, gripper);
   const auto frictions = p.get<std::vector<double>>("ensemble_frictions");
   const auto densities = p.get<std::vector<double>>("ensemble_densities");
@@ -123,6 +129,7 @@ inline void apply_model_parameters(const component::Parameters& p, MpcReposer& r
   r.belief_share = p.get<double>("belief_share");
   r.skip_unmoved_repeat = p.get<bool>("skip_unmoved_repeat");
   r.two_push_rollouts = p.get<int>("two_push_rollouts");
+  r.model_wrist = p.get<bool>("model_wrist");
 }
 
 }  // namespace exg::reposer_mpc

@@ -43,7 +43,10 @@ MpcReposer::MpcReposer(const std::string& scene_xml, const NominalPhysics& physi
       models_(gripper, scene_xml),
       grasp_sampler_{.gripper = gripper},
       grasp_models_(gripper, scene_xml, static_cast<int>(std::thread::hardware_concurrency())),
-      hand_(models_.hand.at(Eigen::Isometry3d::Identity(), 0.0)) {}
+      hand_(models_.hand.at(Eigen::Isometry3d::Identity(), 0.0)),
+      hand_and_wrist_(hand_) {
+  for (auto& s : models_.hand.wrist_at(Eigen::Isometry3d::Identity())) hand_and_wrist_.push_back(std::move(s));
+}
 
 reposing::ReposeProposal MpcReposer::propose(const reposing::ReposeProblem& problem) {
   reposing::require_valid(problem);
@@ -54,8 +57,9 @@ reposing::ReposeProposal MpcReposer::propose(const reposing::ReposeProblem& prob
   p.rollout.speed_mps = problem.push_speed_mps * rollout_speedup;  // 1: the push as the executive will carry it out
   const ObjectView view{problem.X_WB, problem.box_size, problem.surface, problem.surface_normals, problem.floor_z};
   std::vector<std::unique_ptr<InternalModel>> ensemble;
-  ensemble.push_back(std::make_unique<InternalModel>(statics_, hand_, view.size, physics_, timestep_s));
-  for (const auto& v : variants) ensemble.push_back(std::make_unique<InternalModel>(statics_, hand_, view.size, v, timestep_s));
+  const auto& hand = model_wrist ? hand_and_wrist_ : hand_;
+  ensemble.push_back(std::make_unique<InternalModel>(statics_, hand, view.size, physics_, timestep_s));
+  for (const auto& v : variants) ensemble.push_back(std::make_unique<InternalModel>(statics_, hand, view.size, v, timestep_s));
   std::vector<const InternalModel*> all;
   for (const auto& m : ensemble) all.push_back(m.get());
   std::vector<const InternalModel*> models = all;

@@ -77,6 +77,10 @@ class MpcReposer : public reposing::Reposer {
   // the box moves. The observation, and so the best push, would be the same, and the
   // episode would spend its steps on them.
   bool skip_unmoved_repeat = false;
+  // The model's hand carries link7, the last arm link, rigid above it: a box of 0.2-0.3 m
+  // tipped up against the fingers swings its top edge into the wrist, and the arm stalls
+  // there, where a hand alone would have stood the box up.
+  bool model_wrist = true;
 
   reposing::ReposeProposal propose(const reposing::ReposeProblem& problem) override;
 
@@ -87,6 +91,7 @@ class MpcReposer : public reposing::Reposer {
   grasping::AntipodalParams grasp_sampler_;  // of the graspable check: the gripper's stroke and pads
   GraspModelsPool grasp_models_;  // the grasp check's own, one per core: it moves their object
   std::vector<planners::PlacedShape> hand_;
+  std::vector<planners::PlacedShape> hand_and_wrist_;  // hand_ and link7 (model_wrist)
   // The belief, and the last push with the box it was chosen for (the step it was
   // chosen at). A reposer swapped in or restarted mid-episode starts from all models
   // alike and remembers no push.

@@ -100,5 +100,26 @@ TEST(Antipodal, MaxGraspsKeepsTheBestOnes) {
   for (std::size_t i = 0; i < few.size(); ++i) EXPECT_EQ(few[i].score, all[i].score) << i;
 }
 
+// reposer_mpc's model hand carries the wrist: wherever the arm is, wrist_at(the TCP)
+// puts link7's shapes where the robot has them, above the hand.
+TEST(HandModel, TheWristRidesWithTheTcpWhereverTheArmIs) {
+  Scene s;
+  const planners::Joints q{0.3, 0.2, -0.1, -2.1, 0.2, 2.3, 0.1};
+  s.robot.set(q);
+  const Eigen::Isometry3d tcp = s.robot.tcp();
+  const auto wrist = s.hand.wrist_at(tcp);
+  ASSERT_EQ(wrist.size(), 1u);
+  EXPECT_EQ(wrist[0].name, "link7_col");
+  s.robot.set(q);  // wrist_at poses the robot at home to measure
+  for (const auto& g : s.robot.collision_geoms()) {
+    if (g.name != wrist[0].name) continue;
+    EXPECT_LT((s.robot.geom_pose(g.geom).translation() - wrist[0].pose.translation()).norm(), 1e-9);
+    EXPECT_LT((s.robot.geom_pose(g.geom).linear() - wrist[0].pose.linear()).norm(), 1e-9);
+  }
+  // Above the fingers: 0.13-0.23 m up the hand's axis from the TCP.
+  const double up = (tcp.inverse() * wrist[0].pose).translation().z();
+  EXPECT_LT(up, -0.12) << "the TCP's z points out of the fingers";
+}
+
 }  // namespace
 }  // namespace exg::grasping

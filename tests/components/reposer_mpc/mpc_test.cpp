@@ -108,6 +108,37 @@ TEST(InternalModel, TheHandGivesUpOnABoxHeldByAWallAsTheArmDoes) {
   EXPECT_GT(d.box_pose().translation().x() - before.x(), 0.04);
 }
 
+// The arm's wrist stalls at 40-60 N sideways (joint 6 at its torque limit): a model hand
+// held to pusher_max_force_N presses a box into a wall no harder than that, where an
+// unlimited one presses ever harder as it falls behind.
+TEST(InternalModel, TheHandPushesSidewaysNoHarderThanItsLimit) {
+  auto& f = fixture();
+  const Eigen::Vector3d size(0.16, 0.12, 0.05);
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() = Eigen::Vector3d(0.5, 0.26 - size.y() / 2, 0.01 + size.z() / 2);  // against the +y wall
+  PushAction into_wall;
+  into_wall.contact = Eigen::Vector3d(0.5, 0.26 - size.y(), 0.035);
+  into_wall.normal = -Eigen::Vector3d::UnitY();
+  into_wall.motion = Eigen::Vector3d(0, 0.10, 0);
+  auto hardest_press = [&](double limit_N) {
+    NominalPhysics physics;
+    physics.pusher_max_force_N = limit_N;
+    InternalModel model(f.statics, f.hand, size, physics);
+    InternalModel::Data d(model);
+    double most = 0;
+    RolloutOptions o;
+    o.observe_every = 1;
+    o.observer = [&](double, const Eigen::Isometry3d&, const Eigen::Vector3d&) {
+      most = std::max(most, d.hand_contact_force());
+    };
+    d.start(pose, 0.2);
+    d.push(into_wall, o);
+    return most;
+  };
+  EXPECT_LT(hardest_press(45), 45 * 1.15);
+  EXPECT_GT(hardest_press(0), 80) << "1200 N/m, 10 cm into the wall";
+}
+
 // The model has room for kMaxContacts contacts a step (MuJoCo drops the rest): the
 // largest box the variations make, pressed into the bin's corner, tipped against the
 // wall and pressed from above, stays well inside it.
