@@ -34,6 +34,10 @@ struct ModelDefaults {
   // against 182, reposer_guided 192 against 181, 94 of 1000-1099 against 87 (README,
   // "reposer_mpc", "reposer_guided").
   int64_t two_push_rollouts = 48;
+  // The arm's limits in the model's hand: measured with reposer_guided (README,
+  // "Re-posing under physics it does not know"); reposer_mpc's figures are without them.
+  double pusher_max_force_N = 0;
+  bool model_wrist = false;
 };
 
 inline void declare_model_parameters(component::Parameters& p, const ModelDefaults& defaults = {}) {
@@ -43,7 +47,7 @@ inline void declare_model_parameters(component::Parameters& p, const ModelDefaul
   p.declare("density", 110.0, "nominal box density of the model (kg/m^3)", 1.0, 10000.0);
   p.declare("friction", 0.55, "nominal table and bin friction of the model", 0.0, 3.0);
   p.declare("timestep_s", 0.002, "physics step of the model", 0.0005, 0.01);
-  p.declare("pusher_max_force_N", 45.0,
+  p.declare("pusher_max_force_N", defaults.pusher_max_force_N,
             "most force the model's hand pushes with sideways, as the arm's wrist torque allows (0: no limit)", 0.0,
             1000.0);
   p.declare("rollout_speedup", defaults.rollout_speedup,
@@ -76,7 +80,7 @@ inline void declare_model_parameters(component::Parameters& p, const ModelDefaul
   // step); reposer_guided's critic sees the same box and ranks the same push again.
   p.declare("skip_unmoved_repeat", defaults.skip_unmoved_repeat,
             "do not propose again a push that left the box where it was (under 5 mm of goal flow) until the box moves");
-  p.declare("model_wrist", true,
+  p.declare("model_wrist", defaults.model_wrist,
             "the model's hand carries the arm's last link (link7) above it, which a box tipped up tall meets");
   p.declare("two_push_rollouts", defaults.two_push_rollouts,
             "two-push sequences searched once a step got the box no nearer the goal, where the decided push would "

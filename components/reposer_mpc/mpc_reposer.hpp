@@ -80,7 +80,7 @@ class MpcReposer : public reposing::Reposer {
   // The model's hand carries link7, the last arm link, rigid above it: a box of 0.2-0.3 m
   // tipped up against the fingers swings its top edge into the wrist, and the arm stalls
   // there, where a hand alone would have stood the box up.
-  bool model_wrist = true;
+  bool model_wrist = false;
 
   reposing::ReposeProposal propose(const reposing::ReposeProblem& problem) override;
 
