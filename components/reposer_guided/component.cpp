@@ -20,7 +20,8 @@ class ReposerGuided : public reposing::ReposerComponent<GuidedReposer> {
     // time (README, "reposer_guided").
     // Plans of two pushes once one at a time gets nowhere are reposer_mpc's default too.
     // The model's hand pushes sideways no harder than the arm's wrist allows and carries
-    // link7: 18 of the large_boxes variation's 40 against 15, a third fewer pushes blocked.
+    // link7: 194 of seeds 0-199 against 192 and 18 of large_boxes' 40 against 15, a third
+    // fewer pushes blocked (README, "Re-posing under physics it does not know").
     reposer_mpc::declare_model_parameters(p, {.robust_candidates = 4,
                                               .skip_unmoved_repeat = true,
                                               .rollout_speedup = 2.0,

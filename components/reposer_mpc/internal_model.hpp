@@ -27,11 +27,11 @@ struct NominalPhysics {
   // N/m of the servos that move the hand: the arm presses about this hard past a contact
   // (`exg_bench_reposer stiffness`: 48 N at 4 cm into a box held by a wall).
   double pusher_stiffness = 1200;
-  // N the servos push with at most across the world's x and y (0: no limit). The arm's
+  // N the servos push with at most along the world's x and y (0: no limit). The arm's
   // wrist does not push harder sideways: joint 6's 12 N m at a lever of about 0.2 m to
-  // the pads stalls it at 40-60 N (bench/push_replay: every blocked push of seeds 0-39
-  // of the large boxes it replayed had joint 6 at its limit); an unlimited model hand
-  // stands boxes up that the arm only presses on.
+  // the pads stalls it at 40-60 N (exg_push_replay on ten large_boxes seeds: 26 of the 32
+  // pushes the arm stalled on had joint 6 at its limit); an unlimited model hand stands
+  // boxes up that the arm only presses on.
   double pusher_max_force_N = 0;
 };
 

@@ -77,9 +77,9 @@ class MpcReposer : public reposing::Reposer {
   // the box moves. The observation, and so the best push, would be the same, and the
   // episode would spend its steps on them.
   bool skip_unmoved_repeat = false;
-  // The model's hand carries link7, the last arm link, rigid above it: a box of 0.2-0.3 m
-  // tipped up against the fingers swings its top edge into the wrist, and the arm stalls
-  // there, where a hand alone would have stood the box up.
+  // The model's hand carries link7, the last arm link, rigid above it, which a box of
+  // 0.2-0.3 m tipped up against the fingers can swing its top edge into. Alone it changed
+  // nothing measurable (reposer_guided, large_boxes seeds 0-39: 15 of 40 either way).
   bool model_wrist = false;
 
   reposing::ReposeProposal propose(const reposing::ReposeProblem& problem) override;
