@@ -73,20 +73,30 @@ TEST(InternalModel, APushSlidesTheBoxAlong) {
   EXPECT_NEAR(after.z(), before.z(), 0.003) << "still flat";
 }
 
+// A 16 x 12 x 5 cm box against the +y wall, and a push straight into the wall.
+struct AgainstTheWall {
+  Eigen::Vector3d size{0.16, 0.12, 0.05};
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  PushAction into_wall;
+};
+
+AgainstTheWall box_against_the_wall() {
+  AgainstTheWall w;
+  w.pose.translation() = Eigen::Vector3d(0.5, 0.26 - w.size.y() / 2, 0.01 + w.size.z() / 2);
+  w.into_wall.contact = Eigen::Vector3d(0.5, 0.26 - w.size.y(), 0.035);
+  w.into_wall.normal = -Eigen::Vector3d::UnitY();
+  w.into_wall.motion = Eigen::Vector3d(0, 0.10, 0);
+  return w;
+}
+
 // The arm gives up a push that presses too hard (the sim's force limit) or falls behind
 // (a stall): the model's hand gives up the same way, so a push straight into a box
 // held by the wall is predicted blocked and leaves it where it was.
 TEST(InternalModel, TheHandGivesUpOnABoxHeldByAWallAsTheArmDoes) {
   auto& f = fixture();
-  const Eigen::Vector3d size(0.16, 0.12, 0.05);
+  const auto [size, pose, into_wall] = box_against_the_wall();
   InternalModel model(f.statics, f.hand, size, {});
   InternalModel::Data d(model);
-  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-  pose.translation() = Eigen::Vector3d(0.5, 0.26 - size.y() / 2, 0.01 + size.z() / 2);  // against the +y wall
-  PushAction into_wall;
-  into_wall.contact = Eigen::Vector3d(0.5, 0.26 - size.y(), 0.035);
-  into_wall.normal = -Eigen::Vector3d::UnitY();
-  into_wall.motion = Eigen::Vector3d(0, 0.10, 0);
   RolloutOptions as_the_arm;
   as_the_arm.give_up_force_N = 40;
   as_the_arm.give_up_lag_m = 0.04;
@@ -113,13 +123,7 @@ TEST(InternalModel, TheHandGivesUpOnABoxHeldByAWallAsTheArmDoes) {
 // unlimited one presses ever harder as it falls behind.
 TEST(InternalModel, TheHandPushesSidewaysNoHarderThanItsLimit) {
   auto& f = fixture();
-  const Eigen::Vector3d size(0.16, 0.12, 0.05);
-  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-  pose.translation() = Eigen::Vector3d(0.5, 0.26 - size.y() / 2, 0.01 + size.z() / 2);  // against the +y wall
-  PushAction into_wall;
-  into_wall.contact = Eigen::Vector3d(0.5, 0.26 - size.y(), 0.035);
-  into_wall.normal = -Eigen::Vector3d::UnitY();
-  into_wall.motion = Eigen::Vector3d(0, 0.10, 0);
+  const auto [size, pose, into_wall] = box_against_the_wall();
   auto hardest_press = [&](double limit_N) {
     NominalPhysics physics;
     physics.pusher_max_force_N = limit_N;
