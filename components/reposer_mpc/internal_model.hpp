@@ -43,10 +43,11 @@ struct RolloutOptions {
   double standoff_m = 0.01;   // the hand starts this far off the contact (the real approach is longer but free)
   double retreat_m = 0.05;    // straight up after the push, as executed
   double settle_s = 0.5;      // physics after the hand has gone, before the pose is read
-  // The arm's controller gives up a push when its contact force passes the sim's limit
-  // (`max_push_force_N`, 40 N) or the hand falls 4 cm behind the pushed path. With these
-  // set the model's hand gives up the same way, so a push the arm would abort is
-  // predicted as aborted. 0: never, the default: on seeds 0-22 a reposer that avoided
+  // The arm gives up a push it cannot finish: its pushes are joint trajectories (the
+  // sim's 40 N `max_push_force_N` stops only Cartesian moves, the executive's lifts),
+  // and it stalls where a wrist joint reaches its torque limit, short of the goal
+  // (exg_push_replay). With these set the model's hand gives up at a force or a lag
+  // instead, so that a push the arm would not finish is predicted as aborted. 0: never, the default: on seeds 0-22 a reposer that avoided
   // the pushes its model gave up on grasped 15 boxes where one that pressed on grasped
   // 20 (README, "Re-posing under physics it does not know").
   double give_up_force_N = 0;
