@@ -53,5 +53,5 @@ target_include_directories(exg_bench_decision PRIVATE ${PROJECT_SOURCE_DIR})
 
 # A diagnostic rather than a benchmark: one seed's pushes again, with contacts and torques.
 add_executable(exg_push_replay push_replay.cpp)
-target_link_libraries(exg_push_replay PRIVATE exg_sim_lib exg_planners CLI11::CLI11 nlohmann_json::nlohmann_json yaml-cpp exg_warnings)
+target_link_libraries(exg_push_replay PRIVATE exg_sim_lib exg_planners CLI11::CLI11 nlohmann_json::nlohmann_json exg_warnings)
 target_include_directories(exg_push_replay PRIVATE ${PROJECT_SOURCE_DIR})

@@ -4,8 +4,6 @@
 // For looking into why a push was blocked: a joint at its torque limit says the arm, not
 // the box, gave out. The plans are made against the true box, where the system planned
 // against perception's, so a replay can part from the episode after a few steps.
-#include <yaml-cpp/yaml.h>
-
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
@@ -25,17 +23,6 @@
 namespace {
 
 using namespace exg;
-
-// The variation's ranges, as the sim component reads them from its parameter file.
-sim::EpisodeRanges load_ranges(const std::string& file) {
-  sim::EpisodeRanges r;
-  if (file.empty()) return r;
-  const YAML::Node y = YAML::LoadFile(file);
-  for (const auto& [name, range] : {std::pair{"box_size_x", &r.size_x}, {"box_size_y", &r.size_y},
-                                    {"box_size_z", &r.size_z}, {"density", &r.density}, {"friction", &r.friction}})
-    if (y[name]) *range = {y[name][0].as<double>(), y[name][1].as<double>()};
-  return r;
-}
 
 double tilt_deg(const sim::BoxTruth& b) {
   const double x = b.quaternion[1], y = b.quaternion[2];
@@ -105,7 +92,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   sim::World world(planners::kSceneFile);
-  world.reset(sim::sample_episode(seed, load_ranges(variation)));
+  world.reset(sim::sample_episode(seed, sim::load_episode_ranges(variation)));
   sim::BoxTruth box = world.box_truth();
   const auto& size = episode["box_size"];
   if (std::abs(box.size[0] - size[0].get<double>()) > 1e-6 || std::abs(box.size[1] - size[1].get<double>()) > 1e-6) {
@@ -136,24 +123,9 @@ int main(int argc, char** argv) {
     std::printf("step %d (%s in the episode): motion %.3f %.3f %.3f m, plan %s\n", step, recorded.c_str(),
                 push.motion.x(), push.motion.y(), push.motion.z(), plan.ok() ? "ok" : plan.message.c_str());
     if (!plan.ok()) continue;
-    for (const auto& seg : plan.segments) {
-      if (seg.kind == planners::Segment::Kind::gripper) {
-        testing::run_segments(world, {seg});
-        continue;
-      }
-      std::vector<sim::TrajectoryPoint> points;
-      for (const auto& p : seg.points) points.push_back({p.time_from_start, p.positions, p.velocities, true});
-      sim::ExecOptions o;
-      if (seg.goal_tolerance_rad > 0) o.goal_tolerance_rad = seg.goal_tolerance_rad;
-      o.observe_period_s = period_s;
-      const double t0 = world.time();
-      o.observer = [&] { report(world, seg.label, world.time() - t0); };
-      const sim::ExecResult r = sim::run_trajectory(world, points, o);
-      if (!r.ok) {
-        std::printf("  %s stopped: %s\n", seg.label.c_str(), r.abort_reason.c_str());
-        break;
-      }
-    }
+    const std::string stopped = testing::run_segments(
+        world, plan.segments, {period_s, [&](const planners::Segment& seg, double t) { report(world, seg.label, t); }});
+    if (!stopped.empty()) std::printf("  stopped at %s\n", stopped.c_str());
     // As the executive does: up off the box, then home, out of the cameras' view.
     const std::string home = testing::return_home(world, robot, scene);
     box = world.box_truth();

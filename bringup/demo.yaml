@@ -12,7 +12,7 @@ launch:
   - arg: {name: respawn_timeout, default: "30.0", description: seconds the manager waits for a lost component to come back}
   - arg: {name: reposer_rollouts, default: "96", description: model rollouts per reposer_mpc decision}
   - arg: {name: reposer_mpc_params, default: "$(dirname)/params/reposer_mpc.yaml", description: "reposer_mpc's parameter file (params/reposer_mpc_nominal.yaml: without the ensemble, as before 2026-12)"}
-  - arg: {name: variation, default: default, description: "the sim's ranges of box size, density and friction: a file in params/variations/ (default, low_friction, large_boxes, heavy, thin)"}
+  - arg: {name: variation, default: default, description: "the sim's ranges of box size, density and friction: a file in params/variations/ (default, low_friction, large_boxes, heavy, thin, wide: all of them at once)"}
   - arg: {name: depth_sensor, default: "$(dirname)/params/depth_sensor.yaml", description: the cameras' sensor model (params/depth_perfect.yaml for perfect depth)}
   - arg: {name: service_timeout, default: "30.0", description: seconds the executive waits for any other component's answer}
   - container:

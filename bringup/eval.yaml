@@ -2,7 +2,7 @@
 # start.  exg eval --launch bringup/eval.yaml  (the default is bringup/demo.yaml)
 launch:
   - arg: {name: reposer_mpc_params, default: "$(dirname)/params/reposer_mpc.yaml", description: "reposer_mpc's parameter file (params/reposer_mpc_nominal.yaml: without the ensemble, as before 2026-12)"}
-  - arg: {name: variation, default: default, description: "the sim's ranges of box size, density and friction: a file in params/variations/ (default, low_friction, large_boxes, heavy, thin)"}
+  - arg: {name: variation, default: default, description: "the sim's ranges of box size, density and friction: a file in params/variations/ (default, low_friction, large_boxes, heavy, thin, wide: all of them at once)"}
   - arg: {name: depth_sensor, default: "$(dirname)/params/depth_sensor.yaml", description: the cameras' sensor model (params/depth_perfect.yaml for perfect depth)}
   - container:
       name: eval_container

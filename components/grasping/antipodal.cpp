@@ -63,29 +63,36 @@ HandModel::HandModel(planners::RobotModel& robot) : robot_(robot) {}
 GraspModels::GraspModels(const planners::GripperFacts& gripper, const std::string& scene_xml)
     : robot(planners::kRobotFile, gripper), world(scene_xml), hand(robot) {}
 
+std::vector<planners::PlacedShape> HandModel::relative_to_tcp(double width, const std::function<bool(int)>& keep) const {
+  // Each shape's pose in the TCP's frame (T), from the robot at home (base frame R).
+  robot_.set(planners::RobotModel::kHome, width);
+  const Eigen::Isometry3d X_TR = robot_.tcp().inverse();
+  std::vector<planners::PlacedShape> relative;
+  for (const auto& g : robot_.collision_geoms()) {
+    if (!keep(g.body)) continue;
+    planners::PlacedShape s;
+    s.name = g.name;
+    s.type = g.type;
+    s.fingertip = g.fingertip;
+    std::copy(g.size, g.size + 3, s.size);
+    s.pose = X_TR * robot_.geom_pose(g.geom);  // X_TS
+    relative.push_back(s);
+  }
+  return relative;
+}
+
 std::vector<planners::PlacedShape> HandModel::at(const Eigen::Isometry3d& X_WT, double width) const {
   auto cached = relative_.find(width);
   if (cached == relative_.end()) {
     if (relative_.size() >= kCachedWidths) relative_.clear();
-    // Each shape's pose in the TCP's frame (T), from the robot at home (base frame R).
-    robot_.set(planners::RobotModel::kHome, width);
-    const Eigen::Isometry3d X_TR = robot_.tcp().inverse();
-    const int hand = mj_name2id(robot_.model(), mjOBJ_BODY, "hand");
-    std::vector<planners::PlacedShape> relative;
-    for (const auto& g : robot_.collision_geoms()) {
-      // The hand and the fingers: bodies in the hand's subtree.
-      int b = g.body;
-      while (b > 0 && b != hand) b = robot_.model()->body_parentid[b];
-      if (b != hand) continue;
-      planners::PlacedShape s;
-      s.name = g.name;
-      s.type = g.type;
-      s.fingertip = g.fingertip;
-      std::copy(g.size, g.size + 3, s.size);
-      s.pose = X_TR * robot_.geom_pose(g.geom);  // X_TS
-      relative.push_back(s);
-    }
-    cached = relative_.emplace(width, std::move(relative)).first;
+    const mjModel* m = robot_.model();
+    const int hand = mj_name2id(m, mjOBJ_BODY, "hand");
+    // The hand and the fingers: bodies in the hand's subtree.
+    auto in_hand = [&](int b) {
+      while (b > 0 && b != hand) b = m->body_parentid[b];
+      return b == hand;
+    };
+    cached = relative_.emplace(width, relative_to_tcp(width, in_hand)).first;
   }
   std::vector<planners::PlacedShape> out = cached->second;
   for (auto& s : out) s.pose = X_WT * s.pose;  // X_WS = X_WT X_TS
@@ -93,19 +100,9 @@ std::vector<planners::PlacedShape> HandModel::at(const Eigen::Isometry3d& X_WT, 
 }
 
 std::vector<planners::PlacedShape> HandModel::wrist_at(const Eigen::Isometry3d& X_WT) const {
-  robot_.set(planners::RobotModel::kHome, 0.0);
-  const Eigen::Isometry3d X_TR = robot_.tcp().inverse();
   const int wrist = robot_.model()->body_parentid[mj_name2id(robot_.model(), mjOBJ_BODY, "hand")];
-  std::vector<planners::PlacedShape> out;
-  for (const auto& g : robot_.collision_geoms()) {
-    if (g.body != wrist) continue;
-    planners::PlacedShape s;
-    s.name = g.name;
-    s.type = g.type;
-    std::copy(g.size, g.size + 3, s.size);
-    s.pose = X_WT * X_TR * robot_.geom_pose(g.geom);
-    out.push_back(s);
-  }
+  std::vector<planners::PlacedShape> out = relative_to_tcp(0.0, [&](int b) { return b == wrist; });
+  for (auto& s : out) s.pose = X_WT * s.pose;
   return out;
 }
 

@@ -4,6 +4,7 @@
 // No DDS.
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -28,6 +29,10 @@ class HandModel {
   std::vector<planners::PlacedShape> wrist_at(const Eigen::Isometry3d& X_WT) const;
 
  private:
+  // The shapes of the bodies `keep` picks, posed in the TCP's frame with the fingers
+  // `width` apart.
+  std::vector<planners::PlacedShape> relative_to_tcp(double width, const std::function<bool(int body)>& keep) const;
+
   planners::RobotModel& robot_;
   // The shapes relative to the TCP by finger width, for the last few widths asked for:
   // the sampler asks for the same width at every approach around a contact pair, and a

@@ -13,6 +13,6 @@ target_link_libraries(exg_depth_sensor_lib PRIVATE yaml-cpp exg_warnings)
 add_library(exg_sim_lib STATIC episode.cpp world.cpp commands.cpp cameras.cpp depth_noise.cpp cloud.cpp)
 target_include_directories(exg_sim_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(exg_sim_lib SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
-target_link_libraries(exg_sim_lib PUBLIC mujoco::mujoco exg_depth_sensor_lib exg_facts PRIVATE ${PCL_LIBRARIES} Eigen3::Eigen ${OSMESA_LIBRARY} exg_warnings)
+target_link_libraries(exg_sim_lib PUBLIC mujoco::mujoco exg_depth_sensor_lib exg_facts PRIVATE ${PCL_LIBRARIES} Eigen3::Eigen ${OSMESA_LIBRARY} yaml-cpp exg_warnings)
 
 exg_add_component(sim SOURCES component.cpp LIBS exg_sim_lib)

@@ -70,12 +70,10 @@ class Sim : public component::Component {
  protected:
   CallbackReturn on_configure() override {
     ranges_ = EpisodeRanges{};
-    for (const auto& [name, range] : {std::pair{"box_size_x", &ranges_.size_x}, {"box_size_y", &ranges_.size_y},
-                                      {"box_size_z", &ranges_.size_z}, {"density", &ranges_.density},
-                                      {"friction", &ranges_.friction}}) {
+    for (const auto& [name, range] : kRangeParameters) {
       const auto v = param<std::vector<double>>(name);
       if (v.size() != 2 || v[0] > v[1]) return fail(std::string("parameter '") + name + "' must be [min, max]");
-      *range = {v[0], v[1]};
+      ranges_.*range = {v[0], v[1]};
     }
     ranges_.wall_probability = param<double>("wall_probability");
     sensor_ = load_depth_sensor(param<std::string>("depth_sensor_file"));

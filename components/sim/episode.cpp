@@ -1,5 +1,7 @@
 #include "components/sim/episode.hpp"
 
+#include <yaml-cpp/yaml.h>
+
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -76,6 +78,25 @@ EpisodeSpec sample_episode(uint64_t seed, const EpisodeRanges& ranges, const pla
     return e;
   }
   throw std::invalid_argument("could not place the box in the bin");
+}
+
+EpisodeRanges load_episode_ranges(const std::string& file) {
+  EpisodeRanges ranges;
+  if (file.empty()) return ranges;
+  YAML::Node y;
+  try {
+    y = YAML::LoadFile(file);
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error("cannot read the ranges in " + file + ": " + e.what());
+  }
+  for (const auto& [name, range] : kRangeParameters) {
+    const YAML::Node v = y[name];
+    if (!v) continue;
+    if (!v.IsSequence() || v.size() != 2 || v[0].as<double>() > v[1].as<double>())
+      throw std::runtime_error(file + ": '" + name + "' must be [min, max]");
+    ranges.*range = {v[0].as<double>(), v[1].as<double>()};
+  }
+  return ranges;
 }
 
 }  // namespace exg::sim

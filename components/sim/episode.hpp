@@ -2,6 +2,7 @@
 // lying flat in the bin — against a wall or in the open — with randomised density
 // and bin/table friction. Pure: the same seed gives the same episode, bit for bit.
 #pragma once
+#include <array>
 #include <cstdint>
 #include <string>
 
@@ -37,5 +38,21 @@ struct EpisodeSpec {
 // @throws std::invalid_argument when a range is empty or inverted, or a box of the
 //         largest size cannot fit in the bin.
 EpisodeSpec sample_episode(uint64_t seed, const EpisodeRanges& ranges = {}, const planners::BinInside& bin = planners::default_scene().bin);
+
+// The ranges by the names the sim component's parameters and the variation files
+// (bringup/params/variations/) give them, each [min, max].
+struct RangeParameter {
+  const char* name;
+  Range EpisodeRanges::*range;
+};
+inline constexpr std::array<RangeParameter, 5> kRangeParameters{{{"box_size_x", &EpisodeRanges::size_x},
+                                                                 {"box_size_y", &EpisodeRanges::size_y},
+                                                                 {"box_size_z", &EpisodeRanges::size_z},
+                                                                 {"density", &EpisodeRanges::density},
+                                                                 {"friction", &EpisodeRanges::friction}}};
+
+// A variation file's ranges, the defaults where it names none ("" is the defaults).
+// @throws std::runtime_error when the file cannot be read or a range is not [min, max].
+EpisodeRanges load_episode_ranges(const std::string& file);
 
 }  // namespace exg::sim

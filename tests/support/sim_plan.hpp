@@ -1,6 +1,7 @@
 // Runs planners' plans in the simulated world directly, for tests and benchmarks
 // that exercise planning and physics together without DDS.
 #pragma once
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -10,8 +11,16 @@
 
 namespace exg::testing {
 
+// Called every `period_s` of sim time while a trajectory segment runs, with the
+// segment and the time into it.
+struct SegmentObserver {
+  double period_s = 0;
+  std::function<void(const planners::Segment&, double t_s)> observe;
+};
+
 // Runs `segments` in turn; empty, or the label and reason of the first that stops early.
-inline std::string run_segments(sim::World& world, const std::vector<planners::Segment>& segments) {
+inline std::string run_segments(sim::World& world, const std::vector<planners::Segment>& segments,
+                                const SegmentObserver& observer = {}) {
   for (const auto& seg : segments) {
     sim::ExecOptions o;
     sim::ExecResult r;
@@ -21,6 +30,11 @@ inline std::string run_segments(sim::World& world, const std::vector<planners::S
       std::vector<sim::TrajectoryPoint> pts;
       for (const auto& p : seg.points) pts.push_back({p.time_from_start, p.positions, p.velocities, true});
       if (seg.goal_tolerance_rad > 0) o.goal_tolerance_rad = seg.goal_tolerance_rad;
+      if (observer.observe) {
+        const double t0 = world.time();
+        o.observe_period_s = observer.period_s;
+        o.observer = [&] { observer.observe(seg, world.time() - t0); };
+      }
       r = sim::run_trajectory(world, pts, o);
     }
     if (!r.ok) return seg.label + ": " + r.abort_reason;

@@ -15,6 +15,7 @@
 #include <CLI/CLI.hpp>
 
 #include "components/reposer_learned/trainer.hpp"
+#include "components/sim/episode.hpp"
 #include "planners/gripper_facts.hpp"
 
 namespace {
@@ -199,6 +200,11 @@ int main(int argc, char** argv) {
                "gets no bonus for graspable ends)");
   app.add_option("--object-points", p.env.observation.object_points, "object points per observation")->capture_default_str();
   app.add_option("--background-points", p.env.observation.background_points, "background points per observation")->capture_default_str();
+  std::string ranges_file;
+  app.add_option("--ranges", ranges_file,
+                 "the boxes and physics to train (and --evaluate) on: a file of the sim's ranges as "
+                 "bringup/params/variations/ holds them (the sim's defaults where it names none)")
+      ->check(CLI::ExistingFile);
   std::string gripper_file = exg::planners::kGripperFile;
   app.add_option("--gripper-file", gripper_file, "the gripper's facts (stroke, grip force, pad friction)")
       ->capture_default_str()
@@ -206,6 +212,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   try {
     p.env.gripper = exg::planners::load_gripper_facts(gripper_file);
+    p.env.ranges = exg::sim::load_episode_ranges(ranges_file);
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 1;

@@ -44,6 +44,21 @@ TEST(Episode, SameSeedSameEpisodeAndWithinRanges) {
   EXPECT_THROW(sample_episode(1, bad), std::invalid_argument);
 }
 
+// The variation files set the ranges they name and leave the rest the sim's defaults;
+// every one of them gives episodes the sampler can place in the bin.
+TEST(Episode, VariationFilesSetTheRangesTheyName) {
+  const std::string dir = std::string(EXG_SOURCE_DIR) + "/bringup/params/variations/";
+  const EpisodeRanges large = load_episode_ranges(dir + "large_boxes.yaml"), defaults;
+  EXPECT_EQ(large.size_x.lo, 0.20);
+  EXPECT_EQ(large.size_y.hi, 0.30);
+  EXPECT_EQ(large.size_z.lo, defaults.size_z.lo);
+  EXPECT_EQ(large.friction.hi, defaults.friction.hi);
+  EXPECT_EQ(load_episode_ranges("").density.hi, defaults.density.hi);
+  for (const char* name : {"default", "heavy", "large_boxes", "low_friction", "thin", "wide"})
+    EXPECT_NO_THROW(sample_episode(3, load_episode_ranges(dir + name + ".yaml"))) << name;
+  EXPECT_THROW(load_episode_ranges(dir + "no_such_variation.yaml"), std::runtime_error);
+}
+
 TEST(World, ResetIsDeterministicBitForBit) {
   World a(kScene), b(kScene);
   a.reset(sample_episode(7));
