@@ -7,6 +7,8 @@ Prints, from the evaluator's record of each episode (its true box after each pus
 analysis after the fact, never an input to a decision):
   - after how many of the misses' pushes the box's footprint was within 2 cm of one of
     the bin's inner walls (the walls from the scene file);
+  - how the misses left the box after their last push: flat (tilted under 15 degrees),
+    tilted, or stood up (over 60 degrees), each at a wall or in the open, with the seeds;
   - the pushes the arm gave up on ("blocked"), what it said, and the median joint error
     its goal_tolerance reports;
   - the seeds where a push was like an earlier one of the same episode (contact within
@@ -58,6 +60,18 @@ def wall_gap(pose, size, inside):
     return min(min(xs) - x_min, x_max - max(xs), min(ys) - y_min, y_max - max(ys))
 
 
+def tilt_deg(pose):
+    """The angle between the box's z axis and the world's, folded to 0-90 degrees."""
+    x, y = pose[3], pose[4]
+    return math.degrees(math.acos(min(1.0, abs(1 - 2 * (x * x + y * y)))))
+
+
+def ending(pose, size, inside):
+    t = tilt_deg(pose)
+    how = "stood up" if t > 60 else "tilted" if t > 15 else "flat"
+    return how + (" at a wall" if wall_gap(pose, size, inside) < NEAR_WALL_M else " in the open")
+
+
 def alike(a, b):
     return math.dist(a["contact"], b["contact"]) < 0.02 and math.dist(a["motion"], b["motion"]) < 0.03
 
@@ -81,6 +95,13 @@ def main():
                 after += 1
                 near += wall_gap(m["box_pose"], e["box_size"], inside) < NEAR_WALL_M
     print(f"misses: the box within {NEAR_WALL_M * 100:.0f} cm of a wall after {near} of their {after} pushes")
+    ends = collections.defaultdict(list)
+    for e in misses:
+        last = [m for m in e["moments"] if m["label"].startswith("push")][-1:]
+        ends[ending(last[0]["box_pose"], e["box_size"], inside) if last else "no push"].append(e["seed"])
+    print("misses after their last push:")
+    for how, seeds in sorted(ends.items(), key=lambda kv: -len(kv[1])):
+        print(f"  {len(seeds):4d}  {how}: " + ",".join(str(s) for s in sorted(seeds)))
 
     def made(e):  # the pushes the arm was sent (not the steps where the reposer found none)
         return [a for a in e["actions"] if "contact" in a and a.get("outcome") != "no_action"]
