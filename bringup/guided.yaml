@@ -12,6 +12,7 @@ launch:
   - arg: {name: search_rollouts, default: "0", description: "rollouts in all of a search that goes on from the critic's pushes (0: none, those pushes alone)"}
   - arg: {name: fallback_rollouts, default: "40", description: "without the search: rollouts of a search when none of the critic's pushes can be carried out (0: none)"}
   - arg: {name: two_push_rollouts, default: "48", description: "two-push sequences searched once a step got the box no nearer the goal and the best of the critic's pushes would not either (0: none)"}
+  - arg: {name: tip_length, default: "0.3", description: "how far the tips at the critic's points push into the face and up (m)"}
   - arg: {name: rollout_speedup, default: "2.0", description: "the model's hand pushes this many times faster than the executive will (1: as executed)"}
   - arg: {name: respawn, default: "true", description: restart a process that dies}
   - arg: {name: respawn_window, default: "10.0", description: seconds a process must run to count as started well (five deaths in a row each sooner and it is not started again)}
@@ -28,7 +29,8 @@ launch:
       respawn_window: $(var respawn_window)
       components:
         - {type: reposer_guided::ReposerGuided, name: reposer_guided, params: {checkpoint: $(var checkpoint), candidates: $(var candidates), robust_candidates: $(var robust_candidates), search_rollouts: $(var search_rollouts), fallback_rollouts: $(var fallback_rollouts),
-                   two_push_rollouts: $(var two_push_rollouts), rollout_speedup: $(var rollout_speedup)}}
+                   two_push_rollouts: $(var two_push_rollouts), rollout_speedup: $(var rollout_speedup),
+                   tip_length_m: $(var tip_length)}}
   - include:
       file: $(dirname)/system.yaml
       args: {reposer: reposer_guided, respawn: $(var respawn), respawn_window: $(var respawn_window), heartbeat_timeout: $(var heartbeat_timeout),

@@ -37,7 +37,7 @@ class ReposerGuided : public reposing::ReposerComponent<GuidedReposer> {
     p.declare("spacing_m", 0.02, "least distance between the contacts of those pushes", 0.0, 0.5);
     p.declare("tip_angles_deg", std::vector<double>{30.0, 60.0},
               "besides the actor's push, tips into the face and up at these angles at each point (empty: none)");
-    p.declare("tip_length_m", 0.15, "how long those tips are", 0.01, 0.5);
+    p.declare("tip_length_m", 0.3, "how long those tips are", 0.01, 0.5);
     p.declare("search_rollouts", int64_t{0},
               "rollouts in all of a search that goes on from those pushes (0: no search, the critic's pushes alone)",
               0.0, 10000.0);

@@ -24,9 +24,11 @@ class GuidedReposer : public reposing::Reposer {
   double spacing_m = 0.02;  // between their contacts (the best points crowd together)
   // Pushes rolled out at each of those points: the actor's motion, then tips (into the
   // face and up at `tip_angles_deg`, `tip_length_m` long) as reposer_mpc's sampler draws
-  // them, which stand boxes up; each is kept only where the hand can start it.
+  // them, which stand boxes up; each is kept only where the hand can start it. As long
+  // as the widest boxes are wide: standing a box up, its far edge rises as high as the
+  // box is wide (0.15 m stood up fewer thin and large boxes: README, reposer_guided).
   std::vector<double> tip_angles_deg{30, 60};
-  double tip_length_m = 0.15;
+  double tip_length_m = 0.3;
   reposer_learned::LearnedReposer& policy() { return *policy_; }
   reposer_mpc::MpcReposer& model() { return *mpc_; }
 
