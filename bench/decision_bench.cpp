@@ -20,6 +20,7 @@
 
 #include "bench/rows.hpp"
 #include "components/reposer_guided/guided_reposer.hpp"
+#include "components/reposer_guided/model_defaults.hpp"
 #include "components/reposer_learned/learned_reposer.hpp"
 #include "components/reposer_mpc/model_parameters.hpp"
 #include "components/reposing/seeds.hpp"
@@ -78,19 +79,22 @@ int main(int argc, char** argv) {
   const planners::GripperFacts gripper = planners::default_gripper();
   std::vector<Contender> contenders;
   contenders.push_back({"reposer_mpc", mpc_as_component(), {}, 0});
-  // reposer_guided as its component makes it (its defaults: component.cpp), and as it was.
-  auto guided = [&](double speedup, int search_rollouts) {
-    auto r = std::make_unique<reposer_guided::GuidedReposer>(
-        mpc_as_component({.robust_candidates = 4, .skip_unmoved_repeat = true, .rollout_speedup = speedup}),
-        kPolicy, kScene, gripper);
+  // reposer_guided as its component makes it (its model's defaults: model_defaults.hpp),
+  // and as it was.
+  auto guided = [&](const reposer_mpc::ModelDefaults& defaults, int search_rollouts) {
+    auto r = std::make_unique<reposer_guided::GuidedReposer>(mpc_as_component(defaults), kPolicy, kScene, gripper);
     r->model().fallback_rollouts = 40;
     r->model().guide_starts_search = search_rollouts > 0;
     if (search_rollouts > 0) r->model().params.max_rollouts = search_rollouts;
     return r;
   };
-  contenders.push_back({"reposer_guided (the critic's pushes alone, the model's hand twice as fast)", guided(2, 0), {}, 0});
-  contenders.push_back({"reposer_guided, the model's hand as fast as the executive's", guided(1, 0), {}, 0});
-  contenders.push_back({"reposer_guided, searching on from the critic's pushes (40 rollouts, hand as fast)", guided(1, 40), {}, 0});
+  reposer_mpc::ModelDefaults at_executive_speed = reposer_guided::kModelDefaults;
+  at_executive_speed.rollout_speedup = 1;
+  contenders.push_back({"reposer_guided (the critic's pushes alone, the model's hand twice as fast)",
+                        guided(reposer_guided::kModelDefaults, 0), {}, 0});
+  contenders.push_back({"reposer_guided, the model's hand as fast as the executive's", guided(at_executive_speed, 0), {}, 0});
+  contenders.push_back({"reposer_guided, searching on from the critic's pushes (40 rollouts, hand as fast)",
+                        guided(at_executive_speed, 40), {}, 0});
   contenders.push_back(
       {"reposer_learned", std::make_unique<reposer_learned::LearnedReposer>(kPolicy, kScene, gripper), {}, 0});
 

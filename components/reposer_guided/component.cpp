@@ -3,8 +3,8 @@
 // reposer is (reposing::ReposerComponent), so the lifecycle manager swaps it with
 // reposer_mpc and reposer_learned at runtime.
 #include "components/reposer_guided/guided_reposer.hpp"
+#include "components/reposer_guided/model_defaults.hpp"
 #include "components/reposer_learned/td3.hpp"
-#include "components/reposer_mpc/model_parameters.hpp"
 #include "components/reposing/reposer_component.hpp"
 #include "runtime/component/registry.hpp"
 
@@ -14,19 +14,7 @@ class ReposerGuided : public reposing::ReposerComponent<GuidedReposer> {
  public:
   explicit ReposerGuided(const component::ComponentOptions& o) : ReposerComponent(o, "guided") {
     auto& p = params();
-    // The ensemble re-scores the best 4 pushes in its two other models; the critic
-    // would rank a push that left the box where it was first again; the model's hand
-    // at twice the executive's speed costs no boxes on seeds 0-199 and 0.65 times the
-    // time (README, "reposer_guided").
-    // Plans of two pushes once one at a time gets nowhere are reposer_mpc's default too.
-    // The model's hand pushes sideways no harder than the arm's wrist allows and carries
-    // link7: 194 of seeds 0-199 against 192 and 18 of large_boxes' 40 against 15, a third
-    // fewer pushes blocked (README, "Re-posing under physics it does not know").
-    reposer_mpc::declare_model_parameters(p, {.robust_candidates = 4,
-                                              .skip_unmoved_repeat = true,
-                                              .rollout_speedup = 2.0,
-                                              .pusher_max_force_N = 45,
-                                              .model_wrist = true});
+    reposer_mpc::declare_model_parameters(p, kModelDefaults);
     p.declare("checkpoint", std::string(EXG_SOURCE_DIR "/models/policies/learned.pt"),
               "the trained policy whose critic ranks the pushes (exg train's checkpoint.pt)");
     // 6 grasped as many boxes as 8 did (268 and 267 of seeds 0-199 and 1000-1099) in
