@@ -83,7 +83,7 @@ int main(int argc, char** argv) {
   // and as it was.
   auto guided = [&](const reposer_mpc::ModelDefaults& defaults, int search_rollouts) {
     auto r = std::make_unique<reposer_guided::GuidedReposer>(mpc_as_component(defaults), kPolicy, kScene, gripper);
-    r->model().fallback_rollouts = 40;
+    r->model().fallback_rollouts = reposer_guided::kFallbackRollouts;
     r->model().guide_starts_search = search_rollouts > 0;
     if (search_rollouts > 0) r->model().params.max_rollouts = search_rollouts;
     return r;

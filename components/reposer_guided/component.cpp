@@ -29,7 +29,7 @@ class ReposerGuided : public reposing::ReposerComponent<GuidedReposer> {
     p.declare("search_rollouts", int64_t{0},
               "rollouts in all of a search that goes on from those pushes (0: no search, the critic's pushes alone)",
               0.0, 10000.0);
-    p.declare("fallback_rollouts", int64_t{40},
+    p.declare("fallback_rollouts", int64_t{kFallbackRollouts},
               "without the search: rollouts of reposer_mpc's search when none of the critic's pushes can be carried "
               "out (0: none, the decision finds nothing)",
               0.0, 10000.0);

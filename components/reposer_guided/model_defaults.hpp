@@ -1,5 +1,5 @@
-// reposer_guided's defaults for reposer_mpc's model where they differ from reposer_mpc's,
-// one place for its component and the benches that build it as the component does.
+// reposer_guided's defaults for reposer_mpc's model where they differ from reposer_mpc's, and the
+// size of its fallback search: one place for its component and the benches that build it.
 #pragma once
 #include "components/reposer_mpc/model_parameters.hpp"
 
@@ -18,5 +18,7 @@ inline constexpr reposer_mpc::ModelDefaults kModelDefaults{.robust_candidates = 
                                                            .rollout_speedup = 2.0,
                                                            .pusher_max_force_N = 45,
                                                            .model_wrist = true};
+// Rollouts of reposer_mpc's search when none of the critic's pushes can be carried out.
+inline constexpr int kFallbackRollouts = 40;
 
 }  // namespace exg::reposer_guided
