@@ -349,10 +349,11 @@ Decision decide_impl(const std::vector<const InternalModel*>& models, const Obje
   });
 
   // Rolls each candidate out in its model on all threads until done or (clocked)
-  // `until`, and asks whether a grasp fits where it ends; every thread finishes at
-  // least one rollout so a tiny budget still decides something. Each candidate's result
-  // goes to its own slot, so which thread rolled it out does not matter: the batch
-  // reads back in its own order.
+  // `until`, and asks whether a grasp fits where it ends. Past `until` only the batch's
+  // first rollout still starts, so a tiny budget still decides something, but a thread
+  // the scheduler starts late does not begin another one after the deadline. Each
+  // candidate's result goes to its own slot, so which thread rolled it out does not
+  // matter: the batch reads back in its own order.
   struct Rollout {
     Candidate* candidate;
     std::size_t model;
@@ -362,10 +363,8 @@ Decision decide_impl(const std::vector<const InternalModel*>& models, const Obje
   auto evaluate = [&](const std::vector<Rollout>& batch, Clock::time_point until) {
     std::atomic<std::size_t> next{0};
     on_threads([&](int t) {
-      bool first = true;
       for (std::size_t i; (i = next++) < batch.size();) {
-        if (!first && clocked && Clock::now() > until) break;
-        first = false;
+        if (i > 0 && clocked && Clock::now() > until) break;
         Candidate& c = *batch[i].candidate;
         scorer.roll(*data[batch[i].model][static_cast<std::size_t>(t)], surface, c);
         scorer.credit_graspable(c);

@@ -509,36 +509,54 @@ TEST(Mpc, TheEnsembleReScoresOnlyWhatCouldComeFirstAndDecidesAsReScoringThemAll)
   }
 }
 
+// A clocked decision starts no work past its deadlines: no search iteration after the
+// search's share of the budget, no reach check after the whole budget (what is under
+// way then finishes). The test watches when decide() calls the clear and reach checks,
+// and so asserts what the decision does with its clock, not how long a loaded machine
+// takes to do it.
 TEST(Mpc, KeepsToItsTimeBudget) {
+  using Clock = std::chrono::steady_clock;
   auto& f = fixture();
   const Seen s = observe(5);
   InternalModel model(f.statics, f.hand, s.view.size, {});
-  planners::CollisionWorld world(kScene);
-  world.set_object({s.view.pose, s.view.size});
   for (double budget : {0.3, 1.0}) {
     MpcParams p;
     p.time_budget_s = budget;
     p.max_rollouts = 0;  // the budget alone
-    // The deadline may be overrun by the check or rollout already under way, so the
-    // allowance is the slowest check this run saw (a sanitizer build's are several
-    // times slower) plus one rollout, not a fixed figure.
-    const ReachCheck plan = push_plan_check(f.models.robot, world, planners::RobotModel::kHome, {});
-    double slowest_check = 0;
-    const ReachCheck timed = [&](const PushAction& a) {
-      const auto c0 = std::chrono::steady_clock::now();
-      std::string why = plan(a);
-      slowest_check = std::max(slowest_check, std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count());
-      return why;
+    p.max_reach_checks = 1000;
+    std::vector<Clock::time_point> clear_calls, reach_calls;
+    // Every candidate is clear to start; each one's first push is drawn with one call.
+    const ClearCheck clear = [&](const PushAction&) {
+      clear_calls.push_back(Clock::now());
+      return true;
     };
-    const auto t0 = std::chrono::steady_clock::now();
-    const Decision d = decide(model, s.view, s.goal, timed, p);
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const double search = budget * (1 - p.reach_share);
-    const double one_rollout = d.rollouts > 0 ? search * std::max(1u, std::thread::hardware_concurrency()) / d.rollouts : search;
-    std::printf("budget %.1f s: %.2f s, %d rollouts (%.3f s each), slowest check %.3f s, %d unreachable, found %d %s\n",
-                budget, wall, d.rollouts, one_rollout, slowest_check, d.reach_rejected, d.found, d.why_not.c_str());
-    EXPECT_LT(wall, budget + slowest_check + 2 * one_rollout + 0.05);
+    // A planner that takes 20 ms a push and finds every one out of reach: without the
+    // deadline the checks would go on for max_reach_checks, well past the budget.
+    const ReachCheck unreachable = [&](const PushAction&) {
+      reach_calls.push_back(Clock::now());
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      return std::string("out of reach for this test");
+    };
+    const Decision d = decide(model, s.view, s.goal, unreachable, p, clear);
+    // decide()'s own start, or a moment after it: a call it made before a deadline is
+    // before the same deadline counted from here.
+    const auto t0 = Clock::now() - std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(d.seconds));
+    auto since_t0 = [&](Clock::time_point t) { return std::chrono::duration<double>(t - t0).count(); };
+    std::printf("budget %.1f s: %.2f s, %d rollouts in %d iterations, %zu reach checks, the last at %.3f s\n", budget,
+                d.seconds, d.rollouts, d.iterations, reach_calls.size(),
+                reach_calls.empty() ? 0.0 : since_t0(reach_calls.back()));
     EXPECT_GT(d.rollouts, 0);
+    EXPECT_FALSE(d.found);
+    // The first iteration draws `samples` candidates whatever the clock says; every
+    // later one starts within the search's share.
+    ASSERT_GE(clear_calls.size(), static_cast<std::size_t>(p.samples));
+    for (std::size_t i = static_cast<std::size_t>(p.samples); i < clear_calls.size(); ++i)
+      EXPECT_LT(since_t0(clear_calls[i]), budget * (1 - p.reach_share)) << "clear check " << i;
+    // The first reach check is made whatever the clock says; every later one starts
+    // within the budget.
+    ASSERT_GE(reach_calls.size(), 1u);
+    for (std::size_t i = 1; i < reach_calls.size(); ++i)
+      EXPECT_LT(since_t0(reach_calls[i]), budget) << "reach check " << i;
   }
 }
 
