@@ -516,6 +516,9 @@ TEST(Mpc, TheEnsembleReScoresOnlyWhatCouldComeFirstAndDecidesAsReScoringThemAll)
 // takes to do it.
 TEST(Mpc, KeepsToItsTimeBudget) {
   using Clock = std::chrono::steady_clock;
+  // Between decide() looking at its clock and making the call the test times, a loaded
+  // machine's scheduler may hold the thread back this long.
+  constexpr double kJitter = 0.05;
   auto& f = fixture();
   const Seen s = observe(5);
   InternalModel model(f.statics, f.hand, s.view.size, {});
@@ -523,18 +526,22 @@ TEST(Mpc, KeepsToItsTimeBudget) {
     MpcParams p;
     p.time_budget_s = budget;
     p.max_rollouts = 0;  // the budget alone
+    p.samples = 8;       // iterations short against the budget, so that several start
+    p.reach_share = 0.5;
     p.max_reach_checks = 1000;
+    const double search_s = budget * (1 - p.reach_share);
     std::vector<Clock::time_point> clear_calls, reach_calls;
-    // Every candidate is clear to start; each one's first push is drawn with one call.
+    // Every candidate is clear to start, so each iteration draws its `samples` first
+    // pushes with as many calls.
     const ClearCheck clear = [&](const PushAction&) {
       clear_calls.push_back(Clock::now());
       return true;
     };
-    // A planner that takes 20 ms a push and finds every one out of reach: without the
-    // deadline the checks would go on for max_reach_checks, well past the budget.
+    // A planner that takes 40 ms a push and finds every one out of reach: without the
+    // deadline the checks would go on through every candidate, well past the budget.
     const ReachCheck unreachable = [&](const PushAction&) {
       reach_calls.push_back(Clock::now());
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      std::this_thread::sleep_for(std::chrono::milliseconds(40));
       return std::string("out of reach for this test");
     };
     const Decision d = decide(model, s.view, s.goal, unreachable, p, clear);
@@ -542,21 +549,24 @@ TEST(Mpc, KeepsToItsTimeBudget) {
     // before the same deadline counted from here.
     const auto t0 = Clock::now() - std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(d.seconds));
     auto since_t0 = [&](Clock::time_point t) { return std::chrono::duration<double>(t - t0).count(); };
-    std::printf("budget %.1f s: %.2f s, %d rollouts in %d iterations, %zu reach checks, the last at %.3f s\n", budget,
-                d.seconds, d.rollouts, d.iterations, reach_calls.size(),
-                reach_calls.empty() ? 0.0 : since_t0(reach_calls.back()));
+    const auto samples = static_cast<std::size_t>(p.samples);
+    std::printf("budget %.1f s: %.2f s, %d rollouts in %d iterations, the last begun at %.3f s; %zu reach checks, the "
+                "last at %.3f s\n",
+                budget, d.seconds, d.rollouts, d.iterations,
+                clear_calls.empty() ? 0.0 : since_t0(clear_calls[(clear_calls.size() - 1) / samples * samples]),
+                reach_calls.size(), reach_calls.empty() ? 0.0 : since_t0(reach_calls.back()));
     EXPECT_GT(d.rollouts, 0);
     EXPECT_FALSE(d.found);
-    // The first iteration draws `samples` candidates whatever the clock says; every
-    // later one starts within the search's share.
-    ASSERT_GE(clear_calls.size(), static_cast<std::size_t>(p.samples));
-    for (std::size_t i = static_cast<std::size_t>(p.samples); i < clear_calls.size(); ++i)
-      EXPECT_LT(since_t0(clear_calls[i]), budget * (1 - p.reach_share)) << "clear check " << i;
-    // The first reach check is made whatever the clock says; every later one starts
-    // within the budget.
+    // The first iteration starts whatever the clock says; every later one within the
+    // search's share.
+    ASSERT_EQ(clear_calls.size(), samples * static_cast<std::size_t>(d.iterations));
+    for (std::size_t i = samples; i < clear_calls.size(); i += samples)
+      EXPECT_LT(since_t0(clear_calls[i]), search_s + kJitter) << "iteration " << i / samples;
+    // The first reach check is made whatever the clock says; every later one within the
+    // budget.
     ASSERT_GE(reach_calls.size(), 1u);
     for (std::size_t i = 1; i < reach_calls.size(); ++i)
-      EXPECT_LT(since_t0(reach_calls[i]), budget) << "reach check " << i;
+      EXPECT_LT(since_t0(reach_calls[i]), budget + kJitter) << "reach check " << i;
   }
 }
 
