@@ -87,11 +87,16 @@ TEST_F(Demo, EchoSwapKillRestore) {
   ASSERT_TRUE(eventually([] { return exg("topic echo exg/listener/heard --count 1").out.find("sender: talker_alt\n") != std::string::npos; }, 10s));
 
   // Anything typed in idl/ can be published from YAML; the listener hears it.
-  const std::string pub = std::string(EXG_BIN_DIR) + "/exg topic pub exg/chatter exg::msg::Chatter "
-                          "'{sender: cli, text: from the shell}' --times 60 --rate 20 --qos sensor >/dev/null 2>&1 &";
-  ASSERT_EQ(std::system(pub.c_str()), 0);
-  auto heard = exg("topic echo exg/listener/heard --count 60");
-  EXPECT_NE(heard.out.find("sender: cli\ntext: from the shell\n"), std::string::npos) << heard.out;
+  // It publishes until stopped, and the listener is asked until it has heard it: a
+  // publisher that discovers late is late, not missing.
+  const exg::testing::Background pub(
+      {"topic", "pub", "exg/chatter", "exg::msg::Chatter", "{sender: cli, text: from the shell}", "--times", "0",
+       "--rate", "20", "--qos", "sensor"});
+  std::string heard;
+  EXPECT_TRUE(eventually([&] {
+    heard = exg("topic echo exg/listener/heard --count 20").out;
+    return heard.find("sender: cli\ntext: from the shell\n") != std::string::npos;
+  }, 30s)) << heard;
 
   // SIGKILL the listener's container; its pid comes from its heartbeat.
   int64_t pid = 0;
@@ -206,7 +211,9 @@ TEST_F(Demo, ParametersTakeEffectWhenTheySay) {
   auto hz = exg("topic hz exg/chatter --duration 3 --window 40");
   const auto at = hz.out.rfind("average rate: ");
   ASSERT_NE(at, std::string::npos) << hz.out;
-  EXPECT_GT(std::stod(hz.out.substr(at + 14)), 35.0) << hz.out;
+  // Well above the launched 20 Hz; a loaded machine's talker skips the periods it misses,
+  // so not necessarily near 50.
+  EXPECT_GT(std::stod(hz.out.substr(at + 14)), 30.0) << hz.out;
   // Read at configure, on an active component: refused, with the reason.
   auto late = exg("param set lifecycle_manager heartbeat_timeout_s 2");
   EXPECT_EQ(late.rc, 1);

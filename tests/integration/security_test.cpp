@@ -135,10 +135,15 @@ TEST_F(Security, AParticipantWithoutAnIdentitySeesAndReachesNothing) {
         (dir_ / (who + ".log")).string());
   };
   const auto outsider = writer("", "outsider"), insider = writer(keys_.string(), "insider");
-  const Result heard_after = exg(secured(), "topic echo exg/listener/heard --count 60");
-  ASSERT_EQ(heard_after.rc, 0) << heard_after.out;
-  EXPECT_NE(heard_after.out.find("sender: insider"), std::string::npos) << heard_after.out << read(dir_ / "insider.log");
-  EXPECT_EQ(heard_after.out.find("outsider"), std::string::npos) << heard_after.out;
+  // Asked until it has heard the insider, whose handshakes may take a while on a loaded
+  // machine; everything it heard on the way is checked for the outsider.
+  std::string heard_after;
+  EXPECT_TRUE(eventually([&] {
+    const Result r = exg(secured(), "topic echo exg/listener/heard --count 60");
+    heard_after += r.out;
+    return r.rc == 0 && r.out.find("sender: insider") != std::string::npos;
+  }, 60s)) << heard_after << read(dir_ / "insider.log");
+  EXPECT_EQ(heard_after.find("outsider"), std::string::npos) << heard_after;
 }
 
 TEST_F(Security, PermissionsRefuseATopicTheComponentDoesNotDeclare) {

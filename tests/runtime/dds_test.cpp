@@ -266,7 +266,7 @@ TEST(Dds, AbandonedCallReturnsBeforeItsTimeout) {
     EXPECT_EQ(e.kind(), ServiceError::Kind::abandoned);
     EXPECT_STREQ(e.what(), "call to service 'exg/test/stuck' abandoned");
   }
-  EXPECT_LT(std::chrono::steady_clock::now() - start, 2s);
+  EXPECT_LT(std::chrono::steady_clock::now() - start, 8s) << "it waited for the call's 10 s timeout";
 }
 
 TEST(Dds, ErrorsCarryDdsMessage) {

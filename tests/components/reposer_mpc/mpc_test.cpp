@@ -378,8 +378,7 @@ TEST(Mpc, TheChosenActionLowersGoalFlowInTheModel) {
   auto& f = fixture();
   const Seen s = observe(3);
   InternalModel model(f.statics, f.hand, s.view.size, {});
-  MpcParams p;
-  p.time_budget_s = 2.0;
+  MpcParams p;  // its 96 rollouts, not the clock, bound the search: the same decision however slow the build
   const Decision d = decide(model, s.view, s.goal, nullptr, p);
   std::printf("goal flow %.3f -> %.3f m predicted, %d rollouts in %d iterations, %.2f s\n", d.goal_flow_now,
               d.predicted_goal_flow, d.rollouts, d.iterations, d.seconds);
