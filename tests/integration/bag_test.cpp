@@ -130,10 +130,15 @@ std::vector<long> counts_in(const std::string& echo_output) {
 
 TEST_F(Bag, APlayedRecordingEchoesItsMessagesInOrder) {
   const std::string file = dir_ + "/chatter.mcap";
-  const auto [rc, out] = run_exg("bag record exg/chatter -o " + file + " --duration 2");
-  ASSERT_EQ(rc, 0) << out;
+  {
+    // Until 15 messages are on disk, however long discovery took; stopped as Ctrl-C would.
+    exg::testing::Background recorder({"bag", "record", "exg/chatter", "-o", file}, dir_ + "/record.log");
+    ASSERT_TRUE(eventually([&] { return messages_so_far(file) >= 15; }, 30s));
+    const int status = recorder.stop();
+    ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  }
   const auto recorded = foxglove_report(file)["topics"]["exg/chatter"];
-  ASSERT_GE(recorded["count"].get<int>(), 15) << out;
+  ASSERT_GE(recorded["count"].get<int>(), 15);
 
   // Played onto a domain of its own, where no talker runs.
   const std::string domain = std::to_string(exg::dds::Participant::domain_from_env());

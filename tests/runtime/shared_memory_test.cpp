@@ -125,9 +125,21 @@ TEST(SharedMemory, CloudsAndHeartbeatsCrossBetweenProcesses) {
     // Recorded from shared memory (exg bag record copies each sample out of its chunk)
     // and played back into it (exg bag play lends each replayed sample a chunk: without
     // one, readers in other processes that take the topic that way get nothing).
+    // Recording until the peer has sent ten more clouds once the recorder says it records,
+    // however long its discovery took, then stopped with SIGINT as a user would.
     const std::string bag = dir + "/shm_test_" + std::to_string(getpid()) + ".mcap";
-    const auto [rc, out] = exg::testing::run_exg("bag record -o " + bag + " --duration 1.5 exg/test/shm/points");
-    ASSERT_EQ(rc, 0) << out;
+    const std::string record_log = dir + "/shm_record.log";
+    {
+      exg::testing::Background recorder({"bag", "record", "-o", bag, "exg/test/shm/points"}, record_log);
+      ASSERT_TRUE(exg::testing::eventually(
+          [&] { return slurp(record_log).find("recording 1 topic(s)") != std::string::npos; }, 30s))
+          << slurp(record_log);
+      clouds.take();
+      std::size_t sent_since = 0;
+      ASSERT_TRUE(exg::testing::eventually([&] { return (sent_since += clouds.take().size()) >= 10; }, 30s));
+      const int status = recorder.stop();
+      ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << slurp(record_log);
+    }
 
     EXPECT_EQ(peer.stop(), 0);
     const std::string said = slurp(dir + "/shm_peer.log");
