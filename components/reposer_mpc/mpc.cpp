@@ -20,7 +20,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kOffTheFloor = 1.0;  // m of goal flow: worse than any pose in the bin
+constexpr double kOffTheFloor = 1.0;  // m of goal flow: worse than any pose in the bin (out of it, or held up)
 
 // Contact candidates in the box's frame, so later pushes of a sequence move with it.
 struct Surface {
@@ -208,9 +208,13 @@ class Scorer {
   Eigen::Isometry3d goal_at(const Eigen::Isometry3d& predicted) const {
     return p_.goal_anywhere ? reposing::goal_at(goal_, predicted) : goal_;
   }
-  // Its lowest corner is still on the floor it started on.
+  // Its lowest corner is still on the floor it started on, and its centre inside the
+  // bin's walls: the table around the bin is only 1 cm lower than its floor.
   bool on_floor(const Eigen::Isometry3d& T) const {
-    double low = T.translation().z();
+    const Eigen::Vector3d& c = T.translation();
+    const planners::BinInside& bin = object_.bin;
+    if (std::abs(c.x() - bin.center_x) > bin.half_x || std::abs(c.y() - bin.center_y) > bin.half_y) return false;
+    double low = c.z();
     for (int i = 0; i < 3; ++i) low -= std::abs(T.linear()(2, i)) * object_.size(i) / 2;
     return std::abs(low - object_.floor_z) < 0.015;
   }

@@ -70,6 +70,9 @@ struct ObjectView {
   std::vector<float> surface;          // completed surface points, world, x y z ...
   std::vector<float> surface_normals;  // their outward normals
   double floor_z = planners::default_scene().bin.floor_z;  // the support plane it rests on (perception measures it)
+  // The bin it lies in: a box pushed out over a wall lands on the table, a centimetre
+  // below the bin's floor, where perception no longer looks for it.
+  planners::BinInside bin = planners::default_scene().bin;
 };
 
 // Empty when the arm can carry out `action`'s approach, contact and push, else why not.

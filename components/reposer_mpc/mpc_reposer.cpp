@@ -40,6 +40,7 @@ MpcReposer::MpcReposer(const std::string& scene_xml, const NominalPhysics& physi
                        const planners::GripperFacts& gripper)
     : physics_(physics),
       statics_(planners::load_scene_statics(scene_xml)),
+      bin_(planners::scene_facts(statics_).bin),
       models_(gripper, scene_xml),
       grasp_sampler_{.gripper = gripper},
       grasp_models_(gripper, scene_xml, static_cast<int>(std::thread::hardware_concurrency())),
@@ -55,7 +56,7 @@ reposing::ReposeProposal MpcReposer::propose(const reposing::ReposeProblem& prob
     throw std::invalid_argument("rollouts and time_budget_s are both 0: a decision needs one of them");
   p.seed = reposing::mix_seed(params.seed, problem.rng_seed);
   p.rollout.speed_mps = problem.push_speed_mps * rollout_speedup;  // 1: the push as the executive will carry it out
-  const ObjectView view{problem.X_WB, problem.box_size, problem.surface, problem.surface_normals, problem.floor_z};
+  const ObjectView view{problem.X_WB, problem.box_size, problem.surface, problem.surface_normals, problem.floor_z, bin_};
   std::vector<std::unique_ptr<InternalModel>> ensemble;
   const auto& hand = model_wrist ? hand_and_wrist_ : hand_;
   ensemble.push_back(std::make_unique<InternalModel>(statics_, hand, view.size, physics_, timestep_s));

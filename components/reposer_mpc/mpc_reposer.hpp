@@ -87,6 +87,7 @@ class MpcReposer : public reposing::Reposer {
  private:
   const NominalPhysics physics_;
   std::vector<StaticGeom> statics_;
+  planners::BinInside bin_;  // the scene's, for the rollouts' ends outside it
   grasping::GraspModels models_;
   grasping::AntipodalParams grasp_sampler_;  // of the graspable check: the gripper's stroke and pads
   GraspModelsPool grasp_models_;  // the grasp check's own, one per core: it moves their object

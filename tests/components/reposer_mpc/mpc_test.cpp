@@ -263,6 +263,43 @@ TEST(Mpc, TheEnsembleRanksAPushThatWorksOnlyAtHighFrictionBelowOneThatWorksAtAll
   EXPECT_GT(grippy_only.robust, always.robust + 0.03);
 }
 
+// A box pushed out over a wall lands on the table, a centimetre below the bin's floor:
+// within the tolerance of "on the floor", but out of the bin, where perception no
+// longer looks. The same push costs goal flow in the bin and more than any pose in it
+// on the table.
+TEST(Mpc, ARollOutThatEndsOutOfTheBinCostsMoreThanAnyInIt) {
+  auto& f = fixture();
+  const Eigen::Vector3d size(0.16, 0.12, 0.03);
+  const InternalModel model(f.statics, f.hand, size, {});
+  auto lying_at = [&](const Eigen::Vector3d& centre) {
+    ObjectView box = box_at_the_wall(size);
+    box.pose.translation() = centre;
+    box.surface.clear();
+    box.surface_normals.clear();
+    for (int k = -1; k <= 1; k += 2) {
+      const Eigen::Vector3d pt = centre + Eigen::Vector3d(0, 0, k * size.z() / 2);
+      box.surface.insert(box.surface.end(), {float(pt.x()), float(pt.y()), float(pt.z())});
+      box.surface_normals.insert(box.surface_normals.end(), {0.f, 0.f, float(k)});
+    }
+    return box;
+  };
+  const ObjectView in_bin = lying_at({0.5, 0.0, 0.01 + size.z() / 2});
+  const ObjectView on_table = lying_at({0.5, 0.45, size.z() / 2});  // beyond the +y wall, floor_z still the bin's
+  auto nudge = [&](const ObjectView& box) {  // 3 cm along x, low on its -x side
+    PushAction a;
+    a.contact = box.pose.translation() + Eigen::Vector3d(-size.x() / 2, 0, -0.005);
+    a.normal = -Eigen::Vector3d::UnitX();
+    a.motion = Eigen::Vector3d(0.03, 0, 0);
+    return a;
+  };
+  MpcParams p;
+  p.graspable_bonus_m = 0;
+  const double in = score_push({&model}, in_bin, in_bin.pose, nudge(in_bin), p).robust;
+  const double out = score_push({&model}, on_table, on_table.pose, nudge(on_table), p).robust;
+  EXPECT_LT(in, 0.2) << "it stays where it lies, in the bin";
+  EXPECT_GT(out, 1.0) << "on the table, out of the bin";
+}
+
 // The belief's arithmetic: likelier models for smaller replay errors, never below the
 // floor, and the likeliest first among the plausible.
 TEST(PhysicsBelief, WeighsModelsByTheirReplayErrors) {
