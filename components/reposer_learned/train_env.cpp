@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "components/reposer_mpc/reachability.hpp"
+#include "components/reposing/in_bin.hpp"
 #include "planners/primitives.hpp"
 
 namespace exg::reposer_learned {
@@ -60,11 +61,7 @@ Observation TrainEnv::observation_at(const Eigen::Isometry3d& pose) {
 void TrainEnv::observe() { obs_ = observation_at(pose_); }
 
 bool TrainEnv::on_floor(const Eigen::Isometry3d& pose) const {
-  double low = pose.translation().z();
-  for (int i = 0; i < 3; ++i) low -= std::abs(pose.linear()(2, i)) * size_(i) / 2;
-  const Eigen::Vector2d from_center = pose.translation().head<2>() - Eigen::Vector2d(bin_.center_x, bin_.center_y);
-  return std::abs(low - bin_.floor_z) < 0.015 && std::abs(from_center.x()) < bin_.half_x &&
-         std::abs(from_center.y()) < bin_.half_y;
+  return reposing::rests_in_bin(pose, size_, bin_, bin_.floor_z);
 }
 
 int TrainEnv::nearest_point(const Eigen::Vector3d& contact) const {

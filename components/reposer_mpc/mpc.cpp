@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "components/reposing/in_bin.hpp"
 #include "planners/primitives.hpp"
 
 namespace exg::reposer_mpc {
@@ -208,15 +209,9 @@ class Scorer {
   Eigen::Isometry3d goal_at(const Eigen::Isometry3d& predicted) const {
     return p_.goal_anywhere ? reposing::goal_at(goal_, predicted) : goal_;
   }
-  // Its lowest corner is still on the floor it started on, and its centre inside the
-  // bin's walls: the table around the bin is only 1 cm lower than its floor.
+  // Still on the floor it started on, in the bin.
   bool on_floor(const Eigen::Isometry3d& T) const {
-    const Eigen::Vector3d& c = T.translation();
-    const planners::BinInside& bin = object_.bin;
-    if (std::abs(c.x() - bin.center_x) > bin.half_x || std::abs(c.y() - bin.center_y) > bin.half_y) return false;
-    double low = c.z();
-    for (int i = 0; i < 3; ++i) low -= std::abs(T.linear()(2, i)) * object_.size(i) / 2;
-    return std::abs(low - object_.floor_z) < 0.015;
+    return reposing::rests_in_bin(T, object_.size, object_.bin, object_.floor_z);
   }
 
   const ObjectView& object_;

@@ -272,11 +272,10 @@ TEST(Mpc, ARollOutThatEndsOutOfTheBinCostsMoreThanAnyInIt) {
   const Eigen::Vector3d size(0.16, 0.12, 0.03);
   const InternalModel model(f.statics, f.hand, size, {});
   auto lying_at = [&](const Eigen::Vector3d& centre) {
-    ObjectView box = box_at_the_wall(size);
+    ObjectView box;
     box.pose.translation() = centre;
-    box.surface.clear();
-    box.surface_normals.clear();
-    for (int k = -1; k <= 1; k += 2) {
+    box.size = size;
+    for (int k = -1; k <= 1; k += 2) {  // its top and bottom centres
       const Eigen::Vector3d pt = centre + Eigen::Vector3d(0, 0, k * size.z() / 2);
       box.surface.insert(box.surface.end(), {float(pt.x()), float(pt.y()), float(pt.z())});
       box.surface_normals.insert(box.surface_normals.end(), {0.f, 0.f, float(k)});
