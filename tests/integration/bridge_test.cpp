@@ -18,6 +18,7 @@
 #include "runtime/dds/participant.hpp"
 #include "runtime/dds/writer.hpp"
 #include "tests/integration/exg_cli.hpp"
+#include "tests/support/scratch.hpp"
 #include "tests/integration/foxglove_readers.hpp"
 
 namespace {
@@ -28,9 +29,7 @@ using exg::testing::eventually;
 using exg::testing::foxglove_client;
 using json = nlohmann::json;
 
-std::string temp(const std::string& name) {
-  return std::filesystem::temp_directory_path() / ("exg_bridge_" + std::to_string(getpid()) + "_" + name);
-}
+std::string temp(const std::string& name) { return exg::testing::scratch(name); }
 
 std::string text_of(const std::string& path) {
   std::ifstream in(path);

@@ -17,6 +17,7 @@
 #include "runtime/dds/participant.hpp"
 #include "runtime/dds/writer.hpp"
 #include "tests/integration/exg_cli.hpp"
+#include "tests/support/scratch.hpp"
 
 namespace {
 
@@ -32,8 +33,7 @@ std::vector<nlohmann::json> lines(const std::string& path) {
 }
 
 TEST(Eval, ResultLinesAndResume) {
-  const std::string out = std::filesystem::temp_directory_path() / ("exg_eval_" + std::to_string(getpid()) + ".jsonl");
-  std::filesystem::remove(out);
+  const std::string out = exg::testing::scratch("eval.jsonl");
   const std::string base = " --domain-base " + std::to_string(exg::dds::Participant::domain_from_env() + 50);
   auto [rc, text] = exg("eval --episodes 2 --seed 10 --jobs 2 --out " + out + base);
   ASSERT_EQ(rc, 0) << text;
@@ -110,9 +110,7 @@ TEST(Eval, TheSameSeedGivesTheSameLineWithAnyJobs) {
   const std::string base = " --domain-base " + std::to_string(exg::dds::Participant::domain_from_env() + 70);
   std::string html;  // the one-job run's report
   auto run = [&](int jobs) {
-    const std::string out =
-        std::filesystem::temp_directory_path() / ("exg_repeat_" + std::to_string(getpid()) + "_" + std::to_string(jobs));
-    std::filesystem::remove(out);
+    const std::string out = exg::testing::scratch("repeat_" + std::to_string(jobs));
     const auto [rc, text] = exg("eval --seeds 1,3 --reposer mpc --launch-arg reposer_rollouts:=32 --jobs " +
                                 std::to_string(jobs) + " --out " + out + base);
     EXPECT_EQ(rc, 0) << text;
@@ -183,8 +181,7 @@ TEST(Eval, RefusesABusyDomainAndLeavesNoEmptyResultsFile) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));  // a heartbeat's period, not a wait
     }
   });
-  const std::string out = std::filesystem::temp_directory_path() / ("exg_busy_" + std::to_string(getpid()) + ".jsonl");
-  std::filesystem::remove(out);
+  const std::string out = exg::testing::scratch("busy.jsonl");
   const auto [rc, text] = exg("eval --episodes 1 --reposer none --out " + out + " --domain-base " + std::to_string(exg::dds::Participant::domain_from_env()));
   stop = true;
   beating.join();

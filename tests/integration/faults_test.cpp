@@ -20,6 +20,7 @@
 #include "runtime/dds/participant.hpp"
 #include "runtime/dds/reader.hpp"
 #include "tests/integration/exg_cli.hpp"
+#include "tests/support/scratch.hpp"
 #include "tools/exg/results.hpp"
 
 namespace {
@@ -40,9 +41,7 @@ std::vector<json> lines(const std::string& path) {
   return out;
 }
 
-std::string temp(const std::string& name) {
-  return std::filesystem::temp_directory_path() / ("exg_faults_" + std::to_string(getpid()) + "_" + name);
-}
+std::string temp(const std::string& name) { return exg::testing::scratch(name); }
 
 std::string domain_base() { return std::to_string(exg::dds::Participant::domain_from_env() + 60); }
 

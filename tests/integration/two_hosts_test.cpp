@@ -23,6 +23,7 @@
 
 #include "runtime/dds/participant.hpp"
 #include "tests/integration/exg_cli.hpp"
+#include "tests/support/scratch.hpp"
 #include "tools/exg/results.hpp"
 
 namespace {
@@ -33,9 +34,7 @@ using exg::testing::eventually;
 using json = nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
-std::string temp(const std::string& name) {
-  return std::filesystem::temp_directory_path() / ("exg_hosts_" + std::to_string(getpid()) + "_" + name);
-}
+std::string temp(const std::string& name) { return exg::testing::scratch(name); }
 
 std::string slurp(const std::string& path) {
   std::ifstream in(path);
