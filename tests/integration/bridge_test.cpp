@@ -18,18 +18,18 @@
 #include "runtime/dds/participant.hpp"
 #include "runtime/dds/writer.hpp"
 #include "tests/integration/exg_cli.hpp"
-#include "tests/support/scratch.hpp"
 #include "tests/integration/foxglove_readers.hpp"
+#include "tests/support/scratch.hpp"
 
 namespace {
 
 using namespace std::chrono_literals;
 using exg::testing::Background;
 using exg::testing::eventually;
+using exg::testing::scratch;
 using exg::testing::foxglove_client;
 using json = nlohmann::json;
 
-std::string temp(const std::string& name) { return exg::testing::scratch(name); }
 
 std::string text_of(const std::string& path) {
   std::ifstream in(path);
@@ -105,18 +105,18 @@ struct SceneSource {
 TEST(Bridge, AFoxgloveClientSeesEveryTopicTheSceneAndWhatASlowOneLost) {
   // Two talkers: greetings at 20 Hz, and 64 KiB messages at 200 Hz (12.8 MB/s: more
   // than a stalled client's socket buffers hold in a few seconds).
-  const std::string launch = temp("talkers.yaml");
+  const std::string launch = scratch("talkers.yaml");
   std::ofstream(launch) << "launch:\n  - container:\n      name: bridge_test_talkers\n      components:\n"
                            "        - {type: demo::Talker, name: talker, state: active, params: {rate_hz: 20, text: hello},"
                            " remaps: {chatter: exg/chatter}}\n"
                            "        - {type: demo::Talker, name: bulk, state: active, params: {rate_hz: 200, text: "
                         << std::string(64 * 1024, 'x') << "}, remaps: {chatter: exg/bulk}}\n";
-  Background talkers({"launch", launch}, temp("talkers.log"));
+  Background talkers({"launch", launch}, scratch("talkers.log"));
   exg::dds::Participant pp("bridge_test");
   SceneSource scene(pp);
 
   const int port = 20000 + exg::dds::Participant::domain_from_env();
-  const std::string log = temp("view.log");
+  const std::string log = scratch("view.log");
   auto view = std::make_unique<Background>(std::vector<std::string>{"view", "--port", std::to_string(port)}, log);
   ASSERT_TRUE(eventually([&] { return text_of(log).find("Foxglove bridge on ws://") != std::string::npos; }, 60s))
       << text_of(log);

@@ -34,6 +34,7 @@ std::vector<nlohmann::json> lines(const std::string& path) {
 
 TEST(Eval, ResultLinesAndResume) {
   const std::string out = exg::testing::scratch("eval.jsonl");
+  std::filesystem::remove(out);
   const std::string base = " --domain-base " + std::to_string(exg::dds::Participant::domain_from_env() + 50);
   auto [rc, text] = exg("eval --episodes 2 --seed 10 --jobs 2 --out " + out + base);
   ASSERT_EQ(rc, 0) << text;
@@ -111,6 +112,7 @@ TEST(Eval, TheSameSeedGivesTheSameLineWithAnyJobs) {
   std::string html;  // the one-job run's report
   auto run = [&](int jobs) {
     const std::string out = exg::testing::scratch("repeat_" + std::to_string(jobs));
+    std::filesystem::remove(out);
     const auto [rc, text] = exg("eval --seeds 1,3 --reposer mpc --launch-arg reposer_rollouts:=32 --jobs " +
                                 std::to_string(jobs) + " --out " + out + base);
     EXPECT_EQ(rc, 0) << text;
@@ -182,6 +184,7 @@ TEST(Eval, RefusesABusyDomainAndLeavesNoEmptyResultsFile) {
     }
   });
   const std::string out = exg::testing::scratch("busy.jsonl");
+  std::filesystem::remove(out);
   const auto [rc, text] = exg("eval --episodes 1 --reposer none --out " + out + " --domain-base " + std::to_string(exg::dds::Participant::domain_from_env()));
   stop = true;
   beating.join();

@@ -28,6 +28,7 @@ namespace {
 using namespace std::chrono_literals;
 using exg::testing::Background;
 using exg::testing::eventually;
+using exg::testing::scratch;
 using exg::testing::find_descendant;
 using json = nlohmann::json;
 
@@ -41,7 +42,6 @@ std::vector<json> lines(const std::string& path) {
   return out;
 }
 
-std::string temp(const std::string& name) { return exg::testing::scratch(name); }
 
 std::string domain_base() { return std::to_string(exg::dds::Participant::domain_from_env() + 60); }
 
@@ -49,7 +49,7 @@ std::string domain_base() { return std::to_string(exg::dds::Participant::domain_
 struct EvalRun {
   EvalRun(const std::string& name, int episodes, const std::string& launch = "", bool resume = false,
           const std::string& reposer = "none")
-      : out(temp(name + ".jsonl")), log(temp(name + ".log")) {
+      : out(scratch(name + ".jsonl")), log(scratch(name + ".log")) {
     if (!resume) std::filesystem::remove(out);
     std::vector<std::string> args{"eval", "--episodes", std::to_string(episodes), "--seed", "0", "--reposer", reposer,
                                   "--out", out, "--domain-base", domain_base()};
@@ -217,7 +217,7 @@ TEST(Faults, ResumedAfterSigkillGivesTheUninterruptedResults) {
     ASSERT_TRUE(cut.next_episode_begun(30s)) << cut.output();  // mid-episode
     cut.proc->signal_and_wait(SIGKILL);
   }
-  EXPECT_LT(lines(temp("cut.jsonl")).size(), std::size_t{kEpisodes});
+  EXPECT_LT(lines(scratch("cut.jsonl")).size(), std::size_t{kEpisodes});
   // Its system dies with it; the resumed run waits for the domain to be quiet.
   EvalRun resumed("cut", kEpisodes, "", /*resume=*/true);
   ASSERT_EQ(resumed.proc->wait(), 0) << resumed.output();

@@ -31,10 +31,10 @@ namespace {
 using namespace std::chrono_literals;
 using exg::testing::Background;
 using exg::testing::eventually;
+using exg::testing::scratch;
 using json = nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
-std::string temp(const std::string& name) { return exg::testing::scratch(name); }
 
 std::string slurp(const std::string& path) {
   std::ifstream in(path);
@@ -103,7 +103,7 @@ class TwoHosts : public ::testing::Test {
 
   // The compute host's share of bringup/demo.yaml, left running across evals.
   void start_compute_share() {
-    share_log_ = temp("compute_share.log");
+    share_log_ = scratch("compute_share.log");
     share_ = spawn(compute_, {"launch", EXG_SOURCE_DIR "/bringup/demo.yaml", "cell_host:=false"}, share_log_);
     ASSERT_TRUE(share_->started());
   }
@@ -126,7 +126,7 @@ class TwoHosts : public ::testing::Test {
     }
   };
   Eval eval_on_cell(const std::string& name, int episodes, const std::string& reposer = "none") {
-    Eval e{temp(name + ".jsonl"), temp(name + ".log"), nullptr};
+    Eval e{scratch(name + ".jsonl"), scratch(name + ".log"), nullptr};
     std::filesystem::remove(e.out);
     e.proc = spawn(cell_, {"eval", "--episodes", std::to_string(episodes), "--seed", "0", "--reposer", reposer,
                            "--launch-arg", "compute_host:=false", "--domain-base", domain_, "--out", e.out},
@@ -183,7 +183,7 @@ TEST_F(TwoHosts, EpisodesComeOutAsOnOneHost) {
   EXPECT_NE(slurp(share_log_).find("started perception_container"), std::string::npos) << slurp(share_log_);
 
   // The same seeds on one host (the test's own namespace, loopback).
-  const std::string one_out = temp("one.jsonl");
+  const std::string one_out = scratch("one.jsonl");
   std::filesystem::remove(one_out);
   auto [rc, text] = exg::testing::run_exg("eval --episodes " + std::to_string(kEpisodes) +
                                           " --seed 0 --reposer mpc --domain-base " +
@@ -201,7 +201,7 @@ TEST_F(TwoHosts, EpisodesComeOutAsOnOneHost) {
   std::vector<Eval> shards;
   for (int k = 1; k <= 2; ++k) {
     const Host& h = k == 1 ? cell_ : compute_;
-    Eval e{temp("shard" + std::to_string(k) + ".jsonl"), temp("shard" + std::to_string(k) + ".log"), nullptr};
+    Eval e{scratch("shard" + std::to_string(k) + ".jsonl"), scratch("shard" + std::to_string(k) + ".log"), nullptr};
     std::filesystem::remove(e.out);
     e.proc = spawn(h, {"eval", "--episodes", std::to_string(kEpisodes), "--seed", "0", "--reposer", "mpc", "--shard",
                        std::to_string(k) + "/2", "--domain-base", std::to_string(std::stoi(domain_) + 1 + k), "--out",
@@ -219,14 +219,14 @@ TEST_F(TwoHosts, EpisodesComeOutAsOnOneHost) {
     const auto from = html.find("<h2>Summary</h2>"), to = html.find("<h3>Mean time", from);
     return from == std::string::npos ? html : html.substr(from, to - from);
   };
-  EXPECT_EQ(summary_of(shards[0].out + " " + shards[1].out, temp("merged")), summary_of(one_out, temp("whole")));
+  EXPECT_EQ(summary_of(shards[0].out + " " + shards[1].out, scratch("merged")), summary_of(one_out, scratch("whole")));
 }
 
 // DDS Security across the hosts: one keystore (its public/ and enclaves/ copied to
 // both, as a cell would; here they share the file system), every component its
 // container's enclave, an episode with every kind of call crossing the link.
 TEST_F(TwoHosts, ASecuredSystemRunsAnEpisodeAcrossTheHosts) {
-  keystore_ = temp("keys");
+  keystore_ = scratch("keys");
   std::filesystem::remove_all(keystore_);
   for (const std::string& args : {"security create-keystore " + keystore_,
                                   "security create-enclave " + keystore_ + " cli --all-topics",

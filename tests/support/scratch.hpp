@@ -44,7 +44,11 @@ inline const std::filesystem::path& scratch_dir() {
 
 }  // namespace detail
 
-// The path of `name` in this test process's own scratch directory.
-inline std::string scratch(const std::string& name) { return (detail::scratch_dir() / name).string(); }
+// The path of `name` in this test process's own scratch directory. The directory is
+// made again if an earlier round of --gtest_repeat passed and removed it.
+inline std::string scratch(const std::string& name) {
+  std::filesystem::create_directories(detail::scratch_dir());
+  return (detail::scratch_dir() / name).string();
+}
 
 }  // namespace exg::testing
