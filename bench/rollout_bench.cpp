@@ -5,6 +5,8 @@
 // inside a decision, the rest its fixed cost. reposer_guided's target (a quarter of
 // reposer_mpc's decision time) is weighed against these.
 //
+// And what the ensemble's three models cost a decision, compiled or made alike.
+//
 // Then what a coarser physics step buys and costs: one rollout at each step of
 // kSteps, and the pushes a 96-rollout search tried, replayed at that step, against
 // where the 2 ms model (the sim's step) left the box. The floor under that
@@ -94,6 +96,27 @@ void BM_rollout(benchmark::State& state) {
   for (auto _ : state) {
     d.restore();
     d.push(tip, o);
+  }
+}
+
+// The three models of reposer_mpc's ensemble (the nominal one, then a slippery light box
+// and a grippy heavy one): each compiled (0), or the others made like the first (1),
+// as a decision makes them.
+void BM_ensemble_models(benchmark::State& state) {
+  const auto statics = planners::load_scene_statics(kScene);
+  const auto hand = model().grasp_models.hand.at(Eigen::Isometry3d::Identity(), 0.0);
+  reposer_mpc::NominalPhysics slippery, grippy;
+  slippery.friction = 0.3;
+  slippery.density = 50;
+  grippy.friction = 0.8;
+  grippy.density = 170;
+  for (auto _ : state) {
+    std::vector<std::unique_ptr<reposer_mpc::InternalModel>> ensemble;
+    ensemble.push_back(std::make_unique<reposer_mpc::InternalModel>(statics, hand, kSize, reposer_mpc::NominalPhysics{}));
+    for (const auto& other : {slippery, grippy})
+      ensemble.push_back(state.range(0) == 0 ? std::make_unique<reposer_mpc::InternalModel>(statics, hand, kSize, other)
+                                             : std::make_unique<reposer_mpc::InternalModel>(*ensemble.front(), other));
+    benchmark::DoNotOptimize(ensemble);
   }
 }
 
@@ -200,6 +223,7 @@ std::vector<bench::Row> fidelity_rows() {
 }  // namespace
 
 BENCHMARK(BM_rollout)->Arg(kSteps[0])->Arg(kSteps[1])->Arg(kSteps[2])->Arg(kSteps[3])->Unit(benchmark::kMillisecond)->Iterations(20)->UseRealTime();
+BENCHMARK(BM_ensemble_models)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(20)->UseRealTime();
 BENCHMARK(BM_decide)->Arg(40)->Arg(120)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
 
 int main(int argc, char** argv) {
@@ -215,6 +239,9 @@ int main(int argc, char** argv) {
                       {"a rollout inside a decision ((120 - 40) / 80)", per_rollout, "ms"},
                       {"a decision's fixed cost (40 rollouts less 40 of those)", small.real_ms - 40 * per_rollout,
                        "ms"}});
+  bench::append_rows(json, "rollout",
+                     {{"the ensemble's three models, the other two made like the first", bench::median_of(m, "BM_ensemble_models/1").real_ms,
+                       "ms", "each compiled", bench::median_of(m, "BM_ensemble_models/0").real_ms}});
   std::vector<bench::Row> steps;
   for (std::size_t i = 1; i < std::size(kSteps); ++i)
     steps.push_back({"one model rollout at a " + std::to_string(kSteps[i] / 1000) + " ms step",

@@ -52,7 +52,7 @@ double yaw_of(const Eigen::Isometry3d& tcp) {
 
 InternalModel::InternalModel(const std::vector<StaticGeom>& statics, const std::vector<planners::PlacedShape>& hand,
                              const Eigen::Vector3d& box_size, const NominalPhysics& physics, double timestep_s)
-    : stiffness_(physics.pusher_stiffness) {
+    : stiffness_(physics.pusher_stiffness), box_size_(box_size), physics_(physics) {
   if (!box_size.allFinite() || box_size.minCoeff() <= 0) throw std::runtime_error("the box size must be positive");
   const double mass = physics.density * box_size.prod();
   const double damping = 2 * std::sqrt(stiffness_ * kHandMass);  // critically damped servos
@@ -108,6 +108,41 @@ InternalModel::InternalModel(const std::vector<StaticGeom>& statics, const std::
   const int hand_x = mj_name2id(m_, mjOBJ_JOINT, "hand_x");
   hand_qpos_ = m_->jnt_qposadr[hand_x];
   hand_dof_ = m_->jnt_dofadr[hand_x];
+}
+
+InternalModel::InternalModel(const InternalModel& like, const NominalPhysics& physics)
+    : m_(mj_copyModel(nullptr, like.m_)),
+      box_body_(like.box_body_),
+      hand_body_(like.hand_body_),
+      hand_qpos_(like.hand_qpos_),
+      hand_dof_(like.hand_dof_),
+      stiffness_(like.stiffness_),
+      box_size_(like.box_size_),
+      physics_(physics) {
+  if (physics.pusher_stiffness != like.physics_.pusher_stiffness || physics.pad_friction != like.physics_.pad_friction ||
+      physics.pusher_max_force_N != like.physics_.pusher_max_force_N)
+    throw std::invalid_argument("a model like another one differs from it in friction and density only");
+  // The numbers as the XML writes them, so as the compiler reads them: nine digits, the
+  // mass six (its attribute is written apart, at the stream's default precision).
+  auto as_written = [](double v, int digits = 9) {
+    std::ostringstream x;
+    x.precision(digits);
+    x << v;
+    return std::stod(x.str());
+  };
+  const double friction = as_written(physics.friction);
+  for (int g = 0; g < m_->ngeom; ++g)
+    if (m_->geom_bodyid[g] == 0) m_->geom_friction[3 * g] = friction;  // the statics'; the pads' and the box's stay
+  // The box's mass, and its inertia as the compiler makes it for a box of that mass.
+  const double mass = as_written(physics.density * box_size_.prod(), 6);
+  const double h[3] = {as_written(box_size_.x() / 2), as_written(box_size_.y() / 2), as_written(box_size_.z() / 2)};
+  const double geom_inertia[3] = {mass * (h[1] * h[1] + h[2] * h[2]) / 3, mass * (h[0] * h[0] + h[2] * h[2]) / 3,
+                                  mass * (h[0] * h[0] + h[1] * h[1]) / 3};
+  m_->body_mass[box_body_] = mass;
+  for (int i = 0; i < 3; ++i) m_->body_inertia[3 * box_body_ + i] = geom_inertia[i];
+  mjData* d = mj_makeData(m_);
+  mj_setConst(m_, d);
+  mj_deleteData(d);
 }
 
 InternalModel::~InternalModel() { mj_deleteModel(m_); }
@@ -229,6 +264,12 @@ void InternalModel::Data::save() {
   saved_.insert(saved_.end(), d_->qacc_warmstart, d_->qacc_warmstart + m->nv);
   saved_.insert(saved_.end(), d_->ctrl, d_->ctrl + m->nu);
   saved_.push_back(d_->time);
+}
+
+void InternalModel::Data::start_as(const Data& other) {
+  if (&other.model_ != &model_) throw std::logic_error("start_as() from another model's data");
+  saved_ = other.saved_;
+  restore();
 }
 
 void InternalModel::Data::restore() {

@@ -74,7 +74,13 @@ class InternalModel {
   // @throws std::runtime_error when MuJoCo rejects the model (e.g. a non-positive size).
   InternalModel(const std::vector<StaticGeom>& statics, const std::vector<planners::PlacedShape>& hand,
                 const Eigen::Vector3d& box_size, const NominalPhysics& physics, double timestep_s = 0.002);
+  // `like`'s model with `physics`' friction and density in place of its own, the same
+  // model as compiling them would give (InternalModel.ALikeModelIsTheOneItsPhysicsCompileTo)
+  // without MuJoCo's loader, which compiles one model at a time: an ensemble's other
+  // models cost a copy each instead of a compile.
+  InternalModel(const InternalModel& like, const NominalPhysics& physics);
   ~InternalModel();
+  const mjModel* mj() const { return m_; }
   InternalModel(const InternalModel&) = delete;
   InternalModel& operator=(const InternalModel&) = delete;
 
@@ -101,6 +107,8 @@ class InternalModel {
     // Saves / restores the whole physical state, so many rollouts share one start.
     void save();
     void restore();
+    // Starts where `other` (of the same model) saved, as if this data had got there.
+    void start_as(const Data& other);
 
    private:
     // The servos' target for the TCP (and the hand's turn about z).
@@ -123,6 +131,8 @@ class InternalModel {
   mjModel* m_ = nullptr;
   int box_body_ = -1, hand_body_ = -1, hand_qpos_ = -1, hand_dof_ = -1;
   double stiffness_ = 0;
+  Eigen::Vector3d box_size_ = Eigen::Vector3d::Zero();
+  NominalPhysics physics_;
 };
 
 }  // namespace exg::reposer_mpc

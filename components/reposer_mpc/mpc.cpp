@@ -338,14 +338,21 @@ Decision decide_impl(const std::vector<const InternalModel*>& models, const Obje
   };
   std::vector<std::vector<std::unique_ptr<InternalModel::Data>>> data(in_use);
   for (auto& each : data) each.resize(static_cast<std::size_t>(threads));
-  on_threads([&](int t) {  // each thread its own, at once: making and settling them is a tenth of a decision
+  // Each thread makes its own, at once (making and settling them is a tenth of a
+  // decision); each model's box settles on one thread, and the others start from there.
+  const auto settles_on = [threads](std::size_t m) { return static_cast<int>(m % static_cast<std::size_t>(threads)); };
+  on_threads([&](int t) {
     for (std::size_t m = 0; m < in_use; ++m) {
       auto& d = data[m][static_cast<std::size_t>(t)];
       d = std::make_unique<InternalModel::Data>(*models[m]);
+      if (settles_on(m) != t) continue;
       d->start(object.pose, 0.2);  // let the fitted box settle on the model's floor
       d->save();
     }
   });
+  for (std::size_t m = 0; m < in_use; ++m)
+    for (int t = 0; t < threads; ++t)
+      if (settles_on(m) != t) data[m][static_cast<std::size_t>(t)]->start_as(*data[m][static_cast<std::size_t>(settles_on(m))]);
 
   // Rolls each candidate out in its model on all threads until done or (clocked)
   // `until`, and asks whether a grasp fits where it ends. Past `until` only the batch's

@@ -1,6 +1,7 @@
 #include "components/reposer_mpc/mpc_reposer.hpp"
 
 #include <algorithm>
+#include <future>
 #include <memory>
 #include <stdexcept>
 #include <thread>
@@ -57,10 +58,20 @@ reposing::ReposeProposal MpcReposer::propose(const reposing::ReposeProblem& prob
   p.seed = reposing::mix_seed(params.seed, problem.rng_seed);
   p.rollout.speed_mps = problem.push_speed_mps * rollout_speedup;  // 1: the push as the executive will carry it out
   const ObjectView view{problem.X_WB, problem.box_size, problem.surface, problem.surface_normals, problem.floor_z, bin_};
+  const PushChecks checks = push_checks(models_, problem);
+  // The guide's pushes on another core while this one makes the models: only the guide
+  // checks pushes against the scene (models_) until they are in.
+  std::future<std::vector<PushAction>> guided;
+  if (guide) guided = std::async(std::launch::async, [&] { return guide(problem, checks.clear); });
   std::vector<std::unique_ptr<InternalModel>> ensemble;
   const auto& hand = model_wrist ? hand_and_wrist_ : hand_;
   ensemble.push_back(std::make_unique<InternalModel>(statics_, hand, view.size, physics_, timestep_s));
-  for (const auto& v : variants) ensemble.push_back(std::make_unique<InternalModel>(statics_, hand, view.size, v, timestep_s));
+  for (const auto& v : variants) {
+    NominalPhysics other = physics_;
+    other.friction = v.friction;
+    other.density = v.density;
+    ensemble.push_back(std::make_unique<InternalModel>(*ensemble.front(), other));
+  }
   std::vector<const InternalModel*> all;
   for (const auto& m : ensemble) all.push_back(m.get());
   std::vector<const InternalModel*> models = all;
@@ -74,7 +85,6 @@ reposing::ReposeProposal MpcReposer::propose(const reposing::ReposeProblem& prob
     belief = ", belief";
     for (double w : belief_->weights()) belief += fmt::format(" {:.2f}", w);
   }
-  const PushChecks checks = push_checks(models_, problem);
   ReachCheck reachable = checks.reachable;
   // A new episode, a step missed or a box that moved: nothing was tried on it as it
   // lies now. (A step that proposed nothing moved nothing.)
@@ -89,6 +99,7 @@ reposing::ReposeProposal MpcReposer::propose(const reposing::ReposeProblem& prob
       return reach(a);
     };
   }
+  std::vector<PushAction> pushes = guide ? guided.get() : std::vector<PushAction>{};
   // The plan the last step chose: its second push is one more candidate.
   std::optional<PushAction> carried;
   if (planned_ && problem.step > 0 && problem.step == last_step_ + 1) {
@@ -109,7 +120,6 @@ reposing::ReposeProposal MpcReposer::propose(const reposing::ReposeProblem& prob
   } else {
     // The guide checks its pushes itself (it must give `candidates` the hand can start);
     // a search that goes on from them checks its own samples.
-    std::vector<PushAction> pushes = guide(problem, checks.clear);
     if (carried) pushes.push_back(*carried);
     d = guide_starts_search
             ? decide_from(models, view, problem.X_WG, pushes, reachable, p, checks.clear, graspable)

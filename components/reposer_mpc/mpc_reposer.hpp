@@ -39,7 +39,8 @@ class MpcReposer : public reposing::Reposer {
   // will (1: as executed). Most of a rollout's cost is the sim time of its push.
   double rollout_speedup = 1;
   // The ensemble's other models: the nominal physics with these frictions and
-  // densities, pairwise (MpcParams::robust_*). Empty: the nominal model alone.
+  // densities, pairwise (MpcParams::robust_*; their other fields are the nominal ones).
+  // Empty: the nominal model alone.
   std::vector<NominalPhysics> variants;
   // The belief over the ensemble's models (physics_belief.hpp), learnt within an
   // episode from each push against what perception saw next. 0: none, every model
@@ -48,7 +49,8 @@ class MpcReposer : public reposing::Reposer {
   double belief_share = 0.1;
   // When set, each decision is among the pushes it gives (decide_among: e.g. a policy's
   // best, reposer_guided) instead of the search's. It gives only pushes the hand can
-  // start, by `clear`, which it is handed.
+  // start, by `clear`, which it is handed. It runs on a thread of its own while the
+  // decision makes its models.
   std::function<std::vector<PushAction>(const reposing::ReposeProblem&, const ClearCheck& clear)> guide;
   // With a guide: its pushes are the search's first batch and the search goes on from
   // them to params.max_rollouts (decide_from), instead of being all there is.

@@ -7,9 +7,11 @@
 #include "components/reposer_mpc/reachability.hpp"
 
 #include <gtest/gtest.h>
+#include <mujoco/mjxmacro.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cstring>
 #include <thread>
 
 #include "components/grasping/antipodal.hpp"
@@ -141,6 +143,42 @@ TEST(InternalModel, TheHandPushesSidewaysNoHarderThanItsLimit) {
   };
   EXPECT_LT(hardest_press(45), 45 * 1.15);
   EXPECT_GT(hardest_press(0), 80) << "1200 N/m, 10 cm into the wall";
+}
+
+// The names of the arrays, options and statistics in which two models of the same
+// sizes differ.
+std::vector<std::string> differences(const mjModel* a, const mjModel* b) {
+  std::vector<std::string> out;
+  if (std::memcmp(&a->opt, &b->opt, sizeof a->opt) != 0) out.push_back("opt");
+  if (std::memcmp(&a->stat, &b->stat, sizeof a->stat) != 0) out.push_back("stat");
+  MJMODEL_POINTERS_PREAMBLE(a)
+#define X(type, name, rows, cols)                                                                  \
+  if (std::memcmp(a->name, b->name, sizeof(type) * static_cast<std::size_t>(a->rows) * (cols)) != 0) \
+    out.push_back(#name);
+  MJMODEL_POINTERS
+#undef X
+  return out;
+}
+
+TEST(InternalModel, ALikeModelIsTheOneItsPhysicsCompileTo) {
+  auto& f = fixture();
+  NominalPhysics nominal, other;
+  nominal.pusher_max_force_N = 45;
+  other = nominal;
+  other.friction = 0.3172;
+  other.density = 61.2345678912;  // more digits than the XML keeps
+  // The box's edges in every order: the compiler turns a body's inertia to its principal axes.
+  for (const Eigen::Vector3d size : {Eigen::Vector3d(0.2137, 0.1291, 0.0433), Eigen::Vector3d(0.1291, 0.2137, 0.0433),
+                                     Eigen::Vector3d(0.0433, 0.1291, 0.2137), Eigen::Vector3d(0.25, 0.25, 0.03)}) {
+    const InternalModel model(f.statics, f.hand, size, nominal), compiled(f.statics, f.hand, size, other);
+    const InternalModel like(model, other);
+    EXPECT_EQ(differences(like.mj(), compiled.mj()), std::vector<std::string>{}) << size.transpose();
+    EXPECT_FALSE(differences(like.mj(), model.mj()).empty()) << "the other physics is another model";
+  }
+  NominalPhysics stiffer = nominal;
+  stiffer.pusher_stiffness *= 2;
+  const InternalModel model(f.statics, f.hand, Eigen::Vector3d(0.2, 0.1, 0.05), nominal);
+  EXPECT_THROW(InternalModel(model, stiffer), std::invalid_argument) << "only friction and density are changed";
 }
 
 // The model has room for kMaxContacts contacts a step (MuJoCo drops the rest): the
