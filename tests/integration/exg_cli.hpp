@@ -44,8 +44,15 @@ class Background {
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
     const pid_t parent = getpid();
+    // The log is emptied here, before this returns, not in the child: a test that waits
+    // for a line in it must not read the last run's (a round of --gtest_repeat writes the
+    // same file), as it did before the child got to it.
+    const int log_fd = log.empty() ? -1 : open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
     pid_ = fork();
-    if (pid_ != 0) return;  // the test (or -1: no child)
+    if (pid_ != 0) {  // the test (or -1: no child)
+      if (log_fd >= 0) close(log_fd);
+      return;
+    }
     // The child: only async-signal-safe calls from here to exec. It is stopped as stop()
     // would if the test dies first (a ctest timeout's SIGKILL): one left running answers
     // on the test's DDS domain and breaks the next test there. A test started from a
@@ -53,10 +60,7 @@ class Background {
     signal(SIGINT, SIG_DFL);
     prctl(PR_SET_PDEATHSIG, SIGINT);
     if (getppid() != parent) _exit(127);
-    if (!log.empty()) {
-      const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      if (fd >= 0) dup2(fd, 1), dup2(fd, 2), close(fd);
-    }
+    if (log_fd >= 0) dup2(log_fd, 1), dup2(log_fd, 2);  // the copies stay open across exec
     execv(exe.c_str(), argv.data());
     _exit(127);
   }
