@@ -3,8 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
+
+#include <mujoco/mjxmacro.h>
 
 #include "planners/primitives.hpp"
 
@@ -19,6 +22,59 @@ const Eigen::Vector3d kHandAway(0.5, 0.0, 0.8);  // high above the bin, touching
 // (an elliptic cone's). mj_makeData clears arrays of njmax^2 for every thread's data in
 // every decision, so njmax is what contacts can use and no more (600 cost 9 ms a data).
 constexpr int kMaxConstraintRows = 4 * InternalModel::kMaxContacts;
+
+// mjData are made again and again, six a decision, for models with the same sizes (only
+// the box's size and the physics differ): making one maps and clears fresh memory, and
+// that was 6% of a decision's CPU. A data freed goes here, and a data for a model with
+// the same sizes (every count MuJoCo lays a data out by) is reset from it instead: after
+// mj_resetData nothing of its last model is left that a step reads.
+class DataPool {
+ public:
+  ~DataPool() {
+    for (auto& [sizes, d] : free_) mj_deleteData(d);
+  }
+  // The counts MuJoCo lays a data out by.
+  static std::vector<int> sizes_of(const mjModel* m) {
+    std::vector<int> out;
+#define X(name) out.push_back(m->name);
+    MJMODEL_INTS
+#undef X
+    return out;
+  }
+  mjData* take(const mjModel* m, const std::vector<int>& want) {
+    {
+      std::lock_guard lock(mutex_);
+      for (auto it = free_.begin(); it != free_.end(); ++it)
+        if (it->first == want) {
+          mjData* d = it->second;
+          free_.erase(it);
+          mj_resetData(m, d);
+          return d;
+        }
+    }
+    return mj_makeData(m);
+  }
+  void give(const std::vector<int>& sizes, mjData* d) {
+    {
+      std::lock_guard lock(mutex_);
+      if (free_.size() < kKept) {
+        free_.emplace_back(sizes, d);
+        return;
+      }
+    }
+    mj_deleteData(d);
+  }
+
+ private:
+  static constexpr std::size_t kKept = 16;  // two decisions' worth on a machine of a few cores
+  std::mutex mutex_;
+  std::vector<std::pair<std::vector<int>, mjData*>> free_;
+};
+
+DataPool& data_pool() {
+  static DataPool pool;
+  return pool;
+}
 
 const char* geom_type_name(int type) {
   switch (type) {
@@ -140,15 +196,17 @@ InternalModel::InternalModel(const InternalModel& like, const NominalPhysics& ph
                                   mass * (h[0] * h[0] + h[1] * h[1]) / 3};
   m_->body_mass[box_body_] = mass;
   for (int i = 0; i < 3; ++i) m_->body_inertia[3 * box_body_ + i] = geom_inertia[i];
-  mjData* d = mj_makeData(m_);
+  const std::vector<int> sizes = DataPool::sizes_of(m_);
+  mjData* d = data_pool().take(m_, sizes);
   mj_setConst(m_, d);
-  mj_deleteData(d);
+  data_pool().give(sizes, d);
 }
 
 InternalModel::~InternalModel() { mj_deleteModel(m_); }
 
-InternalModel::Data::Data(const InternalModel& model) : model_(model), d_(mj_makeData(model.m_)) {}
-InternalModel::Data::~Data() { mj_deleteData(d_); }
+InternalModel::Data::Data(const InternalModel& model)
+    : model_(model), sizes_(DataPool::sizes_of(model.m_)), d_(data_pool().take(model.m_, sizes_)) {}
+InternalModel::Data::~Data() { data_pool().give(sizes_, d_); }
 
 int InternalModel::Data::most_contacts() const { return d_->maxuse_con; }
 int InternalModel::Data::most_stack() const { return d_->maxuse_stack; }

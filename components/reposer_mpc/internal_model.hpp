@@ -120,6 +120,7 @@ class InternalModel {
     bool run_to(const Eigen::Vector3d& tcp, double yaw, const RolloutOptions& o, bool guarded = false);
     void step(const RolloutOptions& o);
     const InternalModel& model_;
+    std::vector<int> sizes_;  // its model's counts: where it goes when freed (internal_model.cpp's pool)
     mjData* d_;
     Eigen::Vector3d target_ = Eigen::Vector3d::Zero();  // where the servos hold the TCP
     std::vector<mjtNum> saved_;
