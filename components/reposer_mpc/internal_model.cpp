@@ -6,6 +6,7 @@
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 #include <mujoco/mjxmacro.h>
 
@@ -23,16 +24,15 @@ const Eigen::Vector3d kHandAway(0.5, 0.0, 0.8);  // high above the bin, touching
 // every decision, so njmax is what contacts can use and no more (600 cost 9 ms a data).
 constexpr int kMaxConstraintRows = 4 * InternalModel::kMaxContacts;
 
-// mjData are made again and again, six a decision, for models with the same sizes (only
-// the box's size and the physics differ): making one maps and clears fresh memory, and
-// that was 6% of a decision's CPU. A data freed goes here, and a data for a model with
-// the same sizes (every count MuJoCo lays a data out by) is reset from it instead: after
-// mj_resetData nothing of its last model is left that a step reads.
+// mjData are made again and again, threads times models a decision (six on two cores),
+// for models with the same sizes (only the box's size and the physics differ): making
+// one maps and clears fresh memory, and that was 6% of a decision's CPU. A data freed
+// goes here, and a data for a model with the same sizes (every count MuJoCo lays a data
+// out by) is reset from it instead: mj_resetData clears all of it but the scratch stack,
+// which a fresh data leaves uninitialised too, so nothing of its last model is left
+// that a step reads.
 class DataPool {
  public:
-  ~DataPool() {
-    for (auto& [sizes, d] : free_) mj_deleteData(d);
-  }
   // The counts MuJoCo lays a data out by.
   static std::vector<int> sizes_of(const mjModel* m) {
     std::vector<int> out;
@@ -42,22 +42,24 @@ class DataPool {
     return out;
   }
   mjData* take(const mjModel* m, const std::vector<int>& want) {
+    mjData* d = nullptr;
     {
       std::lock_guard lock(mutex_);
       for (auto it = free_.begin(); it != free_.end(); ++it)
         if (it->first == want) {
-          mjData* d = it->second;
+          d = it->second;
           free_.erase(it);
-          mj_resetData(m, d);
-          return d;
+          break;
         }
     }
-    return mj_makeData(m);
+    if (!d) return mj_makeData(m);
+    mj_resetData(m, d);  // outside the lock: the other threads are making theirs
+    return d;
   }
   void give(const std::vector<int>& sizes, mjData* d) {
     {
       std::lock_guard lock(mutex_);
-      if (free_.size() < kKept) {
+      if (free_.size() < kept_) {
         free_.emplace_back(sizes, d);
         return;
       }
@@ -66,14 +68,17 @@ class DataPool {
   }
 
  private:
-  static constexpr std::size_t kKept = 16;  // two decisions' worth on a machine of a few cores
+  // One decision's worth: three models on every thread.
+  const std::size_t kept_ = 3 * std::max(1u, std::thread::hardware_concurrency());
   std::mutex mutex_;
   std::vector<std::pair<std::vector<int>, mjData*>> free_;
 };
 
+// Never destroyed: a decision still running on another thread at exit gives its data
+// back after static destructors have run.
 DataPool& data_pool() {
-  static DataPool pool;
-  return pool;
+  static DataPool* pool = new DataPool;
+  return *pool;
 }
 
 const char* geom_type_name(int type) {
@@ -167,7 +172,7 @@ InternalModel::InternalModel(const std::vector<StaticGeom>& statics, const std::
 }
 
 InternalModel::InternalModel(const InternalModel& like, const NominalPhysics& physics)
-    : m_(mj_copyModel(nullptr, like.m_)),
+    : m_(mj_copyModel(nullptr, check_like(like, physics).m_)),
       box_body_(like.box_body_),
       hand_body_(like.hand_body_),
       hand_qpos_(like.hand_qpos_),
@@ -175,9 +180,6 @@ InternalModel::InternalModel(const InternalModel& like, const NominalPhysics& ph
       stiffness_(like.stiffness_),
       box_size_(like.box_size_),
       physics_(physics) {
-  if (physics.pusher_stiffness != like.physics_.pusher_stiffness || physics.pad_friction != like.physics_.pad_friction ||
-      physics.pusher_max_force_N != like.physics_.pusher_max_force_N)
-    throw std::invalid_argument("a model like another one differs from it in friction and density only");
   // The numbers as the XML writes them, so as the compiler reads them: nine digits, the
   // mass six (its attribute is written apart, at the stream's default precision).
   auto as_written = [](double v, int digits = 9) {
@@ -200,6 +202,15 @@ InternalModel::InternalModel(const InternalModel& like, const NominalPhysics& ph
   mjData* d = data_pool().take(m_, sizes);
   mj_setConst(m_, d);
   data_pool().give(sizes, d);
+}
+
+const InternalModel& InternalModel::check_like(const InternalModel& like, const NominalPhysics& physics) {
+  if (physics.pusher_stiffness != like.physics_.pusher_stiffness || physics.pad_friction != like.physics_.pad_friction ||
+      physics.pusher_max_force_N != like.physics_.pusher_max_force_N)
+    throw std::invalid_argument("a model like another one differs from it in friction and density only");
+  if (!(physics.density > 0) || !(physics.friction >= 0))  // as the compiler refuses them
+    throw std::invalid_argument("a model needs a positive density and a friction of at least 0");
+  return like;
 }
 
 InternalModel::~InternalModel() { mj_deleteModel(m_); }

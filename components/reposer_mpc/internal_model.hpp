@@ -129,6 +129,9 @@ class InternalModel {
 
  private:
   friend class Data;
+  // `like`, once `physics` is found to differ from its own in friction and density
+  // only (before its model is copied, so a refusal leaks nothing).
+  static const InternalModel& check_like(const InternalModel& like, const NominalPhysics& physics);
   mjModel* m_ = nullptr;
   int box_body_ = -1, hand_body_ = -1, hand_qpos_ = -1, hand_dof_ = -1;
   double stiffness_ = 0;

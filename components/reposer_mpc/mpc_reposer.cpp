@@ -59,8 +59,9 @@ reposing::ReposeProposal MpcReposer::propose(const reposing::ReposeProblem& prob
   p.rollout.speed_mps = problem.push_speed_mps * rollout_speedup;  // 1: the push as the executive will carry it out
   const ObjectView view{problem.X_WB, problem.box_size, problem.surface, problem.surface_normals, problem.floor_z, bin_};
   const PushChecks checks = push_checks(models_, problem);
-  // The guide's pushes on another core while this one makes the models: only the guide
-  // checks pushes against the scene (models_) until they are in.
+  // The guide's pushes on another core while this one makes the models and learns from
+  // the last push: only the guide checks pushes against the scene (models_) until they
+  // are in.
   std::future<std::vector<PushAction>> guided;
   if (guide) guided = std::async(std::launch::async, [&] { return guide(problem, checks.clear); });
   std::vector<std::unique_ptr<InternalModel>> ensemble;

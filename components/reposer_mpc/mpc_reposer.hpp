@@ -50,7 +50,8 @@ class MpcReposer : public reposing::Reposer {
   // When set, each decision is among the pushes it gives (decide_among: e.g. a policy's
   // best, reposer_guided) instead of the search's. It gives only pushes the hand can
   // start, by `clear`, which it is handed. It runs on a thread of its own while the
-  // decision makes its models.
+  // decision makes its models and learns from the last push, so it must touch nothing
+  // of this reposer's but what it is handed.
   std::function<std::vector<PushAction>(const reposing::ReposeProblem&, const ClearCheck& clear)> guide;
   // With a guide: its pushes are the search's first batch and the search goes on from
   // them to params.max_rollouts (decide_from), instead of being all there is.

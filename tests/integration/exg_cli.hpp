@@ -44,10 +44,11 @@ class Background {
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
     const pid_t parent = getpid();
-    // The log is emptied here, before this returns, not in the child: a test that waits
-    // for a line in it must not read the last run's (a round of --gtest_repeat writes the
-    // same file), as it did before the child got to it.
+    // The log is emptied here, before this returns. The child used to truncate it after
+    // fork, so a test waiting for a line in it could read the last round's lines first
+    // (a round of --gtest_repeat writes the same file).
     const int log_fd = log.empty() ? -1 : open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (!log.empty() && log_fd < 0) std::fprintf(stderr, "Background: cannot write %s\n", log.c_str());
     pid_ = fork();
     if (pid_ != 0) {  // the test (or -1: no child)
       if (log_fd >= 0) close(log_fd);
@@ -60,7 +61,10 @@ class Background {
     signal(SIGINT, SIG_DFL);
     prctl(PR_SET_PDEATHSIG, SIGINT);
     if (getppid() != parent) _exit(127);
-    if (log_fd >= 0) dup2(log_fd, 1), dup2(log_fd, 2);  // the copies stay open across exec
+    if (log_fd >= 0) {
+      dup2(log_fd, 1), dup2(log_fd, 2);  // the copies stay open across exec
+      if (log_fd <= 2) fcntl(log_fd, F_SETFD, 0);  // dup2 onto itself leaves it close-on-exec
+    }
     execv(exe.c_str(), argv.data());
     _exit(127);
   }

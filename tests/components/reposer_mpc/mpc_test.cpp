@@ -179,6 +179,43 @@ TEST(InternalModel, ALikeModelIsTheOneItsPhysicsCompileTo) {
   stiffer.pusher_stiffness *= 2;
   const InternalModel model(f.statics, f.hand, Eigen::Vector3d(0.2, 0.1, 0.05), nominal);
   EXPECT_THROW(InternalModel(model, stiffer), std::invalid_argument) << "only friction and density are changed";
+  NominalPhysics weightless = nominal;
+  weightless.density = 0;
+  EXPECT_THROW(InternalModel(model, weightless), std::invalid_argument) << "as compiling it refuses";
+}
+
+// A data started as another one of the same model, and one reset from the pool of
+// freed data, roll a push out as the data that settled the box does, to the bit.
+TEST(InternalModel, ADataStartedAsAnotherOrReusedRollsOutAsItWould) {
+  auto& f = fixture();
+  const Eigen::Vector3d size(0.20, 0.14, 0.04);
+  const InternalModel model(f.statics, f.hand, size, {}), other(f.statics, f.hand, size, {});
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() = Eigen::Vector3d(0.5, 0.0, 0.01 + size.z() / 2);
+  const PushAction tip{.contact = pose * Eigen::Vector3d(-size.x() / 2, 0, -size.z() / 4),
+                       .normal = -Eigen::Vector3d::UnitX(), .motion = {0.10, 0, 0.10}};
+  RolloutOptions o;
+  o.speed_mps = 0.16;
+  auto rolled = [&](InternalModel::Data& d) {
+    d.restore();
+    d.push(tip, o);
+    return d.box_pose().matrix();
+  };
+  InternalModel::Data settled(model);
+  settled.start(pose, 0.2);
+  settled.save();
+  InternalModel::Data started_as(model);
+  started_as.start_as(settled);
+  { InternalModel::Data freed(model); }  // back to the pool, and out again below
+  InternalModel::Data reused(model);
+  reused.start(pose, 0.2);
+  reused.save();
+  const Eigen::Matrix4d expected = rolled(settled);
+  EXPECT_NE(expected, pose.matrix()) << "the push moved the box";
+  EXPECT_EQ(rolled(started_as), expected);
+  EXPECT_EQ(rolled(reused), expected);
+  InternalModel::Data elsewhere(other);
+  EXPECT_THROW(elsewhere.start_as(settled), std::logic_error) << "another model's state";
 }
 
 // The model has room for kMaxContacts contacts a step (MuJoCo drops the rest): the
