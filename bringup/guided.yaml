@@ -14,6 +14,7 @@ launch:
   - arg: {name: two_push_rollouts, default: "48", description: "two-push sequences searched once a step got the box no nearer the goal and the best of the critic's pushes would not either (0: none)"}
   - arg: {name: tip_length, default: "0.3", description: "how far the tips at the critic's points push into the face and up (m)"}
   - arg: {name: rollout_speedup, default: "2.0", description: "the model's hand pushes this many times faster than the executive will (1: as executed)"}
+  - arg: {name: friction_cone, default: pyramidal, description: "the model's friction cone: pyramidal (cheaper to step) or the sim's elliptic"}
   - arg: {name: respawn, default: "true", description: restart a process that dies}
   - arg: {name: respawn_window, default: "10.0", description: seconds a process must run to count as started well (five deaths in a row each sooner and it is not started again)}
   - arg: {name: heartbeat_timeout, default: "2.0", description: seconds without a heartbeat before a component is lost}
@@ -29,7 +30,7 @@ launch:
       respawn_window: $(var respawn_window)
       components:
         - {type: reposer_guided::ReposerGuided, name: reposer_guided, params: {checkpoint: $(var checkpoint), candidates: $(var candidates), robust_candidates: $(var robust_candidates), search_rollouts: $(var search_rollouts), fallback_rollouts: $(var fallback_rollouts),
-                   two_push_rollouts: $(var two_push_rollouts), rollout_speedup: $(var rollout_speedup),
+                   two_push_rollouts: $(var two_push_rollouts), rollout_speedup: $(var rollout_speedup), friction_cone: $(var friction_cone),
                    tip_length_m: $(var tip_length)}}
   - include:
       file: $(dirname)/system.yaml

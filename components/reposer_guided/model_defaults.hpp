@@ -12,12 +12,14 @@ namespace exg::reposer_guided {
 // reposer_mpc's default too. The model's hand pushes sideways no harder than the arm's
 // wrist allows and carries link7: 194 of seeds 0-199 against 192 and 18 of large_boxes'
 // 40 against 15, a third fewer pushes blocked (README, "Re-posing under physics it does
-// not know").
+// not know"). Pyramidal friction cones in the model: 192 of seeds 0-199 against 194 (4
+// gained, 6 lost) at a median decision of 0.223 s against 0.262 s (README, "reposer_guided").
 inline constexpr reposer_mpc::ModelDefaults kModelDefaults{.robust_candidates = 4,
                                                            .skip_unmoved_repeat = true,
                                                            .rollout_speedup = 2.0,
                                                            .pusher_max_force_N = 45,
-                                                           .model_wrist = true};
+                                                           .model_wrist = true,
+                                                           .friction_cone = "pyramidal"};
 // Rollouts of reposer_mpc's search when none of the critic's pushes can be carried out.
 inline constexpr int kFallbackRollouts = 40;
 

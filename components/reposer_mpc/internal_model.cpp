@@ -20,9 +20,10 @@ constexpr double kHandMass = 1.0;          // kg; the servos, not the mass, set 
 constexpr double kYawStiffness = 200;      // N m / rad
 const Eigen::Vector3d kHandAway(0.5, 0.0, 0.8);  // high above the bin, touching nothing
 // Contacts are the model's only constraints, each of at most condim 4 (the box's): 4 rows
-// (an elliptic cone's). mj_makeData clears arrays of njmax^2 for every thread's data in
-// every decision, so njmax is what contacts can use and no more (600 cost 9 ms a data).
-constexpr int kMaxConstraintRows = 4 * InternalModel::kMaxContacts;
+// in an elliptic cone, 6 in a pyramidal one (two per tangent direction). mj_makeData
+// clears arrays of njmax^2 for every thread's data in every decision, so njmax is what
+// contacts can use and no more (600 cost 9 ms a data); past it MuJoCo drops them all.
+int max_constraint_rows(mjtCone cone) { return (cone == mjCONE_PYRAMIDAL ? 6 : 4) * InternalModel::kMaxContacts; }
 
 // mjData are made again and again, threads times models a decision (six on two cores),
 // for models with the same sizes (only the box's size and the physics differ): making
@@ -112,16 +113,19 @@ double yaw_of(const Eigen::Isometry3d& tcp) {
 }  // namespace
 
 InternalModel::InternalModel(const std::vector<StaticGeom>& statics, const std::vector<planners::PlacedShape>& hand,
-                             const Eigen::Vector3d& box_size, const NominalPhysics& physics, double timestep_s)
+                             const Eigen::Vector3d& box_size, const NominalPhysics& physics, double timestep_s,
+                             mjtCone cone)
     : stiffness_(physics.pusher_stiffness), box_size_(box_size), physics_(physics) {
   if (!box_size.allFinite() || box_size.minCoeff() <= 0) throw std::runtime_error("the box size must be positive");
+  if (cone != mjCONE_ELLIPTIC && cone != mjCONE_PYRAMIDAL) throw std::runtime_error("no such friction cone");
   const double mass = physics.density * box_size.prod();
   const double damping = 2 * std::sqrt(stiffness_ * kHandMass);  // critically damped servos
   std::ostringstream x;
   x.precision(9);
   x << "<mujoco model=\"reposer_internal\">\n"
-    << "<option timestep=\"" << timestep_s << "\" gravity=\"0 0 -9.81\" cone=\"elliptic\" impratio=\"10\"/>\n"
-    << "<size njmax=\"" << kMaxConstraintRows << "\" nconmax=\"" << kMaxContacts << "\" nstack=\"" << kStack
+    << "<option timestep=\"" << timestep_s << "\" gravity=\"0 0 -9.81\" cone=\""
+    << (cone == mjCONE_PYRAMIDAL ? "pyramidal" : "elliptic") << "\" impratio=\"10\"/>\n"
+    << "<size njmax=\"" << max_constraint_rows(cone) << "\" nconmax=\"" << kMaxContacts << "\" nstack=\"" << kStack
     << "\"/>\n<worldbody>\n";
   for (const auto& s : statics) write_geom(x, s.type, s.size, s.pose, physics.friction, "condim=\"3\"");
   // The box's own friction is low, as in models/scene.xml: MuJoCo takes the larger of

@@ -71,9 +71,14 @@ class InternalModel {
   static constexpr int kStack = 32768;
 
   // `hand` is the closed hand's shapes with the TCP at the origin (grasping's HandModel).
+  // `cone` is MuJoCo's friction cone: elliptic as the sim's (models/scene.xml), or
+  // pyramidal, which its Newton solver prices in far fewer operations (no rank-one
+  // updates of the Hessian per cone per iteration) at a softer friction: MuJoCo 2.2
+  // applies impratio to elliptic cones alone.
   // @throws std::runtime_error when MuJoCo rejects the model (e.g. a non-positive size).
   InternalModel(const std::vector<StaticGeom>& statics, const std::vector<planners::PlacedShape>& hand,
-                const Eigen::Vector3d& box_size, const NominalPhysics& physics, double timestep_s = 0.002);
+                const Eigen::Vector3d& box_size, const NominalPhysics& physics, double timestep_s = 0.002,
+                mjtCone cone = mjCONE_ELLIPTIC);
   // `like`'s model with `physics`' friction and density in place of its own, the same
   // model as compiling them would give (InternalModel.ALikeModelIsTheOneItsPhysicsCompileTo)
   // without MuJoCo's loader, which compiles one model at a time: an ensemble's other

@@ -20,7 +20,8 @@ inline const std::vector<const char*>& live_model_parameters() {
                                               "blocked_penalty_m", "max_push_force_N", "give_up_lag_m",
                                               "robust_candidates", "robust_quantile", "belief_sigma_m",
                                               "belief_share", "max_reach_checks", "skip_unmoved_repeat",
-                                              "rollout_speedup", "two_push_rollouts", "model_wrist"};
+                                              "rollout_speedup", "two_push_rollouts", "model_wrist",
+                                              "friction_cone"};
   return names;
 }
 
@@ -38,6 +39,8 @@ struct ModelDefaults {
   // "Re-posing under physics it does not know"); reposer_mpc's figures are without them.
   double pusher_max_force_N = 0;
   bool model_wrist = false;
+  // The sim's cone; reposer_mpc's figures are with it.
+  const char* friction_cone = "elliptic";
 };
 
 inline void declare_model_parameters(component::Parameters& p, const ModelDefaults& defaults = {}) {
@@ -47,6 +50,11 @@ inline void declare_model_parameters(component::Parameters& p, const ModelDefaul
   p.declare("density", 110.0, "nominal box density of the model (kg/m^3)", 1.0, 10000.0);
   p.declare("friction", 0.55, "nominal table and bin friction of the model", 0.0, 3.0);
   p.declare("timestep_s", 0.002, "physics step of the model", 0.0005, 0.01);
+  p.declare({.name = "friction_cone",
+             .default_value = std::string(defaults.friction_cone),
+             .description = "the model's friction cone: the sim's elliptic, or pyramidal (a pushed box steps in "
+                            "about 0.7 times the time, its friction softer)",
+             .choices = {"elliptic", "pyramidal"}});
   p.declare("pusher_max_force_N", defaults.pusher_max_force_N,
             "most force the model's hand pushes with sideways, as the arm's wrist torque allows (0: no limit)", 0.0,
             1000.0);
@@ -122,6 +130,7 @@ inline void apply_model_parameters(const component::Parameters& p, MpcReposer& r
   m.graspable_bonus_m = p.get<double>("graspable_bonus_m");
   m.seed = static_cast<uint64_t>(p.get<int64_t>("seed"));
   r.timestep_s = p.get<double>("timestep_s");
+  r.friction_cone = p.get<std::string>("friction_cone") == "pyramidal" ? mjCONE_PYRAMIDAL : mjCONE_ELLIPTIC;
   r.rollout_speedup = p.get<double>("rollout_speedup");
   m.blocked_penalty_m = p.get<double>("blocked_penalty_m");
   m.rollout.give_up_force_N = p.get<double>("max_push_force_N");

@@ -66,7 +66,7 @@ reposing::ReposeProposal MpcReposer::propose(const reposing::ReposeProblem& prob
   if (guide) guided = std::async(std::launch::async, [&] { return guide(problem, checks.clear); });
   std::vector<std::unique_ptr<InternalModel>> ensemble;
   const auto& hand = model_wrist ? hand_and_wrist_ : hand_;
-  ensemble.push_back(std::make_unique<InternalModel>(statics_, hand, view.size, physics_, timestep_s));
+  ensemble.push_back(std::make_unique<InternalModel>(statics_, hand, view.size, physics_, timestep_s, friction_cone));
   for (const auto& v : variants) {
     NominalPhysics other = physics_;
     other.friction = v.friction;

@@ -35,6 +35,9 @@ class MpcReposer : public reposing::Reposer {
   // rollouts push at the problem's speed.
   MpcParams params;
   double timestep_s = 0.002;  // the model's physics step
+  // The model's friction cone (InternalModel): the sim's elliptic, or pyramidal, which
+  // steps a pushed box in about 0.7 times the time.
+  mjtCone friction_cone = mjCONE_ELLIPTIC;
   // The model's hand pushes and retreats this many times faster than the executive
   // will (1: as executed). Most of a rollout's cost is the sim time of its push.
   double rollout_speedup = 1;

@@ -168,7 +168,7 @@ TEST(InternalModel, ALikeModelIsTheOneItsPhysicsCompileTo) {
   other.friction = 0.3172;
   other.density = 61.2345678912;  // more digits than the XML keeps
   // The box's edges in every order: the compiler turns a body's inertia to its principal axes.
-  for (const Eigen::Vector3d size : {Eigen::Vector3d(0.2137, 0.1291, 0.0433), Eigen::Vector3d(0.1291, 0.2137, 0.0433),
+  for (const Eigen::Vector3d& size : {Eigen::Vector3d(0.2137, 0.1291, 0.0433), Eigen::Vector3d(0.1291, 0.2137, 0.0433),
                                      Eigen::Vector3d(0.0433, 0.1291, 0.2137), Eigen::Vector3d(0.25, 0.25, 0.03)}) {
     const InternalModel model(f.statics, f.hand, size, nominal), compiled(f.statics, f.hand, size, other);
     const InternalModel like(model, other);
@@ -220,11 +220,11 @@ TEST(InternalModel, ADataStartedAsAnotherOrReusedRollsOutAsItWould) {
 
 // The model has room for kMaxContacts contacts a step (MuJoCo drops the rest): the
 // largest box the variations make, pressed into the bin's corner, tipped against the
-// wall and pressed from above, stays well inside it.
-TEST(InternalModel, HasRoomForEveryContactOfALargeBoxPressedIntoACorner) {
+// wall and pressed from above, stays well inside it, whichever cone prices them.
+void box_pressed_into_a_corner_fits(mjtCone cone) {
   auto& f = fixture();
   const Eigen::Vector3d size(0.30, 0.25, 0.06);
-  InternalModel model(f.statics, f.hand, size, {});
+  InternalModel model(f.statics, f.hand, size, {}, 0.002, cone);
   InternalModel::Data d(model);
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.translation() = Eigen::Vector3d(0.715 - size.x() / 2, 0.26 - size.y() / 2, 0.01 + size.z() / 2);
@@ -242,6 +242,13 @@ TEST(InternalModel, HasRoomForEveryContactOfALargeBoxPressedIntoACorner) {
   EXPECT_GT(d.most_contacts(), 4) << "the box touched the floor and walls";
   EXPECT_LT(d.most_contacts(), InternalModel::kMaxContacts / 2);
   EXPECT_LT(d.most_stack(), InternalModel::kStack / 4);
+}
+
+TEST(InternalModel, HasRoomForEveryContactOfALargeBoxPressedIntoACorner) {
+  for (const mjtCone cone : {mjCONE_ELLIPTIC, mjCONE_PYRAMIDAL}) {
+    SCOPED_TRACE(cone == mjCONE_PYRAMIDAL ? "pyramidal" : "elliptic");
+    box_pressed_into_a_corner_fits(cone);
+  }
 }
 
 TEST(Mpc, RobustCostIsTheQuantileOfTheEnsemblesCosts) {
