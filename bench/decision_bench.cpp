@@ -94,7 +94,8 @@ int main(int argc, char** argv) {
   elliptic.friction_cone = "elliptic";
   contenders.push_back({"reposer_guided (the critic's pushes alone, the model's hand twice as fast)",
                         guided(reposer_guided::kModelDefaults, 0), {}, 0});
-  contenders.push_back({"reposer_guided, its model's friction cone the sim's elliptic one", guided(elliptic, 0), {}, 0});
+  contenders.push_back({"reposer_guided, the model's hand twice as fast and its friction cone the sim's elliptic one",
+                        guided(elliptic, 0), {}, 0});
   contenders.push_back({"reposer_guided, the model's hand as fast as the executive's", guided(at_executive_speed, 0), {}, 0});
   contenders.push_back({"reposer_guided, searching on from the critic's pushes (40 rollouts, hand as fast)",
                         guided(at_executive_speed, 40), {}, 0});
