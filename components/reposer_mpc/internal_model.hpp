@@ -73,8 +73,9 @@ class InternalModel {
   // `hand` is the closed hand's shapes with the TCP at the origin (grasping's HandModel).
   // `cone` is MuJoCo's friction cone: elliptic as the sim's (models/scene.xml), or
   // pyramidal, which its Newton solver prices in far fewer operations (no rank-one
-  // updates of the Hessian per cone per iteration) at a softer friction: MuJoCo 2.2
-  // applies impratio to elliptic cones alone.
+  // updates of the Hessian per cone per iteration) at a slightly softer friction (a
+  // 1 kg box pushed with 3 N, under its friction limit, creeps 0.17 mm in a second
+  // against an elliptic cone's 0.11 mm, impratio 10 in both).
   // @throws std::runtime_error when MuJoCo rejects the model (e.g. a non-positive size).
   InternalModel(const std::vector<StaticGeom>& statics, const std::vector<planners::PlacedShape>& hand,
                 const Eigen::Vector3d& box_size, const NominalPhysics& physics, double timestep_s = 0.002,
