@@ -19,6 +19,7 @@ namespace {
 constexpr double kHandMass = 1.0;          // kg; the servos, not the mass, set how it moves
 constexpr double kYawStiffness = 200;      // N m / rad
 const Eigen::Vector3d kHandAway(0.5, 0.0, 0.8);  // high above the bin, touching nothing
+constexpr int kXmlDigits = 9;              // significant digits of the numbers the model's XML writes
 // Contacts are the model's only constraints, each of at most condim 4 (the box's): 4 rows
 // in an elliptic cone, 6 in a pyramidal one (two per tangent direction). mj_makeData
 // clears arrays of njmax^2 for every thread's data in every decision, so njmax is what
@@ -115,13 +116,14 @@ double yaw_of(const Eigen::Isometry3d& tcp) {
 InternalModel::InternalModel(const std::vector<StaticGeom>& statics, const std::vector<planners::PlacedShape>& hand,
                              const Eigen::Vector3d& box_size, const NominalPhysics& physics, double timestep_s,
                              mjtCone cone)
-    : stiffness_(physics.pusher_stiffness), box_size_(box_size), physics_(physics) {
+    : box_size_(box_size), physics_(physics) {
   if (!box_size.allFinite() || box_size.minCoeff() <= 0) throw std::runtime_error("the box size must be positive");
   if (cone != mjCONE_ELLIPTIC && cone != mjCONE_PYRAMIDAL) throw std::runtime_error("no such friction cone");
   const double mass = physics.density * box_size.prod();
-  const double damping = 2 * std::sqrt(stiffness_ * kHandMass);  // critically damped servos
+  const double stiffness = physics.pusher_stiffness;
+  const double damping = 2 * std::sqrt(stiffness * kHandMass);  // critically damped servos
   std::ostringstream x;
-  x.precision(9);
+  x.precision(kXmlDigits);
   x << "<mujoco model=\"reposer_internal\">\n"
     << "<option timestep=\"" << timestep_s << "\" gravity=\"0 0 -9.81\" cone=\""
     << (cone == mjCONE_PYRAMIDAL ? "pyramidal" : "elliptic") << "\" impratio=\"10\"/>\n"
@@ -149,7 +151,7 @@ InternalModel::InternalModel(const std::vector<StaticGeom>& statics, const std::
   for (const auto& s : hand) write_geom(x, s.type, s.size, down * s.pose, physics.pad_friction, "condim=\"3\"");
   x << "</body>\n</worldbody>\n<actuator>\n";
   for (int i = 0; i < 3; ++i) {
-    x << "<position joint=\"" << slides[i][0] << "\" kp=\"" << stiffness_ << "\"";
+    x << "<position joint=\"" << slides[i][0] << "\" kp=\"" << stiffness << "\"";
     // Sideways only: the arm presses down far harder than its wrist pushes sideways.
     if (i < 2 && physics.pusher_max_force_N > 0)
       x << " forcelimited=\"true\" forcerange=\"" << -physics.pusher_max_force_N << ' ' << physics.pusher_max_force_N
@@ -181,12 +183,11 @@ InternalModel::InternalModel(const InternalModel& like, const NominalPhysics& ph
       hand_body_(like.hand_body_),
       hand_qpos_(like.hand_qpos_),
       hand_dof_(like.hand_dof_),
-      stiffness_(like.stiffness_),
       box_size_(like.box_size_),
       physics_(physics) {
-  // The numbers as the XML writes them, so as the compiler reads them: nine digits, the
+  // The numbers as the XML writes them, so as the compiler reads them: kXmlDigits, the
   // mass six (its attribute is written apart, at the stream's default precision).
-  auto as_written = [](double v, int digits = 9) {
+  auto as_written = [](double v, int digits = kXmlDigits) {
     std::ostringstream x;
     x.precision(digits);
     x << v;
@@ -231,7 +232,7 @@ void InternalModel::Data::hold_hand(const Eigen::Vector3d& tcp, double yaw) {
   d_->ctrl[0] = tcp.x();
   d_->ctrl[1] = tcp.y();
   // The servo carries the hand's weight with this much offset.
-  d_->ctrl[2] = tcp.z() + kHandMass * 9.81 / model_.stiffness_;
+  d_->ctrl[2] = tcp.z() + kHandMass * 9.81 / model_.physics_.pusher_stiffness;
   d_->ctrl[3] = yaw;
 }
 

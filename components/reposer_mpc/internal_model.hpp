@@ -140,7 +140,6 @@ class InternalModel {
   static const InternalModel& check_like(const InternalModel& like, const NominalPhysics& physics);
   mjModel* m_ = nullptr;
   int box_body_ = -1, hand_body_ = -1, hand_qpos_ = -1, hand_dof_ = -1;
-  double stiffness_ = 0;
   Eigen::Vector3d box_size_ = Eigen::Vector3d::Zero();
   NominalPhysics physics_;
 };

@@ -26,10 +26,9 @@ namespace {
 using namespace std::chrono_literals;
 using exg::testing::Background;
 using exg::testing::eventually;
-using exg::testing::scratch;
 using exg::testing::foxglove_client;
+using exg::testing::scratch;
 using json = nlohmann::json;
-
 
 std::string text_of(const std::string& path) {
   std::ifstream in(path);

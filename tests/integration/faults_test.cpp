@@ -28,8 +28,8 @@ namespace {
 using namespace std::chrono_literals;
 using exg::testing::Background;
 using exg::testing::eventually;
-using exg::testing::scratch;
 using exg::testing::find_descendant;
+using exg::testing::scratch;
 using json = nlohmann::json;
 
 std::vector<json> lines(const std::string& path) {
@@ -41,7 +41,6 @@ std::vector<json> lines(const std::string& path) {
   }
   return out;
 }
-
 
 std::string domain_base() { return std::to_string(exg::dds::Participant::domain_from_env() + 60); }
 
