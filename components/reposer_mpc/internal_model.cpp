@@ -23,7 +23,7 @@ constexpr int kXmlDigits = 9;              // significant digits of the numbers 
 // Contacts are the model's only constraints, each of at most condim 4 (the box's): 4 rows
 // in an elliptic cone, 6 in a pyramidal one (two per tangent direction). mj_makeData
 // clears arrays of njmax^2 for every thread's data in every decision, so njmax is what
-// contacts can use and no more (600 cost 9 ms a data); past it MuJoCo drops them all.
+// contacts can use and no more (600 cost 9 ms a data); MuJoCo drops the rows past it.
 int max_constraint_rows(mjtCone cone) { return (cone == mjCONE_PYRAMIDAL ? 6 : 4) * InternalModel::kMaxContacts; }
 
 // mjData are made again and again, threads times models a decision (six on two cores),
@@ -61,7 +61,8 @@ class DataPool {
   void give(const std::vector<int>& sizes, mjData* d) {
     {
       std::lock_guard lock(mutex_);
-      if (free_.size() < kept_) {
+      const auto same = std::count_if(free_.begin(), free_.end(), [&](const auto& f) { return f.first == sizes; });
+      if (static_cast<std::size_t>(same) < kept_) {
         free_.emplace_back(sizes, d);
         return;
       }
@@ -70,7 +71,9 @@ class DataPool {
   }
 
  private:
-  // One decision's worth: three models on every thread.
+  // One decision's worth of each size: three models on every thread. A model of other
+  // counts (the other friction cone, say, after a live switch or in a bench that times
+  // both) keeps its own, rather than finding the pool full of the first's.
   const std::size_t kept_ = 3 * std::max(1u, std::thread::hardware_concurrency());
   std::mutex mutex_;
   std::vector<std::pair<std::vector<int>, mjData*>> free_;

@@ -64,10 +64,10 @@ class InternalModel {
   // Room for contacts in one step: four times the most (27) seen in any rollout of the
   // decision bench's seeds; the hand pressing a 0.30 m box into a corner uses under half.
   static constexpr int kMaxContacts = 64;
-  // mjtNums of MuJoCo's stack in each data. Its default (5 (njmax + nv)^2, 2.8 MB) is
-  // room for the dense matrices of the dual solvers, and a decision makes six data;
-  // the Newton solver used under a thousand for the box pressed into a corner
-  // (InternalModel.HasRoomForEveryContactOfALargeBoxPressedIntoACorner).
+  // mjtNums of MuJoCo's stack in each data. Its default (5 (njmax + nv)^2, 2.8 MB with
+  // elliptic cones) is room for the dense matrices of the dual solvers, and a decision
+  // makes six data; the Newton solver used under a thousand for the box pressed into a
+  // corner (InternalModel.HasRoomForEveryContactOfALargeBoxPressedIntoACorner).
   static constexpr int kStack = 32768;
 
   // `hand` is the closed hand's shapes with the TCP at the origin (grasping's HandModel).

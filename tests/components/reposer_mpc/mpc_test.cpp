@@ -167,14 +167,17 @@ TEST(InternalModel, ALikeModelIsTheOneItsPhysicsCompileTo) {
   other = nominal;
   other.friction = 0.3172;
   other.density = 61.2345678912;  // more digits than the XML keeps
-  // The box's edges in every order: the compiler turns a body's inertia to its principal axes.
-  for (const Eigen::Vector3d& size : {Eigen::Vector3d(0.2137, 0.1291, 0.0433), Eigen::Vector3d(0.1291, 0.2137, 0.0433),
-                                     Eigen::Vector3d(0.0433, 0.1291, 0.2137), Eigen::Vector3d(0.25, 0.25, 0.03)}) {
-    const InternalModel model(f.statics, f.hand, size, nominal), compiled(f.statics, f.hand, size, other);
-    const InternalModel like(model, other);
-    EXPECT_EQ(differences(like.mj(), compiled.mj()), std::vector<std::string>{}) << size.transpose();
-    EXPECT_FALSE(differences(like.mj(), model.mj()).empty()) << "the other physics is another model";
-  }
+  // The box's edges in every order: the compiler turns a body's inertia to its principal
+  // axes. A copy keeps its model's friction cone, as reposer_guided's pyramidal ensemble does.
+  for (const mjtCone cone : {mjCONE_ELLIPTIC, mjCONE_PYRAMIDAL})
+    for (const Eigen::Vector3d& size : {Eigen::Vector3d(0.2137, 0.1291, 0.0433), Eigen::Vector3d(0.1291, 0.2137, 0.0433),
+                                       Eigen::Vector3d(0.0433, 0.1291, 0.2137), Eigen::Vector3d(0.25, 0.25, 0.03)}) {
+      const InternalModel model(f.statics, f.hand, size, nominal, 0.002, cone),
+          compiled(f.statics, f.hand, size, other, 0.002, cone);
+      const InternalModel like(model, other);
+      EXPECT_EQ(differences(like.mj(), compiled.mj()), std::vector<std::string>{}) << size.transpose() << " " << cone;
+      EXPECT_FALSE(differences(like.mj(), model.mj()).empty()) << "the other physics is another model";
+    }
   NominalPhysics stiffer = nominal;
   stiffer.pusher_stiffness *= 2;
   const InternalModel model(f.statics, f.hand, Eigen::Vector3d(0.2, 0.1, 0.05), nominal);
