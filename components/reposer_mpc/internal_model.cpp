@@ -116,20 +116,33 @@ double yaw_of(const Eigen::Isometry3d& tcp) {
 
 }  // namespace
 
+const char* cone_name(mjtCone cone) {
+  switch (cone) {
+    case mjCONE_ELLIPTIC: return "elliptic";
+    case mjCONE_PYRAMIDAL: return "pyramidal";
+  }
+  throw std::invalid_argument("no such friction cone: " + std::to_string(static_cast<int>(cone)));
+}
+
+mjtCone cone_named(const std::string& name) {
+  for (const mjtCone cone : {mjCONE_ELLIPTIC, mjCONE_PYRAMIDAL})
+    if (name == cone_name(cone)) return cone;
+  throw std::invalid_argument("no such friction cone: \"" + name + "\" (elliptic or pyramidal)");
+}
+
 InternalModel::InternalModel(const std::vector<StaticGeom>& statics, const std::vector<planners::PlacedShape>& hand,
                              const Eigen::Vector3d& box_size, const NominalPhysics& physics, double timestep_s,
                              mjtCone cone)
     : box_size_(box_size), physics_(physics) {
   if (!box_size.allFinite() || box_size.minCoeff() <= 0) throw std::runtime_error("the box size must be positive");
-  if (cone != mjCONE_ELLIPTIC && cone != mjCONE_PYRAMIDAL) throw std::runtime_error("no such friction cone");
   const double mass = physics.density * box_size.prod();
   const double stiffness = physics.pusher_stiffness;
   const double damping = 2 * std::sqrt(stiffness * kHandMass);  // critically damped servos
   std::ostringstream x;
   x.precision(kXmlDigits);
   x << "<mujoco model=\"reposer_internal\">\n"
-    << "<option timestep=\"" << timestep_s << "\" gravity=\"0 0 -9.81\" cone=\""
-    << (cone == mjCONE_PYRAMIDAL ? "pyramidal" : "elliptic") << "\" impratio=\"10\"/>\n"
+    << "<option timestep=\"" << timestep_s << "\" gravity=\"0 0 -9.81\" cone=\"" << cone_name(cone)
+    << "\" impratio=\"10\"/>\n"
     << "<size njmax=\"" << max_constraint_rows(cone) << "\" nconmax=\"" << kMaxContacts << "\" nstack=\"" << kStack
     << "\"/>\n<worldbody>\n";
   for (const auto& s : statics) write_geom(x, s.type, s.size, s.pose, physics.friction, "condim=\"3\"");

@@ -59,6 +59,12 @@ struct RolloutOptions {
 };
 
 using planners::StaticGeom;  // planners::load_scene_statics gives the scene's
+
+// The friction cones the model steps, by their MJCF names ("elliptic", "pyramidal").
+// @throws std::invalid_argument for another cone or name.
+const char* cone_name(mjtCone cone);
+mjtCone cone_named(const std::string& name);
+
 class InternalModel {
  public:
   // Room for contacts in one step: four times the most (27) seen in any rollout of the
@@ -76,7 +82,8 @@ class InternalModel {
   // updates of the Hessian per cone per iteration) at a slightly softer friction (a
   // 1 kg box pushed with 3 N, under its friction limit, creeps 0.17 mm in a second
   // against an elliptic cone's 0.11 mm, impratio 10 in both).
-  // @throws std::runtime_error when MuJoCo rejects the model (e.g. a non-positive size).
+  // @throws std::invalid_argument for a cone cone_name() does not know; std::runtime_error
+  // when MuJoCo rejects the model (e.g. a non-positive size).
   InternalModel(const std::vector<StaticGeom>& statics, const std::vector<planners::PlacedShape>& hand,
                 const Eigen::Vector3d& box_size, const NominalPhysics& physics, double timestep_s = 0.002,
                 mjtCone cone = mjCONE_ELLIPTIC);

@@ -54,7 +54,7 @@ inline void declare_model_parameters(component::Parameters& p, const ModelDefaul
              .default_value = std::string(defaults.friction_cone),
              .description = "the model's friction cone: the sim's elliptic, or pyramidal (a pushed box steps in "
                             "about 0.7 times the time, its friction softer)",
-             .choices = {"elliptic", "pyramidal"}});
+             .choices = {cone_name(mjCONE_ELLIPTIC), cone_name(mjCONE_PYRAMIDAL)}});
   p.declare("pusher_max_force_N", defaults.pusher_max_force_N,
             "most force the model's hand pushes with sideways, as the arm's wrist torque allows (0: no limit)", 0.0,
             1000.0);
@@ -130,7 +130,7 @@ inline void apply_model_parameters(const component::Parameters& p, MpcReposer& r
   m.graspable_bonus_m = p.get<double>("graspable_bonus_m");
   m.seed = static_cast<uint64_t>(p.get<int64_t>("seed"));
   r.timestep_s = p.get<double>("timestep_s");
-  r.friction_cone = p.get<std::string>("friction_cone") == "pyramidal" ? mjCONE_PYRAMIDAL : mjCONE_ELLIPTIC;
+  r.friction_cone = cone_named(p.get<std::string>("friction_cone"));
   r.rollout_speedup = p.get<double>("rollout_speedup");
   m.blocked_penalty_m = p.get<double>("blocked_penalty_m");
   m.rollout.give_up_force_N = p.get<double>("max_push_force_N");

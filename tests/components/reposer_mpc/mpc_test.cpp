@@ -175,7 +175,7 @@ TEST(InternalModel, ALikeModelIsTheOneItsPhysicsCompileTo) {
       const InternalModel model(f.statics, f.hand, size, nominal, 0.002, cone),
           compiled(f.statics, f.hand, size, other, 0.002, cone);
       const InternalModel like(model, other);
-      EXPECT_EQ(differences(like.mj(), compiled.mj()), std::vector<std::string>{}) << size.transpose() << " " << cone;
+      EXPECT_EQ(differences(like.mj(), compiled.mj()), std::vector<std::string>{}) << size.transpose() << " " << cone_name(cone);
       EXPECT_FALSE(differences(like.mj(), model.mj()).empty()) << "the other physics is another model";
     }
   NominalPhysics stiffer = nominal;
@@ -247,9 +247,16 @@ void box_pressed_into_a_corner_fits(mjtCone cone) {
   EXPECT_LT(d.most_stack(), InternalModel::kStack / 4);
 }
 
+TEST(InternalModel, NamesItsFrictionConesAsMjcfDoes) {
+  for (const mjtCone cone : {mjCONE_ELLIPTIC, mjCONE_PYRAMIDAL}) EXPECT_EQ(cone_named(cone_name(cone)), cone);
+  EXPECT_STREQ(cone_name(mjCONE_PYRAMIDAL), "pyramidal");
+  EXPECT_THROW(cone_named("Pyramidal"), std::invalid_argument);
+  EXPECT_THROW(cone_name(static_cast<mjtCone>(7)), std::invalid_argument);
+}
+
 TEST(InternalModel, HasRoomForEveryContactOfALargeBoxPressedIntoACorner) {
   for (const mjtCone cone : {mjCONE_ELLIPTIC, mjCONE_PYRAMIDAL}) {
-    SCOPED_TRACE(cone == mjCONE_PYRAMIDAL ? "pyramidal" : "elliptic");
+    SCOPED_TRACE(cone_name(cone));
     box_pressed_into_a_corner_fits(cone);
   }
 }
